@@ -48,4 +48,4 @@ for bin in "$build_dir/brdf-sensor" "$build_dir/firmware_tests"; do
   readelf -h "$bin" | grep -q 'Machine:.*AArch64' || { echo "cross: $bin is not aarch64" >&2; exit 1; }
 done
 
-ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)"
+ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)" < /dev/null

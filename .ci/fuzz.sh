@@ -51,7 +51,9 @@ dict_for() {
   case "$1" in
     model_toml|scene_toml|bake_scene|fit_spec) echo tests/fuzz/dict/toml.dict ;;
     csv|measurements_csv) echo tests/fuzz/dict/csv.dict ;;
-    envi_header|nk_yaml|nav_record) echo "tests/fuzz/dict/$1.dict" ;;
+    envi_header|envi_cube) echo tests/fuzz/dict/envi_header.dict ;;
+    nk_yaml|nav_record|sensor_config) echo "tests/fuzz/dict/$1.dict" ;;
+    line_nav) echo tests/fuzz/dict/nav_record.dict ;;
     *) echo "" ;;
   esac
 }
@@ -67,6 +69,19 @@ fi
 ensure_packages
 log "configure build-fuzz"
 cmake --preset fuzz >/dev/null
+# A target the fuzz build leaves out (tests/fuzz/CMakeLists.txt says why at configure time) is
+# reported as skipped.
+configured=$(cmake --build build-fuzz --target help | sed -nE 's/^(fuzz_[A-Za-z0-9_]+): .*/\1/p')
+BUILD=() skipped=0
+for t in "${TARGETS[@]}"; do
+  if grep -qx "fuzz_$t" <<<"$configured"; then
+    BUILD+=("$t")
+  else
+    echo "$t: skipped (not configured in build-fuzz: see the cmake warning of tests/fuzz)"
+    skipped=$((skipped + 1))
+  fi
+done
+TARGETS=("${BUILD[@]}")
 log "build ${#TARGETS[@]} targets (-j$JOBS)"
 cmake --build build-fuzz -j "$JOBS" --target "${TARGETS[@]/#/fuzz_}"
 
@@ -108,5 +123,5 @@ while read -r verdict t; do
 done <"$results"
 missing=$(( ${#TARGETS[@]} - pass - fail ))
 [ "$missing" -gt 0 ] && fail=$((fail + missing))
-echo "fuzz: $pass passed, $fail failed"
+echo "fuzz: $pass passed, $fail failed, $skipped skipped"
 [ "$fail" -eq 0 ]

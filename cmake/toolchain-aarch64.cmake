@@ -27,8 +27,14 @@ set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE ONLY)
 set(ENV{PKG_CONFIG_LIBDIR} /usr/lib/${BRDF_CROSS_TRIPLE}/pkgconfig:/usr/share/pkgconfig)
 set(ENV{PKG_CONFIG_PATH} "")
 
-# ctest (and gtest_discover_tests) run target binaries through the emulator.
+# ctest (and gtest_discover_tests) run target binaries through the emulator. -L makes the cross
+# C library's loader (/usr/aarch64-linux-gnu/lib/ld-linux-aarch64.so.1) the interpreter; the
+# library path then keeps the loader and libc.so.6 from that same C library (a loader of one
+# glibc build with the libc.so.6 of another, e.g. the multiarch libc6:arm64 found through the
+# host's ld.so.cache, hangs the first pthread_create), and finds the multiarch libraries
+# (libgpiod, libstdc++) after it.
 find_program(BRDF_QEMU_AARCH64 qemu-aarch64)
 if(BRDF_QEMU_AARCH64)
-  set(CMAKE_CROSSCOMPILING_EMULATOR ${BRDF_QEMU_AARCH64} -L /usr/${BRDF_CROSS_TRIPLE})
+  set(CMAKE_CROSSCOMPILING_EMULATOR ${BRDF_QEMU_AARCH64} -L /usr/${BRDF_CROSS_TRIPLE}
+      -E LD_LIBRARY_PATH=/usr/${BRDF_CROSS_TRIPLE}/lib:/usr/lib/${BRDF_CROSS_TRIPLE})
 endif()

@@ -25,7 +25,10 @@ if(TARGET tool_tests)
 endif()
 
 # lut/format + lut/runtime + lut/bake: the table file, the fixed-point runtime and the baker.
-brdf_test_suite(lut_tests lut brdf_runtime brdf_format)
+brdf_test_suite(lut_tests lut brdf_bake brdf_runtime brdf_format brdf_io brdf_physics)
+if(TARGET lut_tests)
+  add_dependencies(lut_tests brdf)
+endif()
 
 # firmware/: the on-board program (drivers, fakes, pipeline); firmware/host: tests that also link the
 # physics (the on-board sun ephemeris against SPA).
@@ -39,9 +42,10 @@ if(TARGET host_tests)
   add_dependencies(host_tests brdf)
 endif()
 
-# fit_tests run `brdf synth` and `brdf fit` too.
-if(TARGET fit_tests)
-  add_dependencies(fit_tests brdf)
+# Independent long-double cross-check of `brdf eval` / `brdf dhr` (runs the executable).
+brdf_test_suite(crosscheck_tests crosscheck brdf_io brdf_physics)
+if(TARGET crosscheck_tests)
+  add_dependencies(crosscheck_tests brdf)
 endif()
 
 # Stored fuzz inputs (seed corpora and minimized findings of tests/fuzz) through every parser.
@@ -59,4 +63,20 @@ endif()
 # libFuzzer targets: only in a fuzz build (cmake --preset fuzz; .ci/fuzz.sh).
 if(BRDF_FUZZ)
   add_subdirectory(fuzz)
+endif()
+
+# fit_tests run `brdf synth` and `brdf fit` too.
+if(TARGET fit_tests)
+  add_dependencies(fit_tests brdf)
+endif()
+
+# Python bindings (tools/python: brdf_lwir) and the Dask campaign: pytest under the interpreter
+# the module is built for (Debian's /usr/bin/python3), importing the module from the build tree.
+if(TARGET brdf_python)
+  add_test(NAME python_tests
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_tests PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/tools/python;PYTHONDONTWRITEBYTECODE=1;BRDF_TOOL=$<TARGET_FILE:brdf>;BRDF_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    TIMEOUT 300)
 endif()

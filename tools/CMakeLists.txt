@@ -13,3 +13,11 @@ target_link_libraries(brdf PRIVATE brdf_fit)
 
 # Table subcommands (bake, lut-info, lut-check, bench): the baker, the runtime and the file format.
 target_link_libraries(brdf PRIVATE brdf_bake brdf_runtime brdf_format)
+
+# Python bindings (brdf_lwir: pybind11 module and the Dask campaign runner).
+add_subdirectory(python)
+
+# `brdf bench` plots speed against error with OpenCV (PNG).
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+target_include_directories(brdf SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(brdf PRIVATE ${OpenCV_LIBS})

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <filesystem>
 #include <iomanip>
 #include <map>
 #include <ostream>
@@ -474,9 +475,13 @@ std::uint64_t table_bytes(const rt::CorrectionTable& t) {
 }
 
 BakeResult bake(const Scene& sc, const BakeOptions& o) {
+  const Reference ref(sc);
+  return bake(sc, o, ref);
+}
+
+BakeResult bake(const Scene& sc, const BakeOptions& o, const Reference& ref) {
   const auto t0 = std::chrono::steady_clock::now();
   BakeResult res;
-  const Reference ref(sc);
   res.domain = derive_domain(sc);
   rt::CorrectionTable& t = res.table;
   const std::size_t nb = ref.bands();
@@ -548,10 +553,9 @@ BakeResult bake(const Scene& sc, const BakeOptions& o) {
     res.materials.push_back(dec);
   }
 
-  // The end-to-end measurement of the whole table (fresh seed).
-  std::vector<ErrorStats> per;
-  res.error = measure_table(ref, t, o.check, &per);
-  for (std::size_t m = 0; m < per.size(); ++m) res.materials[m].error = per[m];
+  // The end-to-end measurement of the whole table: each material's last check (an independent
+  // re-measurement with fresh samples is `brdf lut-check`).
+  for (const auto& d : res.materials) res.error.merge(d.error);
   res.meets_budget = res.error.worst_bt_K <= sc.budget_bt_K &&
                      res.error.worst_rel_radiance <= sc.budget_relative_radiance && res.error.n_refused == 0 &&
                      res.error.n_outside_flags == 0;
@@ -599,11 +603,12 @@ void write_lut(const BakeResult& r, const Scene& sc, const std::string& path, co
   prov << "tool = " << tool_version << "\n";
   prov << "created_utc = " << when << "\n";
   prov << "scene_name = " << sc.name << "\n";
-  prov << "scene_file = " << sc.source << "\n";
+  prov << "scene_file = " << std::filesystem::absolute(sc.source).string() << "\n";
   prov << "scene_crc32 = " << crc_text(sc.text) << "\n";
   for (std::size_t m = 0; m < sc.materials.size(); ++m) {
     prov << "material." << m << ".name = " << sc.materials[m].name << "\n";
-    prov << "material." << m << ".model_file = " << sc.materials[m].model_path << "\n";
+    prov << "material." << m << ".model_file = " << std::filesystem::absolute(sc.materials[m].model_path).string()
+         << "\n";
     prov << "material." << m << ".model = " << sc.materials[m].model->info().name << "\n";
     prov << "material." << m << ".model_crc32 = " << crc_text(sc.materials[m].model_text) << "\n";
   }

@@ -62,6 +62,8 @@ struct BakeResult {
 };
 
 BakeResult bake(const Scene& scene, const BakeOptions& options);
+// The same with a caller's reference chain (its HDR cache is shared across bakes of one scene).
+BakeResult bake(const Scene& scene, const BakeOptions& options, const Reference& reference);
 
 // The file: the tables plus provenance text sections PROV (key = value lines), SCENE (the
 // scene file), MODEL.<m> (each material's model file) and REPORT (the bake report).

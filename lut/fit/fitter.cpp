@@ -689,9 +689,7 @@ FitResult fit_model(const FitProblem& problem_in, const std::vector<Measurement>
       fc.parameter = plan.name;
       fc.name = plan.coefficients[ci].name;
       fc.value = plan.coefficients[ci].start;
-      fc.fixed = problem_in.params.size() == problem.params.size() &&
-                 problem_in.params[pi].coefficients.size() > ci &&
-                 problem_in.params[pi].coefficients[ci].fixed;
+      fc.fixed = problem_in.params[pi].coefficients[ci].fixed;  // same layout as `problem`
       const std::string tag = plan.name + "/" + fc.name;
       fc.unconstrained = std::find(unconstrained.begin(), unconstrained.end(), tag) != unconstrained.end();
       fc.sigma = 0.0;

@@ -155,7 +155,7 @@ int plot_in_plane_fit(const std::vector<Measurement>& data, const phys::BrdfMode
   }
   bool ok = false;
   try {
-    ok = cv::imwrite(path, img);
+    ok = cv::imwrite(path, img, {cv::IMWRITE_PNG_COMPRESSION, 9});
   } catch (const cv::Exception& e) {
     throw phys::InputError(path + ": cannot write PNG (" + e.what() + ")");
   }

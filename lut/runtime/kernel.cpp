@@ -81,46 +81,70 @@ Corrector::Corrector(const CorrectionTable& table) : table_(table), bands_(table
     sun_.push_back(static_cast<float>(a.value(b, kColSolarIrradiance)));
     sat_.push_back(static_cast<float>(a.value(b, kColSaturation)));
   }
-  bt_scale_.assign(1, 1.0 / 65536.0);
+  for (const MaterialTable& mt : table.materials) {
+    Expanded x;
+    if (mt.solar == SolarKind::kTable) {
+      for (std::uint32_t k = 0; k < mt.basis.cols; ++k) x.basis_scale.push_back(mt.basis.scale(k));
+      for (std::uint32_t b = 0; b < bands_; ++b) {
+        x.offset.push_back(mt.offset.value(0, b));
+        x.weight_scale.push_back(mt.weights.scale(b));
+      }
+    }
+    if (mt.solar == SolarKind::kLambertian)
+      for (std::uint32_t b = 0; b < bands_; ++b) x.lambertian.push_back(static_cast<float>(mt.lambertian.value(0, b)));
+    for (std::uint32_t b = 0; b < bands_; ++b) {
+      x.eps_scale.push_back(static_cast<float>(mt.eps.scale(b)));
+      x.eps_const.push_back(static_cast<float>(mt.eps.value(0, b)));
+    }
+    mat_.push_back(std::move(x));
+  }
+  const BrightnessTable& bt = table.bt;
+  bt_shift_ = bt.segment_shift;
+  bt_frac_scale_ = std::ldexp(1.0, -static_cast<int>(bt.segment_shift));
+  for (std::uint32_t b = 0; b < bands_; ++b)
+    bt_.push_back({bt.first[b], bt.first[b] + bt.count[b] - 1, bt.values.data() + bt.offset[b]});
+}
+
+// Linear interpolation in radiance within the segment of L's bit pattern (correction_table.h).
+// Guard: non-positive, NaN, infinite or subnormal radiances and radiances beyond the table are
+// "outside" (NaN); the last node itself is inside.
+inline float Corrector::bt_lookup(const BtBand& t, float radiance, bool* outside) const {
+  const std::uint32_t bits = std::bit_cast<std::uint32_t>(radiance);
+  const std::uint32_t seg = bits >> bt_shift_;  // negative radiances have the sign bit: huge
+  const std::uint32_t rem = bits & ((1u << bt_shift_) - 1u);
+  if (seg >= t.first && seg < t.last_segment) {
+    const std::uint32_t j = seg - t.first;
+    const double t0 = static_cast<double>(t.values[j]);
+    const double t1 = static_cast<double>(t.values[j + 1]);
+    *outside = false;
+    return static_cast<float>((t0 + static_cast<double>(rem) * bt_frac_scale_ * (t1 - t0)) * (1.0 / 65536.0));
+  }
+  if (seg == t.last_segment && rem == 0) {
+    *outside = false;
+    return static_cast<float>(static_cast<double>(t.values[t.last_segment - t.first]) * (1.0 / 65536.0));
+  }
+  *outside = true;
+  return kNaN;
 }
 
 float Corrector::brightness_temperature(std::uint32_t band, float radiance, bool* outside) const {
-  const BrightnessTable& bt = table_.bt;
-  bool out = false;
-  float result = kNaN;
-  if (radiance > 0 && radiance < std::numeric_limits<float>::infinity()) {
-    const std::uint32_t bits = std::bit_cast<std::uint32_t>(radiance);
-    const std::uint32_t seg = bits >> bt.segment_shift;
-    const std::uint32_t mask = (1u << bt.segment_shift) - 1u;
-    const std::uint32_t first = bt.first[band], count = bt.count[band];
-    const std::uint32_t* v = bt.values.data() + bt.offset[band];
-    if (seg >= first && seg - first < count - 1) {
-      const std::uint32_t j = seg - first;
-      const double frac = std::ldexp(static_cast<double>(bits & mask), -static_cast<int>(bt.segment_shift));
-      const double t0 = static_cast<double>(v[j]), t1 = static_cast<double>(v[j + 1]);
-      result = static_cast<float>((t0 + frac * (t1 - t0)) * (1.0 / 65536.0));
-    } else if (seg >= first && seg - first == count - 1 && (bits & mask) == 0) {
-      result = static_cast<float>(static_cast<double>(v[count - 1]) * (1.0 / 65536.0));  // last node
-    } else {
-      out = true;
-    }
-  } else {
-    out = true;
-  }
+  bool out = true;
+  const float t = bt_lookup(bt_[band], radiance, &out);
   if (outside != nullptr) *outside = out;
-  return result;
+  return t;
 }
 
 void Corrector::solar_radiance(const PixelGeometry& g, std::uint32_t material, std::span<float> out) const {
   const MaterialTable& mt = table_.materials.at(material);
+  const Expanded& x = mat_[material];
   const std::uint32_t nb = bands_;
   if (g.sun_below_horizon || mt.solar == SolarKind::kNone) {
     for (std::uint32_t b = 0; b < nb; ++b) out[b] = 0.0f;
     return;
   }
   if (mt.solar == SolarKind::kLambertian) {
-    for (std::uint32_t b = 0; b < nb; ++b)
-      out[b] = static_cast<float>(mt.lambertian.value(0, b) * g.cos_theta_i);
+    const float c = static_cast<float>(g.cos_theta_i);
+    for (std::uint32_t b = 0; b < nb; ++b) out[b] = x.lambertian[b] * c;
     return;
   }
   const Stencil s0 = axis_stencil(mt.axis_theta_i, g.theta_i_rad);
@@ -140,35 +164,43 @@ void Corrector::solar_radiance(const PixelGeometry& g, std::uint32_t material, s
       }
     }
   }
-  for (std::uint32_t k = 0; k < rank; ++k) c[k] *= mt.basis.scale(k);
-  std::array<double, kMaxBands> acc{};
+  for (std::uint32_t k = 0; k < rank; ++k) c[k] *= x.basis_scale[k];
+  // Per band: a rank-term dot product in the log2 domain, then one 2^y.
+  std::array<double, kMaxBands> acc;
+  for (std::uint32_t b = 0; b < nb; ++b) acc[b] = 0.0;
   for (std::uint32_t k = 0; k < rank; ++k) {
     const std::int32_t* wk = mt.weights.raw.data() + std::size_t{k} * nb;
     const double ck = c[k];
     for (std::uint32_t b = 0; b < nb; ++b) acc[b] += ck * static_cast<double>(wk[b]);
   }
   const double floor = mt.floor_radiance;
+  const double* off = x.offset.data();
+  const double* ws = x.weight_scale.data();
   for (std::uint32_t b = 0; b < nb; ++b) {
-    const double y = mt.offset.value(0, b) + acc[b] * mt.weights.scale(b);
-    const double ls = exp2_approx(y) - floor;
+    const double ls = exp2_approx(off[b] + acc[b] * ws[b]) - floor;
     out[b] = static_cast<float>(ls > 0 ? ls : 0.0);
   }
 }
 
 void Corrector::emissivity(const PixelGeometry& g, std::uint32_t material, std::span<float> out) const {
   const MaterialTable& mt = table_.materials.at(material);
+  const Expanded& x = mat_[material];
   const std::uint32_t nb = bands_;
   if (mt.emissivity == EmissivityKind::kConstant) {
-    for (std::uint32_t b = 0; b < nb; ++b) out[b] = static_cast<float>(mt.eps.value(0, b));
+    for (std::uint32_t b = 0; b < nb; ++b) out[b] = x.eps_const[b];
     return;
   }
   const Stencil s = axis_stencil(mt.axis_theta_s, g.theta_s_rad);
-  for (std::uint32_t b = 0; b < nb; ++b) {
-    double e = 0;
-    for (std::uint32_t j = 0; j < s.count; ++j)
-      e += s.w[j] * static_cast<double>(mt.eps.raw[std::size_t{s.first + j} * nb + b]);
-    out[b] = static_cast<float>(e * mt.eps.scale(b));
+  std::array<float, 4> w{};
+  for (std::uint32_t j = 0; j < s.count; ++j) w[j] = static_cast<float>(s.w[j]);
+  const std::int32_t* r0 = mt.eps.raw.data() + std::size_t{s.first} * nb;
+  for (std::uint32_t b = 0; b < nb; ++b) out[b] = 0.0f;
+  for (std::uint32_t j = 0; j < s.count; ++j) {
+    const std::int32_t* r = r0 + std::size_t{j} * nb;
+    const float wj = w[j];
+    for (std::uint32_t b = 0; b < nb; ++b) out[b] += wj * static_cast<float>(r[b]);
   }
+  for (std::uint32_t b = 0; b < nb; ++b) out[b] *= x.eps_scale[b];
 }
 
 std::uint32_t Corrector::correct_pixel(std::span<const float> rad, const PixelGeometry& g,
@@ -196,50 +228,57 @@ std::uint32_t Corrector::correct_pixel(std::span<const float> rad, const PixelGe
         g.theta_s_rad <= table_.theta_s_hi + tol * ss + 1e-12))
     flags |= kFlagOutsideDomain;
 
-  std::array<float, kMaxBands> ls, eps;
+  // Scratch (no allocation): solar term and emissivity per band, then the inversion.
+  std::array<float, kMaxBands> ls, eps, lb, lb_lamb;
   solar_radiance(g, material, std::span<float>(ls.data(), nb));
   emissivity(g, material, std::span<float>(eps.data(), nb));
 
   const float cos_i = g.sun_below_horizon ? 0.0f : static_cast<float>(g.cos_theta_i);
   const float lamb_scale = static_cast<float>(kInvPi) * cos_i;
   const float glint_threshold = static_cast<float>(table_.glint_threshold);
+  float* const em = out.emission.data();
+  float* const gl = out.glint.data();
+  // Pass 1: the arithmetic of the inversion, branch-free (vectorizes).
+  std::uint32_t any_glint = 0;
   for (std::uint32_t b = 0; b < nb; ++b) {
     const float lp = rad[b];
-    if (!(lp >= 0.0f) || !(lp < std::numeric_limits<float>::infinity())) {
-      flags |= kFlagInvalidInput;
-      out.emission[b] = out.temperature_K[b] = out.glint[b] = out.lambertian_delta_K[b] = kNaN;
-      continue;
-    }
-    if (lp >= sat_[b]) {
-      flags |= kFlagSaturated;
-      out.emission[b] = out.temperature_K[b] = out.glint[b] = out.lambertian_delta_K[b] = kNaN;
-      continue;
-    }
     const float e = eps[b];
     const float inv_e = 1.0f / e;
     const float rho = 1.0f - e;
     const float lq = (lp - path_[b]) * inv_tau_[b];
     // eq 3 inverted: L_e = L_p' - L_S - rho_H L_down
     const float le = lq - ls[b] - rho * down_[b];
-    const float lb = le * inv_e;
-    out.emission[b] = le;
-    out.glint[b] = lp > 0.0f ? tau_[b] * ls[b] / lp : 0.0f;
-    if (out.glint[b] > glint_threshold) flags |= kFlagGlint;
-    bool t_out = false, l_out = false;
+    em[b] = le;
+    lb[b] = le * inv_e;
+    // Lambertian treatment with the same rho_H: L_S,lamb = E_sun cos(theta_i) rho_H / pi.
+    lb_lamb[b] = lb[b] + (ls[b] - sun_[b] * lamb_scale * rho) * inv_e;
+    const float g_frac = lp > 0.0f ? tau_[b] * ls[b] / lp : 0.0f;
+    gl[b] = g_frac;
+    any_glint |= static_cast<std::uint32_t>(g_frac > glint_threshold);
+  }
+  if (any_glint) flags |= kFlagGlint;
+  // Pass 2: table lookups and validity.
+  float* const tk = out.temperature_K.data();
+  float* const dk = out.lambertian_delta_K.data();
+  for (std::uint32_t b = 0; b < nb; ++b) {
+    const float lp = rad[b];
+    if (!(lp >= 0.0f) || !(lp < std::numeric_limits<float>::infinity()) || lp >= sat_[b]) {
+      flags |= (lp >= sat_[b] && lp < std::numeric_limits<float>::infinity()) ? kFlagSaturated : kFlagInvalidInput;
+      em[b] = tk[b] = gl[b] = dk[b] = kNaN;
+      continue;
+    }
+    bool t_out = true, l_out = true;
     float t = kNaN;
-    if (!(le > 0.0f) || !(e > 0.0f)) {
+    if (!(em[b] > 0.0f) || !(eps[b] > 0.0f)) {
       flags |= kFlagNonPhysical;
     } else {
-      t = brightness_temperature(b, lb, &t_out);
+      t = bt_lookup(bt_[b], lb[b], &t_out);
       if (t_out) flags |= kFlagTemperatureRange;
     }
-    out.temperature_K[b] = t;
-    // Lambertian treatment with the same rho_H: L_S,lamb = E_sun cos(theta_i) rho_H / pi.
-    const float ls_lamb = sun_[b] * lamb_scale * rho;
-    const float lb_lamb = lb + (ls[b] - ls_lamb) * inv_e;
-    const float t_lamb = brightness_temperature(b, lb_lamb, &l_out);
+    tk[b] = t;
+    const float t_lamb = bt_lookup(bt_[b], lb_lamb[b], &l_out);
     if (l_out) flags |= kFlagLambertianRange;
-    out.lambertian_delta_K[b] = t_lamb - t;
+    dk[b] = t_lamb - t;
   }
   return flags;
 }

@@ -82,11 +82,27 @@ class Corrector {
   float brightness_temperature(std::uint32_t band, float radiance, bool* outside = nullptr) const;
 
  private:
+  // Per-material scales expanded once from the fixed-point tables (2^-n_c as doubles/floats),
+  // so that the per-band loops multiply instead of calling ldexp.
+  struct Expanded {
+    std::vector<double> basis_scale;               // per rank k
+    std::vector<double> offset, weight_scale;      // per band (log2 domain)
+    std::vector<float> lambertian, eps_scale, eps_const;  // per band
+  };
+  struct BtBand {
+    std::uint32_t first = 0, last_segment = 0;  // segment indices [first, first + count - 1)
+    const std::uint32_t* values = nullptr;
+  };
+  float bt_lookup(const BtBand& t, float radiance, bool* outside) const;
+
   const CorrectionTable& table_;
   std::uint32_t bands_;
   // Per-band constants expanded once from the fixed-point table.
   std::vector<float> inv_tau_, tau_, path_, down_, sun_, sat_;
-  std::vector<double> bt_scale_;
+  std::vector<Expanded> mat_;
+  std::vector<BtBand> bt_;
+  std::uint32_t bt_shift_ = 0;
+  double bt_frac_scale_ = 0;
 };
 
 }  // namespace brdf::rt

@@ -23,13 +23,41 @@ brdf_fuzz_target(model_toml brdf_io brdf_physics)
 brdf_fuzz_target(scene_toml brdf_io brdf_physics)
 brdf_fuzz_target(bake_scene brdf_bake brdf_io brdf_physics)
 brdf_fuzz_target(csv brdf_io)
-brdf_fuzz_target(measurements_csv brdf_fit)
-brdf_fuzz_target(merl brdf_fit brdf_physics)
+# The measurement and MERL readers are compiled in from lut/fit alone: the rest of brdf_fit
+# (solver, spec reader) is not needed to parse their files.
+brdf_fuzz_target(measurements_csv brdf_io brdf_physics)
+target_sources(fuzz_measurements_csv PRIVATE ${PROJECT_SOURCE_DIR}/lut/fit/measurements.cpp)
+brdf_fuzz_target(merl brdf_io brdf_physics)
+target_sources(fuzz_merl PRIVATE ${PROJECT_SOURCE_DIR}/lut/fit/measurements.cpp
+                                 ${PROJECT_SOURCE_DIR}/lut/fit/merl.cpp)
 brdf_fuzz_target(envi_header brdf_host brdf_bake)
+brdf_fuzz_target(envi_cube brdf_host)
+brdf_fuzz_target(line_nav brdf_host brdf_firmware)
 brdf_fuzz_target(nav_record brdf_fw_drivers)
+brdf_fuzz_target(sensor_config brdf_firmware)
 brdf_fuzz_target(lut_file brdf_firmware brdf_runtime brdf_format)
 brdf_fuzz_target(nk_yaml brdf_io brdf_physics)
-brdf_fuzz_target(fit_spec brdf_fit brdf_io brdf_physics)
+# lut/fit/fit_spec.cpp captures structured bindings in lambdas (C++20; clang >= 16): with an
+# older clang the spec reader does not compile, and its target is left out with a warning
+# (.ci/fuzz.sh then reports it as skipped).
+include(CheckCXXSourceCompiles)
+set(CMAKE_REQUIRED_FLAGS "-std=c++20")
+check_cxx_source_compiles("
+  #include <map>
+  int main() {
+    std::map<int, int> m{{1, 2}};
+    int s = 0;
+    for (const auto& [k, v] : m) s += [&] { return k + v; }();
+    return s == 3 ? 0 : 1;
+  }" BRDF_FUZZ_CXX_CAPTURES_BINDINGS)
+unset(CMAKE_REQUIRED_FLAGS)
+if(BRDF_FUZZ_CXX_CAPTURES_BINDINGS)
+  brdf_fuzz_target(fit_spec brdf_fit brdf_io brdf_physics)
+else()
+  message(WARNING "fuzz_fit_spec is not built: lut/fit/fit_spec.cpp captures structured "
+                  "bindings in lambdas, which ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} "
+                  "does not support")
+endif()
 
 add_custom_target(fuzz_all DEPENDS ${BRDF_FUZZ_TARGETS})
 

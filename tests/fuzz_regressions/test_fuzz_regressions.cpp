@@ -15,8 +15,10 @@
 
 #include "tests/fuzz/feed_bake_scene.h"
 #include "tests/fuzz/feed_csv.h"
+#include "tests/fuzz/feed_envi_cube.h"
 #include "tests/fuzz/feed_envi_header.h"
 #include "tests/fuzz/feed_fit_spec.h"
+#include "tests/fuzz/feed_line_nav.h"
 #include "tests/fuzz/feed_lut_file.h"
 #include "tests/fuzz/feed_measurements_csv.h"
 #include "tests/fuzz/feed_merl.h"
@@ -24,6 +26,7 @@
 #include "tests/fuzz/feed_nav_record.h"
 #include "tests/fuzz/feed_nk_yaml.h"
 #include "tests/fuzz/feed_scene_toml.h"
+#include "tests/fuzz/feed_sensor_config.h"
 
 namespace {
 
@@ -44,7 +47,10 @@ const Target kTargets[] = {
     {"measurements_csv", brdf::fuzz::feed_measurements_csv},
     {"merl", brdf::fuzz::feed_merl},
     {"envi_header", brdf::fuzz::feed_envi_header},
+    {"envi_cube", brdf::fuzz::feed_envi_cube},
     {"nav_record", brdf::fuzz::feed_nav_record},
+    {"line_nav", brdf::fuzz::feed_line_nav},
+    {"sensor_config", brdf::fuzz::feed_sensor_config},
     {"lut_file", brdf::fuzz::feed_lut_file},
     {"nk_yaml", brdf::fuzz::feed_nk_yaml},
     {"fit_spec", brdf::fuzz::feed_fit_spec},

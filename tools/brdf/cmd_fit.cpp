@@ -108,13 +108,19 @@ const char* kFitHelp =
     "  a log axis, data (with 1-sigma bars) and model, one panel per incident angle, with the\n"
     "  relative residual under each panel.\n";
 
+// nk_file as written in the fitted TOML: relative to the output file when both share a
+// directory below the root (a project tree moved as a whole keeps working), else absolute.
 std::string relative_to(const std::string& target, const std::string& out_path) {
   namespace fs = std::filesystem;
-  if (out_path.empty() || out_path == "-") return fs::absolute(target).lexically_normal().string();
-  const fs::path out_dir = fs::absolute(out_path).parent_path();
-  std::error_code ec;
-  const fs::path rel = fs::relative(fs::absolute(target), out_dir, ec);
-  return ec || rel.empty() ? fs::absolute(target).string() : rel.string();
+  const fs::path abs = fs::absolute(target).lexically_normal();
+  if (out_path.empty() || out_path == "-") return abs.string();
+  const fs::path out_dir = fs::absolute(out_path).parent_path().lexically_normal();
+  auto a = abs.begin(), b = out_dir.begin();
+  int common = 0;
+  for (; a != abs.end() && b != out_dir.end() && *a == *b; ++a, ++b) ++common;
+  if (common < 2) return abs.string();  // only "/" in common
+  const fs::path rel = abs.lexically_relative(out_dir);
+  return rel.empty() ? abs.string() : rel.string();
 }
 
 bool ends_with(const std::string& s, const std::string& suffix) {

@@ -1,0 +1,370 @@
+// `brdf bench`: speed against error of correction-table configurations (one core), beside
+// direct double-precision evaluation and a memory copy of the same bytes.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "lut/bake/baker.h"
+#include "lut/bake/check.h"
+#include "lut/bake/reference.h"
+#include "lut/bake/scene.h"
+#include "lut/io/model_toml.h"
+#include "lut/physics/constants.h"
+#include "lut/physics/radiometry.h"
+#include "lut/runtime/interpolation.h"
+#include "lut/runtime/kernel.h"
+#include "tools/brdf/args.h"
+#include "tools/brdf/command.h"
+
+namespace brdf::cli {
+namespace {
+
+const char* kHelp =
+    "usage: brdf bench --scene S.toml --json OUT.json [--png PLOT.png] [--pixels N]\n"
+    "                  [--seconds S] [--mbk-model M.toml] [--quick]\n"
+    "\n"
+    "A benchmark, not a test: on one core, in one run, for several table configurations of the\n"
+    "scene (the default the baker picks, and variants with looser and tighter shares, limited\n"
+    "rank, coarser brightness tables, no simplified terms) it measures\n"
+    "  * throughput: pixel-band samples per second of the runtime kernel (prepare_geometry +\n"
+    "    correct_pixel: all four products and flags) over N pixels of random in-domain geometry,\n"
+    "    materials and object temperatures (default 2048 pixels; best of 3 runs of >= S s);\n"
+    "  * error: worst and RMS recovered-temperature error (K) and worst relative emission error\n"
+    "    against the double-precision reference chain (the lut-check measurement);\n"
+    "and beside them, in the same run:\n"
+    "  (a) direct double-precision evaluation per pixel of the same chain: the model's BRDF at\n"
+    "      each band centre, rho_H from the default table's emissivity interpolated in double\n"
+    "      (a precomputed table: the HDR integral itself would cost milliseconds per value),\n"
+    "      band-integrated Planck constants precomputed per band, and the band brightness\n"
+    "      temperature of the inversion and of the Lambertian treatment by Newton iteration on the\n"
+    "      band integral; for the scene's first Cook-Torrance material and for an MBK model\n"
+    "      (--mbk-model, default examples/materials/rough_nickel_mbk.toml next to the scene);\n"
+    "  (b) memcpy of the bytes the kernel reads and writes per sample (4 in + 16 out = 20 B).\n"
+    "Writes a JSON list of configurations with the keys name, default, samples_per_s,\n"
+    "worst_bt_error_K, rms_bt_error_K, worst_rel_radiance_error, speedup_vs_direct_ct,\n"
+    "speedup_vs_direct_mbk, memcpy_time_ratio (kernel time / memcpy time), table_kib; and a PNG\n"
+    "plot of worst error against throughput (log-log) with the baselines and the budget.\n"
+    "  --quick   fewer configurations and check samples (for a smoke run)\n";
+
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+struct Workload {
+  std::size_t pixels = 0, bands = 0;
+  std::vector<std::array<double, 3>> wi, ws;
+  std::vector<std::uint32_t> material;
+  std::vector<float> radiance;  // pixels x bands
+};
+
+Workload make_workload(const bake::Reference& ref, const rt::CorrectionTable& t, std::size_t pixels) {
+  Workload w;
+  w.pixels = pixels;
+  w.bands = ref.bands();
+  const rt::Corrector k(t);
+  std::mt19937_64 rng(2024);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<float> ls(w.bands), eps(w.bands);
+  for (std::size_t p = 0; p < pixels; ++p) {
+    const double ti = t.theta_i_lo + (t.theta_i_hi - t.theta_i_lo) * u(rng);
+    const bool near_spec = u(rng) < 0.1 && ti <= t.theta_s_hi;
+    const double ts = near_spec ? ti : t.theta_s_hi * std::sqrt(u(rng));
+    const double ph = near_spec ? phys::kPi * (1 - 0.02 * u(rng)) : phys::kTwoPi * u(rng);
+    w.wi.push_back({std::sin(ti), 0.0, std::cos(ti)});
+    w.ws.push_back({std::sin(ts) * std::cos(ph), std::sin(ts) * std::sin(ph), std::cos(ts)});
+    const auto m = static_cast<std::uint32_t>(u(rng) * static_cast<double>(t.materials.size())) %
+                   static_cast<std::uint32_t>(t.materials.size());
+    w.material.push_back(m);
+    const rt::PixelGeometry g = rt::prepare_geometry(w.wi.back().data(), w.ws.back().data());
+    k.solar_radiance(g, m, ls);
+    k.emissivity(g, m, eps);
+    const double T = ref.scene().object_T_lo_K + (ref.scene().object_T_hi_K - ref.scene().object_T_lo_K) * u(rng);
+    for (std::size_t b = 0; b < w.bands; ++b)
+      w.radiance.push_back(static_cast<float>(ref.forward(b, ls[b], 1.0 - eps[b], T)));
+  }
+  return w;
+}
+
+// Best-of-3 seconds per pass of `run` (each timing repeats it for at least `min_s`).
+template <class F>
+double time_per_pass(F&& run, double min_s) {
+  double best = 1e300;
+  for (int trial = 0; trial < 3; ++trial) {
+    long reps = 0;
+    const double t0 = now_s();
+    double t1 = t0;
+    do {
+      run();
+      ++reps;
+      t1 = now_s();
+    } while (t1 - t0 < min_s);
+    best = std::min(best, (t1 - t0) / static_cast<double>(reps));
+  }
+  return best;
+}
+
+double kernel_seconds(const rt::CorrectionTable& t, const Workload& w, double min_s, std::vector<float>& sink) {
+  const rt::Corrector k(t);
+  const std::size_t nb = w.bands;
+  std::vector<float> e(w.pixels * nb), tt(w.pixels * nb), gl(w.pixels * nb), d(w.pixels * nb);
+  std::vector<std::uint32_t> flags(w.pixels);
+  const double s = time_per_pass(
+      [&] {
+        for (std::size_t p = 0; p < w.pixels; ++p) {
+          const rt::PixelGeometry g = rt::prepare_geometry(w.wi[p].data(), w.ws[p].data());
+          const std::size_t o = p * nb;
+          flags[p] = k.correct_pixel(std::span<const float>(w.radiance.data() + o, nb), g, w.material[p],
+                                     {std::span<float>(e.data() + o, nb), std::span<float>(tt.data() + o, nb),
+                                      std::span<float>(gl.data() + o, nb), std::span<float>(d.data() + o, nb)});
+        }
+      },
+      min_s);
+  sink.assign(tt.begin(), tt.begin() + static_cast<std::ptrdiff_t>(nb));
+  return s;
+}
+
+// Direct double-precision chain for one model over `pixels` pixels of the workload; returns
+// seconds per pixel-band sample.
+double direct_seconds_per_sample(const phys::BrdfModel& model, const bake::Reference& ref,
+                                 const rt::CorrectionTable& t, std::size_t material_for_eps, const Workload& w,
+                                 std::size_t pixels, double min_s) {
+  const std::size_t nb = w.bands;
+  const rt::MaterialTable& mt = t.materials[material_for_eps];
+  std::vector<double> eps_values(std::size_t{mt.eps.rows} * nb);
+  for (std::uint32_t r = 0; r < mt.eps.rows; ++r)
+    for (std::size_t b = 0; b < nb; ++b) eps_values[r * nb + b] = mt.eps.value(r, static_cast<std::uint32_t>(b));
+  std::vector<double> out(4 * nb);
+  double sink = 0;
+  const double s = time_per_pass(
+      [&] {
+        for (std::size_t p = 0; p < pixels; ++p) {
+          const phys::Vec3 wi{w.wi[p][0], w.wi[p][1], w.wi[p][2]}, ws{w.ws[p][0], w.ws[p][1], w.ws[p][2]};
+          const phys::ScatterGeometry g = phys::make_scatter_geometry(wi, ws);
+          const double ts = std::acos(std::clamp(ws.z, -1.0, 1.0));
+          const rt::Stencil st = mt.emissivity == rt::EmissivityKind::kTable ? rt::axis_stencil(mt.axis_theta_s, ts)
+                                                                             : rt::Stencil{0, 1, {1, 0, 0, 0}, false};
+          for (std::size_t b = 0; b < nb; ++b) {
+            const bake::BandConstants& c = ref.band(b);
+            double eps = 0;
+            for (std::uint32_t j = 0; j < st.count; ++j) eps += st.w[j] * eps_values[(st.first + j) * nb + b];
+            const double rho = 1 - eps;
+            const double ls = c.sun * g.cos_theta_i * model.eval(g, c.band.center_um);
+            const double lp = w.radiance[p * nb + b];
+            const bake::Reference::Inverse inv = ref.invert(b, lp, ls, rho, g.cos_theta_i);
+            out[b] = inv.emission;
+            out[nb + b] = inv.temperature_K;
+            out[2 * nb + b] = inv.glint;
+            out[3 * nb + b] = inv.lambertian_delta_K;
+          }
+          sink += out[nb];
+        }
+      },
+      min_s);
+  if (sink == 12345.678) std::puts("");  // keep the work observable
+  return s / static_cast<double>(pixels * nb);
+}
+
+struct Row {
+  std::string name;
+  bool is_default = false;
+  double samples_per_s = 0, worst = 0, rms = 0, rel = 0, vs_ct = 0, vs_mbk = 0, memcpy_ratio = 0, kib = 0;
+};
+
+void plot(const std::vector<Row>& rows, double ct_rate, double mbk_rate, double memcpy_rate, double budget,
+          const std::string& path) {
+  const int W = 1000, H = 700, L = 110, R = 40, T = 50, B = 90;
+  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+  double xmin = std::log10(std::min(mbk_rate, ct_rate)) - 0.3, xmax = std::log10(memcpy_rate) + 0.3;
+  double ymin = std::log10(budget) - 2, ymax = std::log10(budget) + 2;
+  for (const auto& r : rows) {
+    ymin = std::min(ymin, std::log10(std::max(r.worst, 1e-9)) - 0.3);
+    ymax = std::max(ymax, std::log10(std::max(r.worst, 1e-9)) + 0.3);
+  }
+  auto X = [&](double v) { return L + static_cast<int>((std::log10(v) - xmin) / (xmax - xmin) * (W - L - R)); };
+  auto Y = [&](double v) {
+    return T + static_cast<int>((ymax - std::log10(std::max(v, 1e-9))) / (ymax - ymin) * (H - T - B));
+  };
+  const cv::Scalar black(0, 0, 0), grey(200, 200, 200);
+  for (int e = static_cast<int>(std::ceil(xmin)); e <= static_cast<int>(std::floor(xmax)); ++e) {
+    const int x = X(std::pow(10.0, e));
+    cv::line(img, {x, T}, {x, H - B}, grey, 1);
+    cv::putText(img, "1e" + std::to_string(e), {x - 20, H - B + 25}, cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1);
+  }
+  for (int e = static_cast<int>(std::ceil(ymin)); e <= static_cast<int>(std::floor(ymax)); ++e) {
+    const int y = Y(std::pow(10.0, e));
+    cv::line(img, {L, y}, {W - R, y}, grey, 1);
+    cv::putText(img, "1e" + std::to_string(e), {L - 60, y + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1);
+  }
+  cv::rectangle(img, {L, T}, {W - R, H - B}, black, 1);
+  const int yb = Y(budget);
+  cv::line(img, {L, yb}, {W - R, yb}, cv::Scalar(0, 0, 220), 1);
+  cv::putText(img, "budget", {W - R - 70, yb - 6}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 220), 1);
+  const std::pair<double, std::string> lines[] = {
+      {ct_rate, "direct CT"}, {mbk_rate, "direct MBK"}, {memcpy_rate, "memcpy"}};
+  for (const auto& [rate, label] : lines) {
+    const int x = X(rate);
+    cv::line(img, {x, T}, {x, H - B}, cv::Scalar(160, 90, 0), 1);
+    cv::putText(img, label, {x + 4, T + 18}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(160, 90, 0), 1);
+  }
+  for (const auto& r : rows) {
+    const cv::Point pt{X(r.samples_per_s), Y(r.worst)};
+    cv::circle(img, pt, r.is_default ? 7 : 5, r.is_default ? cv::Scalar(0, 140, 0) : black, cv::FILLED);
+    cv::putText(img, r.name, {pt.x + 8, pt.y - 6}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1);
+  }
+  cv::putText(img, "throughput (pixel-band samples/s, one core)", {W / 2 - 200, H - 30}, cv::FONT_HERSHEY_SIMPLEX,
+              0.6, black, 1);
+  cv::putText(img, "worst recovered-temperature error (K)", {10, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.6, black, 1);
+  if (!cv::imwrite(path, img)) throw UsageError("cannot write " + path);
+}
+
+int run_bench(int argc, char** argv) {
+  Args args(argc, argv, {"scene", "json", "png", "pixels", "seconds", "mbk-model"}, {"quick"});
+  if (args.help()) {
+    std::fputs(kHelp, stdout);
+    return 0;
+  }
+  const std::string json_path = args.require("json");
+  const bake::Scene scene = bake::read_scene(args.require("scene"));
+  const auto pixels = static_cast<std::size_t>(args.integer("pixels", 2048));
+  const double min_s = args.number("seconds", 0.5);
+  const bool quick = args.has("quick");
+  if (pixels < 16) throw UsageError("--pixels must be at least 16");
+  std::string mbk_path;
+  if (auto m = args.get("mbk-model")) {
+    mbk_path = *m;
+  } else {
+    std::string dir = scene.source.substr(0, scene.source.find_last_of('/') + 1);
+    mbk_path = dir + "../materials/rough_nickel_mbk.toml";
+  }
+  const bake::Reference ref(scene);
+
+  struct Config {
+    std::string name;
+    bake::BakeOptions opt;
+    bool is_default = false;
+  };
+  std::vector<Config> configs;
+  bake::BakeOptions base;
+  base.check = quick ? bake::CheckOptions{4, 10, 2, 5} : bake::CheckOptions{8, 20, 2, 5};
+  base.log = &std::cerr;
+  configs.push_back({"default", base, true});
+  {
+    Config c{"rank-1", base};
+    c.opt.max_rank = 1;
+    configs.push_back(c);
+  }
+  {
+    Config c{"loose-x8", base};
+    c.opt.share_scale = 8.0;
+    configs.push_back(c);
+  }
+  if (!quick) {
+    Config f{"tight-x0.25", base};
+    f.opt.share_scale = 0.25;
+    configs.push_back(f);
+    Config b{"bt-16-per-octave", base};
+    b.opt.force_bt_shift = 19;
+    configs.push_back(b);
+    Config a{"all-tables", base};
+    a.opt.force_table = true;
+    configs.push_back(a);
+  }
+
+  std::vector<Row> rows;
+  std::vector<bake::BakeResult> results;
+  for (const Config& c : configs) {
+    std::fprintf(stderr, "bench: baking configuration '%s'\n", c.name.c_str());
+    results.push_back(bake::bake(scene, c.opt, ref));
+  }
+  const rt::CorrectionTable& def = results.front().table;
+  const Workload w = make_workload(ref, def, pixels);
+  const double samples = static_cast<double>(w.pixels * w.bands);
+
+  // (b) memcpy of the same bytes: 4 bytes in and 16 bytes out per sample.
+  const std::size_t bytes = w.pixels * w.bands * 20;
+  std::vector<unsigned char> src(bytes, 1), dst(bytes, 0);
+  const double memcpy_s = time_per_pass([&] { std::memcpy(dst.data(), src.data(), bytes); asm volatile("" ::: "memory"); }, min_s);
+
+  // (a) direct evaluation.
+  std::size_t ct_m = scene.materials.size();
+  for (std::size_t m = 0; m < scene.materials.size(); ++m)
+    if (scene.materials[m].model->info().name.rfind("cook-torrance", 0) == 0) {
+      ct_m = m;
+      break;
+    }
+  if (ct_m == scene.materials.size()) throw UsageError(scene.source + " has no cook-torrance material for the direct baseline");
+  const std::size_t direct_pixels = std::min<std::size_t>(w.pixels, quick ? 8 : 32);
+  std::fprintf(stderr, "bench: direct evaluation of '%s' (%s)\n", scene.materials[ct_m].name.c_str(),
+               scene.materials[ct_m].model->info().name.c_str());
+  const double ct_sps = 1.0 / direct_seconds_per_sample(*scene.materials[ct_m].model, ref, def, ct_m, w, direct_pixels, min_s);
+  std::vector<double> centres;
+  for (const auto& b : scene.bands) centres.push_back(b.center_um);
+  const auto mbk = io::make_model(io::read_model_file(mbk_path), centres);
+  std::fprintf(stderr, "bench: direct evaluation of %s (%s)\n", mbk_path.c_str(), mbk->info().name.c_str());
+  const double mbk_sps = 1.0 / direct_seconds_per_sample(*mbk, ref, def, ct_m, w, std::min<std::size_t>(direct_pixels, 8), min_s);
+
+  std::vector<float> sink;
+  for (std::size_t i = 0; i < configs.size(); ++i) {
+    const rt::CorrectionTable& t = results[i].table;
+    const double s = kernel_seconds(t, w, min_s, sink);
+    Row r;
+    r.name = configs[i].name;
+    r.is_default = configs[i].is_default;
+    r.samples_per_s = samples / s;
+    const bake::ErrorStats& e = results[i].error;
+    r.worst = e.worst_bt_K;
+    r.rms = e.rms_bt_K();
+    r.rel = e.worst_rel_radiance;
+    r.vs_ct = r.samples_per_s / ct_sps;
+    r.vs_mbk = r.samples_per_s / mbk_sps;
+    r.memcpy_ratio = s / memcpy_s;
+    r.kib = static_cast<double>(bake::table_bytes(t)) / 1024.0;
+    rows.push_back(r);
+  }
+
+  std::printf("%zu pixels x %zu bands, one core; memcpy %.3g GB/s (%.3g samples/s at 20 B)\n", w.pixels, w.bands,
+              static_cast<double>(bytes) / memcpy_s / 1e9, samples / memcpy_s);
+  std::printf("direct double evaluation: %s %.4g samples/s, %s %.4g samples/s\n",
+              scene.materials[ct_m].model->info().name.c_str(), ct_sps, mbk->info().name.c_str(), mbk_sps);
+  std::printf("%-18s %7s %12s %11s %11s %11s %9s %10s %8s %9s\n", "configuration", "default", "samples/s",
+              "worst K", "rms K", "rel rad", "vs CT", "vs MBK", "memcpy x", "KiB");
+  for (const auto& r : rows)
+    std::printf("%-18s %7s %12.4g %11.3g %11.3g %11.3g %9.3g %10.3g %8.3g %9.1f\n", r.name.c_str(),
+                r.is_default ? "yes" : "", r.samples_per_s, r.worst, r.rms, r.rel, r.vs_ct, r.vs_mbk, r.memcpy_ratio,
+                r.kib);
+
+  std::ofstream js(json_path);
+  if (!js) throw UsageError("cannot write " + json_path);
+  js << "[\n";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const Row& r = rows[i];
+    char buf[1024];
+    std::snprintf(buf, sizeof buf,
+                  "  {\"name\": \"%s\", \"default\": %s, \"samples_per_s\": %.6g, \"worst_bt_error_K\": %.6g, "
+                  "\"rms_bt_error_K\": %.6g, \"worst_rel_radiance_error\": %.6g, \"speedup_vs_direct_ct\": %.6g, "
+                  "\"speedup_vs_direct_mbk\": %.6g, \"memcpy_time_ratio\": %.6g, \"table_kib\": %.6g}%s\n",
+                  r.name.c_str(), r.is_default ? "true" : "false", r.samples_per_s, r.worst, r.rms, r.rel, r.vs_ct,
+                  r.vs_mbk, r.memcpy_ratio, r.kib, i + 1 < rows.size() ? "," : "");
+    js << buf;
+  }
+  js << "]\n";
+  if (auto png = args.get("png")) plot(rows, ct_sps, mbk_sps, samples / memcpy_s, scene.budget_bt_K, *png);
+  return 0;
+}
+
+const Registration reg{{"bench", "speed against error of table configurations (JSON, PNG)", &run_bench}};
+
+}  // namespace
+}  // namespace brdf::cli

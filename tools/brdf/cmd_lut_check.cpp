@@ -1,0 +1,142 @@
+// `brdf lut-check`: re-measure a correction file against the reference chain.
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include "lut/bake/check.h"
+#include "lut/bake/reference.h"
+#include "lut/bake/scene.h"
+#include "lut/format/crc32.h"
+#include "lut/format/lut_file.h"
+#include "lut/runtime/correction_table.h"
+#include "tools/brdf/args.h"
+#include "tools/brdf/command.h"
+
+namespace brdf::cli {
+namespace {
+
+const char* kHelp =
+    "usage: brdf lut-check S.lut [--scene S.toml] [--json OUT.json] [--seed N]\n"
+    "                      [--theta-s N] [--geometries N] [--temperatures N]\n"
+    "\n"
+    "Loads a correction file (full validation) and re-measures its error against the\n"
+    "double-precision reference chain on fresh random geometries (seed 2 by default; the bake\n"
+    "used others): the fixed-point runtime's recovered temperature and emission minus the\n"
+    "reference's (model evaluation, HDR integral at each fresh view zenith, band-integrated\n"
+    "Planck, band brightness temperature), from the same float32 radiances, per band, at the\n"
+    "domain's corners, exact specular, the lobe's flanks and random geometries, over the\n"
+    "scene's object temperatures. Samples at or above the sensor's saturation are counted, not\n"
+    "compared.\n"
+    "\n"
+    "The scene (and through it the model files) is the one named in the file's provenance\n"
+    "unless --scene is given; a scene or model file whose CRC-32 differs from the one recorded\n"
+    "at bake time is reported on stderr. Bands and material names must match the file.\n"
+    "Prints per-material and total worst/RMS errors; exit status 0 within the file's budget,\n"
+    "3 outside it, 2 for a refused file.\n"
+    "  --json OUT.json  write {worst_bt_K, rms_bt_K, worst_rel_radiance_error, n_samples}\n"
+    "  --theta-s N      fresh view zeniths per material (default 10)\n"
+    "  --geometries N   geometries per view zenith (default 24)\n"
+    "  --temperatures N object temperatures per geometry (default 3)\n";
+
+std::map<std::string, std::string> parse_prov(const std::string& text) {
+  std::map<std::string, std::string> kv;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto eq = line.find(" = ");
+    if (eq != std::string::npos) kv[line.substr(0, eq)] = line.substr(eq + 3);
+  }
+  return kv;
+}
+
+std::string crc_hex(const std::string& s) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%08x",
+                lut::crc32(std::span(reinterpret_cast<const std::uint8_t*>(s.data()), s.size())));
+  return buf;
+}
+
+int run_lut_check(int argc, char** argv) {
+  Args args(argc, argv, {"scene", "json", "seed", "theta-s", "geometries", "temperatures"}, {});
+  if (args.help()) {
+    std::fputs(kHelp, stdout);
+    return 0;
+  }
+  if (args.positional().size() != 1) throw UsageError("expected one file name (see --help)");
+  const std::string path = args.positional()[0];
+  lut::LutFile file;
+  rt::CorrectionTable table;
+  try {
+    file = lut::LutFile::read(path);
+    table = rt::load_table(file);
+  } catch (const lut::FormatError& e) {
+    std::fprintf(stderr, "brdf lut-check: %s\n", e.what());
+    return 2;
+  }
+  const auto prov = file.has("PROV") ? parse_prov(file.text("PROV")) : std::map<std::string, std::string>{};
+  std::string scene_path;
+  if (auto s = args.get("scene")) {
+    scene_path = *s;
+  } else if (auto it = prov.find("scene_file"); it != prov.end()) {
+    scene_path = it->second;
+  } else {
+    throw UsageError(path + " names no scene file; give --scene");
+  }
+  const bake::Scene scene = bake::read_scene(scene_path);
+  if (auto it = prov.find("scene_crc32"); it != prov.end() && it->second != crc_hex(scene.text))
+    std::fprintf(stderr, "brdf lut-check: warning: %s changed since the bake (crc32 %s, was %s)\n",
+                 scene_path.c_str(), crc_hex(scene.text).c_str(), it->second.c_str());
+  if (scene.bands.size() != table.bands())
+    throw UsageError(scene_path + " has " + std::to_string(scene.bands.size()) + " bands, " + path + " has " +
+                     std::to_string(table.bands()));
+  for (std::size_t b = 0; b < scene.bands.size(); ++b)
+    if (scene.bands[b].center_um != table.center_um[b] || scene.bands[b].fwhm_um != table.fwhm_um[b])
+      throw UsageError("band " + std::to_string(b) + " of " + scene_path + " differs from " + path);
+  if (scene.materials.size() != table.materials.size())
+    throw UsageError(scene_path + " and " + path + " have different material counts");
+  for (std::size_t m = 0; m < scene.materials.size(); ++m) {
+    if (scene.materials[m].name != table.materials[m].name)
+      throw UsageError("material " + std::to_string(m) + " is '" + scene.materials[m].name + "' in " + scene_path +
+                       " but '" + table.materials[m].name + "' in " + path);
+    const auto key = "material." + std::to_string(m) + ".model_crc32";
+    if (auto it = prov.find(key); it != prov.end() && it->second != crc_hex(scene.materials[m].model_text))
+      std::fprintf(stderr, "brdf lut-check: warning: model file %s changed since the bake\n",
+                   scene.materials[m].model_path.c_str());
+  }
+  bake::CheckOptions opt;
+  opt.seed = static_cast<std::uint64_t>(args.integer("seed", 2));
+  opt.theta_s_samples = static_cast<int>(args.integer("theta-s", 10));
+  opt.geometries_per_theta_s = static_cast<int>(args.integer("geometries", 24));
+  opt.temperatures = static_cast<int>(args.integer("temperatures", 3));
+  if (opt.theta_s_samples < 2 || opt.geometries_per_theta_s < 1 || opt.temperatures < 1)
+    throw UsageError("sample counts must be positive (theta-s at least 2)");
+  const bake::Reference ref(scene);
+  std::vector<bake::ErrorStats> per;
+  const bake::ErrorStats all = bake::measure_table(ref, table, opt, &per);
+  for (std::size_t m = 0; m < per.size(); ++m)
+    std::printf("material '%s': %s\n", table.materials[m].name.c_str(), bake::describe(per[m]).c_str());
+  std::printf("total: %s\n", bake::describe(all).c_str());
+  const bool ok = all.worst_bt_K <= scene.budget_bt_K && all.worst_rel_radiance <= scene.budget_relative_radiance &&
+                  all.n_refused == 0 && all.n_outside_flags == 0;
+  std::printf("%s (budget %.3g K, %.3g relative radiance)\n", ok ? "within budget" : "OUTSIDE BUDGET",
+              scene.budget_bt_K, scene.budget_relative_radiance);
+  if (auto j = args.get("json")) {
+    std::ofstream out(*j);
+    if (!out) throw UsageError("cannot write " + *j);
+    char buf[512];
+    std::snprintf(buf, sizeof buf,
+                  "{\n  \"worst_bt_K\": %.9g,\n  \"rms_bt_K\": %.9g,\n  \"worst_rel_radiance_error\": %.9g,\n"
+                  "  \"n_samples\": %ld\n}\n",
+                  all.worst_bt_K, all.rms_bt_K(), all.worst_rel_radiance, all.n_samples);
+    out << buf;
+  }
+  return ok ? 0 : 3;
+}
+
+const Registration reg{{"lut-check", "re-measure a correction table against the reference", &run_lut_check}};
+
+}  // namespace
+}  // namespace brdf::cli
