@@ -275,7 +275,12 @@ void validate_table(const CorrectionTable& t, const std::string& src) {
       const std::uint64_t nodes =
           std::uint64_t{mt.axis_theta_i.n} * mt.axis_p.n * mt.axis_q.n;
       if (mt.basis.cols == 0 || mt.basis.cols > kMaxRank) fail(src, who + ": rank out of range");
-      check_scaled(mt.basis, static_cast<std::uint32_t>(nodes), mt.basis.cols, src, who + " basis");
+      // Compared in 64 bits: the node count of three 32-bit axis sizes can exceed 2^32, and a
+      // truncated count could match a small basis the kernel would then index past its end.
+      if (nodes != mt.basis.rows)
+        fail(src, who + " basis has " + std::to_string(mt.basis.rows) + " rows, the solar axes need " +
+                      std::to_string(nodes));
+      check_scaled(mt.basis, mt.basis.rows, mt.basis.cols, src, who + " basis");
       check_scaled(mt.weights, mt.basis.cols, nb, src, who + " weights");
       check_scaled(mt.offset, 1, nb, src, who + " offsets");
       if (!(mt.floor_radiance > 0) || !std::isfinite(mt.floor_radiance))
