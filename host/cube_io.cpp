@@ -93,7 +93,7 @@ CubeReader::CubeReader(const std::string& path, const Options& options) : option
       else
         detail = "; the file is " + std::to_string(have - need) +
                  " bytes longer (is the header's 'lines' out of date?)";
-    } else if (h.interleave == Interleave::kBsq && have < need) {
+    } else if (h.interleave == Interleave::kBsq && h.lines > 0 && have < need) {
       const std::uint64_t band_bytes = std::uint64_t{h.samples} * h.lines * h.sample_bytes();
       detail = "; the data ends in band " + std::to_string(body / band_bytes);
     }

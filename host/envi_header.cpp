@@ -215,6 +215,18 @@ EnviHeader parse_envi_header(const std::string& text, const std::string& source)
                      envi_data_type_name(static_cast<int>(code)) +
                      ") is not supported (1, 2, 3, 4, 5, 12, 13 are)");
   h.data_type = static_cast<EnviDataType>(code);
+  // The file size the header describes must be a 64-bit number: a product that wraps (to zero,
+  // say) would pass the data file's size check and leave every size derived from it wrong.
+  {
+    std::uint64_t bytes = 0;
+    if (__builtin_mul_overflow(std::uint64_t{h.samples}, std::uint64_t{h.lines}, &bytes) ||
+        __builtin_mul_overflow(bytes, std::uint64_t{h.bands}, &bytes) ||
+        __builtin_mul_overflow(bytes, std::uint64_t{h.sample_bytes()}, &bytes) ||
+        __builtin_add_overflow(bytes, std::uint64_t{h.header_offset}, &bytes))
+      throw InputError(where(source, samples.second) +
+                       ": header offset + samples x lines x bands x " +
+                       std::to_string(h.sample_bytes()) + " bytes does not fit in 64 bits");
+  }
 
   const auto& il = require("interleave");
   const std::string ilv = lower(trim(il.first));
