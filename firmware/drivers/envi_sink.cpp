@@ -188,7 +188,7 @@ Status EnviSink::write_header(const Product& p, bool final_count) {
     std::fprintf(o, "%llu", static_cast<unsigned long long>(records_[i].sequence));
   });
   put_list(f, "line time utc", lines,
-           [&](std::FILE* o, std::size_t i) { std::fprintf(o, "%.6f", records_[i].t_utc_s); });
+           [&](std::FILE* o, std::size_t i) { std::fprintf(o, "%.17g", records_[i].t_utc_s); });
   put_list(f, "time quality", lines, [&](std::FILE* o, std::size_t i) {
     std::fprintf(o, "%d", static_cast<int>(records_[i].time_quality));
   });
@@ -239,7 +239,7 @@ Status EnviSink::write_csv_row(const char* row, std::size_t n) {
 void EnviSink::format_line_row(const LineRecord& r) {
   const int n = std::snprintf(
       row_, sizeof row_,
-      "line,%llu,,,,%.6f,%s,%.3f,%.3f,%d,%s,%.8f,%.8f,%.3f,%.4f,%.4f,%.4f,%.5f,%.5f,%u,%u\n",
+      "line,%llu,,,,%.17g,%s,%.3f,%.3f,%d,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.9g,%.9g,%u,%u\n",
       static_cast<unsigned long long>(r.sequence), r.t_utc_s, time_quality_name(r.time_quality),
       static_cast<double>(r.drift_ppm), static_cast<double>(r.since_pps_s),
       r.trigger_matched ? 1 : 0, nav_quality_name(r.nav_quality), r.lat_deg, r.lon_deg,

@@ -6,13 +6,16 @@
 //   DIR/PREFIX_NNNN_PRODUCT.hdr   ENVI header
 // and one DIR/PREFIX_NNNN_lines.csv with a row per line (frame sequence, UTC, time quality,
 // navigation, sun) and a row per marker (gap, timeout, PPS loss, table swap) in stream order.
+// Time, position and attitude are printed round-trip exact (%.17g; the float attitude as the
+// double it is promoted to), so a replay reads back the very values the geometry was computed
+// from; the sun angles (informative) to float precision (%.9g).
 // A set is closed and the next one opened when the next line would take it past rotate_bytes
 // (all products together), past rotate_seconds of line time, or past max_lines_per_file.
 //
 // Header fields beyond the standard ones (samples, lines, bands, header offset, file type,
 // data type, interleave, byte order, wavelength units, wavelength, fwhm, band names):
 //   frame sequence = {...}    the frame sequence number of each line, in file order
-//   line time utc = {...}     each line's exposure time, POSIX seconds
+//   line time utc = {...}     each line's exposure time, POSIX seconds (%.17g: exact)
 //   time quality = {...}      0 PPS locked, 1 holdover, 2 free-running (per line)
 //   gaps = {a-b, ...}         missing frame ranges inside or just before this set
 //   gap lines = N             frames missing in those ranges
