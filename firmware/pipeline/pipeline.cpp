@@ -612,6 +612,24 @@ PipelineResult Pipeline::run() {
   layout.header_fields.emplace_back("lut file", "{" + lut->path + "}");
   layout.header_fields.emplace_back("lut identity", id);
   layout.header_fields.emplace_back("lut material", "{" + lut->material_name + "}");
+  // Everything the per-pixel geometry depends on besides the lines CSV (round-trip exact), so a
+  // replay rebuilds it from the products alone (host/flight_inputs.h reads these keys).
+  const SensorModelConfig& sm = config_.sensor;
+  char v[160];
+  std::snprintf(v, sizeof v, "%.17g", sm.fov_deg);
+  layout.header_fields.emplace_back("sensor fov deg", v);
+  std::snprintf(v, sizeof v, "{%.17g, %.17g, %.17g}", sm.boresight_roll_deg, sm.boresight_pitch_deg,
+                sm.boresight_yaw_deg);
+  layout.header_fields.emplace_back("sensor boresight roll pitch yaw deg", v);
+  layout.header_fields.emplace_back("sensor flip across track", sm.flip_across_track ? "1" : "0");
+  std::snprintf(v, sizeof v, "{%.17g, %.17g}", sm.slope_deg, sm.aspect_deg);
+  layout.header_fields.emplace_back("terrain slope aspect deg", v);
+  std::snprintf(v, sizeof v, "%.17g", config_.delta_t_s);
+  layout.header_fields.emplace_back("ephemeris delta t s", v);
+  layout.header_fields.emplace_back(
+      "sensor model", "{firmware/geometry/sensor_model.h: pinhole push-broom, pixel 0 at the left "
+                      "wing unless flipped, attitude z-y-x (yaw pitch roll) from NED to body x "
+                      "forward y right wing z down, boresight Rz Ry Rx, no lever arm}");
   if (const Status s = dev_.sink.open(layout); s != Status::kOk) {
     result.status = s;
     result.message = dev_.sink.last_error();
