@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <memory>
 
 #include "firmware/app/bench.h"
@@ -174,6 +175,22 @@ int run_board(const Options& o) {
   sc.prefix = o.text("prefix");
   sc.rotate_bytes = static_cast<std::uint64_t>(o.integer("rotate-mb", 1, 1 << 22)) << 20;
   sc.rotate_seconds = o.real("rotate-seconds", 1, 1e6);
+  // The calibration beside the products (named in every header): a replay of the raw counts
+  // then applies the very gains the board applied.
+  const std::string cal_copy = sc.prefix + "_calibration.cal";
+  std::error_code ec;
+  std::filesystem::create_directories(sc.directory, ec);
+  const std::string cal_dst = sc.directory + "/" + cal_copy;
+  if (!std::filesystem::equivalent(cal_path, cal_dst, ec)) {  // not already the same file
+    ec.clear();
+    std::filesystem::copy_file(cal_path, cal_dst, std::filesystem::copy_options::overwrite_existing, ec);
+  }
+  if (ec) {
+    std::fprintf(stderr, "brdf-sensor: copying %s to %s: %s\n", cal_path.c_str(),
+                 sc.directory.c_str(), ec.message().c_str());
+    return 1;
+  }
+  pc.header_fields.emplace_back("calibration file", "{" + cal_copy + "}");
   EnviSink sink(sc);
   Pipeline pipeline(pc, PipelineDevices{source, gpio.get(), nav.get(), sink, clock}, *cal, holder);
   const SignalScope signals(pipeline);
