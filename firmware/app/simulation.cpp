@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <random>
@@ -232,6 +233,14 @@ SimulatedFlight::SimulatedFlight(const SimulationConfig& config, const std::stri
   sink_config.directory = out_dir;
   sink_config.prefix = "sim";
   sink_ = std::make_unique<EnviSink>(sink_config);
+  // The calibration beside the products (named in every header), so that a replay of the raw
+  // counts applies the very gains and offsets the board applied.
+  try {
+    std::filesystem::create_directories(out_dir);
+    response_->calibration.write(out_dir + "/sim_calibration.cal");
+  } catch (const std::exception& e) {
+    error_ = out_dir + "/sim_calibration.cal: " + e.what();
+  }
 }
 
 SimulatedFlight::~SimulatedFlight() = default;
@@ -240,6 +249,7 @@ PipelineConfig SimulatedFlight::pipeline_config(PipelineConfig pc) const {
   pc.sensor = config_.sensor;
   pc.delta_t_s = config_.delta_t_s;
   pc.expected_frames = config_.lines;
+  pc.header_fields.emplace_back("calibration file", "{sim_calibration.cal}");
   pc.time.trigger_window_ns = 2 * config_.frame_period_ns;
   FakeV4l2Device* device = device_.get();
   pc.end_of_input = [device] { return device->exhausted(); };
