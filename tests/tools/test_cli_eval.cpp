@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "lut/physics/constants.h"
 #include "tests/tools/tool_runner.h"
@@ -85,6 +87,70 @@ TEST(CliEval, HelpDocumentsConventionsAndEveryModel) {
   EXPECT_NE(r.out.find("n + i kappa"), std::string::npos);
   for (const char* m : {"lambertian", "cook-torrance", "sandford-robertson", "mbk", "microfacet"})
     EXPECT_NE(r.out.find(std::string("\n  ") + m + "  ("), std::string::npos) << m;
+}
+
+// The numbers of one output row (after the header), split at commas.
+std::vector<double> row_numbers(const std::string& csv, int row) {
+  std::istringstream in(csv);
+  std::string line;
+  for (int i = 0; i <= row; ++i) std::getline(in, line);
+  std::vector<double> v;
+  std::istringstream fields(line);
+  for (std::string f; std::getline(fields, f, ',');) v.push_back(std::stod(f));
+  return v;
+}
+
+// --mueller on a specular dielectric (n = 1.5, kappa = 0, no diffuse part): in the plane of
+// incidence the s/p bases of both beams are the Fresnel s/p, so the matrix is that of a
+// partial polarizer with retardance 0 or pi: m01/m00 = (R_s - R_p)/(R_s + R_p),
+// m22/m00 = m33/m00 = 2 r_s r_p/(R_s + R_p) and every off-block element is zero. At Brewster's
+// angle R_p = 0: a perfect s polarizer (m01 = m10 = m11 = m00, m22 = m33 = 0). Out of plane the
+// matrix is full, m00 is the unpolarized BRDF and the degree of polarization of the scattered
+// light for unpolarized illumination is at most 1.
+TEST(CliEval, MuellerColumnsAreFresnelInPlaneAndPhysicalOutOfPlane) {
+  Scratch s("eval_mueller");
+  s.write("m.toml", "model = \"cook-torrance\"\nrho_s = 0.3\nm = 0.2\nrho_d = 0\nn = 1.5\nkappa = 0\n");
+  const double brewster_deg = std::atan(1.5) * 180.0 / phys::kPi;
+  char rows[256];
+  std::snprintf(rows, sizeof rows, "10,%.17g,0,%.17g,180\n10,60,0,60,180\n10,30,0,50,120\n", brewster_deg,
+                brewster_deg);
+  s.write("g.csv", std::string(kHeader) + rows);
+  const ToolResult r = s.run("eval --model m.toml --geometry g.csv --mueller");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out.substr(0, r.out.find('\n')),
+            "wavelength_um,theta_i_deg,phi_i_deg,theta_s_deg,phi_s_deg,brdf_per_sr,"
+            "m00,m01,m02,m03,m10,m11,m12,m13,m20,m21,m22,m23,m30,m31,m32,m33");
+  constexpr int kM = 6;  // column of m00
+  auto m = [&](const std::vector<double>& v, int i, int j) { return v.at(kM + 4 * i + j); };
+
+  const auto b = row_numbers(r.out, 1);
+  ASSERT_EQ(b.size(), 22u);
+  const double b00 = m(b, 0, 0);
+  EXPECT_GT(b00, 0.0);
+  EXPECT_NEAR(m(b, 0, 1) / b00, 1.0, 1e-12);
+  EXPECT_NEAR(m(b, 1, 0) / b00, 1.0, 1e-12);
+  EXPECT_NEAR(m(b, 1, 1) / b00, 1.0, 1e-12);
+  EXPECT_NEAR(m(b, 2, 2) / b00, 0.0, 1e-12);
+  EXPECT_NEAR(m(b, 3, 3) / b00, 0.0, 1e-12);
+
+  // 60 deg: Fresnel from Snell's law written out here.
+  const double ci = 0.5, si = std::sqrt(0.75), ct = std::sqrt(1.0 - si * si / 2.25);
+  const double rs = (ci - 1.5 * ct) / (ci + 1.5 * ct), rp = (1.5 * ci - ct) / (1.5 * ci + ct);
+  const auto p = row_numbers(r.out, 2);
+  const double p00 = m(p, 0, 0);
+  EXPECT_DOUBLE_EQ(p00, p.at(5));  // m00 is brdf_per_sr
+  EXPECT_NEAR(m(p, 0, 1) / p00, (rs * rs - rp * rp) / (rs * rs + rp * rp), 1e-12);
+  EXPECT_NEAR(m(p, 2, 2) / p00, 2 * rs * rp / (rs * rs + rp * rp), 1e-12);
+  EXPECT_NEAR(m(p, 3, 3) / p00, 2 * rs * rp / (rs * rs + rp * rp), 1e-12);
+  for (const auto [i, j] : {std::pair{0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 0}, {2, 1}, {3, 0}, {3, 1}, {2, 3}, {3, 2}})
+    EXPECT_EQ(m(p, i, j), 0.0) << i << j;
+
+  const auto o = row_numbers(r.out, 3);
+  const double o00 = m(o, 0, 0);
+  EXPECT_NEAR(o00, o.at(5), 1e-15 * o.at(5));
+  EXPECT_NE(m(o, 0, 2), 0.0);  // out of plane the s/p bases rotate: the matrix is full
+  EXPECT_LE(std::hypot(m(o, 1, 0), m(o, 2, 0), m(o, 3, 0)), o00);
+  EXPECT_LE(std::hypot(m(o, 0, 1), m(o, 0, 2), m(o, 0, 3)), o00);
 }
 
 TEST(CliDhr, LambertianIsRhoDAndThetaSColumnsAreOptional) {
