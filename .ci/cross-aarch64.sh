@@ -3,7 +3,8 @@
 # lut/runtime + the firmware unit tests) with Debian's g++-aarch64-linux-gnu, then runs the
 # firmware unit tests under qemu-aarch64. Installs what it needs (idempotent):
 #   host:  g++-aarch64-linux-gnu qemu-user cmake ninja-build pkg-config
-#   arm64: libgpiod-dev libgtest-dev libgmock-dev (Debian multiarch)
+#   arm64: libgpiod-dev libsodium-dev libgtest-dev libgmock-dev (Debian multiarch; each is
+#          Multi-Arch: same, so it installs beside the host's copy of the same version)
 # Usage: .ci/cross-aarch64.sh [--deps-only]      (BUILD_DIR overrides build-fw-aarch64)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,7 +26,7 @@ if ! dpkg --print-foreign-architectures | grep -qx arm64; then
 fi
 
 pkgs=(cmake ninja-build pkg-config g++-aarch64-linux-gnu qemu-user
-      libgpiod-dev:arm64 libgtest-dev:arm64 libgmock-dev:arm64)
+      libgpiod-dev:arm64 libsodium-dev:arm64 libgtest-dev:arm64 libgmock-dev:arm64)
 missing=()
 for p in "${pkgs[@]}"; do installed "$p" || missing+=("$p"); done
 if [ ${#missing[@]} -gt 0 ]; then

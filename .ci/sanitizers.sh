@@ -49,8 +49,19 @@ run_asan() {
   cmake --preset asan >/dev/null
   log "asan: build (all targets, -j$JOBS)"
   cmake --build build-asan -j "$JOBS"
-  log "asan: ctest"
-  ctest --test-dir build-asan --output-on-failure -j "$JOBS"
+  log "asan: ctest (the C++ suites)"
+  local st=0
+  ctest --test-dir build-asan --output-on-failure -j "$JOBS" -E '^python_tests$' || st=1
+  if ctest --test-dir build-asan -N -R '^python_tests$' | grep -q 'python_tests'; then
+    # The bindings' module is instrumented, the interpreter is not: the ASan run-time must be
+    # loaded first (LD_PRELOAD), and CPython's deliberate at-exit leaks are not the module's
+    # (leak checking stays on for every C++ suite above).
+    log "asan: ctest python_tests (ASan preloaded into python3, leak checking off)"
+    LD_PRELOAD="$(g++ -print-file-name=libasan.so)" \
+      ASAN_OPTIONS="${ASAN_OPTIONS/detect_leaks=1/detect_leaks=0}" \
+      ctest --test-dir build-asan --output-on-failure -R '^python_tests$' || st=1
+  fi
+  return $st
 }
 
 # Test suites (target name) whose tests run threads; see the header.
@@ -83,7 +94,8 @@ run_tsan() {
   log "tsan: build ${targets[*]} (-j$JOBS)"
   cmake --build build-tsan -j "$JOBS" --target "${targets[@]}"
   log "tsan: ctest (suites built above; the others are listed as *_NOT_BUILT and skipped)"
-  ctest --test-dir build-tsan --output-on-failure -j "$JOBS" -E '_NOT_BUILT$'
+  # python_tests: the bindings' module is not among the threaded suites and is not built here.
+  ctest --test-dir build-tsan --output-on-failure -j "$JOBS" -E '_NOT_BUILT$|^python_tests$'
 }
 
 ensure_packages
