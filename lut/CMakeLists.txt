@@ -15,9 +15,19 @@ brdf_warnings(brdf_io)
 
 # lut/format: the table file container (standard library only; linked by the firmware).
 file(GLOB BRDF_FORMAT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/format/*.cpp)
+list(FILTER BRDF_FORMAT_SOURCES EXCLUDE REGEX "/format/signature\\.cpp$")
 add_library(brdf_format STATIC ${BRDF_FORMAT_SOURCES})
 target_include_directories(brdf_format PUBLIC ${PROJECT_SOURCE_DIR})
 brdf_warnings(brdf_format)
+
+# lut/format/signature: Ed25519 table signatures and key files (libsodium; linked by the
+# firmware and the tools). docs/security.md.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium>=1.0.18)
+add_library(brdf_signature STATIC ${CMAKE_CURRENT_SOURCE_DIR}/format/signature.cpp)
+target_include_directories(brdf_signature PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(brdf_signature PUBLIC brdf_format PRIVATE PkgConfig::SODIUM)
+brdf_warnings(brdf_signature)
 
 # lut/runtime: fixed-point types, interpolation, the per-pixel correction kernel (standard
 # library only; linked by the firmware). It must never link brdf_physics: checked below and by

@@ -39,7 +39,8 @@
 namespace brdf::lut {
 
 inline constexpr std::uint16_t kFormatVersionMajor = 1;
-inline constexpr std::uint16_t kFormatVersionMinor = 0;
+// 1.1 adds the optional, last SIGN section (lut/format/signature.h); 1.0 readers ignore it.
+inline constexpr std::uint16_t kFormatVersionMinor = 1;
 inline constexpr std::size_t kHeaderBytes = 64;
 inline constexpr std::size_t kDirectoryEntryBytes = 48;
 inline constexpr std::size_t kSectionAlignment = 64;
@@ -98,16 +99,18 @@ class FileWriter {
     add(tag, element_type_of<T>(), w.take());
   }
   std::vector<std::uint8_t> serialize() const;
-  // Writes `path` through a temporary file renamed into place, so a reader never sees a
-  // half-written table. Throws FormatError naming the path on an I/O failure.
-  void write(const std::string& path) const;
-
- private:
+  // The sections added so far, in order (lut/format/signature.h signs them).
   struct Pending {
     std::string tag;
     ElementType type;
     std::vector<std::uint8_t> bytes;
   };
+  const std::vector<Pending>& sections() const { return sections_; }
+  // Writes `path` through a temporary file renamed into place, so a reader never sees a
+  // half-written table. Throws FormatError naming the path on an I/O failure.
+  void write(const std::string& path) const;
+
+ private:
   std::vector<Pending> sections_;
 };
 
