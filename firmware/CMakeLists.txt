@@ -4,8 +4,9 @@
 #   geometry/  solar ephemeris, sensor view model
 #   pipeline/  capture -> calibrate -> geometry -> correct -> sink, queues, health, LUT swap
 #   app/       the program (config file + flags)
-# Layering: the firmware links lut/format and lut/runtime and its own code only (no physics,
-# Eigen, OpenCV, GDAL, TOML or YAML); brdf_firmware_layering below checks it at configure time.
+# Layering: the firmware links lut/format (with its libsodium signature check) and lut/runtime
+# and its own code only (no physics, Eigen, OpenCV, GDAL, TOML or YAML); brdf_firmware_layering
+# below checks it at configure time.
 #
 # Two ways to build it:
 #  * inside the whole product (top-level CMakeLists.txt: add_subdirectory(firmware));
@@ -30,9 +31,17 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
 
   # The two lut/ layers the firmware links, built from their folders (standard library only).
   file(GLOB BRDF_FORMAT_SOURCES CONFIGURE_DEPENDS ${BRDF_ROOT}/lut/format/*.cpp)
+  list(FILTER BRDF_FORMAT_SOURCES EXCLUDE REGEX "/format/signature\\.cpp$")
   add_library(brdf_format STATIC ${BRDF_FORMAT_SOURCES})
   target_include_directories(brdf_format PUBLIC ${BRDF_ROOT})
   brdf_warnings(brdf_format)
+  # Table signatures (libsodium; Debian: libsodium-dev, docs/security.md).
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium>=1.0.18)
+  add_library(brdf_signature STATIC ${BRDF_ROOT}/lut/format/signature.cpp)
+  target_include_directories(brdf_signature PUBLIC ${BRDF_ROOT})
+  target_link_libraries(brdf_signature PUBLIC brdf_format PRIVATE PkgConfig::SODIUM)
+  brdf_warnings(brdf_signature)
   file(GLOB BRDF_RUNTIME_SOURCES CONFIGURE_DEPENDS ${BRDF_ROOT}/lut/runtime/*.cpp)
   if(BRDF_RUNTIME_SOURCES)
     add_library(brdf_runtime STATIC ${BRDF_RUNTIME_SOURCES})
@@ -64,7 +73,7 @@ file(GLOB BRDF_FW_SOURCES CONFIGURE_DEPENDS
 list(FILTER BRDF_FW_SOURCES EXCLUDE REGEX "/app/main\\.cpp$")
 add_library(brdf_firmware STATIC ${BRDF_FW_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/firmware.cpp)
 target_include_directories(brdf_firmware PUBLIC ${BRDF_ROOT})
-target_link_libraries(brdf_firmware PUBLIC brdf_fw_drivers brdf_format)
+target_link_libraries(brdf_firmware PUBLIC brdf_fw_drivers brdf_format brdf_signature)
 if(TARGET brdf_runtime)
   target_link_libraries(brdf_firmware PUBLIC brdf_runtime)
 endif()
@@ -78,18 +87,18 @@ endif()
 
 # Layering check: the firmware's libraries may link only these.
 function(brdf_firmware_layering target)
-  set(allowed brdf_fw_drivers brdf_firmware brdf_format brdf_runtime Threads::Threads
-              PkgConfig::GPIOD)
+  set(allowed brdf_fw_drivers brdf_firmware brdf_format brdf_signature brdf_runtime
+              Threads::Threads PkgConfig::GPIOD PkgConfig::SODIUM)
   get_target_property(libs ${target} LINK_LIBRARIES)
   foreach(lib IN LISTS libs)
     string(REGEX REPLACE "^\\$<LINK_ONLY:(.*)>$" "\\1" lib "${lib}")
     if(NOT lib IN_LIST allowed)
       message(FATAL_ERROR "firmware layering: ${target} links ${lib}; the firmware may link "
-                          "only lut/format, lut/runtime, libgpiod and its own libraries")
+                          "only lut/format, lut/runtime, libgpiod, libsodium and its own libraries")
     endif()
   endforeach()
 endfunction()
-foreach(t brdf_fw_drivers brdf_firmware brdf-sensor)
+foreach(t brdf_signature brdf_fw_drivers brdf_firmware brdf-sensor)
   if(TARGET ${t})
     brdf_firmware_layering(${t})
   endif()

@@ -10,6 +10,8 @@ const std::vector<OptionSpec>& Options::specs() {
   static const std::vector<OptionSpec> kSpecs = {
       {"config", nullptr, "general", "configuration file: lines 'name = value' for any option below"},
       {"lut", nullptr, "general", "correction table file (from `brdf bake`); SIGHUP reloads it"},
+      {"trust-key", nullptr, "general", "public key file (`brdf keygen`, KEYBASE.pub): accept only "
+                                        "tables signed by it, at start and on every reload"},
       {"material", "0", "general", "material of the table applied to every pixel: name or index"},
       {"calibration", nullptr, "general", "radiometric calibration file (gain/offset per pixel-band)"},
       {"out", ".", "output", "directory of the ENVI products"},
@@ -79,7 +81,9 @@ std::string Options::help_text() {
       "Nothing is lost silently: missing frames, timeouts, PPS loss and table swaps are markers\n"
       "in the output (PREFIX_NNNN_lines.csv, header 'gaps'), and everything is counted.\n"
       "SIGTERM/SIGINT drain and close the files; SIGHUP reloads the table (a bad file is\n"
-      "refused and the table in use stays). A JSON status line goes to stderr once a second,\n"
+      "refused and the table in use stays). With --trust-key only tables signed by that key are\n"
+      "accepted (unsigned, altered or signed by another key: refused, counted in lut_rejected).\n"
+      "A JSON status line goes to stderr once a second,\n"
       "and one JSON object with the final counters to stdout at exit (keys: lines_captured,\n"
       "lines_written, gap_lines, gaps, timeouts, corrupt_buffers, dqbuf_errors, lut_swaps,\n"
       "lut_rejected, pps_lost, p50_latency_ms, p99_latency_ms, lines_per_s, ...).\n"

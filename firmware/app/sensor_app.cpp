@@ -4,6 +4,7 @@
 #include <exception>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include "firmware/app/bench.h"
 #include "firmware/app/options.h"
@@ -14,6 +15,8 @@
 #include "firmware/drivers/nav_transports.h"
 #include "firmware/drivers/v4l2_frame_source.h"
 #include "firmware/version.h"
+#include "lut/format/lut_file.h"
+#include "lut/format/signature.h"
 
 namespace brdf::fw {
 namespace {
@@ -59,7 +62,29 @@ PipelineConfig pipeline_config(const Options& o) {
   return p;
 }
 
+// --trust-key: the key, or nullopt when not given. SignatureError (a table failure, exit 1)
+// when the key file cannot be used.
+std::optional<lut::PublicKey> trust_key(const Options& o) {
+  if (!o.given("trust-key")) return std::nullopt;
+  return lut::PublicKey::read(o.text("trust-key"));
+}
+
+// --simulate and --bench run their own table holders: with --trust-key the table they are
+// given is verified here first, the same check the board's holder applies to every load.
+bool verify_offline(const Options& o) {
+  const std::optional<lut::PublicKey> key = trust_key(o);
+  if (!key) return true;
+  try {
+    lut::verify_signature(lut::LutFile::read(o.text("lut")), *key);
+  } catch (const lut::FormatError& e) {
+    std::fprintf(stderr, "brdf-sensor: table refused: %s\n", e.what());
+    return false;
+  }
+  return true;
+}
+
 int run_simulate(const Options& o) {
+  if (!verify_offline(o)) return 1;
   SimulationConfig c;
   c.lines = static_cast<std::uint64_t>(o.integer("simulate", 1, 100'000'000));
   c.fault_rate = o.real("fault-rate", 0, 0.5);
@@ -82,6 +107,7 @@ int run_simulate(const Options& o) {
 }
 
 int run_bench(const Options& o) {
+  if (!verify_offline(o)) return 1;
   BenchConfig b;
   b.lut_path = o.text("lut");
   b.material = o.text("material");
@@ -121,7 +147,7 @@ int run_board(const Options& o) {
                  cal->pixels(), cal->bands(), v.width, v.height);
     return 1;
   }
-  LutHolder holder(LutRequirements{v.height, {}, 1e-3, o.text("material")});
+  LutHolder holder(LutRequirements{v.height, {}, 1e-3, o.text("material")}, trust_key(o));
   std::string message;
   if (!holder.load(lut_path, message)) {
     std::fprintf(stderr, "brdf-sensor: %s\n", message.c_str());

@@ -11,7 +11,8 @@
 
 namespace brdf::fw {
 
-LutHolder::LutHolder(LutRequirements requirements) : req_(std::move(requirements)) {}
+LutHolder::LutHolder(LutRequirements requirements, std::optional<lut::PublicKey> trust_key)
+    : req_(std::move(requirements)), trust_key_(std::move(trust_key)) {}
 
 LutHolder::~LutHolder() = default;
 
@@ -29,11 +30,31 @@ void LutHolder::free_retired() {
   });
 }
 
+void LutHolder::set_trust_key(std::optional<lut::PublicKey> key) {
+  std::lock_guard<std::mutex> lock(load_mutex_);
+  trust_key_ = std::move(key);
+}
+
+bool LutHolder::requires_signature() const {
+  std::lock_guard<std::mutex> lock(load_mutex_);
+  return trust_key_.has_value();
+}
+
 bool LutHolder::load(const std::string& path, std::string& message) {
   std::lock_guard<std::mutex> lock(load_mutex_);
   auto entry = std::make_unique<LoadedLut>();
   try {
     const lut::LutFile file = lut::LutFile::read(path);
+    // Authenticity before content: nothing of an unverified table is interpreted.
+    if (trust_key_) {
+      try {
+        lut::verify_signature(file, *trust_key_);
+      } catch (const lut::SignatureError&) {
+        signature_refused_.fetch_add(1, std::memory_order_relaxed);
+        throw;
+      }
+      entry->signed_by = trust_key_->id_hex();
+    }
     entry->table = rt::load_table(file);
     std::uint32_t id = 0;
     for (const lut::SectionInfo& s : file.sections()) {
@@ -103,10 +124,11 @@ bool LutHolder::load(const std::string& path, std::string& message) {
   current_.store(published, std::memory_order_release);
   if (!first) swaps_.fetch_add(1, std::memory_order_relaxed);
   free_retired();
-  char text[512];
-  std::snprintf(text, sizeof text, "table %s generation %u in use from the next line (%u bands, material '%s')",
+  char text[640];
+  std::snprintf(text, sizeof text, "table %s generation %u in use from the next line (%u bands, material '%s'%s%s)",
                 path.c_str(), published->generation, published->table.bands(),
-                published->material_name.c_str());
+                published->material_name.c_str(), published->signed_by.empty() ? "" : ", signed by key ",
+                published->signed_by.c_str());
   message = text;
   return true;
 }

@@ -3,7 +3,9 @@
 //
 // load() runs off the hot path (the control thread): it reads the file, validates it
 // completely (lut/runtime's load_table: checksums, layout, ranges), checks it against the
-// sensor (band count, band centres within tolerance, the configured material present), builds
+// sensor (band count, band centres within tolerance, the configured material present), and,
+// when a trusted public key is configured, verifies the file's Ed25519 signature
+// (lut/format/signature.h) before any table content is interpreted; then it builds
 // the kernel's Corrector, and only then publishes it with one atomic pointer store. A file that
 // fails any check is refused with a message and the table in use stays in use.
 //
@@ -15,9 +17,11 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "lut/format/signature.h"
 #include "lut/runtime/correction_table.h"
 #include "lut/runtime/kernel.h"
 
@@ -31,6 +35,7 @@ struct LoadedLut {
   std::string material_name;
   std::string path;
   std::uint32_t identity = 0;  // CRC-32 over the file's section checksums (header field)
+  std::string signed_by;       // key id of the verified signature; empty when none was required
 };
 
 struct LutRequirements {
@@ -42,7 +47,10 @@ struct LutRequirements {
 
 class LutHolder {
  public:
-  explicit LutHolder(LutRequirements requirements);
+  // trust_key set: only tables signed by this key are accepted (unsigned, altered or signed by
+  // another key: refused, counted in rejected() and signature_refused()). Unset: no signature
+  // is needed (a signature present is not checked).
+  explicit LutHolder(LutRequirements requirements, std::optional<lut::PublicKey> trust_key = std::nullopt);
   ~LutHolder();
   LutHolder(const LutHolder&) = delete;
   LutHolder& operator=(const LutHolder&) = delete;
@@ -61,6 +69,11 @@ class LutHolder {
   std::uint32_t generation() const;
   std::uint64_t swaps() const { return swaps_.load(std::memory_order_relaxed); }
   std::uint64_t rejected() const { return rejected_.load(std::memory_order_relaxed); }
+  // The part of rejected() refused by the signature check (unsigned, wrong key, altered).
+  std::uint64_t signature_refused() const { return signature_refused_.load(std::memory_order_relaxed); }
+  // Control thread: from the next load() on, accept only tables signed by `key` (nullopt: any).
+  void set_trust_key(std::optional<lut::PublicKey> key);
+  bool requires_signature() const;
   // The table as loaded (for building the simulator or the sink layout); nullptr before load.
   const LoadedLut* current() const { return current_.load(std::memory_order_acquire); }
 
@@ -68,13 +81,15 @@ class LutHolder {
   void free_retired();
 
   LutRequirements req_;
-  std::mutex load_mutex_;  // serializes loaders; never taken by the correction thread
+  std::optional<lut::PublicKey> trust_key_;
+  mutable std::mutex load_mutex_;  // serializes loaders; never taken by the correction thread
   std::vector<std::unique_ptr<LoadedLut>> owned_;
   std::atomic<const LoadedLut*> current_{nullptr};
   std::atomic<std::uint32_t> in_use_{0};
   std::uint32_t next_generation_ = 1;
   std::atomic<std::uint64_t> swaps_{0};
   std::atomic<std::uint64_t> rejected_{0};
+  std::atomic<std::uint64_t> signature_refused_{0};
 };
 
 // Band radiance (W m^-2 sr^-1 um^-1) whose brightness temperature is temperature_K in `band`,
