@@ -25,7 +25,7 @@ if(TARGET tool_tests)
 endif()
 
 # lut/format + lut/runtime + lut/bake: the table file, the fixed-point runtime and the baker.
-brdf_test_suite(lut_tests lut brdf_bake brdf_runtime brdf_format brdf_io brdf_physics)
+brdf_test_suite(lut_tests lut brdf_bake brdf_runtime brdf_signature brdf_format brdf_io brdf_physics)
 if(TARGET lut_tests)
   add_dependencies(lut_tests brdf)
 endif()

@@ -11,8 +11,9 @@ target_link_libraries(brdf PRIVATE brdf_host)
 # `brdf fit` and `brdf synth` (lut/fit: Ceres, OpenCV).
 target_link_libraries(brdf PRIVATE brdf_fit)
 
-# Table subcommands (bake, lut-info, lut-check, bench): the baker, the runtime and the file format.
-target_link_libraries(brdf PRIVATE brdf_bake brdf_runtime brdf_format)
+# Table subcommands (bake, lut-info, lut-check, bench, keygen): the baker, the runtime, the file
+# format and its signatures.
+target_link_libraries(brdf PRIVATE brdf_bake brdf_runtime brdf_format brdf_signature)
 
 # Python bindings (brdf_lwir: pybind11 module and the Dask campaign runner).
 add_subdirectory(python)

@@ -1,11 +1,13 @@
 // `brdf bake`: scene -> correction table file (lut/bake).
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <string>
 
 #include "lut/bake/baker.h"
 #include "lut/bake/scene.h"
 #include "lut/format/errors.h"
+#include "lut/format/signature.h"
 #include "tools/brdf/args.h"
 #include "tools/brdf/command.h"
 
@@ -13,7 +15,7 @@ namespace brdf::cli {
 namespace {
 
 const char* kHelp =
-    "usage: brdf bake --scene S.toml --out S.lut [--quiet] [--max-rank N] [--seed N]\n"
+    "usage: brdf bake --scene S.toml --out S.lut [--sign KEY] [--quiet] [--max-rank N] [--seed N]\n"
     "                 [--check-theta-s N] [--check-geometries N] [--check-temperatures N]\n"
     "\n"
     "Bakes one scene's correction tables: derives the geometry domain from the scene (sun\n"
@@ -32,6 +34,8 @@ const char* kHelp =
     "\n"
     "Scene file keys: see docs/lut-format.md and examples/scenes/ (strict: unknown keys are\n"
     "errors). Angles in degrees, wavelengths in um, radiance in W m^-2 sr^-1 um^-1, K.\n"
+    "  --sign KEY            sign the table with the secret key file KEY (`brdf keygen`;\n"
+    "                        mode 0600 required); read before the bake starts\n"
     "  --max-rank N          largest spectral x angular rank tried (default 12, at most 16)\n"
     "  --check-theta-s N     fresh view zeniths in the end-to-end check (default 10)\n"
     "  --check-geometries N  geometries per view zenith (default 24)\n"
@@ -40,7 +44,8 @@ const char* kHelp =
 
 int run_bake(int argc, char** argv) {
   Args args(argc, argv,
-            {"scene", "out", "max-rank", "seed", "check-theta-s", "check-geometries", "check-temperatures"},
+            {"scene", "out", "sign", "max-rank", "seed", "check-theta-s", "check-geometries",
+             "check-temperatures"},
             {"quiet"});
   if (args.help()) {
     std::fputs(kHelp, stdout);
@@ -58,16 +63,42 @@ int run_bake(int argc, char** argv) {
   if (opt.check.theta_s_samples < 2 || opt.check.geometries_per_theta_s < 1 || opt.check.temperatures < 1)
     throw UsageError("check sample counts must be positive (theta_s at least 2)");
   if (!args.has("quiet")) opt.log = &std::cerr;
+  // The signing key is checked before the bake, which may take minutes.
+  std::optional<lut::SecretKey> key;
+  if (const auto sign_path = args.get("sign")) {
+    try {
+      key.emplace(lut::SecretKey::read(*sign_path));
+    } catch (const lut::SignatureError& e) {
+      std::fprintf(stderr, "brdf bake: %s\n", e.what());
+      return 2;
+    }
+  }
   const bake::Scene scene = bake::read_scene(scene_path);
   const bake::BakeResult r = bake::bake(scene, opt);
   try {
-    bake::write_lut(r, scene, out, opt.tool_version);
+    if (key) {
+      // The unsigned table never appears under the output name.
+      const std::string unsigned_path = out + ".unsigned";
+      bake::write_lut(r, scene, unsigned_path, opt.tool_version);
+      try {
+        lut::sign_file(unsigned_path, out, *key);
+      } catch (...) {
+        std::remove(unsigned_path.c_str());
+        throw;
+      }
+      std::remove(unsigned_path.c_str());
+    } else {
+      bake::write_lut(r, scene, out, opt.tool_version);
+    }
   } catch (const lut::FormatError& e) {
     std::fprintf(stderr, "brdf bake: %s\n", e.what());
     return 1;
   }
   std::fputs(r.report.c_str(), stdout);
-  std::printf("wrote %s\n", out.c_str());
+  if (key)
+    std::printf("wrote %s (signed, key id %s)\n", out.c_str(), key->public_key().id_hex().c_str());
+  else
+    std::printf("wrote %s\n", out.c_str());
   return r.meets_budget ? 0 : 3;
 }
 

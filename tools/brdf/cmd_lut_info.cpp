@@ -1,9 +1,11 @@
 // `brdf lut-info`: what a correction file holds (lut/format + lut/runtime).
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
 
 #include "lut/format/lut_file.h"
+#include "lut/format/signature.h"
 #include "lut/runtime/correction_table.h"
 #include "tools/brdf/args.h"
 #include "tools/brdf/command.h"
@@ -12,17 +14,27 @@ namespace brdf::cli {
 namespace {
 
 const char* kHelp =
-    "usage: brdf lut-info S.lut [--report] [--scene-text]\n"
+    "usage: brdf lut-info S.lut [--trust-key PUB] [--report] [--scene-text]\n"
     "\n"
     "Validates a correction file completely (magic, version, every section's CRC-32, layout,\n"
     "table invariants) and prints its format version, sections, provenance (tool, scene, model\n"
     "files and their CRC-32, budget and the error achieved at bake time), bands, geometry domain,\n"
     "brightness tables and, per material, how its solar term and emissivity are represented\n"
     "with their sizes. A corrupt, truncated, wrong-version or wrong-checksum file is refused\n"
-    "with one line naming the problem (exit status 2).\n"
+    "with one line naming the problem (exit status 2). Prints whether the file is signed and\n"
+    "by which key id.\n"
+    "  --trust-key PUB  verify the Ed25519 signature against the public key file PUB (`brdf\n"
+    "                   keygen`): an unsigned, altered or otherwise-signed file is refused (exit\n"
+    "                   status 2), exactly as `brdf-sensor --trust-key PUB` refuses it\n"
     "  --report      also print the bake report stored in the file\n"
     "  --scene-text  also print the scene and model files stored in the file\n"
-    "Angles in degrees, wavelengths in um.\n";
+    "Units and conventions of the printout: angles in degrees (theta_i: local sun zenith,\n"
+    "theta_s: local view zenith, both from the facet normal), wavelengths and FWHM in um,\n"
+    "radiances (L_path, L_down, L_sat, the solar table's floor) in W m^-2 sr^-1 um^-1, E_sun in\n"
+    "W m^-2 um^-1 at normal incidence, tau and eps dimensionless, temperatures in K. The solar\n"
+    "table's p and q axes are the half-vector slopes (h_x, |h_y|) / h_z in the frame where the\n"
+    "sun's azimuth is 0 (0, 0 = the specular direction); sizes are in bytes or KiB of the\n"
+    "fixed-point tables (docs/lut-format.md describes every section and Q format).\n";
 
 const char* solar_name(rt::SolarKind k) {
   switch (k) {
@@ -41,7 +53,7 @@ std::string axis_text(const rt::Axis& a, double scale) {
 }
 
 int run_lut_info(int argc, char** argv) {
-  Args args(argc, argv, {}, {"report", "scene-text"});
+  Args args(argc, argv, {"trust-key"}, {"report", "scene-text"});
   if (args.help()) {
     std::fputs(kHelp, stdout);
     return 0;
@@ -50,8 +62,14 @@ int run_lut_info(int argc, char** argv) {
   const std::string path = args.positional()[0];
   lut::LutFile file;
   rt::CorrectionTable t;
+  lut::SignatureInfo signature;
   try {
+    std::optional<lut::PublicKey> trusted;
+    if (const auto key_path = args.get("trust-key")) trusted.emplace(lut::PublicKey::read(*key_path));
     file = lut::LutFile::read(path);
+    // As on the board: authenticity first, then the table's content.
+    if (trusted) lut::verify_signature(file, *trusted);
+    signature = lut::signature_info(file);
     t = rt::load_table(file);
   } catch (const lut::FormatError& e) {
     std::fprintf(stderr, "brdf lut-info: %s\n", e.what());
@@ -64,6 +82,13 @@ int run_lut_info(int argc, char** argv) {
   for (const auto& s : file.sections())
     std::printf("  %-16s %-5s %10llu bytes  crc32 %08x\n", s.tag.c_str(), lut::element_type_name(s.type),
                 static_cast<unsigned long long>(s.size), s.crc);
+  if (!signature.present)
+    std::printf("signature: none (unsigned)\n");
+  else if (args.has("trust-key"))
+    std::printf("signature: Ed25519ph by key %s, verified against %s\n", signature.key_id_hex.c_str(),
+                args.get("trust-key")->c_str());
+  else
+    std::printf("signature: Ed25519ph by key %s (not verified: no --trust-key)\n", signature.key_id_hex.c_str());
   if (file.has("PROV")) std::printf("provenance:\n%s", file.text("PROV").c_str());
   const std::uint32_t nb = t.bands();
   std::printf("bands: %u, %.4g..%.4g um (fwhm %.4g..%.4g um)\n", nb, t.center_um.front(), t.center_um.back(),
