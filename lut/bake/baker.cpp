@@ -553,9 +553,13 @@ BakeResult bake(const Scene& sc, const BakeOptions& o, const Reference& ref) {
     res.materials.push_back(dec);
   }
 
-  // The end-to-end measurement of the whole table: each material's last check (an independent
-  // re-measurement with fresh samples is `brdf lut-check`).
-  for (const auto& d : res.materials) res.error.merge(d.error);
+  // The end-to-end measurement of the whole finished table on samples the search did not use
+  // (seed check.seed; the per-material acceptance checks above used check.seed + 17): the
+  // acceptance check chose the table, so its own samples would report a biased, optimistic
+  // error. `brdf lut-check` repeats this with yet another seed.
+  std::vector<ErrorStats> per;
+  res.error = measure_table(ref, t, o.check, &per);
+  for (std::size_t m = 0; m < per.size(); ++m) res.materials[m].error = per[m];
   res.meets_budget = res.error.worst_bt_K <= sc.budget_bt_K &&
                      res.error.worst_rel_radiance <= sc.budget_relative_radiance && res.error.n_refused == 0 &&
                      res.error.n_outside_flags == 0;

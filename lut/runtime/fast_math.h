@@ -5,15 +5,22 @@
 
 namespace brdf::rt {
 
-// 2^y for y in [-1000, 1000] (clamped to that range), by range reduction y = n + f with
+// exp2_approx(y): 2^y for y in [-1000, 1000] (clamped to that range), by range reduction y = n + f with
 // n = round(y), |f| <= 1/2, and the degree-7 Taylor polynomial of e^x at x = f ln 2
 // (|x| <= 0.3466). Truncation error |x|^8 / 8! <= 5.3e-9 relative; with rounding the measured
 // maximum relative error against std::exp2 is below 6e-9 (tests/lut/test_runtime.cpp enforces
 // 1e-8). Pure arithmetic and integer bit operations: it vectorizes (SSE2 and up).
-inline double exp2_approx(double y) {
-  // Guard: clamp so that n + 1023 stays a normal exponent (2^-1000 is far below any floor
-  // used by the tables, 2^1000 far above any radiance).
-  y = y < -1000.0 ? -1000.0 : (y > 1000.0 ? 1000.0 : y);
+
+// The guard as its own step: y clamped to [-1000, 1000] (NaN stays NaN).
+inline double exp2_clamp(double y) {
+  y = y < -1000.0 ? -1000.0 : y;
+  return y > 1000.0 ? 1000.0 : y;
+}
+
+// 2^y for |y| <= 1000 already (exp2_clamp): the polynomial without the clamp. Loops call the
+// two in separate passes: with the clamp inlined, GCC threads the clamped paths into constants
+// and the remaining path is not if-converted (FP ops may trap), so the loop would not vectorize.
+inline double exp2_clamped(double y) {
   constexpr double kShifter = 6755399441055744.0;  // 1.5 * 2^52: adding it rounds to an integer
   const double t = y + kShifter;
   const double n = t - kShifter;
@@ -33,5 +40,7 @@ inline double exp2_approx(double y) {
   const double scale = std::bit_cast<double>((bits + 1023u) << 52);
   return p * scale;
 }
+
+inline double exp2_approx(double y) { return exp2_clamped(exp2_clamp(y)); }
 
 }  // namespace brdf::rt

@@ -82,22 +82,31 @@ class Corrector {
   float brightness_temperature(std::uint32_t band, float radiance, bool* outside = nullptr) const;
 
  private:
-  // Per-material scales expanded once from the fixed-point tables (2^-n_c as doubles/floats),
-  // so that the per-band loops multiply instead of calling ldexp.
+  // Per-band loops run over blocks of kBlock bands (the per-band arrays below are padded to a
+  // multiple of it with benign values), so that they have a constant trip count and vectorize
+  // at -O2 without an epilogue; scratch arrays live on the stack (no allocation per pixel).
+  static constexpr std::uint32_t kBlock = 8;
+  // Per-material tables expanded once from the fixed point (raw * 2^-n as double is exact, so
+  // the expanded tables give the same bits as decoding on the fly).
   struct Expanded {
-    std::vector<double> basis_scale;               // per rank k
-    std::vector<double> offset, weight_scale;      // per band (log2 domain)
-    std::vector<float> lambertian, eps_scale, eps_const;  // per band
+    std::vector<double> basis_scale;  // per rank k: 2^-n_k of the basis columns
+    std::vector<double> weight;       // rank x padded bands: V_k(b) (log2 units)
+    std::vector<double> offset;       // padded bands (log2 units)
+    std::vector<float> lambertian;    // padded bands: c_b
+    std::vector<double> eps;          // (1 or n_theta_s) x padded bands: eps_b at the nodes
+    bool needs_exp2_clamp = false;    // |y_b| could exceed 1000 (never for a baked table)
   };
   struct BtBand {
-    std::uint32_t first = 0, last_segment = 0;  // segment indices [first, first + count - 1)
+    std::uint32_t first = 0, last = 0;  // first segment; index of the last node (count - 1)
     const std::uint32_t* values = nullptr;
   };
   float bt_lookup(const BtBand& t, float radiance, bool* outside) const;
+  void solar_block(const PixelGeometry& g, std::uint32_t material, float* ls) const;
+  void emissivity_block(const PixelGeometry& g, std::uint32_t material, float* eps) const;
 
   const CorrectionTable& table_;
-  std::uint32_t bands_;
-  // Per-band constants expanded once from the fixed-point table.
+  std::uint32_t bands_, padded_;
+  // Per-band constants expanded once from the fixed-point table (padded).
   std::vector<float> inv_tau_, tau_, path_, down_, sun_, sat_;
   std::vector<Expanded> mat_;
   std::vector<BtBand> bt_;

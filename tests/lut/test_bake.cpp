@@ -96,8 +96,8 @@ TEST(Scene, EnviHeaderBandsInNanometres) {
 TEST(Domain, FromZenithRangeFieldOfViewAndTilts) {
   Scene s = read_scene(kExamples + "/scenes/tiny_test.toml");
   const GeometryDomain d = derive_domain(s);
-  EXPECT_NEAR(d.theta_i_lo_rad, 28 * kDegToRad, 1e-12);
-  EXPECT_NEAR(d.theta_i_hi_rad, 42 * kDegToRad, 1e-12);
+  EXPECT_NEAR(d.theta_i_lo_rad, (20 - 6) * kDegToRad, 1e-12);  // sun zenith 20..22, tilts 6
+  EXPECT_NEAR(d.theta_i_hi_rad, (22 + 6) * kDegToRad, 1e-12);
   const double tv = std::acos(std::cos(12 * kDegToRad) * std::cos(1 * kDegToRad));
   EXPECT_NEAR(d.theta_s_hi_rad, tv + 6 * kDegToRad, 1e-12);
   // Flat terrain and a fixed sun: the degenerate theta_i range is widened to +-0.01 deg.
@@ -146,11 +146,20 @@ TEST(Coordinates, TableDirectionsInvertTheRuntimeSlopes) {
   table_directions(0.5, 0.0, 0.0, &wi, &ws);
   EXPECT_NEAR(ws.x, -wi.x, 1e-15);
   EXPECT_NEAR(ws.z, wi.z, 1e-15);
-  // Far beyond the horizon: clamped just above it.
-  bool clamped = false;
+  // In the plane of incidence w_s is at theta_s = 2 atan(p) - theta_i on the sun's side. p = 5
+  // at theta_i = 1.2 rad: theta_s = 88.6 deg, grazing but above the horizon, so not clamped.
+  bool clamped = true;
   table_directions(1.2, 5.0, 0.0, &wi, &ws, &clamped);
+  EXPECT_FALSE(clamped);
+  EXPECT_NEAR(ws.z, std::cos(2 * std::atan(5.0) - 1.2), 1e-12);
+  // p = 8: theta_s = 2 atan(8) - 1.2 = 96.8 deg, below the horizon: the slope is shortened
+  // along its direction until w_s is 0.1 deg above the horizon (still in the plane).
+  clamped = false;
+  table_directions(1.2, 8.0, 0.0, &wi, &ws, &clamped);
   EXPECT_TRUE(clamped);
-  EXPECT_GT(ws.z, 0.0);
+  EXPECT_NEAR(ws.z, std::sin(0.1 * kDegToRad), 1e-9);
+  EXPECT_NEAR(ws.y, 0.0, 1e-15);
+  EXPECT_GT(ws.x, 0.0);
 }
 
 // slope_box (correction_table.h) bounds every in-domain view and its ends are reached.
