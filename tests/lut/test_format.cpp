@@ -140,6 +140,7 @@ TEST(LutFile, RefusesBadMagicAndWrongVersion) {
 
   b = sample_file();
   store_le<std::uint16_t>(b.data() + 8, 2);
+  store_le<std::uint16_t>(b.data() + 10, 0);
   fix_header_crc(b);
   EXPECT_EQ(parse_error(b),
             "t.lut: unsupported format version 2.0 (this reader reads version 1.x)");
