@@ -85,6 +85,7 @@ enum GapReason : std::uint32_t {
   kGapTimeout = 1u << 3,     // inside a stall that timed out the dequeue
   kGapRestart = 1u << 4,     // across a stream restart
   kGapUnknownEnd = 1u << 5,  // after the last frame, at the end of the input
+  kGapWriteError = 1u << 6,  // captured (or a gap marker) but the sink refused the write
 };
 
 struct Marker {

@@ -33,6 +33,9 @@ struct Counters {
   std::atomic<std::uint64_t> glint_pixels{0};
   std::atomic<std::uint64_t> write_errors{0};
   std::atomic<std::uint64_t> markers_written{0};
+  std::atomic<std::uint64_t> lines_unwritten{0};  // captured lines the sink refused
+  std::atomic<std::uint64_t> write_gaps{0};       // write-gap markers recorded after a refusal
+  std::atomic<std::uint64_t> markers_lost{0};     // markers refused with the retry ring full
 };
 
 // Latency histogram: 100 logarithmic bins per decade from 1 us to 100 s (bin width 2.3 %),

@@ -447,15 +447,53 @@ void Pipeline::correct(Slot& slot) {
   counters_.lines_corrected.fetch_add(1, std::memory_order_relaxed);
 }
 
+bool Pipeline::write_marker(const Marker& m) {
+  const Status s = dev_.sink.write_marker(m);
+  if (s != Status::kOk) {
+    counters_.write_errors.fetch_add(1, std::memory_order_relaxed);
+    log("sink: %s", dev_.sink.last_error());
+    return false;
+  }
+  counters_.markers_written.fetch_add(1, std::memory_order_relaxed);
+  return true;
+}
+
+void Pipeline::widen_write_gap(std::uint64_t first, std::uint64_t last) {
+  if (!write_gap_open_) {
+    write_gap_open_ = true;
+    write_gap_first_ = first;
+    write_gap_last_ = last;
+  } else {
+    write_gap_first_ = std::min(write_gap_first_, first);
+    write_gap_last_ = std::max(write_gap_last_, last);
+  }
+}
+
+// After a refusal: the write gap first, then the refused markers in order, each only while the
+// sink takes them.
+void Pipeline::flush_write_gap(double t_utc_s) {
+  if (write_gap_open_) {
+    const Marker gap{MarkerKind::kGap, write_gap_first_, write_gap_last_,
+                     write_gap_last_ - write_gap_first_ + 1, kGapWriteError, t_utc_s};
+    if (!write_marker(gap)) return;
+    write_gap_open_ = false;
+    counters_.write_gaps.fetch_add(1, std::memory_order_relaxed);
+  }
+  std::uint32_t done = 0;
+  while (done < retry_count_ && write_marker(retry_[done])) ++done;
+  std::copy(retry_ + done, retry_ + retry_count_, retry_);
+  retry_count_ -= done;
+}
+
 void Pipeline::output(Slot& slot) {
+  flush_write_gap(slot.has_line ? slot.record.t_utc_s : last_t_utc_s_);
   for (std::uint32_t i = 0; i < slot.marker_count; ++i) {
-    const Status s = dev_.sink.write_marker(slot.markers[i]);
-    if (s != Status::kOk) {
-      counters_.write_errors.fetch_add(1, std::memory_order_relaxed);
-      log("sink: %s", dev_.sink.last_error());
-    } else {
-      counters_.markers_written.fetch_add(1, std::memory_order_relaxed);
-    }
+    const Marker& m = slot.markers[i];
+    // While earlier markers wait, later ones queue behind them (the CSV stays in order).
+    if ((retry_count_ == 0 || m.kind == MarkerKind::kGap) && write_marker(m)) continue;
+    if (m.kind == MarkerKind::kGap) widen_write_gap(m.first, m.last);
+    else if (retry_count_ < std::size(retry_)) retry_[retry_count_++] = m;
+    else counters_.markers_lost.fetch_add(1, std::memory_order_relaxed);
   }
   if (!slot.has_line) return;
   product_data_.clear();
@@ -469,6 +507,8 @@ void Pipeline::output(Slot& slot) {
     counters_.write_errors.fetch_add(1, std::memory_order_relaxed);
     log("sink: line %llu not written: %s", static_cast<unsigned long long>(slot.record.sequence),
         dev_.sink.last_error());
+    counters_.lines_unwritten.fetch_add(1, std::memory_order_relaxed);
+    widen_write_gap(slot.record.sequence, slot.record.sequence);
   } else {
     counters_.lines_written.fetch_add(1, std::memory_order_relaxed);
   }
@@ -524,6 +564,7 @@ void Pipeline::output_thread() {
     output(*slot);
     queues_->free.push(slot, std::chrono::hours(1));
   }
+  flush_write_gap(last_t_utc_s_);
   if (const Status s = dev_.sink.close(); s != Status::kOk) {
     counters_.write_errors.fetch_add(1, std::memory_order_relaxed);
     log("sink: close: %s", dev_.sink.last_error());
@@ -684,6 +725,7 @@ PipelineResult Pipeline::run() {
       correct(slot);
       output(slot);
     }
+    flush_write_gap(last_t_utc_s_);
     if (const Status s = dev_.sink.close(); s != Status::kOk) {
       counters_.write_errors.fetch_add(1, std::memory_order_relaxed);
       log("sink: close: %s", dev_.sink.last_error());
@@ -695,6 +737,12 @@ PipelineResult Pipeline::run() {
   result.elapsed_s = static_cast<double>(steady_ns() - t0) / 1e9;
   return result;
 }
+
+std::size_t Pipeline::queue_high_water() const {
+  return std::max({queues_->free.high_water(), queues_->work.high_water(), queues_->out.high_water()});
+}
+
+std::size_t Pipeline::queue_capacity() const { return queues_->work.capacity(); }
 
 std::string Pipeline::status_json(double p50, double p99, double cpu_percent) const {
   char buf[1024];
@@ -741,7 +789,8 @@ std::string Pipeline::summary_json(const PipelineResult& result) const {
       "\"nav_records\":%llu,\"nav_corrupt\":%llu,\"nav_rejected\":%llu,"
       "\"lines_nav_degraded\":%llu,\"saturated_samples\":%llu,\"bad_pixel_samples\":%llu,"
       "\"masked_pixels\":%llu,\"glint_pixels\":%llu,\"write_errors\":%llu,"
-      "\"markers_written\":%llu,\"p50_latency_ms\":%.4f,\"p99_latency_ms\":%.4f,"
+      "\"markers_written\":%llu,\"lines_unwritten\":%llu,\"write_gaps\":%llu,"
+      "\"markers_lost\":%llu,\"p50_latency_ms\":%.4f,\"p99_latency_ms\":%.4f,"
       "\"lines_per_s\":%.1f,\"elapsed_s\":%.3f}",
       status_name(result.status), u(c.lines_captured), u(c.lines_written), u(c.gap_lines),
       u(c.gaps), u(c.timeouts), u(c.corrupt_buffers), u(c.dqbuf_errors), u(c.stream_restarts),
@@ -750,7 +799,8 @@ std::string Pipeline::summary_json(const PipelineResult& result) const {
       u(c.pps_missed_seconds), u(c.lines_not_pps_locked), u(c.gpio_errors), u(c.nav_records),
       u(c.nav_corrupt), u(c.nav_rejected), u(c.lines_nav_degraded), u(c.saturated_samples),
       u(c.bad_pixel_samples), u(c.masked_pixels), u(c.glint_pixels), u(c.write_errors),
-      u(c.markers_written), snap.percentile_ms(0.5), snap.percentile_ms(0.99), lines_per_s,
+      u(c.markers_written), u(c.lines_unwritten), u(c.write_gaps), u(c.markers_lost),
+      snap.percentile_ms(0.5), snap.percentile_ms(0.99), lines_per_s,
       result.elapsed_s);
   return buf;
 }

@@ -17,6 +17,12 @@
 // corrupt buffer, DQBUF error, timeout, restart); timeouts, PPS loss and recovery, table swaps
 // and refusals are markers too, and everything is counted (health.h).
 //
+// A sink that refuses a write (disk full) loses nothing silently either: a refused line opens
+// a write gap, and the first marker the sink takes again is a gap marker (reason
+// kGapWriteError) over every frame from the first unwritten one to the last; a refused gap
+// marker widens it. Other refused markers wait in a ring of 16 and are written, in order,
+// when the sink takes writes again (markers_lost counts those the full ring had to drop).
+//
 // Watchdog: watchdog_timeouts consecutive dequeue timeouts, or watchdog_errors consecutive
 // DQBUF failures, restart the stream (FrameSource::restart()).
 //
@@ -130,6 +136,9 @@ class Pipeline {
   const Counters& counters() const { return counters_; }
   const LatencyHistogram& latency() const { return latency_; }
   const TimeKeeper& time_keeper() const { return time_; }
+  // The most slots any queue between the stages has held, and what each can hold.
+  std::size_t queue_high_water() const;
+  std::size_t queue_capacity() const;
   // Every message the pipeline logged (table loads, device errors), for tests and the report.
   std::vector<std::string> log_lines() const;
   // The final report: counters and percentiles as one JSON object (no trailing newline).
@@ -146,6 +155,9 @@ class Pipeline {
   void correct(Slot& slot);
   void output(Slot& slot);
   void add_marker(Slot& slot, const Marker& m);
+  bool write_marker(const Marker& m);
+  void widen_write_gap(std::uint64_t first, std::uint64_t last);
+  void flush_write_gap(double t_utc_s);
   void flush_pending(Slot& slot);
   bool finish_capture(Slot& slot);
   void control_tick(std::int64_t& next_status_ns, LatencyHistogram::Snapshot& last,
@@ -200,6 +212,10 @@ class Pipeline {
 
   // Output state.
   std::vector<const void*> product_data_;
+  bool write_gap_open_ = false;
+  std::uint64_t write_gap_first_ = 0, write_gap_last_ = 0;
+  Marker retry_[16];
+  std::uint32_t retry_count_ = 0;
 
   Counters counters_;
   LatencyHistogram latency_;
