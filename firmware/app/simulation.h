@@ -23,6 +23,7 @@
 
 #include "firmware/drivers/clock.h"
 #include "firmware/drivers/envi_sink.h"
+#include "firmware/drivers/fake_sink.h"
 #include "firmware/drivers/fake_sync_lines.h"
 #include "firmware/drivers/fake_v4l2_device.h"
 #include "firmware/drivers/nav_transports.h"
@@ -62,11 +63,50 @@ struct FaultPlan {
   std::uint64_t expected_timeouts = 0;
   std::uint64_t expected_corrupt = 0;
   std::uint64_t expected_dqbuf_errors = 0;
+  std::uint64_t expected_restarts = 0;  // watchdog restarts (long stalls only)
 };
 
 // Draws the faults for `lines` frames at `rate` (none on the first and last two frames, so the
 // stream's first frame anchors the sequence and the last ones close the run).
 FaultPlan make_fault_plan(const SimulationConfig& config, std::chrono::milliseconds dequeue_timeout);
+
+// Fault injection (tests/firmware/test_fault_injection.cpp) and the soak run (soak.h): every
+// fault kind the firmware must survive, each at its own rate, drawn from one seed.
+struct FaultRates {
+  double frame = 0;        // per frame: the kinds of make_fault_plan (drop, stall, EIO, error
+                           // flag, short buffer, EINTR, saturated pixels), uniformly
+  double long_stall = 0;   // per frame: the sensor silent long enough to trip the watchdog
+  double pps_outage = 0;   // per simulated second: the PPS stops for 2-4 s
+  double nav_outage = 0;   // per simulated second: no nav records for 0.2-2.5 s
+  double nav_corrupt = 0;  // per nav record: garbled
+  double disk_full = 0;    // per sink write call: the disk is full for 1-30 write calls
+  double lut_swap = 0;     // per line: a good table offered (swapped in between lines)
+  double lut_corrupt = 0;  // per line: a corrupt table offered (refused; the old one stays)
+  // All of them at once, scaled from one rate r (the frame rate).
+  static FaultRates all(double r);
+};
+
+struct LutEvent {
+  std::uint64_t sequence = 0;  // offered before the first line at or after this frame
+  int corrupt = 0;             // 0 good; 1 a flipped byte, 2 truncated, 3 empty file
+};
+
+struct FaultSchedule {
+  FaultPlan plan;  // frame faults, saturated frames, PPS outages, corrupt nav records
+  std::vector<FakeNavConfig::Outage> nav_outages;
+  std::vector<SinkFullWindow> sink_full;
+  std::vector<LutEvent> lut_events;
+  std::uint64_t pps_missed_seconds = 0;
+  std::uint64_t good_lut_events = 0, corrupt_lut_events = 0;
+};
+
+// Faults drawn for `config.lines` frames (config.seed; config.fault_rate is ignored). The
+// kinds are spaced so that each one's expected count is exact: frame faults as
+// make_fault_plan, PPS outages 3 s apart and clear of the line's ends, nav records corrupted
+// only outside nav outages and where the run still reads them, table events 3 lines apart and
+// disk-full windows over before 90 % of the captured lines (so every count is settled at the end).
+FaultSchedule make_fault_schedule(const SimulationConfig& config, const FaultRates& rates,
+                                  std::chrono::milliseconds dequeue_timeout, int watchdog_timeouts);
 
 // The sensor's true response (per pixel-band gain and offset with a fixed pattern, elements
 // (band 7, pixel 17) and (band 40, pixel 200) dead) and the calibration the two-view method
@@ -126,6 +166,9 @@ class SimulatedFlight {
   // Builds the pipeline, runs it to the end of the line; `configure` may adjust the pipeline
   // (hooks that need it) before it runs.
   PipelineResult run(PipelineConfig config, const std::function<void(Pipeline&)>& configure = {});
+  // The pipeline writes to `sink` instead of the flight's EnviSink (a FakeSink that forwards
+  // to sink(), or to nothing). Before run().
+  void use_sink(Sink& sink) { sink_override_ = &sink; }
 
   const SimulationConfig& config() const { return config_; }
   LutHolder& holder() { return *holder_; }
@@ -143,6 +186,7 @@ class SimulatedFlight {
   SimulationConfig config_;
   std::string out_dir_;
   std::string error_;
+  std::unique_ptr<LutHolder> scene_table_;  // the table the scene is rendered from
   std::unique_ptr<LutHolder> holder_;
   std::unique_ptr<SimulatedResponse> response_;
   std::unique_ptr<FakeClock> clock_;
@@ -154,6 +198,52 @@ class SimulatedFlight {
   std::unique_ptr<V4l2FrameSource> source_;
   std::unique_ptr<EnviSink> sink_;
   std::unique_ptr<Pipeline> pipeline_;
+  Sink* sink_override_ = nullptr;
+};
+
+// A simulated flight under a FaultSchedule: the schedule's faults scripted on the fakes, the
+// pipeline writing through a FakeSink (disk-full windows; the evidence of check()), and the
+// table events offered through the pipeline's reload request as the operator would.
+class FaultedFlight {
+ public:
+  // write_envi: the FakeSink forwards to the flight's EnviSink in out_dir (else it only checks).
+  FaultedFlight(const SimulationConfig& config, const FaultRates& rates, const std::string& lut_path,
+                const std::string& out_dir, const std::string& material, PipelineConfig pipeline,
+                bool write_envi = true);
+  ~FaultedFlight();
+
+  bool ok() const { return flight_ != nullptr && flight_->ok(); }
+  std::string error() const { return flight_ != nullptr ? flight_->error() : error_; }
+  PipelineResult run();
+  // The invariants after run(): empty when all hold, else one sentence per broken one.
+  //  coverage     every frame 0..lines-1 is a written line or inside a written gap marker, once;
+  //  accounting   captured + gap frames = frames; captured = written + refused by the sink;
+  //               the sink saw what the counters say; per fault kind the counter equals what
+  //               the schedule injected (timeouts, corrupt buffers, DQBUF errors, restarts,
+  //               gaps, saturated samples, corrupt nav records, PPS losses and missed seconds,
+  //               table swaps and refusals) and the markers written say the same;
+  //  masking      no product sample from a saturated count or a bad element holds a number,
+  //               every stale-nav line is flagged, table generations never go back;
+  //  bounds       no queue above its capacity, the log and the evidence within their bounds.
+  std::vector<std::string> check() const;
+
+  const FaultSchedule& schedule() const { return schedule_; }
+  SimulatedFlight& flight() { return *flight_; }
+  const FakeSink& sink() const { return *fake_sink_; }
+  FakeSink& sink() { return *fake_sink_; }
+  const PipelineResult& result() const { return result_; }
+
+ private:
+  SimulationConfig config_;
+  PipelineConfig pipeline_config_;
+  std::string lut_path_, out_dir_, error_;
+  FaultSchedule schedule_;
+  std::unique_ptr<SimulatedFlight> flight_;
+  std::unique_ptr<FakeSink> fake_sink_;
+  std::vector<std::string> lut_paths_;  // offered tables: [0] good copy, [1..3] corrupt kinds
+  PipelineResult result_;
+  std::uint32_t saturated_per_frame_ = 0;
+  std::vector<std::uint8_t> bad_mask_;
 };
 
 struct SimulationResult {

@@ -1,0 +1,221 @@
+// Fault injection: randomized, seeded fault schedules (make_fault_schedule) driven through the
+// hardware fakes (FakeV4l2Device, FakeSyncLines, FakeNavSource, FakeSink over the EnviSink),
+// and the invariants of FaultedFlight::check() after every run:
+//   every frame is a written line or inside a written gap marker, exactly once;
+//   captured + gap frames = frames, captured = written + refused, and per fault kind the
+//   counter equals what the schedule injected (and the markers say the same);
+//   no product sample computed from a saturated count or a bad element holds a number;
+//   queues within their capacity, no heap growth from one run to the next.
+// One test per fault kind (its rate alone), one with every kind at once on one thread and on
+// three. A failure names the seed; BRDF_FAULT_SEED=N runs only seed N, and BRDF_FAULT_DEBUG=1
+// prints a failing run's summary, markers and log.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <malloc.h>
+
+#include <cstdlib>
+#include <string>
+
+#include "firmware/app/simulation.h"
+#include "tests/firmware/firmware_fixture.h"
+
+namespace brdf::fw {
+namespace {
+
+using ::testing::HasSubstr;
+using namespace brdf::fw::fwtest;
+
+constexpr std::uint32_t kBands = 8;
+constexpr std::uint32_t kPixels = 64;  // > 53: the simulated hot spot (pixels 50-52) is inside
+
+SimulationConfig flight_config(std::uint64_t lines, std::uint64_t seed) {
+  SimulationConfig c;
+  c.lines = lines;
+  c.seed = seed;
+  c.sensor.pixels = kPixels;
+  c.sensor.fov_deg = 40.0;
+  return c;
+}
+
+std::vector<std::uint64_t> seeds(std::uint64_t first, std::uint64_t count) {
+  if (const char* one = std::getenv("BRDF_FAULT_SEED")) return {std::strtoull(one, nullptr, 10)};
+  std::vector<std::uint64_t> v;
+  for (std::uint64_t s = first; s < first + count; ++s) v.push_back(s);
+  return v;
+}
+
+std::string joined(const std::vector<std::string>& v) {
+  std::string out;
+  for (const std::string& s : v) out += "\n  " + s;
+  return out;
+}
+
+struct RunOutcome {
+  bool ok = false;
+  FaultSchedule schedule;
+  std::uint64_t write_gaps = 0, restarts = 0, masked_seen = 0, nav_degraded = 0;
+};
+
+// One flight under the schedule of `seed`; asserts every invariant, naming the seed.
+RunOutcome run_seed(const std::string& lut, const FaultRates& rates, std::uint64_t seed, bool threaded,
+                    std::uint64_t lines = 600) {
+  TempDir out;
+  PipelineConfig pc;
+  pc.threaded = threaded;
+  FaultedFlight f(flight_config(lines, seed), rates, lut, out.path(), "paint", pc);
+  RunOutcome o;
+  EXPECT_TRUE(f.ok()) << f.error();
+  if (!f.ok()) return o;
+  f.run();
+  const std::vector<std::string> broken = f.check();
+  EXPECT_TRUE(broken.empty()) << "seed " << seed << (threaded ? " (threaded)" : " (one thread)")
+                              << ", rerun with BRDF_FAULT_SEED=" << seed << ":" << joined(broken);
+  o.ok = broken.empty();
+  if (!o.ok && std::getenv("BRDF_FAULT_DEBUG")) {
+    std::printf("%s\n", f.flight().pipeline()->summary_json(f.result()).c_str());
+    for (const Marker& m : f.sink().markers())
+      std::printf("%s %s-%s n=%s reasons=%u\n", marker_kind_name(m.kind), std::to_string(m.first).c_str(),
+                  std::to_string(m.last).c_str(), std::to_string(m.count).c_str(), m.reasons);
+    for (const std::string& l : f.flight().pipeline()->log_lines()) std::printf("log: %s\n", l.c_str());
+  }
+  o.schedule = f.schedule();
+  const Counters& c = f.flight().pipeline()->counters();
+  o.write_gaps = c.write_gaps.load();
+  o.restarts = c.stream_restarts.load();
+  o.masked_seen = f.sink().masked_samples_seen();
+  o.nav_degraded = c.lines_nav_degraded.load();
+  return o;
+}
+
+class FaultInjection : public ::testing::Test {
+ protected:
+  void SetUp() override { lut_ = write_table(dir_, kBands); }
+  TempDir dir_;
+  std::string lut_;
+};
+
+TEST_F(FaultInjection, FrameFaultsDropsStallsEioErrorFlagsShortBuffersEintrSaturation) {
+  FaultRates r;
+  r.frame = 0.04;
+  std::uint64_t faults = 0, saturated = 0;
+  for (const std::uint64_t s : seeds(1, 10)) {
+    const RunOutcome o = run_seed(lut_, r, s, false);
+    faults += o.schedule.plan.frame_faults.size();
+    saturated += o.schedule.plan.saturated_frames.size();
+    EXPECT_GT(o.masked_seen, 0u) << "seed " << s;  // the dead elements and the hot spot
+  }
+  EXPECT_GT(faults, 100u);
+  EXPECT_GT(saturated, 10u);
+}
+
+TEST_F(FaultInjection, StallsLongEnoughToTripTheWatchdog) {
+  FaultRates r;
+  r.long_stall = 0.004;
+  std::uint64_t restarts = 0;
+  for (const std::uint64_t s : seeds(1, 8)) restarts += run_seed(lut_, r, s, false).restarts;
+  EXPECT_GT(restarts, 4u);
+}
+
+TEST_F(FaultInjection, PpsOutagesAreHoldoverWithEveryMissedSecondCounted) {
+  FaultRates r;
+  r.pps_outage = 0.5;
+  std::uint64_t outages = 0;
+  for (const std::uint64_t s : seeds(1, 5)) outages += run_seed(lut_, r, s, false, 2500).schedule.plan.pps_outages.size();
+  EXPECT_GT(outages, 6u);
+}
+
+TEST_F(FaultInjection, NavGapsAndGarbledRecordsDegradeAndFlagTheLinesOnly) {
+  FaultRates r;
+  r.nav_outage = 0.5;
+  r.nav_corrupt = 0.05;
+  std::uint64_t outages = 0, degraded = 0, corrupt = 0;
+  for (const std::uint64_t s : seeds(1, 8)) {
+    const RunOutcome o = run_seed(lut_, r, s, false, 1000);
+    outages += o.schedule.nav_outages.size();
+    corrupt += o.schedule.plan.corrupt_nav_records.size();
+    degraded += o.nav_degraded;
+  }
+  EXPECT_GT(outages, 8u);
+  EXPECT_GT(corrupt, 50u);
+  EXPECT_GT(degraded, 0u);  // outages beyond the extrapolation span make lines stale
+}
+
+TEST_F(FaultInjection, DiskFullOnTheSinkBecomesAWriteGapNothingVanishes) {
+  FaultRates r;
+  r.disk_full = 0.01;
+  std::uint64_t windows = 0, write_gaps = 0;
+  for (const std::uint64_t s : seeds(1, 10)) {
+    const RunOutcome o = run_seed(lut_, r, s, false);
+    windows += o.schedule.sink_full.size();
+    write_gaps += o.write_gaps;
+  }
+  EXPECT_GT(windows, 10u);
+  EXPECT_EQ(write_gaps, windows);  // each full spell ends in one write gap
+}
+
+TEST_F(FaultInjection, TableSwapsGoodAndCorruptDuringStreaming) {
+  FaultRates r;
+  r.lut_swap = 0.01;
+  r.lut_corrupt = 0.01;
+  std::uint64_t good = 0, bad = 0;
+  for (const std::uint64_t s : seeds(1, 8)) {
+    const RunOutcome o = run_seed(lut_, r, s, false);
+    good += o.schedule.good_lut_events;
+    bad += o.schedule.corrupt_lut_events;
+  }
+  EXPECT_GT(good, 10u);
+  EXPECT_GT(bad, 10u);
+}
+
+TEST_F(FaultInjection, EveryKindAtOnceOnOneThread) {
+  for (const std::uint64_t s : seeds(100, 16)) run_seed(lut_, FaultRates::all(0.03), s, false, 800);
+}
+
+TEST_F(FaultInjection, EveryKindAtOnceInTheThreadedPipeline) {
+  for (const std::uint64_t s : seeds(200, 6)) run_seed(lut_, FaultRates::all(0.03), s, true, 1000);
+}
+
+// A refused write, end to end: the ENVI files of the flight record the write gap (reason bit
+// 6, kGapWriteError) in the lines CSV and in the header's gap list.
+TEST_F(FaultInjection, AWriteGapIsInTheEnviRecording) {
+  TempDir out;
+  PipelineConfig pc;
+  pc.threaded = false;
+  FaultRates none;
+  FaultedFlight f(flight_config(100, 1), none, lut_, out.path(), "paint", pc);
+  ASSERT_TRUE(f.ok()) << f.error();
+  // No faults are drawn: write call k is line k until the disk fills at call 40. Then line 40
+  // is refused (call 40); before each later line the write gap is tried first: line 41 (calls
+  // 41 gap, 42 line) and line 42 (43, 44) are refused too; at line 43 the gap is written (45),
+  // then the line (46).
+  f.sink().add_full_window({40, 5});
+  f.run();
+  EXPECT_TRUE(f.check().empty()) << joined(f.check());
+  const Counters& c = f.flight().pipeline()->counters();
+  EXPECT_EQ(c.lines_written.load(), 97u);
+  EXPECT_EQ(c.lines_unwritten.load(), 3u);
+  EXPECT_EQ(c.write_gaps.load(), 1u);
+  const std::vector<std::string> csv = read_lines(out.file("sim_0000_lines.csv"));
+  bool found = false;
+  for (const std::string& row : csv) found |= row.rfind("gap,40,42,3,64,", 0) == 0;
+  EXPECT_TRUE(found);
+  const auto header = read_envi_header(out.file("sim_0000_temperature.hdr"));
+  EXPECT_THAT(header.at("gaps"), HasSubstr("40-42"));
+  EXPECT_EQ(header.at("lines"), "97");
+}
+
+// Memory: the heap in use after a faulty run is the same after the second, third and fourth
+// identical run (nothing accumulates across runs), and the queues stayed within their bound
+// (check()).
+TEST_F(FaultInjection, NoHeapGrowthFromRunToRun) {
+  std::size_t in_use[4] = {};
+  for (int k = 0; k < 4; ++k) {
+    run_seed(lut_, FaultRates::all(0.03), 7, false, 800);
+    in_use[k] = mallinfo2().uordblks;
+  }
+  EXPECT_EQ(in_use[2], in_use[1]);
+  EXPECT_EQ(in_use[3], in_use[1]);
+}
+
+}  // namespace
+}  // namespace brdf::fw
