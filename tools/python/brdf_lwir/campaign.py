@@ -61,6 +61,7 @@ import argparse
 import csv
 import errno
 import json
+import math
 import os
 import re
 import shutil
@@ -104,13 +105,25 @@ def _convert(value, kind, where, key, base_dir):
                 return value.lower() == "true"
             raise ValueError("true or false")
         if kind is int:
-            if isinstance(value, bool) or (isinstance(value, float) and not value.is_integer()):
-                raise ValueError("an integer")
-            return int(value)
+            # TOML gives an int; a CSV manifest gives the text of one.
+            if isinstance(value, int) and not isinstance(value, bool):
+                return value
+            if isinstance(value, str) and re.fullmatch(r"[+-]?[0-9]+", value.strip()):
+                return int(value)
+            raise ValueError("an integer")
         if kind is float:
-            if isinstance(value, bool):
+            if isinstance(value, (int, float)) and not isinstance(value, bool):
+                number = float(value)
+            elif isinstance(value, str):
+                try:
+                    number = float(value)
+                except ValueError:
+                    raise ValueError("a number") from None
+            else:
                 raise ValueError("a number")
-            return float(value)
+            if not math.isfinite(number):
+                raise ValueError("a finite number")
+            return number
         if not isinstance(value, str):
             raise ValueError("a string")
         return value
