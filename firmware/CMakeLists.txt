@@ -70,7 +70,7 @@ file(GLOB BRDF_FW_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/geometry/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
-list(FILTER BRDF_FW_SOURCES EXCLUDE REGEX "/app/main\\.cpp$")
+list(FILTER BRDF_FW_SOURCES EXCLUDE REGEX "/app/(main|soak_main)\\.cpp$")
 add_library(brdf_firmware STATIC ${BRDF_FW_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/firmware.cpp)
 target_include_directories(brdf_firmware PUBLIC ${BRDF_ROOT})
 target_link_libraries(brdf_firmware PUBLIC brdf_fw_drivers brdf_format brdf_signature)
@@ -84,6 +84,11 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/main.cpp)
   target_link_libraries(brdf-sensor PRIVATE brdf_firmware)
   brdf_warnings(brdf-sensor)
 endif()
+
+# The soak run (firmware/app/soak.h): a benchmark-style program, not a unit test.
+add_executable(brdf-soak ${CMAKE_CURRENT_SOURCE_DIR}/app/soak_main.cpp)
+target_link_libraries(brdf-soak PRIVATE brdf_firmware)
+brdf_warnings(brdf-soak)
 
 # Layering check: the firmware's libraries may link only these.
 function(brdf_firmware_layering target)

@@ -34,6 +34,15 @@ endif()
 # physics (the on-board sun ephemeris against SPA).
 brdf_test_suite(firmware_tests firmware brdf_firmware)
 brdf_test_suite(firmware_host_tests firmware/host brdf_firmware brdf_physics)
+
+# The soak run, shortened (firmware/app/soak.h, brdf-soak): one simulated hour of flight with
+# every fault kind, about 30 s of one core; it asserts the invariants (its exit status), never
+# timing. Label `soak`: `ctest -LE soak` is the quick suite without it.
+# (brdf-soak is defined in firmware/, configured after this folder: add_test resolves it.)
+add_test(NAME firmware_soak_short
+         COMMAND brdf-soak --lut ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/lut_file/ok-three-materials.lut
+                 --duration-s 3600 --fault-rate 0.003 --quiet)
+set_tests_properties(firmware_soak_short PROPERTIES LABELS soak TIMEOUT 900)
 brdf_test_suite(fit_tests fit brdf_fit brdf_io brdf_physics)
 
 # host/: cube I/O, replay, validation, pictures (GDAL, OpenCV; external-client tests).
