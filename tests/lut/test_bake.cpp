@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <string>
+#include <unistd.h>
 
 #include "lut/bake/baker.h"
 #include "lut/bake/check.h"
@@ -229,7 +231,8 @@ TEST(Bake, TestSceneMeetsTheBudgetAndPicksRepresentations) {
   EXPECT_GT(r.error.n_saturated, 0);  // the specular glint of polished aluminium saturates
   EXPECT_THAT(r.report, HasSubstr("dropped: the whole solar term is worth at most"));
 
-  const std::string path = ::testing::TempDir() + "tiny_test.lut";
+  // Unique per process: other test binaries share the temporary directory.
+  const std::string path = ::testing::TempDir() + "tiny_test_" + std::to_string(::getpid()) + ".lut";
   write_lut(r, s, path, "test");
   const lut::LutFile f = lut::LutFile::read(path);
   EXPECT_THAT(f.text("PROV"), HasSubstr("scene_file = " + s.source));

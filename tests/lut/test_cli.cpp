@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include "kernel_fixture.h"
 #include "lut/bake/baker.h"
@@ -35,20 +36,28 @@ std::string slurp(const std::string& p) {
   return ss.str();
 }
 
+// Scratch files unique to this process: other test binaries (other build trees, parallel
+// ctest) share the temporary directory.
+std::string scratch(const std::string& name) {
+  return ::testing::TempDir() + "brdf_cli_" + std::to_string(::getpid()) + "_" + name;
+}
+
 CliRun run(const std::string& args) {
-  const std::string o = ::testing::TempDir() + "cli_out.txt", e = ::testing::TempDir() + "cli_err.txt";
+  const std::string o = scratch("out.txt"), e = scratch("err.txt");
   const std::string cmd = std::string(BRDF_TOOL_PATH) + " " + args + " >" + o + " 2>" + e;
   CliRun r;
   const int st = std::system(cmd.c_str());
   r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   r.out = slurp(o);
   r.err = slurp(e);
+  std::remove(o.c_str());
+  std::remove(e.c_str());
   return r;
 }
 
 std::string write_fixture(const std::string& name) {
   const rt::testing::Fixture fx;
-  const std::string path = ::testing::TempDir() + name;
+  const std::string path = scratch(name);
   rt::table_writer(fx.table).write(path);
   return path;
 }
@@ -143,7 +152,7 @@ TEST(Cli, LutInfoRefusesBrokenFilesWithOneClearLine) {
 
 TEST(Cli, LutCheckWritesTheIssueJsonKeysWithSaneValues) {
   const auto& res = bake::testing::tiny_bake();
-  const std::string path = ::testing::TempDir() + "tiny_cli.lut", js = ::testing::TempDir() + "check.json";
+  const std::string path = scratch("tiny.lut"), js = scratch("check.json");
   bake::write_lut(res, bake::testing::tiny_scene(), path, "test");
   const CliRun r = run("lut-check " + path + " --json " + js + " --theta-s 3 --geometries 6 --temperatures 1");
   EXPECT_EQ(r.status, 0) << r.out << r.err;
@@ -162,7 +171,7 @@ TEST(Cli, LutCheckWritesTheIssueJsonKeysWithSaneValues) {
   EXPECT_EQ(n, std::floor(n)) << j;
   EXPECT_THAT(j, HasSubstr("\"within_budget\": true"));
   // A scene whose materials differ from the file's is refused before measuring.
-  const std::string other = ::testing::TempDir() + "other_scene.toml";
+  const std::string other = scratch("other_scene.toml");
   {
     std::ofstream o(other);
     o << "[sensor]\nbands = [[8.6, 0.1], [10.5, 0.1]]\n[sun]\nzenith_deg = 30\n[[material]]\nname = \"p\"\n"
@@ -181,7 +190,7 @@ TEST(Cli, LutCheckWritesTheIssueJsonKeysWithSaneValues) {
 // configuration with the issue's keys, exactly one default, and numbers that are physically
 // possible (positive rates, RMS <= worst, speedups consistent with the rates).
 TEST(Cli, BenchWritesTheIssueJsonKeysAndAPlot) {
-  const std::string js = ::testing::TempDir() + "bench.json", png = ::testing::TempDir() + "bench.png";
+  const std::string js = scratch("bench.json"), png = scratch("bench.png");
   const CliRun r = run("bench --scene " + bake::testing::examples_dir() + "/scenes/tiny_test.toml --json " + js +
                        " --png " + png + " --quick --pixels 16 --seconds 0.01");
   ASSERT_EQ(r.status, 0) << r.out << r.err;

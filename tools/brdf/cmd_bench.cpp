@@ -35,28 +35,36 @@ const char* kHelp =
     "usage: brdf bench --scene S.toml --json OUT.json [--png PLOT.png] [--pixels N]\n"
     "                  [--seconds S] [--mbk-model M.toml] [--quick]\n"
     "\n"
-    "A benchmark, not a test: on one core, in one run, for several table configurations of the\n"
-    "scene (the default the baker picks, and variants with looser and tighter shares, limited\n"
-    "rank, coarser brightness tables, no simplified terms) it measures\n"
-    "  * throughput: pixel-band samples per second of the runtime kernel (prepare_geometry +\n"
-    "    correct_pixel: all four products and flags) over N pixels of random in-domain geometry,\n"
-    "    materials and object temperatures (default 2048 pixels; best of 3 runs of >= S s);\n"
-    "  * error: worst and RMS recovered-temperature error (K) and worst relative emission error\n"
-    "    against the double-precision reference chain (the lut-check measurement);\n"
+    "A benchmark, not a test: on one core (one thread), in one run, for several table\n"
+    "configurations of the scene -- 'default' (exactly what `brdf bake` picks), and variants:\n"
+    "rank-1 (spectral x angular rank limited to 1), loose-x8 / tight-x0.25 (every error share\n"
+    "times 8 / 0.25), bt-16-per-octave (coarse brightness tables), all-tables (no solar term\n"
+    "dropped or simplified) -- it measures\n"
+    "  * throughput: pixel-band samples per second (one sample = one band of one pixel with all\n"
+    "    four products: emission, temperature, glint fraction, Lambertian difference) of the\n"
+    "    runtime kernel, rt::prepare_geometry + rt::Corrector::correct_pixel, over N pixels of\n"
+    "    random in-domain geometry (10 % near the specular direction), materials and object\n"
+    "    temperatures (default 2048 pixels); each timing repeats the pass for >= S seconds\n"
+    "    (default 0.5), three timings, the best is reported and the spread (worst/best) beside it;\n"
+    "  * error: worst and RMS recovered-temperature error in kelvin and worst relative emission\n"
+    "    radiance error, re-measured on fresh samples against the double-precision reference\n"
+    "    chain (the `brdf lut-check` measurement, seed 2);\n"
     "and beside them, in the same run:\n"
     "  (a) direct double-precision evaluation per pixel of the same chain: the model's BRDF at\n"
-    "      each band centre, rho_H from the default table's emissivity interpolated in double\n"
-    "      (a precomputed table: the HDR integral itself would cost milliseconds per value),\n"
-    "      band-integrated Planck constants precomputed per band, and the band brightness\n"
-    "      temperature of the inversion and of the Lambertian treatment by Newton iteration on the\n"
-    "      band integral; for the scene's first Cook-Torrance material and for an MBK model\n"
-    "      (--mbk-model, default examples/materials/rough_nickel_mbk.toml next to the scene);\n"
+    "      each band centre (Cook-Torrance: the scene's first cook-torrance material; MBK:\n"
+    "      --mbk-model, default examples/materials/rough_nickel_mbk.toml next to the scene),\n"
+    "      rho_H from a precomputed table (the default table's emissivity, interpolated in\n"
+    "      double: the HDR integral itself would cost milliseconds per value), band-integrated\n"
+    "      Planck constants precomputed per band, and the band brightness temperature of the\n"
+    "      inversion and of the Lambertian treatment by Newton iteration on the band integral;\n"
     "  (b) memcpy of the bytes the kernel reads and writes per sample (4 in + 16 out = 20 B).\n"
-    "Writes a JSON list of configurations with the keys name, default, samples_per_s,\n"
-    "worst_bt_error_K, rms_bt_error_K, worst_rel_radiance_error, speedup_vs_direct_ct,\n"
-    "speedup_vs_direct_mbk, memcpy_time_ratio (kernel time / memcpy time), table_kib; and a PNG\n"
-    "plot of worst error against throughput (log-log) with the baselines and the budget.\n"
-    "  --quick   fewer configurations and check samples (for a smoke run)\n";
+    "Writes OUT.json: a list of configurations, each with name, default (bool), samples_per_s,\n"
+    "worst_bt_error_K, rms_bt_error_K (kelvin), worst_rel_radiance_error (relative),\n"
+    "speedup_vs_direct_ct and speedup_vs_direct_mbk (kernel rate / direct rate),\n"
+    "memcpy_time_ratio (kernel time / memcpy time of the same bytes, 1 = memory speed),\n"
+    "timing_spread (worst / best of the three timings), table_kib; and PLOT.png, worst error\n"
+    "against throughput (log-log) with the baselines and the budget.\n"
+    "  --quick   three configurations and fewer check samples (a smoke run)\n";
 
 double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -97,10 +105,11 @@ Workload make_workload(const bake::Reference& ref, const rt::CorrectionTable& t,
   return w;
 }
 
-// Best-of-3 seconds per pass of `run` (each timing repeats it for at least `min_s`).
+// Seconds per pass of `run`: three timings, each repeating it for at least `min_s`; the best,
+// and the spread (worst / best) in *spread.
 template <class F>
-double time_per_pass(F&& run, double min_s) {
-  double best = 1e300;
+double time_per_pass(F&& run, double min_s, double* spread = nullptr) {
+  double best = 1e300, worst = 0;
   for (int trial = 0; trial < 3; ++trial) {
     long reps = 0;
     const double t0 = now_s();
@@ -110,12 +119,16 @@ double time_per_pass(F&& run, double min_s) {
       ++reps;
       t1 = now_s();
     } while (t1 - t0 < min_s);
-    best = std::min(best, (t1 - t0) / static_cast<double>(reps));
+    const double per = (t1 - t0) / static_cast<double>(reps);
+    best = std::min(best, per);
+    worst = std::max(worst, per);
   }
+  if (spread != nullptr) *spread = worst / best;
   return best;
 }
 
-double kernel_seconds(const rt::CorrectionTable& t, const Workload& w, double min_s, std::vector<float>& sink) {
+double kernel_seconds(const rt::CorrectionTable& t, const Workload& w, double min_s, std::vector<float>& sink,
+                      double* spread) {
   const rt::Corrector k(t);
   const std::size_t nb = w.bands;
   std::vector<float> e(w.pixels * nb), tt(w.pixels * nb), gl(w.pixels * nb), d(w.pixels * nb);
@@ -130,7 +143,7 @@ double kernel_seconds(const rt::CorrectionTable& t, const Workload& w, double mi
                                       std::span<float>(gl.data() + o, nb), std::span<float>(d.data() + o, nb)});
         }
       },
-      min_s);
+      min_s, spread);
   sink.assign(tt.begin(), tt.begin() + static_cast<std::ptrdiff_t>(nb));
   return s;
 }
@@ -180,6 +193,8 @@ struct Row {
   std::string name;
   bool is_default = false;
   double samples_per_s = 0, worst = 0, rms = 0, rel = 0, vs_ct = 0, vs_mbk = 0, memcpy_ratio = 0, kib = 0;
+  double spread = 1;
+  long n_samples = 0;
 };
 
 void plot(const std::vector<Row>& rows, double ct_rate, double mbk_rate, double memcpy_rate, double budget,
@@ -256,8 +271,8 @@ int run_bench(int argc, char** argv) {
     bool is_default = false;
   };
   std::vector<Config> configs;
-  bake::BakeOptions base;
-  base.check = quick ? bake::CheckOptions{4, 10, 2, 5} : bake::CheckOptions{8, 20, 2, 5};
+  bake::BakeOptions base;  // the defaults of `brdf bake`
+  if (quick) base.check = bake::CheckOptions{4, 10, 2, 1};
   base.log = &std::cerr;
   configs.push_back({"default", base, true});
   {
@@ -318,12 +333,19 @@ int run_bench(int argc, char** argv) {
   std::vector<float> sink;
   for (std::size_t i = 0; i < configs.size(); ++i) {
     const rt::CorrectionTable& t = results[i].table;
-    const double s = kernel_seconds(t, w, min_s, sink);
+    double spread = 1;
+    const double s = kernel_seconds(t, w, min_s, sink, &spread);
     Row r;
     r.name = configs[i].name;
     r.is_default = configs[i].is_default;
     r.samples_per_s = samples / s;
-    const bake::ErrorStats& e = results[i].error;
+    // Fresh samples (seed 2, as `brdf lut-check`), not the bake's own acceptance check.
+    bake::CheckOptions co = quick ? bake::CheckOptions{3, 8, 1, 2} : bake::CheckOptions{};
+    co.seed = 2;
+    std::fprintf(stderr, "bench: re-measuring configuration '%s'\n", configs[i].name.c_str());
+    const bake::ErrorStats e = bake::measure_table(ref, t, co);
+    r.spread = spread;
+    r.n_samples = e.n_samples;
     r.worst = e.worst_bt_K;
     r.rms = e.rms_bt_K();
     r.rel = e.worst_rel_radiance;
@@ -338,12 +360,12 @@ int run_bench(int argc, char** argv) {
               static_cast<double>(bytes) / memcpy_s / 1e9, samples / memcpy_s);
   std::printf("direct double evaluation: %s %.4g samples/s, %s %.4g samples/s\n",
               scene.materials[ct_m].model->info().name.c_str(), ct_sps, mbk->info().name.c_str(), mbk_sps);
-  std::printf("%-18s %7s %12s %11s %11s %11s %9s %10s %8s %9s\n", "configuration", "default", "samples/s",
-              "worst K", "rms K", "rel rad", "vs CT", "vs MBK", "memcpy x", "KiB");
+  std::printf("%-18s %7s %12s %7s %11s %11s %11s %9s %10s %8s %9s\n", "configuration", "default", "samples/s",
+              "spread", "worst K", "rms K", "rel rad", "vs CT", "vs MBK", "memcpy x", "KiB");
   for (const auto& r : rows)
-    std::printf("%-18s %7s %12.4g %11.3g %11.3g %11.3g %9.3g %10.3g %8.3g %9.1f\n", r.name.c_str(),
-                r.is_default ? "yes" : "", r.samples_per_s, r.worst, r.rms, r.rel, r.vs_ct, r.vs_mbk, r.memcpy_ratio,
-                r.kib);
+    std::printf("%-18s %7s %12.4g %7.3f %11.3g %11.3g %11.3g %9.3g %10.3g %8.3g %9.1f\n", r.name.c_str(),
+                r.is_default ? "yes" : "", r.samples_per_s, r.spread, r.worst, r.rms, r.rel, r.vs_ct, r.vs_mbk,
+                r.memcpy_ratio, r.kib);
 
   std::ofstream js(json_path);
   if (!js) throw UsageError("cannot write " + json_path);
@@ -354,9 +376,10 @@ int run_bench(int argc, char** argv) {
     std::snprintf(buf, sizeof buf,
                   "  {\"name\": \"%s\", \"default\": %s, \"samples_per_s\": %.6g, \"worst_bt_error_K\": %.6g, "
                   "\"rms_bt_error_K\": %.6g, \"worst_rel_radiance_error\": %.6g, \"speedup_vs_direct_ct\": %.6g, "
-                  "\"speedup_vs_direct_mbk\": %.6g, \"memcpy_time_ratio\": %.6g, \"table_kib\": %.6g}%s\n",
+                  "\"speedup_vs_direct_mbk\": %.6g, \"memcpy_time_ratio\": %.6g, \"timing_spread\": %.4g, "
+                  "\"n_check_samples\": %ld, \"table_kib\": %.6g}%s\n",
                   r.name.c_str(), r.is_default ? "true" : "false", r.samples_per_s, r.worst, r.rms, r.rel, r.vs_ct,
-                  r.vs_mbk, r.memcpy_ratio, r.kib, i + 1 < rows.size() ? "," : "");
+                  r.vs_mbk, r.memcpy_ratio, r.spread, r.n_samples, r.kib, i + 1 < rows.size() ? "," : "");
     js << buf;
   }
   js << "]\n";

@@ -36,7 +36,16 @@ const char* kHelp =
     "at bake time is reported on stderr. Bands and material names must match the file.\n"
     "Prints per-material and total worst/RMS errors; exit status 0 within the file's budget,\n"
     "3 outside it, 2 for a refused file.\n"
-    "  --json OUT.json  write {worst_bt_K, rms_bt_K, worst_rel_radiance_error, n_samples}\n"
+    "\n"
+    "Error means: runtime output minus reference output from the same inputs. Temperatures in\n"
+    "kelvin (the absolute recovered-temperature difference per band sample); radiance errors are\n"
+    "relative (|L_e,runtime - L_e,reference| / L_e,reference of the surface emission); angles in\n"
+    "the report in degrees (theta_i, theta_s local zeniths, dphi = phi_s - phi_i, 180 = forward).\n"
+    "  --json OUT.json  write one object with worst_bt_error_K, rms_bt_error_K,\n"
+    "                   worst_rel_radiance_error, n_samples (band samples compared), and\n"
+    "                   n_saturated, budget_bt_K, budget_relative_radiance, within_budget\n"
+    "  --scene S.toml   the scene to measure against (default: the file's provenance)\n"
+    "  --seed N         seed of the fresh samples (default 2)\n"
     "  --theta-s N      fresh view zeniths per material (default 10)\n"
     "  --geometries N   geometries per view zenith (default 24)\n"
     "  --temperatures N object temperatures per geometry (default 3)\n";
@@ -126,11 +135,13 @@ int run_lut_check(int argc, char** argv) {
   if (auto j = args.get("json")) {
     std::ofstream out(*j);
     if (!out) throw UsageError("cannot write " + *j);
-    char buf[512];
+    char buf[768];
     std::snprintf(buf, sizeof buf,
-                  "{\n  \"worst_bt_K\": %.9g,\n  \"rms_bt_K\": %.9g,\n  \"worst_rel_radiance_error\": %.9g,\n"
-                  "  \"n_samples\": %ld\n}\n",
-                  all.worst_bt_K, all.rms_bt_K(), all.worst_rel_radiance, all.n_samples);
+                  "{\n  \"worst_bt_error_K\": %.9g,\n  \"rms_bt_error_K\": %.9g,\n"
+                  "  \"worst_rel_radiance_error\": %.9g,\n  \"n_samples\": %ld,\n  \"n_saturated\": %ld,\n"
+                  "  \"budget_bt_K\": %.9g,\n  \"budget_relative_radiance\": %.9g,\n  \"within_budget\": %s\n}\n",
+                  all.worst_bt_K, all.rms_bt_K(), all.worst_rel_radiance, all.n_samples, all.n_saturated,
+                  scene.budget_bt_K, scene.budget_relative_radiance, ok ? "true" : "false");
     out << buf;
   }
   return ok ? 0 : 3;
