@@ -3,6 +3,7 @@ campaign still completes, every line exactly once and bit-identical to a direct 
 input fails its line only; a re-run finds everything complete; manifests are checked."""
 import json
 import os
+import re
 import signal
 import threading
 import time
@@ -138,11 +139,18 @@ def test_command_line_with_a_scheduler_address_and_a_csv_manifest(cluster, fligh
                             "--out", str(d / "csv_out"), "--no-validate", "--quiet"])
     text = capsys.readouterr().out
     assert status == 0, text
-    assert "2 processed" in text and "M samples/s" in text
+    assert "2 processed" in text and re.search(r"pixel-band samples, [0-9.]+ [Mk] samples/s", text)
     s = json.load(open(d / "csv_out" / "campaign.json"))
     assert s["workers"] >= 1 and s["done"] == 2 and not s["validate"]
     assert all(r["validation"] is None for r in s["line_results"])
+    # Each line's products are those of a direct replay of it (host::replay in this process),
+    # byte for byte: the remote workers ran the same code on the same inputs.
     for n in GOOD[:2]:
+        brdf.replay(str(d / f"{n}.hdr"), lut_path, nav=str(d / f"{n}_nav.txt"), fov_deg=FOV_DEG,
+                    material="matte-paint", out_dir=str(d / "csv_ref"), prefix=n, pictures=False)
+        for product in PRODUCTS:
+            a = (d / "csv_out" / n / f"{n}_{product}.bil").read_bytes()
+            assert a == (d / "csv_ref" / f"{n}_{product}.bil").read_bytes(), (n, product)
         a = (d / "csv_out" / n / f"{n}_temperature.bil").read_bytes()
         assert np.frombuffer(a, "<f4").size == LINE_SHAPE[0] * LINE_SHAPE[1] * 3
 
@@ -157,12 +165,16 @@ def test_command_line_with_a_scheduler_address_and_a_csv_manifest(cluster, fligh
      '[[line]]\nname = "a"\ncube = "d"\n', "line name 'a' is given twice"),
     ('[campaign]\nretries = "two"\n[[line]]\nname = "a"\ncube = "c"\nlut = "t"\nnav = "n"\n',
      "key 'retries' = 'two' must be an integer"),
+    ('[[line]]\nname = "a"\ncube = "c"\nlut = "t"\nnav = "n"\nfov_deg = "wide"\n',
+     "[[line]] 1: key 'fov_deg' = 'wide' must be a number"),
+    ('[[line]]\nname = "a"\ncube = "c"\nlut = "t"\nnav = "n"\nfov_deg = nan\n',
+     "key 'fov_deg' = nan must be a finite number"),
     ('[campaign]\nname = "x"\n', "no flight lines"),
 ])
 def test_manifest_errors(tmp_path, text, message):
     path = tmp_path / "m.toml"
     path.write_text(text)
-    with pytest.raises(campaign.ManifestError, match=message.replace("(", r"\(")):
+    with pytest.raises(campaign.ManifestError, match=re.escape(message)):
         campaign.read_manifest(str(path))
 
 
@@ -174,6 +186,12 @@ def test_csv_manifest_paths_are_relative_to_it(tmp_path):
     assert lines == [{"name": "x1", "cube": str(tmp_path / "c" / "x1.hdr"),
                       "nav": str(tmp_path / "x1.nav"), "lut": str(tmp_path / "t.lut"),
                       "flip_across_track": True}]
+    path.write_text("name,cube,nav,lut,max_lines\nx1,c,n,t,12\n")
+    assert campaign.read_manifest(str(path))[1][0]["max_lines"] == 12
+    path.write_text("name,cube,nav,lut,max_lines\nx1,c,n,t,1.5\n")
+    with pytest.raises(campaign.ManifestError,
+                       match=r"m.csv:2: key 'max_lines' = '1.5' must be an integer"):
+        campaign.read_manifest(str(path))
     path.write_text("name,cube,nav,lut\nx1,c,n\n")
     with pytest.raises(campaign.ManifestError, match=r"m.csv:2: 3 fields, the header has 4"):
         campaign.read_manifest(str(path))

@@ -469,6 +469,13 @@ def _write_csv(f, summary):
         w.writerow(_csv_row(r))
 
 
+def _rate_text(samples_per_s):
+    """A throughput with a unit that keeps three significant digits (M or k samples/s)."""
+    if samples_per_s >= 1e5:
+        return f"{samples_per_s / 1e6:.3f} M samples/s"
+    return f"{samples_per_s / 1e3:.3g} k samples/s"
+
+
 def format_summary(s):
     """The campaign summary as text (what the command prints)."""
     out = [f"campaign {s['name']}: {s['lines']} lines on {s['workers']} workers, "
@@ -479,9 +486,9 @@ def format_summary(s):
     rate = s["samples_per_s"]
     out.append(f"  wall {s['wall_seconds']:.2f} s (cluster start-up {s['startup_seconds']:.2f} s "
                f"not included), {s['samples_processed']} pixel-band samples"
-               + (f", {rate / 1e6:.3f} M samples/s" if rate else ""))
+               + (f", {_rate_text(rate)}" if rate else ""))
     out.append(f"  {'line':<16} {'status':<9} {'tries':>5} {'lines':>6} {'s':>7} "
-               f"{'M samp/s':>9} {'worst K':>9} {'rms K':>9}  note")
+               f"{'k samp/s':>9} {'worst K':>9} {'rms K':>9}  note")
     for r in s["line_results"]:
         rep, val = r.get("replay") or {}, r.get("validation") or {}
         rate = r.get("samples_per_s")
@@ -489,7 +496,7 @@ def format_summary(s):
         out.append(f"  {r['name']:<16} {r['status']:<9} {r['attempts_started']:>5} "
                    f"{rep.get('lines', ''):>6} "
                    + (f"{r['seconds']:>7.2f} " if r.get("seconds") is not None else f"{'':>7} ")
-                   + (f"{rate / 1e6:>9.3f} " if rate else f"{'':>9} ")
+                   + (f"{rate / 1e3:>9.1f} " if rate else f"{'':>9} ")
                    + (f"{val['worst_bt_K']:>9.5f} {val['rms_bt_K']:>9.5f}" if val else f"{'':>19}")
                    + f"  {note}")
     return "\n".join(out)
