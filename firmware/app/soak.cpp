@@ -3,6 +3,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -19,10 +20,12 @@ std::uint64_t rss_kb() {
   return resident * static_cast<std::uint64_t>(::sysconf(_SC_PAGESIZE)) / 1024;
 }
 
-std::uint64_t peak_rss_kb() {
+// The high-water mark of the resident set: getrusage's (kilobytes on Linux), or a larger
+// sample of /proc/self/statm (which counts shared file pages too).
+std::uint64_t peak_rss_kb(std::uint64_t sampled_kb) {
   rusage u{};
   ::getrusage(RUSAGE_SELF, &u);
-  return static_cast<std::uint64_t>(u.ru_maxrss);  // kilobytes on Linux
+  return std::max(static_cast<std::uint64_t>(u.ru_maxrss), sampled_kb);
 }
 
 std::string escaped(const std::string& s) {
@@ -63,7 +66,7 @@ std::string run_soak(const SoakConfig& cfg, std::FILE* progress, bool& ok) {
 
   Totals t;
   LatencyHistogram::Snapshot latency{};
-  std::uint64_t rss_first = 0, rss_last = 0;
+  std::uint64_t rss_first = 0, rss_last = 0, rss_max = 0;
   std::string first_broken;
   std::uint64_t broken_segments = 0, segments = 0;
   const auto wall0 = std::chrono::steady_clock::now();
@@ -129,6 +132,7 @@ std::string run_soak(const SoakConfig& cfg, std::FILE* progress, bool& ok) {
     std::filesystem::remove_all(dir, ec);
     done += c.lines;
     rss_last = rss_kb();
+    rss_max = std::max(rss_max, rss_last);
     if (segments == 0) rss_first = rss_last;
     if (!broken.empty()) {
       if (broken_segments++ == 0) first_broken = "segment " + std::to_string(segments) + " (seed " +
@@ -145,7 +149,7 @@ std::string run_soak(const SoakConfig& cfg, std::FILE* progress, bool& ok) {
                    wall, static_cast<unsigned long long>(t.captured), static_cast<unsigned long long>(t.gaps),
                    static_cast<unsigned long long>(t.gap_lines), latency.percentile_ms(0.5),
                    latency.percentile_ms(0.99), latency.percentile_ms(0.999), latency.percentile_ms(1.0),
-                   static_cast<unsigned long long>(rss_last), static_cast<unsigned long long>(peak_rss_kb()),
+                   static_cast<unsigned long long>(rss_last), static_cast<unsigned long long>(peak_rss_kb(rss_max)),
                    broken.empty() ? "invariants hold" : broken.front().c_str());
       std::fflush(progress);
     }
@@ -173,7 +177,7 @@ std::string run_soak(const SoakConfig& cfg, std::FILE* progress, bool& ok) {
       u(t.unwritten), u(t.gaps), u(t.gap_lines), u(t.write_gaps), u(t.disk_full_spells), u(t.timeouts),
       u(t.corrupt), u(t.dqbuf), u(t.restarts), u(t.pps_lost), u(t.pps_missed), u(t.nav_corrupt),
       u(t.nav_degraded), u(t.saturated), u(t.masked), u(t.lut_swaps), u(t.lut_rejected), u(t.markers),
-      u(broken_segments), escaped(first_broken).c_str(), u(peak_rss_kb()), u(rss_first), u(rss_last),
+      u(broken_segments), escaped(first_broken).c_str(), u(peak_rss_kb(rss_max)), u(rss_first), u(rss_last),
       latency.percentile_ms(0.5), latency.percentile_ms(0.99), latency.percentile_ms(0.999),
       latency.percentile_ms(1.0), wall_s, wall_s > 0 ? static_cast<double>(t.captured) / wall_s : 0.0,
       wall_s > 0 ? simulated_s / wall_s : 0.0);
