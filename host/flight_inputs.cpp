@@ -41,6 +41,15 @@ std::vector<LineNav> from_lines_csv(const std::string& path) {
     n.roll_deg = t.number(r, roll);
     n.pitch_deg = t.number(r, pitch);
     n.yaw_deg = t.number(r, yaw);
+    // The ranges of the navigation record format (firmware/drivers/nav_source.h), checked by the
+    // firmware's own record parser: a row the board cannot have written is refused, not used.
+    char record[256];
+    std::snprintf(record, sizeof record, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", n.t_utc_s,
+                  n.lat_deg, n.lon_deg, n.height_m, n.roll_deg, n.pitch_deg, n.yaw_deg);
+    fw::NavRecord checked;
+    fw::ErrorText why;
+    if (fw::parse_nav_record(record, checked, why) != fw::Status::kOk)
+      throw InputError(t.where(r) + ": " + why.c_str());
     if (tq) n.time_locked = t.rows[r][*tq] == "pps_locked";
     if (nq) n.nav_stale = t.rows[r][*nq] == "stale" || t.rows[r][*nq] == "none";
     out.push_back(n);
@@ -98,6 +107,64 @@ LineNav blend(const fw::NavRecord& a, const fw::NavRecord& b, double t) {
 }
 
 }  // namespace
+
+namespace {
+
+std::string where_in(const EnviHeader& h, const char* key) {
+  return h.path + ":" + std::to_string(h.line_of(key));
+}
+
+std::vector<double> header_numbers(const EnviHeader& h, const char* key, std::size_t n) {
+  const auto v = h.field(key);
+  if (!v) throw InputError(h.path + ": '" + key + "' is missing (the header has other sensor model keys)");
+  const std::vector<double> x = parse_number_list(*v, where_in(h, key));
+  if (x.size() != n)
+    throw InputError(where_in(h, key) + ": '" + key + "' has " + std::to_string(x.size()) +
+                     " values, " + std::to_string(n) + " expected");
+  for (double d : x)
+    if (!std::isfinite(d)) throw InputError(where_in(h, key) + ": '" + key + "' is not finite");
+  return x;
+}
+
+}  // namespace
+
+std::optional<HeaderSensorModel> sensor_model_from_header(const EnviHeader& h) {
+  const char* keys[] = {"sensor fov deg", "sensor boresight roll pitch yaw deg",
+                        "sensor flip across track", "terrain slope aspect deg",
+                        "ephemeris delta t s"};
+  bool any = false;
+  for (const char* k : keys) any = any || h.field(k).has_value();
+  if (!any) return std::nullopt;
+  HeaderSensorModel m;
+  m.sensor.pixels = static_cast<std::uint32_t>(h.samples);
+  m.sensor.fov_deg = header_numbers(h, keys[0], 1)[0];
+  const std::vector<double> b = header_numbers(h, keys[1], 3);
+  m.sensor.boresight_roll_deg = b[0];
+  m.sensor.boresight_pitch_deg = b[1];
+  m.sensor.boresight_yaw_deg = b[2];
+  const double flip = header_numbers(h, keys[2], 1)[0];
+  if (flip != 0 && flip != 1)
+    throw InputError(where_in(h, keys[2]) + ": 'sensor flip across track' is 0 or 1, not " +
+                     std::to_string(flip));
+  m.sensor.flip_across_track = flip == 1;
+  const std::vector<double> t = header_numbers(h, keys[3], 2);
+  m.sensor.slope_deg = t[0];
+  m.sensor.aspect_deg = t[1];
+  m.delta_t_s = header_numbers(h, keys[4], 1)[0];
+  return m;
+}
+
+std::string calibration_from_header(const EnviHeader& h) {
+  const auto v = h.field("calibration file");
+  if (!v) return "";
+  std::string name = *v;
+  while (!name.empty() && (name.front() == '{' || name.front() == ' ')) name.erase(0, 1);
+  while (!name.empty() && (name.back() == '}' || name.back() == ' ')) name.pop_back();
+  if (name.empty()) throw InputError(where_in(h, "calibration file") + ": 'calibration file' is empty");
+  const std::filesystem::path p(name);
+  if (p.is_absolute()) return name;
+  return (std::filesystem::path(h.path).parent_path() / p).string();
+}
 
 std::vector<LineNav> read_line_nav(const std::string& path, std::size_t cube_lines,
                                    const EnviHeader& cube_header, const std::string& cube_path) {

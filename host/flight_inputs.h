@@ -25,9 +25,21 @@
 // facet frame of a pixel follows the sensor model: x = east projected on the facet.
 // Materials raster (optional): 1 integer band, the material index of each pixel in the table;
 // an index outside the table gives the kernel's "unknown material" (a masked pixel).
+//
+// The firmware writes the settings its geometry depends on into every product header
+// (firmware/pipeline/pipeline.cpp, round-trip exact numbers), so that a replay from the
+// products alone rebuilds the board's w_i and w_s bit for bit:
+//   sensor fov deg = F                                full across-track FOV
+//   sensor boresight roll pitch yaw deg = {r, p, y}   sensor -> body misalignment
+//   sensor flip across track = 0 | 1
+//   terrain slope aspect deg = {s, a}                 the facet (0, 0: flat)
+//   ephemeris delta t s = D                           TT - UT1 (< 0: the built-in value)
+//   calibration file = {NAME}                         the calibration, beside the header
+// (the pixel count is the header's samples; the attitude convention is the nav record's).
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,6 +55,17 @@ struct LineNav {
   bool time_locked = true;     // firmware CSV: time_quality == pps_locked
   bool nav_stale = false;      // firmware CSV: nav_quality stale or none
 };
+
+// The sensor model a firmware product header declares (see above), or nullopt when the header
+// has none of its keys. Throws phys::InputError "HEADER:LINE: ..." for a malformed or partial
+// set of keys.
+struct HeaderSensorModel {
+  fw::SensorModelConfig sensor;  // pixels = the header's samples
+  double delta_t_s = -1.0;
+};
+std::optional<HeaderSensorModel> sensor_model_from_header(const EnviHeader& header);
+// The calibration file a product header names (its path resolved beside the header), or "".
+std::string calibration_from_header(const EnviHeader& header);
 
 // One LineNav per cube line (see above). Throws phys::InputError.
 std::vector<LineNav> read_line_nav(const std::string& path, std::size_t cube_lines,

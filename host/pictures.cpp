@@ -100,57 +100,127 @@ std::pair<double, double> write_map_png(const std::string& path, const std::vect
   if (style.hi) hi = *style.hi;
   if (!(hi > lo)) hi = lo + (lo != 0 ? std::abs(lo) * 1e-3 : 1.0);
 
-  // Rows shown (every k-th line of a long flight) and the enlargement factor.
+  // Rows shown (every k-th row of a long flight) and the enlargement factor.
   const std::size_t step = std::max<std::size_t>(1, (lines + style.max_rows - 1) / style.max_rows);
   const std::size_t rows = (lines + step - 1) / step;
+  const std::size_t line_step = std::max<std::size_t>(1, style.line_step) * step;  // cube lines per row
+  const std::size_t cube_lines = lines * std::max<std::size_t>(1, style.line_step);
   const int zoom = static_cast<int>(std::clamp<std::size_t>(
-      std::min(600 / std::max<std::size_t>(samples, 1), 600 / std::max<std::size_t>(rows, 1)), 1, 8));
+      std::min(640 / std::max<std::size_t>(samples, 1), 640 / std::max<std::size_t>(rows, 1)), 1, 8));
+  // Display position of a sample and a row (view from above, flight up, left wing left).
+  auto col_of = [&](std::size_t x) {
+    return static_cast<int>(style.sample0_right_wing ? samples - 1 - x : x);
+  };
+  auto row_of = [&](std::size_t r) { return static_cast<int>(style.flight_up ? rows - 1 - r : r); };
 
   cv::Mat u8(static_cast<int>(rows), static_cast<int>(samples), CV_8UC1);
   cv::Mat grey(static_cast<int>(rows), static_cast<int>(samples), CV_8UC1, cv::Scalar(0));
   for (std::size_t r = 0; r < rows; ++r)
     for (std::size_t x = 0; x < samples; ++x) {
       const std::size_t i = r * step * samples + x;
+      const int dr = row_of(r), dc = col_of(x);
       if (masked(i)) {
-        grey.at<unsigned char>(static_cast<int>(r), static_cast<int>(x)) = 1;
-        u8.at<unsigned char>(static_cast<int>(r), static_cast<int>(x)) = 0;
+        grey.at<unsigned char>(dr, dc) = 1;
+        u8.at<unsigned char>(dr, dc) = 0;
         continue;
       }
       const double t = std::clamp((static_cast<double>(values[i]) - lo) / (hi - lo), 0.0, 1.0);
-      u8.at<unsigned char>(static_cast<int>(r), static_cast<int>(x)) =
-          static_cast<unsigned char>(std::lround(t * 255));
+      u8.at<unsigned char>(dr, dc) = static_cast<unsigned char>(std::lround(t * 255));
     }
   cv::Mat colour = colourize(u8, style.scale);
   colour.setTo(kGrey, grey);
   cv::Mat big;
   cv::resize(colour, big, cv::Size(), zoom, zoom, cv::INTER_NEAREST);
 
-  const int top = 46, left = 12, bar_gap = 14, bar_w = 18, label_w = 86, bottom = 44;
+  // Layout: title and caption on top; line axis on the left; sample axis below; colour bar
+  // with its units on the right; the note at the bottom. Everything is measured, never clipped.
+  const double f_title = 0.55, f_text = 0.42, f_tick = 0.4;
   int baseline = 0;
-  const int title_w = cv::getTextSize(style.title, kFont, 0.55, 1, &baseline).width;
-  const int note_w = cv::getTextSize(style.note, kFont, 0.4, 1, &baseline).width;
-  // Wide enough for the title and the caption however narrow the flight line is.
-  const int W = std::max({left + big.cols + bar_gap + bar_w + label_w, 2 * left + title_w,
-                          2 * left + note_w, 2 * left + 330});
-  const int H = top + std::max(big.rows, 160) + bottom;
+  auto width_of = [&](const std::string& t, double f) {
+    return cv::getTextSize(t, kFont, f, 1, &baseline).width;
+  };
+  char sub[200];
+  std::snprintf(sub, sizeof sub, "%zu samples x %zu lines%s; grey = masked / no value", samples,
+                cube_lines, line_step > 1 ? (", every " + std::to_string(line_step) + "th line shown").c_str() : "");
+  std::vector<std::string> ticks_text;
+  for (int k = 0; k <= 4; ++k) ticks_text.push_back(tick_text(lo + (hi - lo) * k / 4.0, hi - lo));
+  int tick_w = width_of(style.units, f_text);
+  for (const auto& t : ticks_text) tick_w = std::max(tick_w, width_of(t, f_tick) + 8);
+  std::string along = style.flight_up ? "line (along track), flight up" : "line (along track), flight down";
+  if (style.heading_deg) {
+    char h[64];
+    std::snprintf(h, sizeof h, ", heading %.0f deg", *style.heading_deg);
+    along += h;
+  }
+  const std::string across = "sample (across track): left wing to right wing";
+  const int margin = 12, line_label_w = std::max(width_of(std::to_string(cube_lines - 1), f_tick), 8) + 8;
+  const int left = margin + 18 + line_label_w + 6;  // rotated axis name, tick labels, ticks
+  const int top = 64, bar_gap = 16, bar_w = 18;
+  const int map_h = big.rows, bar_h = std::max(big.rows, 160);
+  const int bottom = 52 + (style.note.empty() ? 0 : 20);
+  const int W = std::max({left + big.cols + bar_gap + bar_w + 6 + tick_w + margin,
+                          2 * margin + width_of(style.title, f_title), 2 * margin + width_of(sub, f_text),
+                          2 * margin + width_of(style.note, f_text), left + width_of(across, f_text) + margin});
+  const int H = top + std::max(bar_h, map_h) + bottom;
   cv::Mat canvas(H, W, CV_8UC3, kWhite);
   big.copyTo(canvas(cv::Rect(left, top, big.cols, big.rows)));
+  cv::rectangle(canvas, cv::Rect(left - 1, top - 1, big.cols + 2, big.rows + 2), kAxis, 1);
   for (const auto& [x, l] : style.marks) {
-    if (x >= samples || l >= lines) continue;
-    const cv::Point c(left + static_cast<int>(x) * zoom + zoom / 2,
-                      top + static_cast<int>(l / step) * zoom + zoom / 2);
-    cv::circle(canvas, c, std::max(6, 3 * zoom), cv::Scalar(0, 200, 0), 2, cv::LINE_AA);
+    const std::size_t r = l / line_step;
+    if (x >= samples || r >= rows) continue;
+    const cv::Point c(left + col_of(x) * zoom + zoom / 2, top + row_of(r) * zoom + zoom / 2);
+    cv::circle(canvas, c, std::max(5, 2 * zoom), cv::Scalar(0, 200, 0), 2, cv::LINE_AA);
   }
-  cv::putText(canvas, style.title, cv::Point(left, 20), kFont, 0.55, kBlack, 1, cv::LINE_AA);
-  char sub[160];
-  std::snprintf(sub, sizeof sub, "%zu samples x %zu lines%s; grey = masked/no value", samples,
-                lines, step > 1 ? (", every " + std::to_string(step) + "th line").c_str() : "");
-  cv::putText(canvas, sub, cv::Point(left, 38), kFont, 0.4, kAxis, 1, cv::LINE_AA);
-  if (!style.note.empty())
-    cv::putText(canvas, style.note, cv::Point(left, H - 14), kFont, 0.4, kAxis, 1, cv::LINE_AA);
+  cv::putText(canvas, style.title, cv::Point(margin, 22), kFont, f_title, kBlack, 1, cv::LINE_AA);
+  cv::putText(canvas, sub, cv::Point(margin, 42), kFont, f_text, kAxis, 1, cv::LINE_AA);
 
-  // Colour bar.
-  const int bar_h = std::max(big.rows, 160), bx = left + big.cols + bar_gap;
+  // Sample axis (below the map).
+  const int ay = top + map_h + 1;
+  for (int k = 0; k <= 4; ++k) {
+    const std::size_t x = std::min(samples - 1, static_cast<std::size_t>(std::lround((samples - 1) * k / 4.0)));
+    if (k > 0 && samples < 5 && x == std::min(samples - 1, static_cast<std::size_t>(std::lround((samples - 1) * (k - 1) / 4.0)))) continue;
+    const int cx = left + col_of(x) * zoom + zoom / 2;
+    cv::line(canvas, cv::Point(cx, ay), cv::Point(cx, ay + 4), kAxis, 1);
+    const std::string t = std::to_string(x);
+    const int tw = width_of(t, f_tick);
+    const int tx = std::clamp(cx - tw / 2, 2, W - tw - 2);
+    cv::putText(canvas, t, cv::Point(tx, ay + 18), kFont, f_tick, kBlack, 1, cv::LINE_AA);
+  }
+  cv::putText(canvas, across, cv::Point(left, ay + 38), kFont, f_text, kBlack, 1, cv::LINE_AA);
+
+  // Line axis (left of the map): ticks at cube line numbers.
+  for (int k = 0; k <= 4; ++k) {
+    const std::size_t r = std::min(rows - 1, static_cast<std::size_t>(std::lround((rows - 1) * k / 4.0)));
+    if (k > 0 && rows < 5 && r == std::min(rows - 1, static_cast<std::size_t>(std::lround((rows - 1) * (k - 1) / 4.0)))) continue;
+    const int cy = top + row_of(r) * zoom + zoom / 2;
+    cv::line(canvas, cv::Point(left - 5, cy), cv::Point(left - 1, cy), kAxis, 1);
+    const std::string t = std::to_string(r * line_step);
+    cv::putText(canvas, t, cv::Point(left - 7 - width_of(t, f_tick), cy + 5), kFont, f_tick, kBlack,
+                1, cv::LINE_AA);
+  }
+  {
+    // The axis name, rotated, with the flight direction arrow beside it.
+    cv::Mat label(18, width_of(along, f_text) + 4, CV_8UC3, kWhite);
+    cv::putText(label, along, cv::Point(2, 13), kFont, f_text, kBlack, 1, cv::LINE_AA);
+    cv::Mat rotated;
+    cv::rotate(label, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
+    // A long name on a short map is scaled down rather than clipped.
+    if (rotated.rows > map_h - 22 && map_h > 40) {
+      const double f = static_cast<double>(map_h - 22) / rotated.rows;
+      cv::resize(rotated, rotated, cv::Size(), f, f, cv::INTER_AREA);
+    }
+    const int ry = top + 22 + std::max(0, (map_h - 22 - rotated.rows) / 2);
+    const int rw = std::min(rotated.cols, 18), rh = std::min(rotated.rows, H - ry);
+    rotated(cv::Rect(0, 0, rw, rh)).copyTo(canvas(cv::Rect(margin, ry, rw, rh)));
+    const int ax = margin + 8, a0 = top + 18, a1 = top + 2;
+    cv::arrowedLine(canvas, style.flight_up ? cv::Point(ax, a0) : cv::Point(ax, a1),
+                    style.flight_up ? cv::Point(ax, a1) : cv::Point(ax, a0), kBlack, 1, cv::LINE_AA, 0, 0.4);
+  }
+  if (!style.note.empty())
+    cv::putText(canvas, style.note, cv::Point(margin, H - 12), kFont, f_text, kAxis, 1, cv::LINE_AA);
+
+  // Colour bar, its units above it.
+  const int bx = left + big.cols + bar_gap;
   cv::Mat ramp(bar_h, 1, CV_8UC1);
   for (int y = 0; y < bar_h; ++y)
     ramp.at<unsigned char>(y) = static_cast<unsigned char>(std::lround(255.0 * (bar_h - 1 - y) / (bar_h - 1)));
@@ -159,23 +229,46 @@ std::pair<double, double> write_map_png(const std::string& path, const std::vect
   ramp_big.copyTo(canvas(cv::Rect(bx, top, bar_w, bar_h)));
   cv::rectangle(canvas, cv::Rect(bx, top, bar_w, bar_h), kAxis, 1);
   for (int k = 0; k <= 4; ++k) {
-    const double v = lo + (hi - lo) * k / 4.0;
     const int y = top + bar_h - 1 - static_cast<int>(std::lround((bar_h - 1) * k / 4.0));
     cv::line(canvas, cv::Point(bx + bar_w, y), cv::Point(bx + bar_w + 4, y), kAxis, 1);
-    cv::putText(canvas, tick_text(v, hi - lo), cv::Point(bx + bar_w + 7, y + 4), kFont, 0.38,
-                kBlack, 1, cv::LINE_AA);
+    cv::putText(canvas, ticks_text[static_cast<std::size_t>(k)], cv::Point(bx + bar_w + 7, y + 5),
+                kFont, f_tick, kBlack, 1, cv::LINE_AA);
   }
-  cv::putText(canvas, style.units, cv::Point(bx, top + bar_h + 16), kFont, 0.4, kBlack, 1,
-              cv::LINE_AA);
+  cv::putText(canvas, style.units, cv::Point(bx, top - 6), kFont, f_text, kBlack, 1, cv::LINE_AA);
   save(path, canvas);
   return {lo, hi};
 }
 
+// "Nice" tick values (1, 2, 2.5 or 5 times a power of ten) covering [lo, hi], about n of them.
+static std::vector<double> nice_ticks(double lo, double hi, int n) {
+  const double raw = (hi - lo) / std::max(1, n);
+  if (!(raw > 0) || !std::isfinite(raw)) return {lo};
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = mag;
+  for (double m : {1.0, 2.0, 2.5, 5.0, 10.0})
+    if (m * mag >= raw) {
+      step = m * mag;
+      break;
+    }
+  std::vector<double> t;
+  for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * step; v += step)
+    t.push_back(std::abs(v) < 1e-12 * step ? 0.0 : v);
+  return t;
+}
+
 void write_spectrum_png(const std::string& path, const SpectrumPlot& plot) {
-  const int W = 760, H = 440, L = 70, R = 20, T = 40, B = 60;
-  cv::Mat img(H, W, CV_8UC3, kWhite);
   const auto& wl = plot.wavelength_um;
   if (wl.empty()) throw std::invalid_argument("write_spectrum_png: no wavelengths");
+  int baseline = 0;
+  auto width_of = [&](const std::string& t, double f) {
+    return cv::getTextSize(t, kFont, f, 1, &baseline).width;
+  };
+  // The legend sits right of the plot, outside it, so it never hides a curve.
+  int legend_w = 0;
+  for (const auto& ser : plot.series) legend_w = std::max(legend_w, width_of(ser.label, 0.42));
+  const int L = 78, T = 58, B = 62, R = legend_w + 60;
+  const int W = std::max(L + 520 + R, 2 * 12 + width_of(plot.title, 0.55)), H = 460;
+  cv::Mat img(H, W, CV_8UC3, kWhite);
   double ylo = INFINITY, yhi = -INFINITY;
   for (const auto& s : plot.series)
     for (double v : s.values)
@@ -190,42 +283,61 @@ void write_spectrum_png(const std::string& path, const SpectrumPlot& plot) {
   const double pad = std::max((yhi - ylo) * 0.08, 1e-6 + std::abs(yhi) * 1e-6);
   ylo -= pad;
   yhi += pad;
-  const double xlo = wl.front() - 0.05 * (wl.back() - wl.front() + 1e-9);
-  const double xhi = wl.back() + 0.05 * (wl.back() - wl.front() + 1e-9);
-  auto px = [&](double x) { return L + static_cast<int>(std::lround((x - xlo) / (xhi - xlo) * (W - L - R))); };
+  const double xspan = wl.back() - wl.front();
+  const double xpad = xspan > 0 ? 0.05 * xspan : 0.1;
+  const double xlo = wl.front() - xpad, xhi = wl.back() + xpad;
+  const int pw = W - L - R;
+  auto px = [&](double x) { return L + static_cast<int>(std::lround((x - xlo) / (xhi - xlo) * pw)); };
   auto py = [&](double y) { return H - B - static_cast<int>(std::lround((y - ylo) / (yhi - ylo) * (H - T - B))); };
-  cv::rectangle(img, cv::Point(L, T), cv::Point(W - R, H - B), kAxis, 1);
-  for (int k = 0; k <= 5; ++k) {
-    const double y = ylo + (yhi - ylo) * k / 5.0, x = xlo + (xhi - xlo) * k / 5.0;
+  const cv::Scalar grid(225, 225, 225);
+  const std::vector<double> yt = nice_ticks(ylo, yhi, 6), xt = nice_ticks(xlo, xhi, 8);
+  for (double y : yt) {
+    cv::line(img, cv::Point(L, py(y)), cv::Point(L + pw, py(y)), grid, 1);
     cv::line(img, cv::Point(L - 4, py(y)), cv::Point(L, py(y)), kAxis, 1);
-    cv::putText(img, tick_text(y, yhi - ylo), cv::Point(4, py(y) + 4), kFont, 0.4, kBlack, 1, cv::LINE_AA);
+    const std::string t = tick_text(y, yhi - ylo);
+    cv::putText(img, t, cv::Point(L - 8 - width_of(t, 0.4), py(y) + 5), kFont, 0.4, kBlack, 1, cv::LINE_AA);
+  }
+  for (double x : xt) {
+    cv::line(img, cv::Point(px(x), T), cv::Point(px(x), H - B), grid, 1);
     cv::line(img, cv::Point(px(x), H - B), cv::Point(px(x), H - B + 4), kAxis, 1);
     char t[16];
-    std::snprintf(t, sizeof t, "%.2f", x);
-    cv::putText(img, t, cv::Point(px(x) - 14, H - B + 18), kFont, 0.4, kBlack, 1, cv::LINE_AA);
+    std::snprintf(t, sizeof t, "%g", x);
+    cv::putText(img, t, cv::Point(px(x) - width_of(t, 0.4) / 2, H - B + 20), kFont, 0.4, kBlack, 1, cv::LINE_AA);
   }
-  cv::putText(img, plot.title, cv::Point(L, 24), kFont, 0.55, kBlack, 1, cv::LINE_AA);
-  cv::putText(img, "wavelength (um)", cv::Point(W / 2 - 50, H - 22), kFont, 0.45, kBlack, 1, cv::LINE_AA);
-  cv::putText(img, plot.y_label, cv::Point(L + 6, T + 16), kFont, 0.42, kAxis, 1, cv::LINE_AA);
+  cv::rectangle(img, cv::Point(L, T), cv::Point(L + pw, H - B), kAxis, 1);
+  cv::putText(img, plot.title, cv::Point(12, 24), kFont, 0.55, kBlack, 1, cv::LINE_AA);
+  const std::string xl = "wavelength (um)";
+  cv::putText(img, xl, cv::Point(L + pw / 2 - width_of(xl, 0.45) / 2, H - 18), kFont, 0.45, kBlack,
+              1, cv::LINE_AA);
+  cv::putText(img, plot.y_label, cv::Point(12, T - 10), kFont, 0.45, kBlack, 1, cv::LINE_AA);
   static const cv::Scalar palette[] = {{40, 40, 200}, {200, 90, 30}, {40, 150, 40},
                                        {150, 40, 150}, {20, 140, 200}, {90, 90, 90}};
-  int legend_y = T + 34;
+  int legend_y = T + 14;
+  const int lx = L + pw + 14;
   for (std::size_t s = 0; s < plot.series.size(); ++s) {
     const auto& ser = plot.series[s];
     const cv::Scalar c = palette[(ser.colour >= 0 ? static_cast<std::size_t>(ser.colour) : s) % 6];
     for (std::size_t i = 1; i < wl.size() && i < ser.values.size(); ++i) {
       if (!std::isfinite(ser.values[i - 1]) || !std::isfinite(ser.values[i])) continue;
-      if (ser.style == 1 && i % 2 == 0) continue;
-      if (ser.style == 2 && i % 3 != 0) continue;
+      if (ser.style == 1 && i % 2 == 0) continue;  // dashed: every other segment
+      if (ser.style == 2) continue;                 // markers only
       cv::line(img, cv::Point(px(wl[i - 1]), py(ser.values[i - 1])),
                cv::Point(px(wl[i]), py(ser.values[i])), c, 2, cv::LINE_AA);
     }
     if (ser.style == 2 || wl.size() == 1)
       for (std::size_t i = 0; i < wl.size() && i < ser.values.size(); ++i)
-        if (std::isfinite(ser.values[i])) cv::circle(img, cv::Point(px(wl[i]), py(ser.values[i])), 2, c, -1);
-    cv::line(img, cv::Point(W - R - 250, legend_y - 4), cv::Point(W - R - 225, legend_y - 4), c, 2);
-    cv::putText(img, ser.label, cv::Point(W - R - 220, legend_y), kFont, 0.4, kBlack, 1, cv::LINE_AA);
-    legend_y += 16;
+        if (std::isfinite(ser.values[i])) cv::circle(img, cv::Point(px(wl[i]), py(ser.values[i])), 3, c, -1);
+    // Legend sample drawn in the series' own style.
+    if (ser.style == 1) {
+      cv::line(img, cv::Point(lx, legend_y - 4), cv::Point(lx + 10, legend_y - 4), c, 2);
+      cv::line(img, cv::Point(lx + 16, legend_y - 4), cv::Point(lx + 26, legend_y - 4), c, 2);
+    } else if (ser.style == 2) {
+      for (int k = 0; k < 3; ++k) cv::circle(img, cv::Point(lx + 3 + 10 * k, legend_y - 4), 3, c, -1);
+    } else {
+      cv::line(img, cv::Point(lx, legend_y - 4), cv::Point(lx + 26, legend_y - 4), c, 2);
+    }
+    cv::putText(img, ser.label, cv::Point(lx + 34, legend_y), kFont, 0.42, kBlack, 1, cv::LINE_AA);
+    legend_y += 20;
   }
   save(path, img);
 }

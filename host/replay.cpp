@@ -120,6 +120,14 @@ struct Maps {
 
 std::size_t map_step(std::size_t lines) { return std::max<std::size_t>(1, (lines + 1199) / 1200); }
 
+MapStyle map_orientation(const ReplayStats& st, std::size_t line_step) {
+  MapStyle s;
+  s.line_step = line_step;
+  s.sample0_right_wing = st.sample0_right_wing;
+  s.heading_deg = st.heading_deg;
+  return s;
+}
+
 ReplayStats replay(const ReplayInputs& in, const ReplayOptions& opt, LineObserver* observer) {
   const auto t_start = Clock::now();
   ReplayStats st;
@@ -181,28 +189,76 @@ ReplayStats replay(const ReplayInputs& in, const ReplayOptions& opt, LineObserve
   }
   fw::SensorModelConfig sensor = in.sensor;
   sensor.pixels = static_cast<std::uint32_t>(ns);
+  double delta_t_s = in.delta_t_s;
   std::unique_ptr<NavGeometry> nav_geometry;
-  if (!geometry) {
+  const std::optional<HeaderSensorModel> declared = sensor_model_from_header(ch);
+  auto describe = [](const fw::SensorModelConfig& m, double dt) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "FOV %.9g deg, boresight %.9g/%.9g/%.9g deg, %sflipped, slope %.9g aspect %.9g "
+                  "deg, delta T %s",
+                  m.fov_deg, m.boresight_roll_deg, m.boresight_pitch_deg, m.boresight_yaw_deg,
+                  m.flip_across_track ? "" : "not ", m.slope_deg, m.aspect_deg,
+                  dt < 0 ? "built in" : (std::to_string(dt) + " s").c_str());
+    return std::string(buf);
+  };
+  if (geometry) {
+    st.geometry_note = "geometry raster " + geometry->path();
+  } else {
+    if (declared && !in.sensor_explicit) {
+      sensor = declared->sensor;
+      delta_t_s = declared->delta_t_s;
+      st.geometry_note = "sensor model of the cube header (" + describe(sensor, delta_t_s) + ")";
+    } else {
+      st.geometry_note = "sensor model of the options (" + describe(sensor, delta_t_s) + ")";
+      if (declared && describe(declared->sensor, declared->delta_t_s) != describe(sensor, delta_t_s))
+        st.warnings.push_back(ch.path + " declares the sensor model " +
+                              describe(declared->sensor, declared->delta_t_s) +
+                              "; the options' differs and is used");
+    }
     try {
-      nav_geometry = std::make_unique<NavGeometry>(sensor, in.delta_t_s);
+      nav_geometry = std::make_unique<NavGeometry>(sensor, delta_t_s);
     } catch (const std::invalid_argument& e) {
-      throw InputError(e.what());
+      throw InputError(ch.path + ": " + e.what());
     }
   }
 
-  // Calibration of counts.
+  st.sample0_right_wing = nav_geometry ? sensor.flip_across_track
+                                       : (declared && declared->sensor.flip_across_track);
+  if (!nav.empty()) {
+    double e = 0, n = 0;
+    for (std::size_t l = 0; l < nl; ++l) {
+      e += std::sin(nav[l].yaw_deg * M_PI / 180.0);
+      n += std::cos(nav[l].yaw_deg * M_PI / 180.0);
+    }
+    if (std::hypot(e, n) > 1e-9 * static_cast<double>(nl)) {
+      double h = std::atan2(e, n) * 180.0 / M_PI;
+      if (h < 0) h += 360.0;
+      st.heading_deg = h;
+    }
+  }
+
+  // Calibration of counts: the one given, else the one the header names (the firmware copies
+  // its calibration beside the products), else the header's gain/offset.
   std::unique_ptr<fw::Calibration> calibration;
-  if (!in.calibration.empty()) {
+  std::string cal_path = in.calibration;
+  if (cal_path.empty() && cube.is_counts()) {
+    cal_path = calibration_from_header(ch);
+    if (!cal_path.empty()) st.calibration_note = "calibration " + cal_path + " (the cube header's 'calibration file')";
+  } else if (!cal_path.empty()) {
+    st.calibration_note = "calibration " + cal_path + " (--calibration)";
+  }
+  if (!cal_path.empty()) {
     if (!cube.is_counts())
-      throw InputError(in.calibration + ": a calibration applies to counts; " + cube.data_path() +
+      throw InputError(cal_path + ": a calibration applies to counts; " + cube.data_path() +
                        " holds radiance");
     try {
-      calibration = std::make_unique<fw::Calibration>(fw::Calibration::read(in.calibration));
+      calibration = std::make_unique<fw::Calibration>(fw::Calibration::read(cal_path));
     } catch (const std::exception& e) {
       throw InputError(e.what());
     }
     if (calibration->pixels() != ns || calibration->bands() != nb)
-      throw InputError(in.calibration + ": calibration for " +
+      throw InputError(cal_path + ": calibration for " +
                        std::to_string(calibration->pixels()) + " pixels x " +
                        std::to_string(calibration->bands()) + " bands, the cube is " +
                        std::to_string(ns) + " x " + std::to_string(nb));
@@ -216,6 +272,19 @@ ReplayStats replay(const ReplayInputs& in, const ReplayOptions& opt, LineObserve
       {"lut file", "{" + in.lut + "}"},
       {"replay material", "{" + st.material_note + "}"},
   };
+  if (nav_geometry) {
+    char v[160];
+    std::snprintf(v, sizeof v, "%.17g", sensor.fov_deg);
+    extra.emplace_back("sensor fov deg", v);
+    std::snprintf(v, sizeof v, "{%.17g, %.17g, %.17g}", sensor.boresight_roll_deg,
+                  sensor.boresight_pitch_deg, sensor.boresight_yaw_deg);
+    extra.emplace_back("sensor boresight roll pitch yaw deg", v);
+    extra.emplace_back("sensor flip across track", sensor.flip_across_track ? "1" : "0");
+    std::snprintf(v, sizeof v, "{%.17g, %.17g}", sensor.slope_deg, sensor.aspect_deg);
+    extra.emplace_back("terrain slope aspect deg", v);
+    std::snprintf(v, sizeof v, "%.17g", delta_t_s);
+    extra.emplace_back("ephemeris delta t s", v);
+  }
   for (const char* key : {"frame sequence", "line time utc", "time quality"})
     if (auto v = ch.field(key); v && nl == cube.lines()) extra.emplace_back(key, *v);
   struct ProductDef {
@@ -436,11 +505,16 @@ ReplayStats replay(const ReplayInputs& in, const ReplayOptions& opt, LineObserve
             if (std::isfinite(glint[o + b])) gmax = std::max(gmax, static_cast<double>(glint[o + b]));
           }
           if (opt.pictures && line % maps.step == 0) {
+            // A Lambertian treatment outside the table voids only the difference map (its
+            // values are NaN there); T_o and the glint fraction of the pixel are good.
+            const bool map_masked =
+                (fl & ((fw::kMaskingFlags & ~std::uint32_t{rt::kFlagLambertianRange}) |
+                       fw::kFwSaturatedCounts | fw::kFwBadPixel)) != 0;
             const std::size_t r = (line / maps.step) * ns + x;
-            maps.temperature[r] = tn && !is_masked ? static_cast<float>(tsum / tn) : NAN;
-            maps.delta[r] = dn && !is_masked ? static_cast<float>(dsum / dn) : NAN;
-            maps.glint[r] = gmax >= 0 && !is_masked ? static_cast<float>(gmax) : NAN;
-            maps.mask[r] = is_masked;
+            maps.temperature[r] = tn && !map_masked ? static_cast<float>(tsum / tn) : NAN;
+            maps.delta[r] = dn && !map_masked ? static_cast<float>(dsum / dn) : NAN;
+            maps.glint[r] = gmax >= 0 && !map_masked ? static_cast<float>(gmax) : NAN;
+            maps.mask[r] = map_masked;
           }
           // Spectrum candidates.
           auto capture = [&](Candidate& c, double score) {
@@ -540,20 +614,21 @@ ReplayStats replay(const ReplayInputs& in, const ReplayOptions& opt, LineObserve
 
   // Pictures.
   if (opt.pictures) {
-    MapStyle s;
+    const MapStyle oriented = map_orientation(st, maps.step);
+    MapStyle s = oriented;
     s.title = "Surface temperature T_o (band mean), BRDF-corrected";
     s.units = "K";
     st.pictures.push_back(base + "temperature.png");
     write_map_png(st.pictures.back(), maps.temperature, maps.rows, ns, s, &maps.mask);
-    s = {};
+    s = oriented;
     s.title = "Solar glint fraction tau L_S / L_p (band maximum)";
-    s.units = "1";
+    s.units = "1 (fraction)";
     s.scale = ColorScale::kMagma;
     s.lo = 0.0;
     st.pictures.push_back(base + "glint.png");
     write_map_png(st.pictures.back(), maps.glint, maps.rows, ns, s, &maps.mask);
-    s = {};
-    s.title = "Lambertian minus BRDF temperature (band mean)";
+    s = oriented;
+    s.title = "Lambertian minus BRDF-corrected temperature (band mean)";
     s.units = "K";
     s.scale = ColorScale::kDiverging;
     st.pictures.push_back(base + "lambertian_delta.png");
@@ -656,6 +731,8 @@ std::string format_replay_summary(const ReplayStats& s) {
   std::snprintf(buf, sizeof buf, "replayed %zu lines x %zu samples x %zu bands (%s)\n", s.lines,
                 s.samples, s.bands, s.material_note.c_str());
   o << buf;
+  if (!s.geometry_note.empty()) o << "geometry: " << s.geometry_note << "\n";
+  if (!s.calibration_note.empty()) o << "counts: " << s.calibration_note << "\n";
   std::snprintf(buf, sizeof buf,
                 "kernel: %.1f M pixel-band samples/s per core (%u threads); end to end %.1f M "
                 "samples/s, %.2f s (read %.2f s, write %.2f s)\n",

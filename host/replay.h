@@ -42,6 +42,7 @@
 
 #include "firmware/geometry/sensor_model.h"
 #include "host/cube_io.h"
+#include "host/pictures.h"
 #include "lut/runtime/correction_table.h"
 
 namespace brdf::host {
@@ -56,9 +57,14 @@ struct ReplayInputs {
   std::string material;     // the whole cube's material: a name or an index in the table
                             // (default: the header's "lut material", else the only material)
   std::string calibration;  // counts cubes: the firmware's calibration file (per pixel-band
-                            // gain/offset, bad elements); default: the header's gain/offset
-  fw::SensorModelConfig sensor;  // pixels are taken from the cube
+                            // gain/offset, bad elements); default: the header's
+                            // "calibration file", else its data gain/offset values
+  // With --nav: the sensor model. A firmware product header declares its own (flight_inputs.h:
+  // "sensor fov deg", ...), which is used unless sensor_explicit (options given: they win, and
+  // a difference from the header is reported as a warning). Pixels are taken from the cube.
+  fw::SensorModelConfig sensor;
   double delta_t_s = -1.0;       // TT - UT1 for the ephemeris (< 0: built-in)
+  bool sensor_explicit = false;
 };
 
 struct ReplayOptions {
@@ -120,13 +126,23 @@ struct ReplayStats {
   std::vector<std::string> products;  // paths written
   std::vector<std::string> pictures;
   std::string material_note;          // how the material was chosen
+  std::string geometry_note;          // where the geometry came from (sensor model, geometry raster)
+  std::string calibration_note;       // counts cubes: which calibration converted them
   std::vector<std::string> material_names;
   std::vector<std::pair<std::size_t, std::size_t>> spectrum_pixels;
   std::vector<std::string> warnings;
+  // For the pictures' orientation: the across-track order and the mean heading (from the
+  // navigation; unset without it).
+  bool sample0_right_wing = false;
+  std::optional<double> heading_deg;
 };
 
 // Pictures keep every map_step(lines)-th line (at most 1200 rows).
 std::size_t map_step(std::size_t lines);
+
+// The orientation of a run's map pictures (across-track order, heading; rows every
+// line_step-th line).
+MapStyle map_orientation(const ReplayStats& stats, std::size_t line_step);
 
 ReplayStats replay(const ReplayInputs& inputs, const ReplayOptions& options,
                    LineObserver* observer = nullptr);

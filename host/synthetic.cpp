@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <optional>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -111,7 +112,8 @@ FlightGeometrySummary summarize_flight(const SyntheticFlightConfig& c) {
 
 SyntheticFlight write_synthetic_flight(const std::string& dir, const std::string& prefix,
                                        const SyntheticFlightConfig& c, const bake::Reference& ref,
-                                       double theta_s_lo, double theta_s_hi, unsigned threads) {
+                                       double theta_s_lo, double theta_s_hi, unsigned threads,
+                                       const ReferenceRho* given_rho) {
   const auto t0 = std::chrono::steady_clock::now();
   std::filesystem::create_directories(dir);
   SyntheticFlight out;
@@ -159,7 +161,11 @@ SyntheticFlight write_synthetic_flight(const std::string& dir, const std::string
   std::vector<bool> used(ref.scene().materials.size(), false);
   for (std::uint32_t m : {c.polished, c.rough, c.paint})
     if (m < used.size()) used[m] = true;
-  const ReferenceRho rho(ref, theta_s_lo, theta_s_hi, used, 1e-8, threads);
+  bool reuse = given_rho != nullptr && given_rho->covers(theta_s_lo, theta_s_hi);
+  for (std::size_t m = 0; reuse && m < used.size(); ++m) reuse = !used[m] || given_rho->has(m);
+  std::optional<ReferenceRho> own;
+  if (!reuse) own.emplace(ref, theta_s_lo, theta_s_hi, used, 1e-8, threads);
+  const ReferenceRho& rho = reuse ? *given_rho : *own;
 
   fw::SensorModelConfig sc;
   sc.pixels = static_cast<std::uint32_t>(ns);

@@ -26,6 +26,8 @@
 
 namespace brdf::host {
 
+class ReferenceRho;  // host/validate.h
+
 struct SyntheticFlightConfig {
   std::size_t lines = 240, samples = 128;
   double t0_utc_s = 1718999400.0;  // 2024-06-21T19:50:00Z, near local noon at -117 deg
@@ -58,10 +60,11 @@ FlightGeometrySummary summarize_flight(const SyntheticFlightConfig& c);
 
 // Writes the flight into `dir` (created) as PREFIX_radiance.bil/.hdr, PREFIX_nav.csv,
 // PREFIX_materials.bil/.hdr and PREFIX_truth_temperature.bil/.hdr. The reference's scene gives
-// the bands and materials; theta_s_lo/hi bound the rho_H interpolant (the table's range).
+// the bands and materials; theta_s_lo/hi bound the rho_H interpolant (the table's range); `rho`,
+// when given, is that interpolant already built (validate.h) and is used instead of a new one.
 SyntheticFlight write_synthetic_flight(const std::string& dir, const std::string& prefix,
                                        const SyntheticFlightConfig& c, const bake::Reference& ref,
                                        double theta_s_lo_rad, double theta_s_hi_rad,
-                                       unsigned threads);
+                                       unsigned threads, const ReferenceRho* rho = nullptr);
 
 }  // namespace brdf::host

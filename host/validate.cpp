@@ -1,6 +1,7 @@
 #include "host/validate.h"
 
 #include <algorithm>
+#include <optional>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -354,7 +355,11 @@ ValidationResult validate(const ReplayInputs& in, const ReplayOptions& opt,
   }
 
   const unsigned nt = std::max(1u, opt.threads ? opt.threads : std::thread::hardware_concurrency());
-  const ReferenceRho rho(ref, table.theta_s_lo, table.theta_s_hi, used, vopt.rho_tolerance, nt);
+  bool reuse = vopt.rho != nullptr && vopt.rho->covers(table.theta_s_lo, table.theta_s_hi);
+  for (std::size_t m = 0; reuse && m < used.size(); ++m) reuse = !used[m] || vopt.rho->has(m);
+  std::optional<ReferenceRho> own;
+  if (!reuse) own.emplace(ref, table.theta_s_lo, table.theta_s_hi, used, vopt.rho_tolerance, nt);
+  const ReferenceRho& rho = reuse ? *vopt.rho : *own;
   out.reference_rho_error = rho.measured_error();
   out.reference_rho_nodes = rho.nodes();
   out.reference_setup_seconds = rho.seconds();
@@ -371,8 +376,8 @@ ValidationResult validate(const ReplayInputs& in, const ReplayOptions& opt,
                out.worst_rel_radiance <= out.budget_relative_radiance && out.refused == 0 &&
                out.spurious == 0;
   if (vopt.error_map && opt.pictures) {
-    MapStyle s;
-    s.title = "Kernel - reference: max |dT| over bands";
+    MapStyle s = map_orientation(rs, v.step());
+    s.title = "Kernel minus reference: max |dT| over bands";
     s.units = "K";
     s.scale = ColorScale::kMagma;
     s.lo = 0.0;
@@ -436,7 +441,10 @@ void write_report(const std::string& path, const std::string& title, const Repla
   o << "- cube: `" << in.cube << "` (" << r.lines << " lines x " << r.samples << " samples x "
     << r.bands << " bands)\n";
   o << "- table: `" << in.lut << "`\n";
-  o << "- geometry: " << (in.geometry.empty() ? "navigation `" + in.nav + "` through the firmware sensor model and ephemeris" : "the geometry product `" + in.geometry + "`") << "\n";
+  o << "- geometry: " << (in.geometry.empty() ? "navigation `" + in.nav + "` through the firmware sensor model and ephemeris" : "the geometry product `" + in.geometry + "`");
+  if (in.geometry.empty() && !r.geometry_note.empty()) o << "; " << r.geometry_note;
+  o << "\n";
+  if (!r.calibration_note.empty()) o << "- counts: " << r.calibration_note << "\n";
   o << "- materials: " << r.material_note << "\n";
   for (const auto& n : notes) o << "- " << n << "\n";
   o << "\n## Speed and error\n\n";

@@ -44,6 +44,8 @@ class ReferenceRho {
   ReferenceRho(const bake::Reference& ref, double lo_rad, double hi_rad, std::vector<bool> used,
                double tolerance, unsigned threads);
   bool has(std::size_t m) const { return m < c_.size() && !c_[m].empty(); }
+  // Built over exactly [lo_rad, hi_rad].
+  bool covers(double lo_rad, double hi_rad) const { return lo_ == lo_rad && hi_ == hi_rad; }
   double operator()(std::size_t m, std::size_t b, double theta_s_rad) const;
   double measured_error() const { return error_; }
   int nodes() const { return nodes_; }
@@ -61,6 +63,10 @@ struct ValidationOptions {
   std::size_t worst_pixels = 10;
   double rho_tolerance = 1e-8;
   bool error_map = true;
+  // A rho_H interpolant already built for this table's theta_s range from the same scene (the
+  // demo builds one for the synthetic flight and the validation): used instead of a new one
+  // when it covers every material in use.
+  const ReferenceRho* rho = nullptr;
 };
 
 struct BandError {

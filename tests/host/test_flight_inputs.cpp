@@ -118,3 +118,51 @@ TEST(FlightInputs, GeometryIsTheFirmwaresOnFlatGroundAndRotatesWithTheFacet) {
 
 }  // namespace
 }  // namespace brdf::host
+
+namespace brdf::host {
+namespace {
+
+TEST(FlightInputs, TheSensorModelOfAFirmwareHeaderIsReadExactlyAndAPartialOneRefused) {
+  const std::string base =
+      "ENVI\nsamples = 7\nlines = 1\nbands = 1\ndata type = 4\ninterleave = bil\n";
+  EXPECT_FALSE(sensor_model_from_header(parse_envi_header(base, "p.hdr")).has_value());
+  const std::string full = base +
+                           "sensor fov deg = 36.700000000000003\n"
+                           "sensor boresight roll pitch yaw deg = {0.31, -0.17000000000000001, 0.53}\n"
+                           "sensor flip across track = 1\n"
+                           "terrain slope aspect deg = {12.5, 270}\n"
+                           "ephemeris delta t s = 69.200000000000003\n"
+                           "calibration file = {sim_calibration.cal}\n";
+  const auto m = sensor_model_from_header(parse_envi_header(full, "/data/p.hdr"));
+  ASSERT_TRUE(m.has_value());
+  EXPECT_EQ(m->sensor.pixels, 7u);
+  EXPECT_EQ(m->sensor.fov_deg, 36.7);
+  EXPECT_EQ(m->sensor.boresight_pitch_deg, -0.17);
+  EXPECT_TRUE(m->sensor.flip_across_track);
+  EXPECT_EQ(m->sensor.slope_deg, 12.5);
+  EXPECT_EQ(m->sensor.aspect_deg, 270.0);
+  EXPECT_EQ(m->delta_t_s, 69.2);
+  EXPECT_EQ(calibration_from_header(parse_envi_header(full, "/data/p.hdr")), "/data/sim_calibration.cal");
+  EXPECT_EQ(calibration_from_header(parse_envi_header(base, "/data/p.hdr")), "");
+
+  auto error_of_header = [](const std::string& text) {
+    try {
+      sensor_model_from_header(parse_envi_header(text, "p.hdr"));
+    } catch (const phys::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(error_of_header(base + "sensor fov deg = 40\n"),
+            "p.hdr: 'sensor boresight roll pitch yaw deg' is missing (the header has other sensor "
+            "model keys)");
+  std::string two = full;
+  two.replace(two.find("{12.5, 270}"), 11, "{12.5}");
+  EXPECT_EQ(error_of_header(two), "p.hdr:10: 'terrain slope aspect deg' has 1 values, 2 expected");
+  std::string flip = full;
+  flip.replace(flip.find("track = 1"), 9, "track = 2");
+  EXPECT_EQ(error_of_header(flip), "p.hdr:9: 'sensor flip across track' is 0 or 1, not 2.000000");
+}
+
+}  // namespace
+}  // namespace brdf::host

@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <map>
 #include <memory>
 #include <filesystem>
@@ -198,10 +199,14 @@ int run_demo(int argc, char** argv) {
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   };
+  // Process CPU seconds (all threads): the cost of a phase whatever else the machine runs.
+  auto cpu = [] { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; };
+  const double cpu0 = cpu();
 
   std::printf("== Part 1: seed chapter II ==\n\n");
   print_chapter_ii();
   std::fflush(stdout);
+  const double t_part1 = elapsed(), c_part1 = cpu() - cpu0;
 
   namespace fs = std::filesystem;
   const std::string out = args.get("out").value_or(fresh_directory("brdf-demo-out"));
@@ -241,6 +246,7 @@ int run_demo(int argc, char** argv) {
   const bake::Scene sc = bake::read_scene(scene_path);
 
   // Bake.
+  const double t_bake0 = elapsed(), c_bake0 = cpu();
   bake::BakeOptions bo;
   const bake::BakeResult br = bake::bake(sc, bo);
   const std::string lut_path = out + "/demo.lut";
@@ -253,13 +259,28 @@ int run_demo(int argc, char** argv) {
     std::printf("  %-16s solar: %s; emissivity: %s\n", m.name.c_str(), m.solar.c_str(),
                 m.emissivity.c_str());
 
-  // The flight.
+  const double t_bake = elapsed() - t_bake0, c_bake = cpu() - c_bake0;
+  const double c_rho0 = cpu();
+
+  // The reference's rho_H(theta_s) over the table's range, built once for the flight's
+  // rendering and the validation (exact HDR integrals at Chebyshev nodes, host/validate.h).
   const bake::Reference ref(sc);
   const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+  const host::ReferenceRho rho(ref, br.table.theta_s_lo, br.table.theta_s_hi,
+                               std::vector<bool>(sc.materials.size(), true), 1e-8, threads);
+  std::printf("reference rho_H(theta_s) interpolant: %d nodes, measured error %.2g, %.1f s\n",
+              rho.nodes(), rho.measured_error(), rho.seconds());
+
+  const double c_rho = cpu() - c_rho0;
+
+  // The flight.
+  const double c_flight0 = cpu();
   const host::SyntheticFlight fl = host::write_synthetic_flight(
-      out + "/flight", "demo", fc, ref, br.table.theta_s_lo, br.table.theta_s_hi, threads);
+      out + "/flight", "demo", fc, ref, br.table.theta_s_lo, br.table.theta_s_hi, threads, &rho);
   std::printf("synthetic flight rendered with the reference chain in %.1f s: %s\n", fl.seconds,
               fl.cube.c_str());
+  std::fflush(stdout);
+  const double c_flight = cpu() - c_flight0;
 
   // Replay + validation.
   host::ReplayInputs in;
@@ -273,8 +294,11 @@ int run_demo(int argc, char** argv) {
   ro.prefix = "demo";
   host::ValidationOptions vo;
   vo.scene = scene_path;
+  vo.rho = &rho;
   host::ReplayStats rs;
+  const double t_validate0 = elapsed(), c_validate0 = cpu();
   const host::ValidationResult vr = host::validate(in, ro, vo, &rs);
+  const double t_validate = elapsed() - t_validate0, c_validate = cpu() - c_validate0;
   std::fputs(host::format_replay_summary(rs).c_str(), stdout);
   std::fputs(host::format_validation_summary(vr).c_str(), stdout);
 
@@ -327,7 +351,12 @@ int run_demo(int argc, char** argv) {
   host::write_report(report, "brdf demo: a synthetic flight line, end to end", in, rs, &vr, notes);
   std::printf("\nreport: %s\nscene: %s\ntable: %s\nflight: %s/flight/\nproducts and pictures: %s/\n",
               report.c_str(), scene_path.c_str(), lut_path.c_str(), out.c_str(), ro.out_dir.c_str());
-  std::printf("demo finished in %.1f s\n", elapsed());
+  std::printf("demo finished in %.1f s (%.1f s of CPU on %u threads); wall / CPU seconds: chapter II "
+              "%.1f / %.1f, bake %.1f / %.1f, rho_H interpolant %.1f / %.1f, flight %.1f / %.1f, "
+              "replay + validation + pictures %.1f / %.1f (of which the reference chain %.1f s and "
+              "the kernel %.2f s CPU)\n",
+              elapsed(), cpu() - cpu0, threads, t_part1, c_part1, t_bake, c_bake, rho.seconds(), c_rho,
+              fl.seconds, c_flight, t_validate, c_validate, vr.reference_seconds, rs.seconds_kernel);
   return vr.passed ? 0 : 1;
 }
 

@@ -40,8 +40,12 @@ const char* kReplayOptionsHelp =
     "  --material NAME   the cube's material (name or index in the table; default: the header's\n"
     "                    'lut material', else the table's only material)\n"
     "  --calibration CAL counts cubes: the firmware's calibration file (per pixel-band gain,\n"
-    "                    offset, bad elements), applied exactly as on board\n"
-    "Sensor model (with --nav; the firmware's firmware/geometry/sensor_model.h):\n"
+    "                    offset, bad elements), applied exactly as on board; default: the\n"
+    "                    file the header's 'calibration file' names (the firmware copies it\n"
+    "                    beside its products)\n"
+    "Sensor model (with --nav; the firmware's firmware/geometry/sensor_model.h). A firmware\n"
+    "product header declares the board's ('sensor fov deg', ...), used unless one of these is\n"
+    "given (then they all apply, and a difference from the header is warned about):\n"
     "  --fov DEG (40)  --boresight ROLL,PITCH,YAW (0,0,0 deg)  --flip-across-track\n"
     "  --slope DEG --aspect DEG (flat)  --delta-t SECONDS (TT-UT1; default built in)\n"
     "Outputs:\n"
@@ -104,6 +108,8 @@ ReplaySetup replay_setup(const Args& a) {
   in.sensor.slope_deg = a.number("slope", 0.0);
   in.sensor.aspect_deg = a.number("aspect", 0.0);
   in.delta_t_s = a.number("delta-t", -1.0);
+  for (const char* k : {"fov", "boresight", "flip-across-track", "slope", "aspect", "delta-t"})
+    in.sensor_explicit = in.sensor_explicit || a.has(k);
   host::ReplayOptions& o = s.options;
   o.out_dir = a.get("out").value_or(".");
   o.prefix = a.get("prefix").value_or("replay");
