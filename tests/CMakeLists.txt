@@ -57,13 +57,9 @@ if(TARGET crosscheck_tests)
   add_dependencies(crosscheck_tests brdf)
 endif()
 
-# Stored fuzz inputs (seed corpora and minimized findings of tests/fuzz) through every parser.
-# Off by default until its open findings are fixed (they fail today, by design):
-#   lut_file  regressions/lut_file/basis-node-count-wraps-uint32.lut crashes the LUT loader
-#   model_toml corpus/model_toml/ok-sigma-g.toml, nk_yaml corpus/nk_yaml/ok-formula-and-k.yml and
-#   fit_spec corpus/fit_spec/bad-bounds.toml no longer match the parsers' current contracts.
-# Configure with -DBRDF_FUZZ_REGRESSIONS=ON to run them.
-option(BRDF_FUZZ_REGRESSIONS "Run the stored fuzz inputs through every parser" OFF)
+# Stored fuzz inputs (seed corpora and minimized findings of tests/fuzz) through every parser,
+# with the same feeds and properties as the libFuzzer targets: every finding stays fixed.
+option(BRDF_FUZZ_REGRESSIONS "Run the stored fuzz inputs through every parser" ON)
 if(BRDF_FUZZ_REGRESSIONS)
   brdf_test_suite(fuzz_regression_tests fuzz_regressions brdf_firmware brdf_host brdf_bake brdf_fit
                   brdf_runtime brdf_format brdf_io brdf_physics)
