@@ -64,7 +64,10 @@ const char* kHelp =
     "memcpy_time_ratio (kernel time / memcpy time of the same bytes, 1 = memory speed),\n"
     "timing_spread (worst / best of the three timings), table_kib; and PLOT.png, worst error\n"
     "against throughput (log-log) with the baselines and the budget.\n"
-    "  --quick   three configurations and fewer check samples (a smoke run)\n";
+    "  --quick   three configurations and fewer check samples (a smoke run)\n"
+    "  --default-lut S.lut  take the default configuration from a file `brdf bake` wrote for\n"
+    "            this scene instead of baking it again (bands and material names must match)\n"
+    "  --no-variants  measure the default configuration only\n";
 
 double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -245,7 +248,8 @@ void plot(const std::vector<Row>& rows, double ct_rate, double mbk_rate, double 
 }
 
 int run_bench(int argc, char** argv) {
-  Args args(argc, argv, {"scene", "json", "png", "pixels", "seconds", "mbk-model"}, {"quick"});
+  Args args(argc, argv, {"scene", "json", "png", "pixels", "seconds", "mbk-model", "default-lut"},
+            {"quick", "no-variants"});
   if (args.help()) {
     std::fputs(kHelp, stdout);
     return 0;
@@ -275,17 +279,18 @@ int run_bench(int argc, char** argv) {
   if (quick) base.check = bake::CheckOptions{4, 10, 2, 1};
   base.log = &std::cerr;
   configs.push_back({"default", base, true});
-  {
+  const bool variants = !args.has("no-variants");
+  if (variants) {
     Config c{"rank-1", base};
     c.opt.max_rank = 1;
     configs.push_back(c);
   }
-  {
+  if (variants) {
     Config c{"loose-x8", base};
     c.opt.share_scale = 8.0;
     configs.push_back(c);
   }
-  if (!quick) {
+  if (variants && !quick) {
     Config f{"tight-x0.25", base};
     f.opt.share_scale = 0.25;
     configs.push_back(f);
@@ -300,6 +305,20 @@ int run_bench(int argc, char** argv) {
   std::vector<Row> rows;
   std::vector<bake::BakeResult> results;
   for (const Config& c : configs) {
+    if (c.is_default && args.get("default-lut")) {
+      // The default configuration from a file `brdf bake` wrote for this scene (no re-bake).
+      const std::string path = *args.get("default-lut");
+      bake::BakeResult r;
+      r.table = rt::load_table_file(path);
+      if (r.table.bands() != scene.bands.size() || r.table.materials.size() != scene.materials.size())
+        throw UsageError(path + " was not baked from " + scene.source + " (bands or materials differ)");
+      for (std::size_t m = 0; m < scene.materials.size(); ++m)
+        if (r.table.materials[m].name != scene.materials[m].name)
+          throw UsageError(path + ": material " + std::to_string(m) + " is not '" + scene.materials[m].name + "'");
+      std::fprintf(stderr, "bench: configuration 'default' from %s\n", path.c_str());
+      results.push_back(std::move(r));
+      continue;
+    }
     std::fprintf(stderr, "bench: baking configuration '%s'\n", c.name.c_str());
     results.push_back(bake::bake(scene, c.opt, ref));
   }
