@@ -326,22 +326,27 @@ Real cook_torrance_G(const RefGeometry& g) {
 namespace {
 
 // eqs 52-53 (corrected) for projected angles (psi, theta) of a groove with half angle
-// (theta - psi)/2: A = (sin^2 theta - cos^2 h) / (cos^2 h - cos(theta - psi) sin^2 theta) and
-// G = 1 - (1 - sqrt(1 - A^2)) / A = 1 - A / (1 + sqrt(1 - A^2)). The root is taken from the
-// exact product 1 - A^2 = (sin 2h sin 2theta)^2 / (4 den^2) (den = cos^2 h cos^2 theta +
-// sin^2 h sin^2 theta), which avoids 1 - A -> 0 cancelling as theta -> 90 deg.
+// h = (theta - psi)/2: A = (sin^2 theta - cos^2 h) / (cos^2 h - cos(2h) sin^2 theta) and
+// G = 1 - (1 - sqrt(1 - A^2)) / A = ((1 - A) + sqrt(1 - A^2)) / (1 + sqrt(1 - A^2)).
+// Near the horizon A -> 1 and forming 1 - A from A loses every digit (G ~ 1e-10 at
+// theta_i = 89.999, theta_s = 89.99999 deg rounds to 0), so 1 - A and 1 + A are taken from
+// eq 53's own numerator and denominator, den - num and den + num, written as products:
+//   den - num = 2 cos^2 h - sin^2 theta (1 + cos 2h) = 2 cos^2 h cos^2 theta,
+//   den + num = sin^2 theta (1 - cos 2h)              = 2 sin^2 h sin^2 theta,
+// and sqrt(1 - A^2) = sqrt((den - num)(den + num)) / den.
 Real groove_G(Real psi, Real theta) {
   const Real h = (theta - psi) / 2;
   const Real ch2 = sq(std::cos(h)), st2 = sq(std::sin(theta));
-  const Real den = ch2 - std::cos(theta - psi) * st2;
   const Real num = st2 - ch2;
-  // A <= 0: not masked (the library's documented reading; eq 52 would exceed 1)
+  // A <= 0: not masked (eq 52 would exceed 1)
   if (num <= 0) return 1;
-  // den = 0 only for h = 0 with theta = 90 deg, excluded above the horizon
-  const Real A = num / den;
-  if (A >= 1) return 0;
-  const Real root = std::fabs(std::sin(2 * h) * std::sin(2 * theta)) / (2 * den);
-  return 1 - A / (1 + root);
+  const Real one_minus = 2 * ch2 * sq(std::cos(theta));  // (1 - A) den
+  const Real one_plus = 2 * sq(std::sin(h)) * st2;       // (1 + A) den
+  const Real den = (one_minus + one_plus) / 2;           // = cos^2 h - cos(2h) sin^2 theta
+  // den = 0 only for h = 0 with theta = 90 deg (exact specular on the horizon)
+  if (!(den > 0)) return 0;
+  const Real root = std::sqrt(one_minus * one_plus);     // sqrt(1 - A^2) den
+  return (one_minus + root) / (den + root);
 }
 
 }  // namespace
@@ -412,31 +417,53 @@ Real gauss_panel(const std::function<Real(Real)>& f, Real a, Real b) {
   return s * half;
 }
 
-Real adapt(const std::function<Real(Real)>& f, Real a, Real b, Real whole, Real tol, int depth) {
+struct Panel {
+  Real a, b, halves, err;  // halves: left + right half-panel rules; err: |halves - whole|
+  bool operator<(const Panel& o) const { return err < o.err; }  // max-heap on err
+};
+
+Panel make_panel(const std::function<Real(Real)>& f, Real a, Real b) {
   const Real m = (a + b) / 2;
-  const Real left = gauss_panel(f, a, m), right = gauss_panel(f, m, b);
-  const Real diff = std::fabs(left + right - whole);
-  // Guard: a requested tolerance below the rounding of the panel sums (64 ulp of the panel's
-  // magnitude) cannot be met by bisection; accept there rather than bisect to the depth limit.
-  const Real roundoff = 64 * std::numeric_limits<Real>::epsilon() * (std::fabs(left) + std::fabs(right));
-  if (diff <= tol || diff <= roundoff || depth >= 40 || !(m > a && m < b)) return left + right;
-  return adapt(f, a, m, left, tol / 2, depth + 1) + adapt(f, m, b, right, tol / 2, depth + 1);
+  const Real whole = gauss_panel(f, a, b);
+  const Real halves = gauss_panel(f, a, m) + gauss_panel(f, m, b);
+  return {a, b, halves, std::fabs(halves - whole)};
 }
 
 }  // namespace
 
+// Globally adaptive: the panel with the largest error estimate is bisected until the summed
+// estimate meets the request or falls to the rounding floor of the panel sums (256 ulp of the
+// sum of |panel|: a request below what the integrand's own rounding allows cannot be met, and
+// local bisection would split without end there), or a budget of 4000 panels is spent. The
+// work is bounded whatever the integrand.
 Real integrate(const std::function<Real(Real)>& f, const std::vector<Real>& breaks, Real rel_tol,
                Real abs_tol) {
-  std::vector<Real> coarse;
-  Real total = 0;
-  for (size_t k = 0; k + 1 < breaks.size(); ++k) {
-    coarse.push_back(gauss_panel(f, breaks[k], breaks[k + 1]));
-    total += coarse.back();
-  }
-  const Real tol = std::max(abs_tol, rel_tol * std::fabs(total)) / Real(coarse.size());
-  Real sum = 0;
+  constexpr size_t kMaxPanels = 4000;
+  std::vector<Panel> heap;
   for (size_t k = 0; k + 1 < breaks.size(); ++k)
-    sum += adapt(f, breaks[k], breaks[k + 1], coarse[k], tol, 0);
+    if (breaks[k + 1] > breaks[k]) heap.push_back(make_panel(f, breaks[k], breaks[k + 1]));
+  std::make_heap(heap.begin(), heap.end());
+  const Real eps = std::numeric_limits<Real>::epsilon();
+  Real sum = 0;
+  while (!heap.empty()) {
+    sum = 0;
+    Real err = 0, mag = 0;
+    for (const Panel& p : heap) {
+      sum += p.halves;
+      err += p.err;
+      mag += std::fabs(p.halves);
+    }
+    if (err <= std::max({abs_tol, rel_tol * std::fabs(sum), 256 * eps * mag})) break;
+    if (heap.size() >= kMaxPanels) break;
+    std::pop_heap(heap.begin(), heap.end());
+    const Panel worst = heap.back();
+    const Real m = (worst.a + worst.b) / 2;
+    if (!(m > worst.a && m < worst.b)) break;  // cannot be split further
+    heap.back() = make_panel(f, worst.a, m);
+    std::push_heap(heap.begin(), heap.end());
+    heap.push_back(make_panel(f, m, worst.b));
+    std::push_heap(heap.begin(), heap.end());
+  }
   return sum;
 }
 
@@ -505,9 +532,10 @@ Real G_beard_maxwell(Real theta_h, Real theta_d, Real omega, Real tau) {
 
 }  // namespace
 
-Real RefModel::eval(Real wavelength_um, const RefGeometry& g) const {
+Real RefModel::eval(Real wavelength_um, const RefGeometry& g, const RefGeometry& k_geometry) const {
   const std::string& m = spec_.model;
-  if (m == "mbk" || m == "mbk-polished" || m == "mbk-rough") return wave_optics(wavelength_um, g);
+  if (m == "mbk" || m == "mbk-polished" || m == "mbk-rough")
+    return wave_optics(wavelength_um, g, k_geometry);
   return microfacet(wavelength_um, g);
 }
 
@@ -647,7 +675,8 @@ Real RefModel::microfacet(Real wavelength_um, const RefGeometry& g) const {
   throw std::runtime_error("no reference for model " + m);
 }
 
-Real RefModel::wave_optics(Real wavelength_um, const RefGeometry& g) const {
+Real RefModel::wave_optics(Real wavelength_um, const RefGeometry& g,
+                           const RefGeometry& k_geometry) const {
   const std::string& m = spec_.model;
   const Real sigma_s = p("sigma_s_um"), lc = p("lc_um"), lambda = wavelength_um;
   // sigma_s = 0: the whole reflection is the specular delta, not part of a BRDF table
@@ -673,7 +702,7 @@ Real RefModel::wave_optics(Real wavelength_um, const RefGeometry& g) const {
   }
   const auto flag = spec_.flag.find("renormalize");
   const bool renormalize = flag == spec_.flag.end() || flag->second;
-  const Real K = renormalize ? renormalization_K(lambda, g) : 1;
+  const Real K = renormalize ? renormalization_K(lambda, k_geometry) : 1;
   // BRDF = K x ASF x Q/2 (documented: the ASF equals the BRDF when F = 1 and Q -> 2F)
   return K * asf * Q / 2;
 }

@@ -117,9 +117,10 @@ Real cook_torrance_G(const RefGeometry& g);
 // evaluated literally: G_T = min(G(A(psi_p, theta_p)), G(A(-theta_p, -psi_p))).
 Real torrance_sparrow_G(const RefGeometry& g);
 
-// Adaptive Gauss-Legendre (20 nodes, computed here by Newton iteration in long double) with
-// bisection; panels given by `breaks` (ascending). Stops when a panel's estimate and the sum of
-// its halves agree to the panel's share of max(abs_tol, rel_tol |integral|).
+// Globally adaptive Gauss-Legendre (20 nodes, computed here by Newton iteration in long
+// double): starting from the panels given by `breaks` (ascending), the panel whose estimate
+// and sum of halves differ most is bisected until the summed differences are below
+// max(abs_tol, rel_tol |integral|, 256 ulp of the integral of |f|), or 4000 panels.
 Real integrate(const std::function<Real(Real)>& f, const std::vector<Real>& breaks,
                Real rel_tol, Real abs_tol = 0);
 
@@ -136,7 +137,12 @@ class RefModel {
  public:
   explicit RefModel(RefSpec spec);
   // f_r in 1/sr at wavelength_um for a geometry with both directions above the horizon.
-  Real eval(Real wavelength_um, const RefGeometry& g) const;
+  Real eval(Real wavelength_um, const RefGeometry& g) const { return eval(wavelength_um, g, g); }
+  // The same with the renormalization K of eq 114 (a function of lambda and theta_i only)
+  // taken at the incidence of k_geometry instead: the cross-check's sensitivity estimate
+  // perturbs theta_i by 2 ulp, where K changes by far less than f's tolerance, and recomputing
+  // K for every perturbed row would dominate the run time.
+  Real eval(Real wavelength_um, const RefGeometry& g, const RefGeometry& k_geometry) const;
   const RefSpec& spec() const { return spec_; }
 
  private:
@@ -144,7 +150,7 @@ class RefModel {
   const std::string& o(const std::string& name) const;
   Complex index_at(Real wavelength_um) const;
   Real microfacet(Real wavelength_um, const RefGeometry& g) const;
-  Real wave_optics(Real wavelength_um, const RefGeometry& g) const;
+  Real wave_optics(Real wavelength_um, const RefGeometry& g, const RefGeometry& k_geometry) const;
   Real renormalization_K(Real wavelength_um, const RefGeometry& g) const;
 
   RefSpec spec_;

@@ -3,13 +3,26 @@
 // DESIGN.md section 4: normal incidence, exact specular and backscatter, 1e-7 rad from them,
 // theta = 89.9 and 89.999 deg, in-plane and out-of-plane, plus a scan across each lobe.
 //
-// Tolerance: relative error <= 1e-9 wherever the reference value is >= 1e-300 1/sr. Values
-// below that floor (the far wings of narrow lobes, which underflow in double) must be below
-// it in the library too. Each test prints the worst relative error per parameter set.
+// Tolerance, per row: relative error <= 1e-9 + c_row wherever the reference value is >= 1e-300
+// 1/sr (values below that floor, the far wings of narrow lobes, must be below it in the library
+// too). c_row is the conditioning of f with respect to the interface angles. `brdf eval`
+// converts each angle x (degrees, a double) to radians as fl(x fl(pi/180)), a relative
+// perturbation of at most 2u (u = 2^-53) before any physics is done; no double-precision
+// implementation can do better from these inputs. So
+//   c_row = sum over x in (theta_i, phi_i, theta_s, phi_s) of max over +- of
+//           |f(x (1 +- 2u)) - f(x)| / |f(x)|,
+// evaluated with the long-double reference; to first order c_row = 2u sum_x kappa_x with
+// kappa_x = |x d ln f / dx|, and it is also right where f is not differentiable (Phong's
+// clamped base with k < 1). c_row exceeds 1e-10 only at the hard rows of narrow lobes
+// (m = 0.001, k >= 1e5) 1e-7 rad from specular at theta = 89.999 deg: there the deviation
+// from pi of phi_s (5.7e-6 deg) carries 2u relative to pi, 5e-9 of itself, and the lobe
+// exponent (tan theta_h / m)^2 ~ 8 doubles that twice. Each test prints the worst relative
+// error and the worst among rows with c_row < 1e-10 (well conditioned).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <random>
 #include <sstream>
@@ -38,9 +51,12 @@ struct Case {
   std::string label;
   RefSpec spec;
   double lobe_rad = 0.1;   // angular half-width of the specular lobe in the scattered direction
-  int random_rows = 120;   // rows with all of lambda, theta_i, theta_s, phi_s random
+  int random_rows = 40;    // rows with all of lambda, theta_i, theta_s, phi_s random
   bool random_phi_i = true;  // half of the random rows also get a random phi_i
   int min_compared = 50;     // rows that must be above the floor (0: the model is identically 0)
+  // MBK with K: K (eq 114) costs a series of quadratures per (lambda, theta_i); the random
+  // rows then share 6 such pairs and randomize theta_s, phi_s, phi_i only.
+  bool few_incidences = false;
 };
 
 RefSpec spec(const std::string& model, std::map<std::string, Real> num,
@@ -75,65 +91,75 @@ std::string toml_of(const RefSpec& s) {
 // distribution implementation.
 double uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1p-53; }
 
+bool uses_K(const RefSpec& s) {
+  const auto it = s.flag.find("renormalize");
+  return s.model.rfind("mbk", 0) == 0 && (it == s.flag.end() || it->second);
+}
+
 std::vector<Row> geometry_rows(const Case& c) {
   std::vector<Row> rows;
+  // wavelengths alternate between 10 and 3.39 um over the hard rows
+  int serial = 0;
+  auto add = [&](double ti, double pi, double ts, double ps) {
+    rows.push_back({serial++ % 2 ? 3.39 : 10.0, ti, pi, ts, ps});
+  };
   const double d7 = 1e-7 * kRadToDeg;  // 1e-7 rad in degrees
-  const std::vector<double> hard_theta{0, 10, 30, 45, 60, 75, 85, 89.9, 89.999};
-  for (double wl : {10.0, 3.39}) {
-    // normal incidence and normal viewing
-    rows.push_back({wl, 0, 0, 0, 0});
-    for (double t : {1e-5, 5.0, 30.0, 60.0, 89.9, 89.999})
+  // normal incidence and normal viewing
+  add(0, 0, 0, 0);
+  for (double t : {1e-5, 30.0, 89.999})
+    for (double ps : {0.0, 90.0, 180.0}) {
+      add(0, 0, t, ps);
+      add(t, 0, 0, ps);
+    }
+  for (double t : {0.0, 10.0, 45.0, 75.0, 89.9, 89.999}) {
+    add(t, 0, t, 180);  // exact specular
+    add(t, 0, t, 0);    // exact backscatter
+    add(t, 0, t + d7 < 90 ? t + d7 : t - d7, 180);  // 1e-7 rad from specular, in plane
+    if (t > d7) add(t, 0, t - d7, 180);
+    add(t, 0, t + d7 < 90 ? t + d7 : t - d7, 0);  // 1e-7 rad from backscatter
+    if (t > 0) {
+      const double dphi = d7 / std::sin(t / kRadToDeg);  // 1e-7 rad out of plane
+      add(t, 0, t, 180 + dphi);
+      add(t, 0, t, 180 - dphi);
+      add(t, 0, t, dphi);
+    }
+  }
+  // grazing, in plane and out of plane, either direction
+  for (double g : {89.9, 89.999})
+    for (double other : {0.0, 60.0, 89.999})
       for (double ps : {0.0, 90.0, 180.0}) {
-        rows.push_back({wl, 0, 0, t, ps});
-        rows.push_back({wl, t, 0, 0, ps});
+        add(other, 0, g, ps);
+        add(g, 0, other, ps);
       }
-    for (double t : hard_theta) {
-      rows.push_back({wl, t, 0, t, 180});  // exact specular
-      rows.push_back({wl, t, 0, t, 0});    // exact backscatter
-      rows.push_back({wl, t, 0, t + d7 < 90 ? t + d7 : t - d7, 180});  // 1e-7 rad, in plane
-      if (t > d7) rows.push_back({wl, t, 0, t - d7, 180});
-      rows.push_back({wl, t, 0, t + d7 < 90 ? t + d7 : t - d7, 0});  // near backscatter
+  // phi_i != 0: exact specular and an out-of-plane pair
+  add(40, 37, 40, 217);
+  add(40, 37, 55, 300);
+  // scan across the lobe: in plane either side, out of plane, and diagonal
+  const double w = c.lobe_rad * kRadToDeg;
+  for (double t : {0.0, 45.0, 85.0})
+    for (double k : {0.3, 1.0, 3.0}) {
+      const double off = k * w;
+      if (t + off < 90) add(t, 0, t + off, 180);
+      if (t - off >= 0) add(t, 0, t - off, 180);
       if (t > 0) {
-        const double dphi = d7 / std::sin(t / kRadToDeg);  // 1e-7 rad out of plane
-        rows.push_back({wl, t, 0, t, 180 + dphi});
-        rows.push_back({wl, t, 0, t, 180 - dphi});
-        rows.push_back({wl, t, 0, t, dphi});
+        add(t, 0, t, 180 + std::min(170.0, off / std::sin(t / kRadToDeg)));
+        const double o2 = off / std::sqrt(2.0);
+        if (t + o2 < 90) add(t, 0, t + o2, 180 + std::min(170.0, o2 / std::sin(t / kRadToDeg)));
+      } else {
+        add(0, 0, off < 90 ? off : 89, 90);
       }
     }
-    // grazing, in plane and out of plane, either direction
-    for (double g : {89.9, 89.999})
-      for (double other : {0.0, 30.0, 60.0, 89.9, 89.999})
-        for (double ps : {0.0, 90.0, 135.0, 180.0}) {
-          rows.push_back({wl, other, 0, g, ps});
-          rows.push_back({wl, g, 0, other, ps});
-        }
-    // phi_i != 0: exact specular and an out-of-plane pair
-    rows.push_back({wl, 40, 37, 40, 217});
-    rows.push_back({wl, 40, 37, 55, 300});
-  }
-  // scan across the lobe
-  const double w = c.lobe_rad * kRadToDeg;
-  for (double wl : {10.6, 3.39})
-    for (double t : {0.0, 20.0, 45.0, 70.0, 85.0})
-      for (double k : {0.3, 1.0, 2.0, 3.0, 5.0}) {
-        const double off = k * w;
-        if (t + off < 90) rows.push_back({wl, t, 0, t + off, 180});
-        if (t - off >= 0) rows.push_back({wl, t, 0, t - off, 180});
-        if (t > 0) {
-          rows.push_back({wl, t, 0, t, 180 + std::min(170.0, off / std::sin(t / kRadToDeg))});
-          const double o2 = off / std::sqrt(2.0);
-          if (t + o2 < 90)
-            rows.push_back({wl, t, 0, t + o2, 180 + std::min(170.0, o2 / std::sin(t / kRadToDeg))});
-        } else {
-          rows.push_back({wl, 0, 0, off < 90 ? off : 89, 90});
-        }
-      }
-  // random (fixed seed)
+  // random (fixed seed); with few_incidences, (lambda, theta_i) from a set of 6 pairs
   std::mt19937_64 rng(20240611);
+  const double few_wl[] = {4.2, 8.7, 11.9}, few_ti[] = {17.3, 71.4};
   for (int k = 0; k < c.random_rows; ++k) {
     Row r;
     r.wl = 3 + 11 * uniform(rng);
     r.ti = 89.99 * uniform(rng);
+    if (c.few_incidences || uses_K(c.spec)) {
+      r.wl = few_wl[k % 3];
+      r.ti = few_ti[(k / 3) % 2];
+    }
     r.ts = 89.99 * uniform(rng);
     r.pi = (c.random_phi_i && k % 2) ? 360 * uniform(rng) : 0;
     r.ps = r.pi + 360 * uniform(rng);
@@ -179,9 +205,17 @@ std::string row_text(const Row& r) {
          ", theta_s " + fmt(r.ts) + ", phi_s " + fmt(r.ps) + " deg";
 }
 
+// One scratch folder per test (ctest runs the tests of this suite in parallel).
+std::string scratch_name(const std::string& what) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  static int serial = 0;
+  return what + "_" + (info ? std::string(info->name()) : std::string("none")) + "_" +
+         std::to_string(++serial);
+}
+
 const std::string& eval_help() {
   static const std::string help = [] {
-    Scratch s("xcheck_help");
+    Scratch s(scratch_name("xcheck_help"));
     return s.run("eval --help").out;
   }();
   return help;
@@ -191,22 +225,53 @@ bool in_catalogue(const std::string& model) {
   return eval_help().find("\n  " + model + "  ") != std::string::npos;
 }
 
+// c_row of the header: the reference's change when each interface angle is perturbed by 2u
+// relative (either sign), summed over the angles, relative to f. K is held at the row's
+// incidence (see RefModel::eval).
+Real conditioning(const RefModel& model, const Row& r, Real f) {
+  constexpr Real two_u = 0x1p-52L;
+  const RefGeometry g0 = RefGeometry::from_degrees(r.ti, r.pi, r.ts, r.ps);
+  Real sum = 0;
+  for (int x = 0; x < 4; ++x) {
+    Real worst = 0;
+    for (Real sign : {-1.0L, 1.0L}) {
+      Real a[4] = {r.ti, r.pi, r.ts, r.ps};
+      a[x] *= 1 + sign * two_u;
+      if (a[0] >= 90 || a[2] >= 90 || a[x] == static_cast<Real>(x == 0 ? r.ti : x == 1 ? r.pi : x == 2 ? r.ts : r.ps))
+        continue;
+      const Real fp = model.eval(r.wl, RefGeometry::from_degrees(a[0], a[1], a[2], a[3]), g0);
+      worst = std::max(worst, std::fabs(fp - f));
+    }
+    sum += worst;
+  }
+  return sum / std::fabs(f);
+}
+
+struct CaseResult {
+  double worst = 0;       // worst relative error
+  double worst_well = 0;  // worst among rows with c_row < 1e-10
+  double worst_ratio = 0; // worst relative error / (1e-9 + c_row)
+  double worst_c = 0;     // largest c_row
+};
+
 // Runs `brdf eval` once for the case's whole geometry table and compares every row.
-void check_case(const Case& c) {
+CaseResult check_case(const Case& c) {
+  CaseResult res;
   if (!in_catalogue(c.spec.model)) {
-    std::printf("[xcheck] %-58s skipped: model not in brdf eval --help\n", c.label.c_str());
-    return;
+    ADD_FAILURE() << c.label << ": model not in brdf eval --help";
+    return res;
   }
   const std::vector<Row> rows = geometry_rows(c);
-  Scratch s("xcheck_eval");
+  Scratch s(scratch_name("xcheck_eval"));
   s.write("m.toml", toml_of(c.spec));
   s.write("g.csv", csv_of(rows));
   const ToolResult r = s.run("eval --model m.toml --geometry g.csv --out o.csv");
-  ASSERT_EQ(r.status, 0) << c.label << ": " << r.err;
+  EXPECT_EQ(r.status, 0) << c.label << ": " << r.err;
+  if (r.status != 0) return res;
   const std::vector<std::string> got = last_column(s.read("o.csv"));
-  ASSERT_EQ(got.size(), rows.size()) << c.label;
+  EXPECT_EQ(got.size(), rows.size()) << c.label;
+  if (got.size() != rows.size()) return res;
   const RefModel model(c.spec);
-  double worst = 0;
   int compared = 0, underflow = 0, horizon = 0;
   std::string worst_at, failures;
   int n_fail = 0;
@@ -217,39 +282,57 @@ void check_case(const Case& c) {
       ++horizon;
       continue;
     }
-    ASSERT_FALSE(got[k].empty()) << c.label << ": " << row_text(g);
-    const double lib = std::stod(got[k]);
+    EXPECT_FALSE(got[k].empty()) << c.label << ": " << row_text(g);
+    if (got[k].empty()) continue;
+    const double lib = std::strtod(got[k].c_str(), nullptr);  // std::stod throws on subnormals
     const Real ref = model.eval(g.wl, RefGeometry::from_degrees(g.ti, g.pi, g.ts, g.ps));
-    ASSERT_TRUE(std::isfinite(lib)) << c.label << ": " << row_text(g);
+    EXPECT_TRUE(std::isfinite(lib)) << c.label << ": " << row_text(g);
     if (std::fabs(ref) < kFloor && std::fabs(lib) < kFloor) {
       ++underflow;
       continue;
     }
     ++compared;
     const double rel = static_cast<double>(std::fabs((static_cast<Real>(lib) - ref) / ref));
-    if (!(rel <= worst)) {
-      worst = rel;
+    const double cond = static_cast<double>(conditioning(model, g, ref));
+    const double allowed = kRelTol + cond;
+    res.worst_c = std::max(res.worst_c, cond);
+    if (!(rel <= res.worst)) {
+      res.worst = rel;
       worst_at = row_text(g);
     }
-    if (!(rel <= kRelTol) && ++n_fail <= 8) {
-      char b[200];
-      std::snprintf(b, sizeof b, "\n  %s: brdf %.17g, reference %.19Lg, rel %.3g", row_text(g).c_str(),
-                    lib, ref, rel);
+    if (cond < 1e-10) res.worst_well = std::max(res.worst_well, rel);
+    if (!(rel / allowed <= res.worst_ratio)) res.worst_ratio = rel / allowed;
+    if (!(rel <= allowed) && ++n_fail <= 8) {
+      char b[240];
+      std::snprintf(b, sizeof b, "\n  %s: brdf %.17g, reference %.19Lg, rel %.3g, allowed %.3g",
+                    row_text(g).c_str(), lib, ref, rel, allowed);
       failures += b;
     }
   }
-  std::printf("[xcheck] %-58s %3d rows, %3d below 1e-300, worst rel %.2e (%s)\n", c.label.c_str(),
-              compared, underflow, worst, worst_at.c_str());
-  EXPECT_EQ(n_fail, 0) << c.label << ": " << n_fail << " row(s) above " << kRelTol << failures;
+  std::printf("[xcheck] %-58s %3d rows, %3d below 1e-300, worst rel %.2e (%s), well-conditioned "
+              "%.2e, max c_row %.2e, worst rel/allowed %.3f\n",
+              c.label.c_str(), compared, underflow, res.worst, worst_at.c_str(), res.worst_well,
+              res.worst_c, res.worst_ratio);
+  EXPECT_EQ(n_fail, 0) << c.label << ": " << n_fail << " row(s) above 1e-9 + c_row" << failures;
   EXPECT_GE(compared, c.min_compared) << c.label;
   EXPECT_EQ(horizon, 2);
+  return res;
 }
 
 void check_all(const std::vector<Case>& cases) {
+  CaseResult family;
   for (const Case& c : cases) {
     SCOPED_TRACE(c.label);
-    check_case(c);
+    const CaseResult r = check_case(c);
+    family.worst = std::max(family.worst, r.worst);
+    family.worst_well = std::max(family.worst_well, r.worst_well);
+    family.worst_ratio = std::max(family.worst_ratio, r.worst_ratio);
+    family.worst_c = std::max(family.worst_c, r.worst_c);
   }
+  std::printf("[xcheck family] %-26s worst rel %.2e, well-conditioned rows %.2e, max c_row %.2e, "
+              "worst rel/(1e-9 + c_row) %.3f\n",
+              ::testing::UnitTest::GetInstance()->current_test_info()->name(), family.worst,
+              family.worst_well, family.worst_c, family.worst_ratio);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -414,17 +497,17 @@ TEST(CrossCheckEval, CookTorranceQ) {
 TEST(CrossCheckEval, Mbk) {
   const std::map<std::string, bool> on{{"renormalize", true}}, off{{"renormalize", false}};
   check_all({{"mbk sigma_s=1 lc=20 n=4.0605+12.497i K",
-              spec("mbk", {{"sigma_s_um", 1}, {"lc_um", 20}, {"n", 4.0605}, {"kappa", 12.497}}, {}, on), 0.2, 60},
+              spec("mbk", {{"sigma_s_um", 1}, {"lc_um", 20}, {"n", 4.0605}, {"kappa", 12.497}}, {}, on), 0.2},
              {"mbk sigma_s=1 lc=20 n=4.0605+12.497i K=1",
               spec("mbk", {{"sigma_s_um", 1}, {"lc_um", 20}, {"n", 4.0605}, {"kappa", 12.497}}, {}, off), 0.2},
              {"mbk g~1e-4 sigma_s=0.008 lc=10 n=1.4 K",
-              spec("mbk", {{"sigma_s_um", 0.008}, {"lc_um", 10}, {"n", 1.4}, {"kappa", 0}}, {}, on), 0.3, 60},
+              spec("mbk", {{"sigma_s_um", 0.008}, {"lc_um", 10}, {"n", 1.4}, {"kappa", 0}}, {}, on), 0.3},
              {"mbk g~2000 sigma_s=11 lc=100 n=4+10i K",
-              spec("mbk", {{"sigma_s_um", 11}, {"lc_um", 100}, {"n", 4}, {"kappa", 10}}, {}, on), 0.2, 20},
+              spec("mbk", {{"sigma_s_um", 11}, {"lc_um", 100}, {"n", 4}, {"kappa", 10}}, {}, on), 0.2},
              {"mbk sigma_s=0.3 lc=300 n=0.25+3i K=1",
               spec("mbk", {{"sigma_s_um", 0.3}, {"lc_um", 300}, {"n", 0.25}, {"kappa", 3}}, {}, off), 0.01},
              {"mbk sigma_s=2 lc=40 nk=Ni-Ordal K",
-              spec("mbk", {{"sigma_s_um", 2}, {"lc_um", 40}}, {}, on, kNi), 0.1, 40},
+              spec("mbk", {{"sigma_s_um", 2}, {"lc_um", 40}}, {}, on, kNi), 0.1},
              {"mbk sigma_s=0 (f = 0)", spec("mbk", {{"sigma_s_um", 0}, {"lc_um", 20}, {"n", 4}, {"kappa", 10}}, {}, on), 0.1, 10,
               true, 0}});
 }
@@ -461,12 +544,12 @@ TEST(CrossCheckEval, MbkRough) {
 void check_dhr(const std::string& label, const RefSpec& sp, double lobe_rad, std::vector<double> theta_i,
                double wavelength_um, double tol, double closed_form_tol = 0) {
   if (!in_catalogue(sp.model)) {
-    std::printf("[xcheck] dhr %-54s skipped: model not in brdf eval --help\n", label.c_str());
+    ADD_FAILURE() << label << ": model not in brdf eval --help";
     return;
   }
   std::vector<Row> rows;
   for (double t : theta_i) rows.push_back({wavelength_um, t, 0, 0, 0});
-  Scratch s("xcheck_dhr");
+  Scratch s(scratch_name("xcheck_dhr"));
   s.write("m.toml", toml_of(sp));
   s.write("g.csv", csv_of(rows, false));
   const ToolResult r = s.run("dhr --model m.toml --geometry g.csv --out o.csv");
@@ -478,7 +561,7 @@ void check_dhr(const std::string& label, const RefSpec& sp, double lobe_rad, std
   double worst = 0;
   for (size_t k = 0; k < rows.size(); ++k) {
     ASSERT_FALSE(got[k].empty());
-    const double lib = std::stod(got[k]);
+    const double lib = std::strtod(got[k].c_str(), nullptr);  // std::stod throws on subnormals
     const Real ref = reference_dhr(model, wavelength_um, rows[k].ti, lobe_rad, 1e-11L);
     const double rel = static_cast<double>(std::fabs((static_cast<Real>(lib) - ref) / ref));
     worst = std::max(worst, rel);

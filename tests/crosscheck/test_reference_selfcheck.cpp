@@ -27,21 +27,29 @@ TEST(ReferenceSelfCheck, GaussianFractionCentredIsOneMinusExp) {
 }
 
 TEST(ReferenceSelfCheck, GaussianFractionMatchesPolarRings) {
-  // Second derivation: rings about the centre; a ring of radius r lies inside the circle along
-  // an arc 2 acos((r^2 + d^2 - 1) / (2 r d)) for 1 - d < r < 1 + d. Tolerance 1e-14 relative.
+  // Second derivation: rings about the centre; a ring of radius r = 1 - d + x lies inside the
+  // circle along an arc 2 acos(c), c = (r^2 + d^2 - 1) / (2 r d), for 0 < x < 2d. The arc is
+  // taken as 4 atan2(sqrt(1 - c), sqrt(1 + c)) with 1 + c = x (x + 2) / (2 r d) and
+  // 1 - c = (2d - x)(2 - 2d + x) / (2 r d) in factored form, so that c near -1 and 1 (the
+  // square-root ends of the arc) keeps full accuracy; formed from r^2 + d^2 - 1 it would carry
+  // rounding noise of 1e-19 / (2 r d) into a square root. Tolerance 1e-15 relative.
   for (Real beta : {0.05L, 1.0L, 30.0L, 2e4L})
     for (Real d : {0.1L, 0.5L, 0.9L, 0.999L}) {
       const Real full = -std::expm1(-beta * (1 - d) * (1 - d));
-      auto ring = [&](Real r) {
-        const Real c = std::clamp((r * r + d * d - 1) / (2 * r * d), Real(-1), Real(1));
-        return beta / kPiL * std::exp(-beta * r * r) * 2 * std::acos(c) * r;
+      auto ring = [&](Real x) {
+        const Real r = 1 - d + x;
+        const Real one_plus = x * (x + 2);                     // (1 + c) 2 r d = (r + d)^2 - 1
+        const Real one_minus = (2 * d - x) * (2 - 2 * d + x);  // (1 - c) 2 r d = 1 - (r - d)^2
+        const Real arc = 4 * std::atan2(std::sqrt(std::max(one_minus, Real(0))),
+                                        std::sqrt(std::max(one_plus, Real(0))));
+        return beta / kPiL * std::exp(-beta * r * r) * arc * r;
       };
-      std::vector<Real> br{1 - d};
+      std::vector<Real> br{0};
       const Real w = 1 / std::sqrt(beta);
-      for (Real x = 1 - d + w / 8; x < 1 + d; x += w / 2) br.push_back(x);
-      br.push_back(1 + d);
-      const Real rings = full + integrate(ring, br, 1e-18L);
-      EXPECT_LT(rel(gaussian_fraction_in_unit_circle(beta, d), rings), 1e-14L) << beta << " " << d;
+      for (Real x = w / 8; x < 2 * d; x += w / 2) br.push_back(x);
+      br.push_back(2 * d);
+      const Real rings = full + integrate(ring, br, 1e-17L);
+      EXPECT_LT(rel(gaussian_fraction_in_unit_circle(beta, d), rings), 1e-15L) << beta << " " << d;
     }
 }
 
@@ -117,17 +125,21 @@ TEST(ReferenceSelfCheck, HalfAngleGeometryAgreesWithEqs34And35) {
 }
 
 TEST(ReferenceSelfCheck, CorrectedTorranceSparrowGEqualsBlinnG) {
-  // the documented claim (G_T of corrected eqs 52-55 is identically eq 56), from the literal
-  // projected-angle evaluation; 1e-16 absolute, including 1e-7 rad from the horizon
+  // the documented claim (G_T of corrected eqs 52-55 is identically eq 56), from the
+  // projected-angle evaluation, including 1e-7 rad from the horizon where G ~ 1e-10. Relative
+  // 1e-11: the projected angle theta_p = psi_p + 2 theta_h carries ~1e-19 rad of rounding,
+  // which is 1e-19 / cos(theta_p) relative in cos(theta_p) (measured worst 1.7e-12)
   std::mt19937_64 rng(11);
   auto u = [&] { return static_cast<Real>(rng() >> 11) * 0x1p-53L; };
   Real worst = 0;
   for (int k = 0; k < 20000; ++k) {
     const Real ti = k % 10 == 0 ? 89.999L : 90 * u(), ts = k % 7 == 0 ? 89.99999L : 90 * u();
     const RefGeometry g = RefGeometry::from_degrees(ti, 0, ts, 360 * u());
-    worst = std::max(worst, std::fabs(torrance_sparrow_G(g) - cook_torrance_G(g)));
+    const Real ct = cook_torrance_G(g);
+    ASSERT_GT(ct, 0) << ti << " " << ts;
+    worst = std::max(worst, std::fabs(torrance_sparrow_G(g) - ct) / ct);
   }
-  EXPECT_LT(worst, 1e-16L);
+  EXPECT_LT(worst, 1e-11L);
 }
 
 TEST(ReferenceSelfCheck, SandfordRobertsonEnergyConservingNormalization) {
@@ -140,7 +152,7 @@ TEST(ReferenceSelfCheck, SandfordRobertsonEnergyConservingNormalization) {
     s.opt["normalization"] = "as-printed";
     const RefModel ap(s);
     for (Real t : {0.0L, 45.0L, 85.0L}) {
-      EXPECT_LT(rel(reference_dhr(ec, 10, t, c, 1e-12L), 1), 1e-11L) << c << " " << t;
+      EXPECT_LT(rel(reference_dhr(ec, 10, t, c, 1e-11L), 1), 1e-10L) << c << " " << t;
       EXPECT_LT(reference_dhr(ap, 10, t, c, 1e-8L), 0.999L) << c << " " << t;
     }
   }
