@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <set>
 #include <string>
@@ -17,7 +18,9 @@ const std::set<std::string> kStandardHeaders = {
     "limits", "memory", "numeric", "optional", "set", "span", "sstream", "stdexcept", "string",
     "string_view", "type_traits", "utility", "vector", "map", "mutex", "chrono", "ios", "ostream"};
 
-void check_folder(const std::string& folder, const std::set<std::string>& allowed_prefixes) {
+// `extra_system` maps a file name to the non-standard <headers> that file alone may include.
+void check_folder(const std::string& folder, const std::set<std::string>& allowed_prefixes,
+                  const std::map<std::string, std::set<std::string>>& extra_system = {}) {
   const std::filesystem::path dir = std::filesystem::path(BRDF_SOURCE_DIR) / folder;
   ASSERT_TRUE(std::filesystem::is_directory(dir)) << dir;
   const std::regex include_re(R"(^\s*#\s*include\s*([<"])([^>"]+)[>"])");
@@ -34,8 +37,10 @@ void check_folder(const std::string& folder, const std::set<std::string>& allowe
       if (!std::regex_search(line, m, include_re)) continue;
       const std::string what = m[2];
       const std::string where = entry.path().filename().string() + ":" + std::to_string(n);
+      const auto extra = extra_system.find(entry.path().filename().string());
       if (m[1] == "<") {
-        EXPECT_TRUE(kStandardHeaders.count(what)) << where << " includes <" << what
+        EXPECT_TRUE(kStandardHeaders.count(what) || (extra != extra_system.end() && extra->second.count(what)))
+            << where << " includes <" << what
                                                   << ">, not a standard header";
       } else {
         bool ok = false;
@@ -47,7 +52,13 @@ void check_folder(const std::string& folder, const std::set<std::string>& allowe
   EXPECT_GT(files, 0);
 }
 
-TEST(Layering, FormatIncludesOnlyTheStandardLibrary) { check_folder("lut/format", {"lut/format/"}); }
+// signature.cpp is its own library (brdf_signature, lut/CMakeLists.txt) that links libsodium and
+// reads key files through POSIX; its header, and everything brdf_format is built from, stay
+// standard-only.
+TEST(Layering, FormatIncludesOnlyTheStandardLibrary) {
+  check_folder("lut/format", {"lut/format/"},
+               {{"signature.cpp", {"sodium.h", "fcntl.h", "sys/stat.h", "unistd.h"}}});
+}
 
 TEST(Layering, RuntimeIncludesOnlyFormatAndTheStandardLibrary) {
   check_folder("lut/runtime", {"lut/format/", "lut/runtime/"});
