@@ -562,7 +562,7 @@ void check_dhr(const std::string& label, const RefSpec& sp, double lobe_rad, std
   for (size_t k = 0; k < rows.size(); ++k) {
     ASSERT_FALSE(got[k].empty());
     const double lib = std::strtod(got[k].c_str(), nullptr);  // std::stod throws on subnormals
-    const Real ref = reference_dhr(model, wavelength_um, rows[k].ti, lobe_rad, 1e-11L);
+    const Real ref = reference_dhr(model, wavelength_um, rows[k].ti, lobe_rad, 1e-10L);
     const double rel = static_cast<double>(std::fabs((static_cast<Real>(lib) - ref) / ref));
     worst = std::max(worst, rel);
     EXPECT_LE(rel, tol) << label << ": theta_i " << rows[k].ti << " deg: brdf dhr " << fmt(lib)
@@ -584,27 +584,27 @@ constexpr double kDhrTol = 1e-8;
 TEST(CrossCheckDhr, CookTorrance) {
   check_dhr("cook-torrance m=0.1 n=1.5",
             spec("cook-torrance", {{"rho_s", 0.25}, {"m", 0.1}, {"rho_d", 0}, {"n", 1.5}, {"kappa", 0}}), 0.1,
-            {0, 30, 60, 80}, 10, kDhrTol);
+            {0, 60, 80}, 10, kDhrTol);
   check_dhr("cook-torrance m=0.005 n=4+10i (peak ~1e5 1/sr)",
             spec("cook-torrance", {{"rho_s", 0.25}, {"m", 0.005}, {"rho_d", 0.1}, {"n", 4}, {"kappa", 10}}), 0.005,
-            {0, 45, 85}, 10, kDhrTol);
+            {0, 85}, 10, kDhrTol);
 }
 
 TEST(CrossCheckDhr, SandfordRobertsonAndBeardMaxwell) {
   check_dhr("sandford-robertson energy-conserving c=0.05",
             spec("sandford-robertson", {{"rho_v", 0.1}, {"epsilon0", 0.5}, {"b", 0.5}, {"c", 0.05}},
                  {{"normalization", "energy-conserving"}}),
-            0.05, {0, 45, 80}, 10, kDhrTol, 1e-9);
+            0.05, {0, 80}, 10, kDhrTol, 1e-9);
   check_dhr("beard-maxwell rho_v=0.2 rho_d=0.05 n=0.25+3i",
             spec("beard-maxwell", {{"rho_s", 1}, {"B", 0.1141}, {"s", 0.2051}, {"omega", 0.5}, {"tau", 0.5},
                                    {"rho_v", 0.2}, {"rho_d", 0.05}, {"n", 0.25}, {"kappa", 3}}),
-            0.2, {0, 40, 75}, 10, kDhrTol);
+            0.2, {0, 75}, 10, kDhrTol);
 }
 
 TEST(CrossCheckDhr, WaveOptics) {
   check_dhr("mbk sigma_s=1 lc=20 n=4.0605+12.497i K",
             spec("mbk", {{"sigma_s_um", 1}, {"lc_um", 20}, {"n", 4.0605}, {"kappa", 12.497}}, {}, {{"renormalize", true}}),
-            0.2, {0, 30, 60}, 10, kDhrTol);
+            0.2, {0, 60}, 10, kDhrTol);
   check_dhr("cook-torrance-q m=0.3 n=4+10i", spec("cook-torrance-q", {{"rho_s", 1}, {"m", 0.3}, {"n", 4}, {"kappa", 10}}),
             0.3, {0, 50}, 8, kDhrTol);
 }

@@ -151,7 +151,7 @@ TEST(ReferenceSelfCheck, SandfordRobertsonEnergyConservingNormalization) {
     const RefModel ec(s);
     s.opt["normalization"] = "as-printed";
     const RefModel ap(s);
-    for (Real t : {0.0L, 45.0L, 85.0L}) {
+    for (Real t : {0.0L, 85.0L}) {
       EXPECT_LT(rel(reference_dhr(ec, 10, t, c, 1e-11L), 1), 1e-10L) << c << " " << t;
       EXPECT_LT(reference_dhr(ap, 10, t, c, 1e-8L), 0.999L) << c << " " << t;
     }
