@@ -231,10 +231,12 @@ void plot(const std::vector<Row>& rows, double ct_rate, double mbk_rate, double 
   cv::putText(img, "budget", {W - R - 70, yb - 6}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 220), 1);
   const std::pair<double, std::string> lines[] = {
       {ct_rate, "direct CT"}, {mbk_rate, "direct MBK"}, {memcpy_rate, "memcpy"}};
+  int label_row = 0;  // staggered: the two direct baselines are often close together
   for (const auto& [rate, label] : lines) {
     const int x = X(rate);
     cv::line(img, {x, T}, {x, H - B}, cv::Scalar(160, 90, 0), 1);
-    cv::putText(img, label, {x + 4, T + 18}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(160, 90, 0), 1);
+    cv::putText(img, label, {x + 4, T + 18 + 18 * label_row++}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(160, 90, 0),
+                1);
   }
   for (const auto& r : rows) {
     const cv::Point pt{X(r.samples_per_s), Y(r.worst)};
