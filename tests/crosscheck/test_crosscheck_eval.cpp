@@ -13,11 +13,13 @@
 //           |f(x (1 +- 2u)) - f(x)| / |f(x)|,
 // evaluated with the long-double reference; to first order c_row = 2u sum_x kappa_x with
 // kappa_x = |x d ln f / dx|, and it is also right where f is not differentiable (Phong's
-// clamped base with k < 1). c_row exceeds 1e-10 only at the hard rows of narrow lobes
-// (m = 0.001, k >= 1e5) 1e-7 rad from specular at theta = 89.999 deg: there the deviation
-// from pi of phi_s (5.7e-6 deg) carries 2u relative to pi, 5e-9 of itself, and the lobe
-// exponent (tan theta_h / m)^2 ~ 8 doubles that twice. Each test prints the worst relative
-// error and the worst among rows with c_row < 1e-10 (well conditioned).
+// clamped base with k < 1). Measured, c_row exceeds 1e-9 only (a) 1e-7 rad out of plane
+// from specular at theta = 89.999 deg for lobes narrower than ~0.01 rad (m = 0.001, k >= 1e5,
+// c = 1000, s = 0.001, l_c = 1000 um): the deviation of phi_s from 180 deg (5.7e-6 deg)
+// carries 2u of 180 deg, 4e-9 of itself, and the lobe exponent (tan theta_h / m)^2 ~ 8
+// multiplies that by 16; and (b) at Phong's clamped base with k = 0.5 at 45 deg backscatter,
+// where f is not differentiable. Each test prints the worst relative error, the worst among
+// rows with c_row < 1e-10 (well conditioned) and the worst ratio to the allowed error.
 #include <gtest/gtest.h>
 
 #include <cmath>
