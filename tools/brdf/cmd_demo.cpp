@@ -93,7 +93,7 @@ const char* kHelp =
     "   scene/, flight/ (cube, nav, materials, truth), demo.lut, products/ (ENVI products, PNG\n"
     "   pictures) and report.md.\n"
     "\n"
-    "  --lines N (240)  --samples N (128)  --bands N (16)  --seed S (20240621)\n"
+    "  --lines N (160)  --samples N (96)  --bands N (16)  --seed S (20240621)\n"
     "Exit status 0 when the validation is within the table's declared budget, 1 otherwise.\n";
 
 void print_chapter_ii() {
@@ -191,7 +191,7 @@ int run_demo(int argc, char** argv) {
     std::fputs(kHelp, stdout);
     return 0;
   }
-  const long lines = args.integer("lines", 240), samples = args.integer("samples", 128),
+  const long lines = args.integer("lines", 160), samples = args.integer("samples", 96),
              nbands = args.integer("bands", 16), seed = args.integer("seed", 20240621);
   if (lines < 8 || samples < 16 || nbands < 1 || nbands > 200)
     throw UsageError("--lines >= 8, --samples >= 16 and --bands in 1..200, please");
@@ -353,8 +353,8 @@ int run_demo(int argc, char** argv) {
               report.c_str(), scene_path.c_str(), lut_path.c_str(), out.c_str(), ro.out_dir.c_str());
   std::printf("demo finished in %.1f s (%.1f s of CPU on %u threads); wall / CPU seconds: chapter II "
               "%.1f / %.1f, bake %.1f / %.1f, rho_H interpolant %.1f / %.1f, flight %.1f / %.1f, "
-              "replay + validation + pictures %.1f / %.1f (of which the reference chain %.1f s and "
-              "the kernel %.2f s CPU)\n",
+              "replay + validation + pictures %.1f / %.1f (reference chain %.1f s and kernel %.2f s "
+              "summed over the worker threads)\n",
               elapsed(), cpu() - cpu0, threads, t_part1, c_part1, t_bake, c_bake, rho.seconds(), c_rho,
               fl.seconds, c_flight, t_validate, c_validate, vr.reference_seconds, rs.seconds_kernel);
   return vr.passed ? 0 : 1;
