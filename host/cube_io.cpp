@@ -107,7 +107,7 @@ CubeReader::CubeReader(const std::string& path, const Options& options) : option
                      envi_data_type_name(static_cast<int>(h.data_type)) +
                      ") is not a cube format this harness reads (16-bit counts: 2, 12; "
                      "float radiance: 4, 5)");
-  if (is_counts() && h.data_gain.empty())
+  if (is_counts() && h.data_gain.empty() && !options_.external_calibration)
     throw InputError(hdr + ": the cube holds " +
                      std::string(envi_data_type_name(static_cast<int>(h.data_type))) +
                      " counts but no 'data gain values' (and 'data offset values') to convert "

@@ -36,6 +36,8 @@ class CubeReader {
   struct Options {
     // Counts at or above this are saturated (0 = the type's maximum).
     std::int64_t saturation_count = 0;
+    // Counts are converted by the caller (a calibration file): no header gain/offset needed.
+    bool external_calibration = false;
   };
   // `path`: the data file or its .hdr. Throws phys::InputError naming the file for every
   // problem (header, size, GDAL refusal).

@@ -131,7 +131,12 @@ MapStyle map_orientation(const ReplayStats& st, std::size_t line_step) {
 ReplayStats replay(const ReplayInputs& in, const ReplayOptions& opt, LineObserver* observer) {
   const auto t_start = Clock::now();
   ReplayStats st;
-  CubeReader cube(in.cube);
+  // A calibration file (given, or named by the header) converts counts instead of the
+  // header's gain/offset.
+  CubeReader::Options cube_options;
+  cube_options.external_calibration =
+      !in.calibration.empty() || !calibration_from_header(read_envi_header(header_path_for(in.cube))).empty();
+  CubeReader cube(in.cube, cube_options);
   const EnviHeader& ch = cube.header();
   const std::size_t ns = cube.samples(), nb = cube.bands();
   const std::size_t nl = opt.max_lines ? std::min(opt.max_lines, cube.lines()) : cube.lines();
