@@ -204,17 +204,24 @@ TEST_F(FaultInjection, AWriteGapIsInTheEnviRecording) {
   EXPECT_EQ(header.at("lines"), "97");
 }
 
-// Memory: the heap in use after a faulty run is the same after the second, third and fourth
-// identical run (nothing accumulates across runs), and the queues stayed within their bound
-// (check()).
+// Memory: nothing accumulates across identical faulty runs, and the queues stayed within their
+// bound (check()). After two warm-up runs (one-time lazy allocations of the run-time libraries:
+// under qemu-aarch64 the heap grew once, by 576 bytes, on the second run) the heap in use may
+// move by what the allocator keeps for reuse, under 4 KiB here, but does not grow with the number
+// of runs: a leak of one line's buffer (384 x 103 x 4 bytes) or of one record per fault of a
+// run (~100 faults) would exceed the bound within the six measured runs.
 TEST_F(FaultInjection, NoHeapGrowthFromRunToRun) {
-  std::size_t in_use[4] = {};
-  for (int k = 0; k < 4; ++k) {
+  constexpr int kWarmUp = 2, kRuns = 8;
+  constexpr std::size_t kSlackBytes = 4096;
+  std::size_t in_use[kRuns] = {};
+  for (int k = 0; k < kRuns; ++k) {
     run_seed(lut_, FaultRates::all(0.03), 7, false, 800);
     in_use[k] = mallinfo2().uordblks;
   }
-  EXPECT_EQ(in_use[2], in_use[1]);
-  EXPECT_EQ(in_use[3], in_use[1]);
+  std::string trace;
+  for (std::size_t v : in_use) trace += std::to_string(v) + " ";
+  for (int k = kWarmUp + 1; k < kRuns; ++k)
+    EXPECT_LE(in_use[k], in_use[kWarmUp] + kSlackBytes) << "run " << k << "; heap in use per run: " << trace;
 }
 
 }  // namespace
