@@ -81,9 +81,12 @@ Columns broadcast_columns(const std::vector<py::object>& in) {
   for (const auto& o : in) as.append(np.attr("asarray")(o, "dtype"_a = "float64"));
   py::tuple b = np.attr("broadcast_arrays")(*as);
   Columns c;
-  // np.array (not ascontiguousarray, which makes 0-d inputs 1-d) keeps scalars 0-d.
+  // np.array (not ascontiguousarray, which makes 0-d inputs 1-d) keeps scalars 0-d; copy=False
+  // hands an input that is already C-contiguous float64 through without a copy (a broadcast
+  // view with zero strides is not contiguous and is copied).
   for (auto item : b)
-    c.arrays.push_back(np.attr("array")(item, "dtype"_a = "float64", "order"_a = "C").cast<DArray>());
+    c.arrays.push_back(
+        np.attr("array")(item, "dtype"_a = "float64", "order"_a = "C", "copy"_a = false).cast<DArray>());
   const DArray& first = c.arrays.front();
   c.shape.assign(first.shape(), first.shape() + first.ndim());
   c.size = static_cast<std::size_t>(first.size());
