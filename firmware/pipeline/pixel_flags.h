@@ -6,7 +6,7 @@
 namespace brdf::fw {
 
 enum FirmwareFlag : std::uint32_t {
-  kFwSaturatedCounts = 1u << 9,  // some band read 0xFFFF: +FLT_MAX in radiance (calibration.h), NaN after
+  kFwSaturatedCounts = 1u << 9,  // a band read 0xFFFF: radiance +FLT_MAX, corrected NaN
   kFwBadPixel = 1u << 10,        // some band is a bad detector element (calibration): NaN
   kFwNavStale = 1u << 11,        // the line's navigation is stale or absent (not within reach)
   kFwTimeNotLocked = 1u << 12,   // the line's time is in PPS holdover or free-running
