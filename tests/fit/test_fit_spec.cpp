@@ -117,7 +117,8 @@ TEST(FitSpec, SpectralLawsInTheSpecAreHeldFixed) {
   // --free turns the fixed law into a fitted one, starting from its coefficients.
   FitSpec freed = spec;
   apply_overrides(freed, parse_overrides("m", "", "", "", ""));
-  const auto& mf = plan_of(make_fit_problem(freed, two_wavelengths()), "m");
+  const auto freed_problem = make_fit_problem(freed, two_wavelengths());
+  const auto& mf = plan_of(freed_problem, "m");
   EXPECT_FALSE(mf.coefficients[0].fixed);
   EXPECT_EQ(mf.coefficients[0].start, 12.0);
 }

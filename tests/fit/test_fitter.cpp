@@ -259,7 +259,8 @@ TEST(FitRobustLoss, HuberResistsOutliers) {
   const auto problem = plan_fit(spec("cook-torrance-q", {{"n", 4.06}, {"kappa", 12.5}}), data);
   FitOptions opt;
   opt.starts = 1;
-  const auto& mc = coefficient(fit_model(problem, clean, opt), "m");
+  const auto clean_fit = fit_model(problem, clean, opt);
+  const auto& mc = coefficient(clean_fit, "m");
   const double plain = fit_model(problem, data, opt).spec.params.at("m");
   opt.loss = RobustLoss::kHuber;
   opt.loss_scale = 2.0;
