@@ -80,6 +80,17 @@ bool split_key_file(const std::string& text, const char* header, std::string& id
   return id_hex.size() == 2 * kKeyIdBytes;
 }
 
+// An open file descriptor closed on every way out of the scope (errors are exceptions here).
+struct OwnedFd {
+  int fd;
+  explicit OwnedFd(int f) : fd(f) {}
+  OwnedFd(const OwnedFd&) = delete;
+  OwnedFd& operator=(const OwnedFd&) = delete;
+  ~OwnedFd() {
+    if (fd >= 0) ::close(fd);
+  }
+};
+
 std::string read_small_file(int fd, const std::string& path) {
   std::string text;
   char buf[512];
@@ -191,16 +202,9 @@ std::string PublicKey::file_text() const {
 
 PublicKey PublicKey::read(const std::string& path) {
   ensure_sodium();
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) throw SignatureError(path + ": cannot open the public key: " + std::strerror(errno));
-  std::string text;
-  try {
-    text = read_small_file(fd, path);
-  } catch (...) {
-    ::close(fd);
-    throw;
-  }
-  ::close(fd);
+  const OwnedFd file(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
+  if (file.fd < 0) throw SignatureError(path + ": cannot open the public key: " + std::strerror(errno));
+  const std::string text = read_small_file(file.fd, path);
   std::string id, b64;
   if (text.rfind(kSecretHeader, 0) == 0)
     throw SignatureError(path + ": is a secret key file; give the public key (KEYBASE.pub)");
@@ -235,28 +239,19 @@ SecretKey SecretKey::generate() {
 
 SecretKey SecretKey::read(const std::string& path) {
   ensure_sodium();
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
-  if (fd < 0) throw SignatureError(path + ": cannot open the secret key: " + std::strerror(errno));
+  const OwnedFd file(::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW));
+  if (file.fd < 0) throw SignatureError(path + ": cannot open the secret key: " + std::strerror(errno));
   struct stat st {};
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-    ::close(fd);
+  if (::fstat(file.fd, &st) != 0 || !S_ISREG(st.st_mode)) {
     throw SignatureError(path + ": the secret key is not a regular file");
   }
   if ((st.st_mode & 077) != 0) {
-    ::close(fd);
     char mode[8];
     std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(st.st_mode & 07777));
     throw SignatureError(path + ": secret key file is accessible by group or others (mode " + mode +
                          "); refusing to use it (chmod 600 " + path + ")");
   }
-  std::string text;
-  try {
-    text = read_small_file(fd, path);
-  } catch (...) {
-    ::close(fd);
-    throw;
-  }
-  ::close(fd);
+  std::string text = read_small_file(file.fd, path);  // wiped below
   std::string id, b64;
   const bool shaped = split_key_file(text, kSecretHeader, id, b64);
   auto* seed = static_cast<std::uint8_t*>(sodium_malloc(kSeedBytes));
