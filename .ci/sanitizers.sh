@@ -13,7 +13,8 @@
 # Usage: .ci/sanitizers.sh [asan] [tsan]     (default: both; JOBS=N for the build, default 2)
 # Installs what it needs when missing (the project's packages from setup.sh's DEPS list; the
 # sanitizer runtimes come with g++). Idempotent: re-running reuses the build directories.
-# Suppressions: none. A report is fixed in the code, or suppressed here with a written reason.
+# Suppressions: tsan only, .ci/tsan.supp (one entry: a lock-order report inside GDAL, which is not
+# instrumented; the file gives the reason). A report in our code is fixed in the code.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
@@ -42,7 +43,9 @@ ensure_packages() {
 # Sanitizer run-time options, for the build too (gtest_discover_tests runs each test binary).
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=1:check_initialization_order=1:strict_init_order=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1"
+# print_suppressions=0: a matched suppression is not announced at exit, which would change the
+# stderr of the `brdf` runs whose messages the tool tests compare.
+export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$ROOT/.ci/tsan.supp:print_suppressions=0"
 
 run_asan() {
   log "asan: configure build-asan"
@@ -83,8 +86,9 @@ run_tsan() {
   log "tsan: configure build-tsan"
   cmake --preset tsan >/dev/null
   local all targets=()
-  all=$(cmake --build build-tsan --target help | sed -nE 's/^([A-Za-z0-9_]+): .*/\1/p')
-  for t in $(threaded_suites); do
+  all=$(cmake --build build-tsan --target help | sed -nE 's/^([A-Za-z0-9_-]+): .*/\1/p')
+  # brdf-soak: the threaded pipeline run by the firmware_soak_short test (tests/CMakeLists.txt).
+  for t in $(threaded_suites) brdf-soak; do
     grep -qx "$t" <<<"$all" && targets+=("$t")
   done
   if [ ${#targets[@]} -eq 0 ]; then
