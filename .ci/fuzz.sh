@@ -6,6 +6,12 @@
 #
 # Usage: .ci/fuzz.sh [TARGET...]            (default: every tests/fuzz/fuzz_*.cpp)
 #   FUZZ_SECONDS=60   time per target (-max_total_time)
+#   FUZZ_SEED=fixed   libFuzzer's -seed: "fixed" (the default, for CI) gives each target its own
+#                     constant seed (seed_for below): every run on a fresh clone tries the same
+#                     inputs in the same order (a faster machine only gets further along the same
+#                     sequence), so a landing cannot turn red by the luck of a seed; a number N
+#                     gives every target -seed=N; "random" lets libFuzzer pick (it prints the seed)
+#                     for exploratory runs
 #   FUZZ_PARALLEL=2   targets run at once (one core each)
 #   JOBS=2            build parallelism
 # A finding is left in build-fuzz/fuzz-artifacts/TARGET/ (crash-*, leak-*, timeout-*, oom-*);
@@ -58,6 +64,17 @@ dict_for() {
   esac
 }
 
+# The fixed seed of a target: the CRC of its name (POSIX cksum), never 0 (libFuzzer's "pick one").
+seed_for() {
+  case "${FUZZ_SEED:-fixed}" in
+    fixed) local c; c=$(printf '%s' "$1" | cksum | cut -d' ' -f1); echo $(( c % 2147483646 + 1 )) ;;
+    random) echo 0 ;;
+    *[!0-9]*|'') echo "fuzz: FUZZ_SEED must be fixed, random or a positive number" >&2; exit 2 ;;
+    *) echo "$FUZZ_SEED" ;;
+  esac
+}
+seed_for check >/dev/null
+
 TARGETS=("$@")
 if [ ${#TARGETS[@]} -eq 0 ]; then
   for f in tests/fuzz/fuzz_*.cpp; do
@@ -96,15 +113,15 @@ run_target() {
   local logf=build-fuzz/fuzz-logs/$t.log
   mkdir -p "$work" "$art" build-fuzz/fuzz-logs
   local args=(-max_total_time="$FUZZ_SECONDS" -rss_limit_mb=2048 -malloc_limit_mb=2048
-              -timeout=10 -max_len="$(max_len "$t")" -print_final_stats=1
+              -timeout=10 -max_len="$(max_len "$t")" -print_final_stats=1 -seed="$(seed_for "$t")"
               -artifact_prefix="$art/")
   local d; d=$(dict_for "$t")
   [ -n "$d" ] && args+=(-dict="$d")
   if "$bin" "${args[@]}" "$work" "$seeds" >"$logf" 2>&1; then
-    echo "$t: ok ($(grep -m1 -o 'stat::number_of_executed_units: *[0-9]*' "$logf" | grep -o '[0-9]*$') runs, corpus $(ls "$work" | wc -l))"
+    echo "$t: ok (seed $(grep -m1 -o 'Seed: [0-9]*' "$logf" | grep -o '[0-9]*$'), $(grep -m1 -o 'stat::number_of_executed_units: *[0-9]*' "$logf" | grep -o '[0-9]*$') runs, corpus $(ls "$work" | wc -l))"
     return 0
   fi
-  echo "$t: FAILED (log $logf; artifacts in $art/)"
+  echo "$t: FAILED (seed $(grep -m1 -o 'Seed: [0-9]*' "$logf" | grep -o '[0-9]*$'); log $logf; artifacts in $art/)"
   grep -E 'ERROR:|SUMMARY:|runtime error:|fuzz property failed|deadly signal|Test unit written' "$logf" | head -20 | sed 's/^/    /'
   return 1
 }
