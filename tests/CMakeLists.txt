@@ -42,7 +42,9 @@ brdf_test_suite(firmware_host_tests firmware/host brdf_firmware brdf_physics)
 add_test(NAME firmware_soak_short
          COMMAND brdf-soak --lut ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/lut_file/ok-three-materials.lut
                  --duration-s 3600 --fault-rate 0.003 --quiet)
-set_tests_properties(firmware_soak_short PROPERTIES LABELS soak TIMEOUT 900)
+# COST: the longest single test (about 4 min under ThreadSanitizer); ctest -jN starts it first
+# rather than last, so it runs beside the others instead of after them.
+set_tests_properties(firmware_soak_short PROPERTIES LABELS soak TIMEOUT 900 COST 1000)
 brdf_test_suite(fit_tests fit brdf_fit brdf_io brdf_physics)
 
 # host/: cube I/O, replay, validation, pictures (GDAL, OpenCV; external-client tests).
