@@ -48,6 +48,7 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
     target_include_directories(brdf_runtime PUBLIC ${BRDF_ROOT})
     target_link_libraries(brdf_runtime PUBLIC brdf_format)
     brdf_warnings(brdf_runtime)
+    brdf_runtime_options(brdf_runtime)  # cmake/Warnings.cmake
   endif()
 else()
   set(BRDF_ROOT ${PROJECT_SOURCE_DIR})

@@ -37,6 +37,7 @@ add_library(brdf_runtime STATIC ${BRDF_RUNTIME_SOURCES})
 target_include_directories(brdf_runtime PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(brdf_runtime PUBLIC brdf_format)
 brdf_warnings(brdf_runtime)
+brdf_runtime_options(brdf_runtime)  # cmake/Warnings.cmake
 
 # lut/fit: measured-data readers (CSV, MERL), synthetic CASI-like scans, solver-based fitting
 # (Ceres) and residual plots (OpenCV). Physics + io + Ceres + Eigen; used by tools only.

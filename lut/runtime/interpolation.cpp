@@ -25,12 +25,15 @@ bool Axis::valid() const {
   return std::isfinite(lo) && std::isfinite(hi) && lo < hi && n >= 2 && n <= 65536 && map_ok;
 }
 
-Stencil axis_stencil(const Axis& axis, double x) {
+Stencil axis_stencil(const Axis& axis, double x) { return axis_stencil(AxisFrame(axis), x); }
+
+Stencil axis_stencil(const AxisFrame& frame, double x) {
+  const Axis& axis = frame.axis;
   Stencil s;
   const double span = axis.hi - axis.lo;
   const double tol = kAxisTolerance * span;
   if (!(x >= axis.lo - tol && x <= axis.hi + tol)) s.outside = true;  // NaN lands here too
-  const double ulo = axis.to_u(axis.lo), uhi = axis.to_u(axis.hi);
+  const double ulo = frame.u_lo, uhi = frame.u_hi;
   double t = (axis.to_u(x) - ulo) / (uhi - ulo) * static_cast<double>(axis.n - 1);
   // Guard: clamp into the table (NaN -> 0) so that the stencil is always readable.
   if (!(t > 0)) t = 0;

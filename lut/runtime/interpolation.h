@@ -47,4 +47,15 @@ struct Stencil {
 // Lagrange weights for x on `axis` (see policy above). NaN is "outside" (at lo).
 Stencil axis_stencil(const Axis& axis, double x);
 
+// An axis with its mapped end points computed once (the kernel keeps one per table axis, so a
+// stencil costs one mapping of x, not three). axis_stencil(AxisFrame(a), x) is bit-identical
+// to axis_stencil(a, x).
+struct AxisFrame {
+  Axis axis;
+  double u_lo = 0, u_hi = 1;
+  AxisFrame() = default;
+  explicit AxisFrame(const Axis& a) : axis(a), u_lo(a.to_u(a.lo)), u_hi(a.to_u(a.hi)) {}
+};
+Stencil axis_stencil(const AxisFrame& frame, double x);
+
 }  // namespace brdf::rt

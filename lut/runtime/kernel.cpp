@@ -4,10 +4,27 @@
 #include <array>
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 
 #include "lut/runtime/fast_math.h"
+
+// Instruction sets. The kernel is written as plain loops over blocks of bands that the compiler
+// vectorizes for whatever the target offers (SSE2 on any x86-64, NEON on the aarch64 board).
+// On x86-64, correct_pixel is also compiled for x86-64-v3 (AVX2 + FMA, 2013 onwards) and the
+// loader picks the best version the CPU runs (GCC target_clones: an ifunc resolved once at
+// start-up); `flatten` inlines the solar, emissivity and inversion blocks into each version, so
+// they are compiled for that instruction set too. The versions differ only in rounding (FMA
+// contracts a*b+c into one rounding): both are inside the budget the baker measured, and on one
+// machine every caller (the firmware, the host replay, the Python module) runs the same one.
+// Not under the sanitizers (their run-times and ifunc resolvers do not mix).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__) && \
+    !defined(__SANITIZE_THREAD__)
+#define BRDF_KERNEL_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define BRDF_KERNEL_CLONES
+#endif
 
 namespace brdf::rt {
 
@@ -33,10 +50,27 @@ bool spans_ok(const PixelOutputs& out, std::uint32_t n) {
 
 }  // namespace
 
+namespace {
+
+// |v| for a direction vector: sqrt of the sum of squares (<= 1.5 ulp) where that cannot
+// overflow or underflow, std::hypot (scaled, slower) otherwise.
+inline double norm3(const double v[3]) {
+  const double s = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+  if (s >= 1e-280 && s <= 1e280) return std::sqrt(s);  // false for NaN: hypot propagates it
+  return std::hypot(v[0], v[1], v[2]);
+}
+inline double norm2(double x, double y) {
+  const double s = x * x + y * y;
+  if (s >= 1e-280 && s <= 1e280) return std::sqrt(s);
+  return std::hypot(x, y);  // 0, NaN, and the extremes
+}
+
+}  // namespace
+
 PixelGeometry prepare_geometry(const double wi_in[3], const double ws_in[3]) {
   PixelGeometry g;
-  const double ni = std::hypot(wi_in[0], wi_in[1], wi_in[2]);
-  const double ns = std::hypot(ws_in[0], ws_in[1], ws_in[2]);
+  const double ni = norm3(wi_in);
+  const double ns = norm3(ws_in);
   // Guard: a zero or non-finite direction has no geometry; treat as "below the horizon" so the
   // pixel is flagged instead of producing numbers.
   if (!(ni > 0) || !(ns > 0) || !std::isfinite(ni) || !std::isfinite(ns)) {
@@ -46,12 +80,12 @@ PixelGeometry prepare_geometry(const double wi_in[3], const double ws_in[3]) {
   }
   const double wi[3] = {wi_in[0] / ni, wi_in[1] / ni, wi_in[2] / ni};
   const double ws[3] = {ws_in[0] / ns, ws_in[1] / ns, ws_in[2] / ns};
-  const double si = std::hypot(wi[0], wi[1]);
+  const double si = norm2(wi[0], wi[1]);
   g.cos_theta_i = wi[2];
   g.sin_theta_i = si;
   g.theta_i_rad = std::atan2(si, wi[2]);
   g.cos_theta_s = ws[2];
-  g.theta_s_rad = std::atan2(std::hypot(ws[0], ws[1]), ws[2]);
+  g.theta_s_rad = std::atan2(norm2(ws[0], ws[1]), ws[2]);
   g.sun_below_horizon = !(wi[2] > 0);
   g.view_below_horizon = !(ws[2] > 0);
   // Rotate the view's surface projection into the frame where the sun's azimuth is 0.
@@ -95,8 +129,18 @@ Corrector::Corrector(const CorrectionTable& table)
   for (const MaterialTable& mt : table.materials) {
     Expanded x;
     if (mt.solar == SolarKind::kTable) {
-      const std::uint32_t rank = mt.basis.cols;
-      for (std::uint32_t k = 0; k < rank; ++k) x.basis_scale.push_back(mt.basis.scale(k));
+      const std::uint32_t rank = mt.basis.cols, rp = (rank + 3) / 4 * 4;
+      x.rank = rank;
+      x.rank_padded = rp;
+      x.theta_i = AxisFrame(mt.axis_theta_i);
+      x.p = AxisFrame(mt.axis_p);
+      x.q = AxisFrame(mt.axis_q);
+      x.basis_scale.assign(rp, 0.0);
+      for (std::uint32_t k = 0; k < rank; ++k) x.basis_scale[k] = mt.basis.scale(k);
+      const std::size_t nodes = mt.basis.rows;
+      x.basis.assign(nodes * rp, 0);
+      for (std::size_t i = 0; i < nodes; ++i)
+        for (std::uint32_t k = 0; k < rank; ++k) x.basis[i * rp + k] = mt.basis.raw[i * rank + k];
       x.weight.assign(std::size_t{rank} * np, 0.0);
       x.offset.assign(np, 0.0);
       for (std::uint32_t b = 0; b < nb; ++b) {
@@ -122,44 +166,115 @@ Corrector::Corrector(const CorrectionTable& table)
     x.eps.assign(std::size_t{mt.eps.rows} * np, 1.0);
     for (std::uint32_t r = 0; r < mt.eps.rows; ++r)
       for (std::uint32_t b = 0; b < nb; ++b) x.eps[std::size_t{r} * np + b] = mt.eps.value(r, b);
+    if (mt.emissivity == EmissivityKind::kTable) x.theta_s = AxisFrame(mt.axis_theta_s);
+    if (mt.emissivity == EmissivityKind::kConstant)
+      for (std::uint32_t b = 0; b < np; ++b) x.eps_constant.push_back(static_cast<float>(x.eps[b]));
     mat_.push_back(std::move(x));
   }
   const BrightnessTable& bt = table.bt;
   bt_shift_ = bt.segment_shift;
-  bt_frac_scale_ = std::ldexp(1.0, -static_cast<int>(bt.segment_shift));
-  for (std::uint32_t b = 0; b < nb; ++b) bt_.push_back({bt.first[b], bt.count[b] - 1, bt.values.data() + bt.offset[b]});
+  bt_frac_scale_ = std::ldexp(1.0f, -static_cast<int>(bt.segment_shift));
+  bt_first_.assign(np, nb > 0 ? bt.first[0] : 0);
+  bt_last_.assign(np, nb > 0 ? bt.count[0] - 1 : 0);
+  bt_offset_.assign(np, nb > 0 ? bt.offset[0] : 0);
+  for (std::uint32_t b = 0; b < nb; ++b) {
+    bt_first_[b] = bt.first[b];
+    bt_last_[b] = bt.count[b] - 1;
+    bt_offset_[b] = bt.offset[b];
+  }
 }
 
-// Linear interpolation in radiance within the segment of L's bit pattern (correction_table.h).
+namespace {
+
+// Brightness temperature by linear interpolation in radiance within the segment of L's bit
+// pattern (correction_table.h), branch-free so that a loop over bands vectorizes (gathers where
+// the target has them). `values` holds the bands' UQ16.16 nodes; (first, last, offset) are
+// the band's. Returns NaN and sets *outside for radiances outside the table.
 // Guard: non-positive, NaN, infinite or subnormal radiances and radiances beyond the table are
-// "outside" (NaN); the last node itself is inside. Negative radiances have the sign bit set,
-// so their segment index is far above any table's (and 0 or subnormals far below, since
+// "outside"; the last node itself is inside. Negative radiances have the sign bit set, so
+// their segment index is far above any table's (and 0 or subnormals far below, since
 // first >= 1 for a table of normal radiances); unsigned wrap-around of seg - first puts every
-// segment below the table above it too: one comparison decides.
-inline float Corrector::bt_lookup(const BtBand& t, float radiance, bool* outside) const {
+// segment below the table above it too: one comparison decides. An outside lane reads node 0
+// (always present) so that the loads stay inside the table.
+// Arithmetic in float32: T0 = float(t0) and T1 = float(t1) are the nodes rounded to float
+// (<= 2^-17 K off below 256 K, <= 2^-16 K above), T1 - T0 is exact (Sterbenz), and
+// T0 + frac (T1 - T0) gives T0 at the segment start and T1 at its end exactly: node values
+// come back as the float of the stored value; in between, <= 3e-5 K from the exact
+// interpolant.
+inline float bt_interpolate(const std::uint32_t* values, std::uint32_t first, std::uint32_t last,
+                            std::uint32_t offset, std::uint32_t shift, float frac_scale, float radiance,
+                            bool* outside) {
   const std::uint32_t bits = std::bit_cast<std::uint32_t>(radiance);
-  const std::uint32_t j = (bits >> bt_shift_) - t.first;
-  const std::uint32_t rem = bits & ((1u << bt_shift_) - 1u);
-  const bool inside = j < t.last || (j == t.last && rem == 0);
+  const std::uint32_t j = (bits >> shift) - first;
+  const std::uint32_t rem = bits & ((1u << shift) - 1u);
+  const bool at_last = j == last;
+  const bool inside = (j < last) | (at_last & (rem == 0));
   *outside = !inside;
-  if (!inside) return kNaN;
-  // The last node is the end of the segment before it (fraction 1: t0 + (t1 - t0) is exact).
-  const bool at_last = j == t.last;
-  const std::uint32_t j0 = at_last ? j - 1 : j;
-  const double frac = at_last ? 1.0 : static_cast<double>(rem) * bt_frac_scale_;
-  const double t0 = static_cast<double>(t.values[j0]);
-  const double t1 = static_cast<double>(t.values[j0 + 1]);
-  return static_cast<float>((t0 + frac * (t1 - t0)) * (1.0 / 65536.0));
+  // The last node is the end of the segment before it (fraction 1).
+  const std::uint32_t j0 = inside ? (at_last ? j - 1 : j) : 0;
+  const float within = static_cast<float>(rem) * frac_scale;  // computed, then selected
+  const float frac = at_last ? 1.0f : within;
+  const float t0 = static_cast<float>(values[offset + j0]);
+  const float t1 = static_cast<float>(values[offset + j0 + 1]);
+  const float t = (t0 + frac * (t1 - t0)) * (1.0f / 65536.0f);
+  return inside ? t : kNaN;
 }
+
+// c_k(theta_i, p, q), k < RP (RP = the padded rank), tricubic over 4 x 4 x 4 nodes of the
+// padded basis. The 4 q-nodes of a (theta_i, p) pair are 4 consecutive rows of it.
+// L_S = 2^y - floor for one block, converted to float, then clamped at 0 (convert, then select:
+// a conversion on one branch only would not be if-converted). Its own function with restrict
+// pointers: in the middle of the solar block the compiler cannot see that the narrowing store
+// does not alias the accumulators, and leaves the loop scalar.
+[[gnu::always_inline]] inline void solar_from_log2(const double* __restrict y, double floor, float* __restrict ls) {
+  for (std::uint32_t j = 0; j < 8; ++j) {
+    const float v = static_cast<float>(exp2_clamped(y[j]) - floor);
+    ls[j] = v > 0.0f ? v : 0.0f;
+  }
+}
+
+// One block of w0 r0 + w1 r1 + w2 r2 + w3 r3 (double), to float. Restrict pointers, for the
+// same reason as solar_from_log2.
+[[gnu::always_inline]] inline void lagrange4_to_float(const double* __restrict r0, const double* __restrict r1,
+                                                      const double* __restrict r2, const double* __restrict r3,
+                                                      double w0, double w1, double w2, double w3,
+                                                      float* __restrict out) {
+  for (std::uint32_t j = 0; j < 8; ++j)
+    out[j] = static_cast<float>(((w0 * r0[j] + w1 * r1[j]) + w2 * r2[j]) + w3 * r3[j]);
+}
+
+template <std::uint32_t RP>
+inline void interpolate_coefficients(const std::int32_t* basis, const Stencil& s0, const Stencil& s1,
+                                     const Stencil& s2, std::uint32_t n1, std::uint32_t n2, double* c_out) {
+  double c[RP] = {};
+  for (std::uint32_t a = 0; a < s0.count; ++a) {
+    for (std::uint32_t bb = 0; bb < s1.count; ++bb) {
+      const std::int32_t* rows = basis + ((std::size_t{s0.first + a} * n1 + (s1.first + bb)) * n2 + s2.first) * RP;
+      double t[RP] = {};
+      for (std::uint32_t d = 0; d < s2.count; ++d) {
+        const double wd = s2.w[d];
+        for (std::uint32_t k = 0; k < RP; ++k) t[k] += wd * static_cast<double>(rows[std::size_t{d} * RP + k]);
+      }
+      const double wab = s0.w[a] * s1.w[bb];
+      for (std::uint32_t k = 0; k < RP; ++k) c[k] += wab * t[k];
+    }
+  }
+  for (std::uint32_t k = 0; k < RP; ++k) c_out[k] = c[k];
+}
+
+}  // namespace
 
 float Corrector::brightness_temperature(std::uint32_t band, float radiance, bool* outside) const {
   bool out = true;
-  const float t = band < bands_ ? bt_lookup(bt_[band], radiance, &out) : kNaN;
+  const float t = band < bands_ ? bt_interpolate(table_.bt.values.data(), bt_first_[band], bt_last_[band],
+                                                 bt_offset_[band], bt_shift_, bt_frac_scale_, radiance, &out)
+                                : kNaN;
   if (outside != nullptr) *outside = out;
   return t;
 }
 
 // L_S for all padded bands into ls[padded_].
+BRDF_KERNEL_CLONES
 void Corrector::solar_block(const PixelGeometry& g, std::uint32_t material, float* ls) const {
   const MaterialTable& mt = table_.materials[material];
   const Expanded& x = mat_[material];
@@ -174,25 +289,18 @@ void Corrector::solar_block(const PixelGeometry& g, std::uint32_t material, floa
       for (std::uint32_t j = 0; j < kBlock; ++j) ls[b0 + j] = x.lambertian[b0 + j] * c;
     return;
   }
-  // Per pixel: the K coefficients c_k at (theta_i, p, q), tricubic over 4 x 4 x 4 nodes. The
-  // 4 q-nodes of a (theta_i, p) pair are 4 consecutive rows of the basis.
-  const Stencil s0 = axis_stencil(mt.axis_theta_i, g.theta_i_rad);
-  const Stencil s1 = axis_stencil(mt.axis_p, g.p());
-  const Stencil s2 = axis_stencil(mt.axis_q, g.q());
-  const std::uint32_t rank = mt.basis.cols;
+  const Stencil s0 = axis_stencil(x.theta_i, g.theta_i_rad);
+  const Stencil s1 = axis_stencil(x.p, g.p());
+  const Stencil s2 = axis_stencil(x.q, g.q());
   const std::uint32_t n1 = mt.axis_p.n, n2 = mt.axis_q.n;
-  std::array<double, kMaxRank> c{};
-  for (std::uint32_t a = 0; a < s0.count; ++a) {
-    for (std::uint32_t bb = 0; bb < s1.count; ++bb) {
-      const double wab = s0.w[a] * s1.w[bb];
-      const std::size_t row0 = (std::size_t{s0.first + a} * n1 + (s1.first + bb)) * n2 + s2.first;
-      for (std::uint32_t d = 0; d < s2.count; ++d) {
-        const double w = wab * s2.w[d];
-        const std::int32_t* row = mt.basis.raw.data() + (row0 + d) * rank;
-        for (std::uint32_t k = 0; k < rank; ++k) c[k] += w * static_cast<double>(row[k]);
-      }
-    }
+  alignas(32) std::array<double, kMaxRank> c{};
+  switch (x.rank_padded) {  // the rank fixed at compile time: the sums stay in registers
+    case 4: interpolate_coefficients<4>(x.basis.data(), s0, s1, s2, n1, n2, c.data()); break;
+    case 8: interpolate_coefficients<8>(x.basis.data(), s0, s1, s2, n1, n2, c.data()); break;
+    case 12: interpolate_coefficients<12>(x.basis.data(), s0, s1, s2, n1, n2, c.data()); break;
+    default: interpolate_coefficients<16>(x.basis.data(), s0, s1, s2, n1, n2, c.data()); break;
   }
+  const std::uint32_t rank = x.rank;
   for (std::uint32_t k = 0; k < rank; ++k) c[k] *= x.basis_scale[k];
   // Per band: y_b = offset_b + sum_k c_k V_k(b) (double: y reaches ~20 and L_S must be right to
   // ~1e-7 relative, beyond float32), then L_S = 2^y - floor, clamped at 0, to float.
@@ -201,38 +309,32 @@ void Corrector::solar_block(const PixelGeometry& g, std::uint32_t material, floa
   const double* off = x.offset.data();
   for (std::uint32_t b0 = 0; b0 < np; b0 += kBlock) {
     double acc[kBlock];
-    for (std::uint32_t j = 0; j < kBlock; ++j) acc[j] = 0.0;
+    for (std::uint32_t j = 0; j < kBlock; ++j) acc[j] = off[b0 + j];
     for (std::uint32_t k = 0; k < rank; ++k) {
       const double ck = c[k];
       const double* wk = w + std::size_t{k} * np + b0;
       for (std::uint32_t j = 0; j < kBlock; ++j) acc[j] += ck * wk[j];
     }
-    for (std::uint32_t j = 0; j < kBlock; ++j) acc[j] += off[b0 + j];
     // exp2_approx's guard |y| <= 1000 only where the constructor could not prove it
     // (fast_math.h: with the clamp in the same loop the loop would not vectorize).
     if (x.needs_exp2_clamp)
       for (std::uint32_t j = 0; j < kBlock; ++j) acc[j] = exp2_clamp(acc[j]);
-    for (std::uint32_t j = 0; j < kBlock; ++j) acc[j] = exp2_clamped(acc[j]) - floor;
-    // Convert, then select (a conversion on one branch only would not be if-converted).
-    for (std::uint32_t j = 0; j < kBlock; ++j) {
-      const float v = static_cast<float>(acc[j]);
-      ls[b0 + j] = v > 0.0f ? v : 0.0f;
-    }
+    solar_from_log2(acc, floor, ls + b0);
   }
 }
 
 // eps_b = 1 - rho_H,b(theta_s) for all padded bands into eps[padded_] (cubic Lagrange in
 // double over the expanded nodes, then float).
+BRDF_KERNEL_CLONES
 void Corrector::emissivity_block(const PixelGeometry& g, std::uint32_t material, float* eps) const {
   const MaterialTable& mt = table_.materials[material];
   const Expanded& x = mat_[material];
   const std::uint32_t np = padded_;
   if (mt.emissivity == EmissivityKind::kConstant) {
-    for (std::uint32_t b0 = 0; b0 < np; b0 += kBlock)
-      for (std::uint32_t j = 0; j < kBlock; ++j) eps[b0 + j] = static_cast<float>(x.eps[b0 + j]);
+    std::memcpy(eps, x.eps_constant.data(), std::size_t{np} * sizeof(float));
     return;
   }
-  const Stencil s = axis_stencil(mt.axis_theta_s, g.theta_s_rad);
+  const Stencil s = axis_stencil(x.theta_s, g.theta_s_rad);
   // Unused stencil slots have weight 0 and repeat the first row (always readable).
   const double* const base = x.eps.data();
   const std::uint32_t f = s.first;
@@ -241,14 +343,8 @@ void Corrector::emissivity_block(const PixelGeometry& g, std::uint32_t material,
   const double* const r2 = base + std::size_t{s.count > 2 ? f + 2 : f} * np;
   const double* const r3 = base + std::size_t{s.count > 3 ? f + 3 : f} * np;
   const double w0 = s.w[0], w1 = s.w[1], w2 = s.count > 2 ? s.w[2] : 0.0, w3 = s.count > 3 ? s.w[3] : 0.0;
-  for (std::uint32_t b0 = 0; b0 < np; b0 += kBlock) {
-    double e[kBlock];
-    for (std::uint32_t j = 0; j < kBlock; ++j) {
-      const std::uint32_t b = b0 + j;
-      e[j] = ((w0 * r0[b] + w1 * r1[b]) + w2 * r2[b]) + w3 * r3[b];
-    }
-    for (std::uint32_t j = 0; j < kBlock; ++j) eps[b0 + j] = static_cast<float>(e[j]);
-  }
+  for (std::uint32_t b0 = 0; b0 < np; b0 += kBlock)
+    lagrange4_to_float(r0 + b0, r1 + b0, r2 + b0, r3 + b0, w0, w1, w2, w3, eps + b0);
 }
 
 void Corrector::solar_radiance(const PixelGeometry& g, std::uint32_t material, std::span<float> out) const {
@@ -265,9 +361,92 @@ void Corrector::emissivity(const PixelGeometry& g, std::uint32_t material, std::
   for (std::uint32_t b = 0; b < bands_ && b < out.size(); ++b) out[b] = eps[b];
 }
 
+// The inversion of one block of kBlock bands starting at b0, branch-free over its lanes (the
+// float32 arithmetic of eqs 2-3 inverted, validity, the two brightness-table lookups), so that
+// it vectorizes. Lanes j >= live are padding: computed, but add no flag. A saturated or
+// invalid band contributes no glint (its fraction is not known) and gets NaN outputs.
+struct Corrector::Block {
+  // Per-band arrays (padded), read through plain pointers so that the stores of a block cannot
+  // be taken to alias them (a std::vector's data pointer would be reloaded per lane).
+  const float *path, *inv_tau, *tau, *down, *sun, *sat, *ls, *eps;
+  const std::uint32_t *bt_first, *bt_last, *bt_offset, *bt_values;
+  std::uint32_t bt_shift;
+  float bt_frac_scale, lamb_scale, glint_threshold;
+
+  Block(const Corrector& k, const float* ls_in, const float* eps_in, float lamb, float threshold)
+      : path(k.path_.data()), inv_tau(k.inv_tau_.data()), tau(k.tau_.data()), down(k.down_.data()),
+        sun(k.sun_.data()), sat(k.sat_.data()), ls(ls_in), eps(eps_in), bt_first(k.bt_first_.data()),
+        bt_last(k.bt_last_.data()), bt_offset(k.bt_offset_.data()), bt_values(k.table_.bt.values.data()),
+        bt_shift(k.bt_shift_), bt_frac_scale(k.bt_frac_scale_), lamb_scale(lamb), glint_threshold(threshold) {}
+
+  // Bands b0 .. b0 + kBlock - 1: radiances lp[0 .. kBlock), outputs to the first `live` values
+  // of oe, ot, og, od (through scratch, so that the block's stores cannot alias its inputs).
+  // Returns the flags of the live lanes.
+  [[gnu::always_inline]] std::uint32_t operator()(std::uint32_t b0, std::uint32_t live, const float* lp, float* oe,
+                                                  float* ot, float* og, float* od) const {
+    constexpr float kInf = std::numeric_limits<float>::infinity();
+    alignas(32) float e_out[kBlock], t_out_k[kBlock], g_out[kBlock], d_out[kBlock];
+    alignas(32) std::uint32_t lane_flags[kBlock];
+    for (std::uint32_t j = 0; j < kBlock; ++j) {
+      const std::uint32_t b = b0 + j;
+      const float l = lp[j];
+      const float e = eps[b];
+      const float inv_e = 1.0f / e;
+      const float rho = 1.0f - e;
+      const float lq = (l - path[b]) * inv_tau[b];
+      // eq 3 inverted: L_e = L_p' - L_S - rho_H L_down
+      const float le = lq - ls[b] - rho * down[b];
+      const float lb = le * inv_e;
+      // Lambertian treatment with the same rho_H: L_S,lamb = E_sun cos(theta_i) rho_H / pi.
+      const float lbl = lb + (ls[b] - sun[b] * lamb_scale * rho) * inv_e;
+      // Guard: the glint fraction of a zero radiance is 0, not 0/0 (the quotient is computed
+      // for every lane and selected away: a division on one branch only is not if-converted).
+      const float quotient = tau[b] * ls[b] / l;
+      const float g_frac = l > 0.0f ? quotient : 0.0f;
+      // Bitwise & and | (not && and ||): both sides are evaluated, so the lane stays free of
+      // branches (a comparison that may raise an FP flag is not speculated past a branch).
+      const bool finite = (l >= 0.0f) & (l < kInf);  // false for NaN and negative radiances
+      const bool saturated = finite & (l >= sat[b]);
+      const bool valid = finite & !saturated;
+      const bool physical = (le > 0.0f) & (e > 0.0f);
+      bool t_outside = true, l_outside = true;
+      const float t_raw = bt_interpolate(bt_values, bt_first[b], bt_last[b], bt_offset[b], bt_shift, bt_frac_scale,
+                                         lb, &t_outside);
+      const float tl = bt_interpolate(bt_values, bt_first[b], bt_last[b], bt_offset[b], bt_shift, bt_frac_scale,
+                                      lbl, &l_outside);
+      const float t = physical ? t_raw : kNaN;
+      const bool live_lane = j < live;
+      const bool glint = g_frac > glint_threshold;
+      std::uint32_t f = 0;
+      f |= (live_lane & saturated) ? std::uint32_t{kFlagSaturated} : 0u;
+      f |= (live_lane & !finite) ? std::uint32_t{kFlagInvalidInput} : 0u;
+      f |= (live_lane & valid & glint) ? std::uint32_t{kFlagGlint} : 0u;
+      f |= (live_lane & valid & !physical) ? std::uint32_t{kFlagNonPhysical} : 0u;
+      f |= (live_lane & valid & physical & t_outside) ? std::uint32_t{kFlagTemperatureRange} : 0u;
+      f |= (live_lane & valid & l_outside) ? std::uint32_t{kFlagLambertianRange} : 0u;
+      lane_flags[j] = f;
+      const float delta = tl - t;
+      e_out[j] = valid ? le : kNaN;
+      t_out_k[j] = valid ? t : kNaN;
+      g_out[j] = valid ? g_frac : kNaN;
+      d_out[j] = valid ? delta : kNaN;
+    }
+    std::uint32_t flags = 0;
+    for (std::uint32_t j = 0; j < kBlock; ++j) flags |= lane_flags[j];
+    for (std::uint32_t j = 0; j < live; ++j) {
+      oe[j] = e_out[j];
+      ot[j] = t_out_k[j];
+      og[j] = g_out[j];
+      od[j] = d_out[j];
+    }
+    return flags;
+  }
+};
+
+BRDF_KERNEL_CLONES
 std::uint32_t Corrector::correct_pixel(std::span<const float> rad, const PixelGeometry& g,
                                        std::uint32_t material, const PixelOutputs& out) const {
-  const std::uint32_t nb = bands_, np = padded_;
+  const std::uint32_t nb = bands_;
   if (rad.size() < nb || !spans_ok(out, nb)) return kFlagInvalidInput;
   if (material >= table_.materials.size()) {
     fill_nan(out, nb);
@@ -291,64 +470,24 @@ std::uint32_t Corrector::correct_pixel(std::span<const float> rad, const PixelGe
     flags |= kFlagOutsideDomain;
 
   // Scratch on the stack (no allocation), padded to whole blocks: the solar term and the
-  // emissivity per band, the radiance padded with 0, then the inversion.
-  alignas(64) std::array<float, kMaxBands> ls, eps, lp, em, lb, lbl, gl;
+  // emissivity per band.
+  alignas(64) std::array<float, kMaxBands> ls, eps;
   solar_block(g, material, ls.data());
   emissivity_block(g, material, eps.data());
-  for (std::uint32_t b = 0; b < nb; ++b) lp[b] = rad[b];
-  for (std::uint32_t b = nb; b < np; ++b) lp[b] = 0.0f;
 
   const float cos_i = g.sun_below_horizon ? 0.0f : static_cast<float>(g.cos_theta_i);
-  const float lamb_scale = static_cast<float>(kInvPi) * cos_i;
-  const float glint_threshold = static_cast<float>(table_.glint_threshold);
-  // Pass 1: the arithmetic of the inversion (float32), branch-free over whole blocks.
-  for (std::uint32_t b0 = 0; b0 < np; b0 += kBlock) {
-    for (std::uint32_t j = 0; j < kBlock; ++j) {
-      const std::uint32_t b = b0 + j;
-      const float e = eps[b];
-      const float inv_e = 1.0f / e;
-      const float rho = 1.0f - e;
-      const float lq = (lp[b] - path_[b]) * inv_tau_[b];
-      // eq 3 inverted: L_e = L_p' - L_S - rho_H L_down
-      const float le = lq - ls[b] - rho * down_[b];
-      em[b] = le;
-      lb[b] = le * inv_e;
-      // Lambertian treatment with the same rho_H: L_S,lamb = E_sun cos(theta_i) rho_H / pi.
-      lbl[b] = lb[b] + (ls[b] - sun_[b] * lamb_scale * rho) * inv_e;
-      gl[b] = tau_[b] * ls[b] / lp[b];  // L_p = 0: fixed in pass 2 (no conditional division)
-    }
-  }
-  // Pass 2: validity and the brightness-table lookups (scalar: gathers). A saturated or
-  // invalid band contributes no glint (its fraction is not known).
-  float* const oe = out.emission.data();
-  float* const ot = out.temperature_K.data();
-  float* const og = out.glint.data();
-  float* const od = out.lambertian_delta_K.data();
-  constexpr float kInf = std::numeric_limits<float>::infinity();
-  for (std::uint32_t b = 0; b < nb; ++b) {
-    const float l = lp[b];
-    if (!(l >= 0.0f) || !(l < kInf) || l >= sat_[b]) {
-      flags |= (l >= sat_[b] && l < kInf) ? kFlagSaturated : kFlagInvalidInput;
-      oe[b] = ot[b] = og[b] = od[b] = kNaN;
-      continue;
-    }
-    // Guard: the glint fraction of a zero radiance is 0, not 0/0.
-    const float g_frac = l > 0.0f ? gl[b] : 0.0f;
-    if (g_frac > glint_threshold) flags |= kFlagGlint;
-    bool t_out = true, l_out = true;
-    float t = kNaN;
-    if (!(em[b] > 0.0f) || !(eps[b] > 0.0f)) {
-      flags |= kFlagNonPhysical;
-    } else {
-      t = bt_lookup(bt_[b], lb[b], &t_out);
-      if (t_out) flags |= kFlagTemperatureRange;
-    }
-    const float t_lamb = bt_lookup(bt_[b], lbl[b], &l_out);
-    if (l_out) flags |= kFlagLambertianRange;
-    oe[b] = em[b];
-    ot[b] = t;
-    og[b] = g_frac;
-    od[b] = t_lamb - t;
+  const Block block(*this, ls.data(), eps.data(), static_cast<float>(kInvPi) * cos_i,
+                    static_cast<float>(table_.glint_threshold));
+  // Whole blocks read the radiances in place; the last partial block reads them padded with 0.
+  const std::uint32_t whole = nb / kBlock * kBlock;
+  for (std::uint32_t b0 = 0; b0 < whole; b0 += kBlock)
+    flags |= block(b0, kBlock, rad.data() + b0, out.emission.data() + b0, out.temperature_K.data() + b0,
+                   out.glint.data() + b0, out.lambertian_delta_K.data() + b0);
+  if (whole < nb) {
+    alignas(32) float lp[kBlock] = {};
+    for (std::uint32_t j = 0; j < nb - whole; ++j) lp[j] = rad[whole + j];
+    flags |= block(whole, nb - whole, lp, out.emission.data() + whole, out.temperature_K.data() + whole,
+                   out.glint.data() + whole, out.lambertian_delta_K.data() + whole);
   }
   return flags;
 }

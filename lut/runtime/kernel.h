@@ -84,23 +84,26 @@ class Corrector {
  private:
   // Per-band loops run over blocks of kBlock bands (the per-band arrays below are padded to a
   // multiple of it with benign values), so that they have a constant trip count and vectorize
-  // at -O2 without an epilogue; scratch arrays live on the stack (no allocation per pixel).
+  // without an epilogue; scratch arrays live on the stack (no allocation per pixel).
   static constexpr std::uint32_t kBlock = 8;
   // Per-material tables expanded once from the fixed point (raw * 2^-n as double is exact, so
-  // the expanded tables give the same bits as decoding on the fly).
+  // the expanded tables give the same values as decoding on the fly).
   struct Expanded {
-    std::vector<double> basis_scale;  // per rank k: 2^-n_k of the basis columns
+    // kTable: the basis with each node's row padded from `rank` to `rank_padded` (a multiple
+    // of 4, zero columns) so the coefficient interpolation runs over whole vectors.
+    std::uint32_t rank = 0, rank_padded = 0;
+    std::vector<std::int32_t> basis;  // nodes x rank_padded
+    std::vector<double> basis_scale;  // per padded rank k: 2^-n_k of the basis columns (0 pad)
     std::vector<double> weight;       // rank x padded bands: V_k(b) (log2 units)
     std::vector<double> offset;       // padded bands (log2 units)
+    AxisFrame theta_i, p, q;          // the solar table's axes
     std::vector<float> lambertian;    // padded bands: c_b
     std::vector<double> eps;          // (1 or n_theta_s) x padded bands: eps_b at the nodes
+    std::vector<float> eps_constant;  // kConstant: padded bands, eps_b as the kernel uses it
+    AxisFrame theta_s;                // the emissivity table's axis
     bool needs_exp2_clamp = false;    // |y_b| could exceed 1000 (never for a baked table)
   };
-  struct BtBand {
-    std::uint32_t first = 0, last = 0;  // first segment; index of the last node (count - 1)
-    const std::uint32_t* values = nullptr;
-  };
-  float bt_lookup(const BtBand& t, float radiance, bool* outside) const;
+  struct Block;  // the per-block inversion (kernel.cpp)
   void solar_block(const PixelGeometry& g, std::uint32_t material, float* ls) const;
   void emissivity_block(const PixelGeometry& g, std::uint32_t material, float* eps) const;
 
@@ -109,9 +112,11 @@ class Corrector {
   // Per-band constants expanded once from the fixed-point table (padded).
   std::vector<float> inv_tau_, tau_, path_, down_, sun_, sat_;
   std::vector<Expanded> mat_;
-  std::vector<BtBand> bt_;
+  // Brightness tables per padded band: segment of the first node, index of the last node
+  // (count - 1), offset of the band's nodes in table_.bt.values. Padding lanes repeat band 0.
+  std::vector<std::uint32_t> bt_first_, bt_last_, bt_offset_;
   std::uint32_t bt_shift_ = 0;
-  double bt_frac_scale_ = 0;
+  float bt_frac_scale_ = 0;
 };
 
 }  // namespace brdf::rt

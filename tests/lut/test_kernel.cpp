@@ -190,6 +190,104 @@ TEST(Kernel, LambertianDifference) {
   }
 }
 
+// The fixture's three bands repeated to n bands (band b of the result is band b % 3): the
+// kernel runs bands in blocks of eight with a partial last block, so a 19-band table has two
+// whole blocks and a tail of three.
+ScaledColumns repeat_columns(const ScaledColumns& s, std::uint32_t n) {
+  ScaledColumns r;
+  r.rows = s.rows;
+  r.cols = n;
+  for (std::uint32_t c = 0; c < n; ++c) r.frac_bits.push_back(s.frac_bits[c % s.cols]);
+  for (std::uint32_t row = 0; row < s.rows; ++row)
+    for (std::uint32_t c = 0; c < n; ++c) r.raw.push_back(s.raw[std::size_t{row} * s.cols + c % s.cols]);
+  return r;
+}
+CorrectionTable repeat_bands(const CorrectionTable& t, std::uint32_t n) {
+  CorrectionTable w = t;
+  const std::uint32_t nb = t.bands();
+  w.center_um.clear();
+  w.fwhm_um.clear();
+  w.bt.first.clear();
+  w.bt.count.clear();
+  w.bt.offset.clear();
+  w.atmosphere.rows = n;
+  w.atmosphere.raw.clear();
+  for (std::uint32_t b = 0; b < n; ++b) {
+    const std::uint32_t s = b % nb;
+    w.center_um.push_back(t.center_um[s]);
+    w.fwhm_um.push_back(t.fwhm_um[s]);
+    w.bt.first.push_back(t.bt.first[s]);
+    w.bt.count.push_back(t.bt.count[s]);
+    w.bt.offset.push_back(t.bt.offset[s]);  // the same nodes
+    for (std::uint32_t c = 0; c < kAtmosphereColumns; ++c)
+      w.atmosphere.raw.push_back(t.atmosphere.raw[std::size_t{s} * kAtmosphereColumns + c]);
+  }
+  for (MaterialTable& m : w.materials) {
+    if (m.solar == SolarKind::kLambertian) m.lambertian = repeat_columns(m.lambertian, n);
+    if (m.solar == SolarKind::kTable) {
+      m.weights = repeat_columns(m.weights, n);
+      m.offset = repeat_columns(m.offset, n);
+    }
+    m.eps = repeat_columns(m.eps, n);
+  }
+  return w;
+}
+
+// Every band gets its own result whichever block it falls in: the 19-band kernel's outputs at
+// band b are the 3-band kernel's at band b % 3 (to float rounding, 1e-6 relative: the blocks
+// may be evaluated with different instructions than the tail), a flag raised by one band
+// only is raised by the pixel, padding lanes raise none, and a saturated band inside a whole
+// block gets NaN while its neighbours do not.
+TEST(Kernel, EveryBlockAndTheTailGiveEachBandItsOwnResult) {
+  const Fixture fx;
+  const CorrectionTable wide_table = repeat_bands(fx.table, 19);
+  validate_table(wide_table, "19-band table");
+  const Corrector narrow(fx.table), wide(wide_table);
+  ASSERT_EQ(wide.bands(), 19u);
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> ui(20, 50), us(0, 40), up(0, 360), ut(250, 350);
+  const auto close = [](float a, float b) {
+    if (std::isnan(a) || std::isnan(b)) return std::isnan(a) && std::isnan(b);
+    return std::abs(a - b) <= 1e-6f * std::max(1.0f, std::abs(b));
+  };
+  for (std::uint32_t m = 0; m < 3; ++m) {
+    for (int i = 0; i < 300; ++i) {
+      const PixelGeometry g = geometry_from_angles_deg(ui(rng), us(rng), up(rng));
+      const auto lp3 = forward(fx, m, g, ut(rng));
+      std::vector<float> lp(19);
+      for (std::size_t b = 0; b < 19; ++b) lp[b] = lp3[b % 3];
+      Out o3;
+      std::vector<float> e(19), t(19), gl(19), d(19);
+      const std::uint32_t f3 = narrow.correct_pixel(lp3, g, m, o3.view());
+      const std::uint32_t f19 = wide.correct_pixel(lp, g, m, {e, t, gl, d});
+      ASSERT_EQ(f19, f3) << "material " << m << " pixel " << i;
+      for (std::size_t b = 0; b < 19; ++b) {
+        ASSERT_TRUE(close(e[b], o3.e[b % 3])) << "band " << b << ": " << e[b] << " vs " << o3.e[b % 3];
+        ASSERT_TRUE(close(t[b], o3.t[b % 3])) << "band " << b << ": " << t[b] << " vs " << o3.t[b % 3];
+        ASSERT_TRUE(close(gl[b], o3.gl[b % 3])) << "band " << b;
+        ASSERT_TRUE(close(d[b], o3.d[b % 3])) << "band " << b;
+      }
+    }
+  }
+  // One saturated band (9: the second block) and one NaN band (18: the tail).
+  const PixelGeometry g = geometry_from_angles_deg(30, 20, 90);
+  const auto lp3 = forward(fx, 2, g, 300);
+  std::vector<float> lp(19), e(19), t(19), gl(19), d(19);
+  for (std::size_t b = 0; b < 19; ++b) lp[b] = lp3[b % 3];
+  EXPECT_EQ(wide.correct_pixel(lp, g, 2, {e, t, gl, d}), 0u);
+  lp[9] = 41.0f;  // above sat = 40
+  EXPECT_EQ(wide.correct_pixel(lp, g, 2, {e, t, gl, d}), std::uint32_t{kFlagSaturated});
+  lp[18] = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_EQ(wide.correct_pixel(lp, g, 2, {e, t, gl, d}), std::uint32_t{kFlagSaturated | kFlagInvalidInput});
+  for (std::size_t b = 0; b < 19; ++b) {
+    const bool bad = b == 9 || b == 18;
+    EXPECT_EQ(std::isnan(e[b]), bad) << b;
+    EXPECT_EQ(std::isnan(t[b]), bad) << b;
+    EXPECT_EQ(std::isnan(gl[b]), bad) << b;
+    EXPECT_EQ(std::isnan(d[b]), bad) << b;
+  }
+}
+
 TEST(Kernel, FlagsEveryInvalidCaseAndNeverClampsSilently) {
   const Fixture fx;
   const Corrector k(fx.table);
