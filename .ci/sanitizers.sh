@@ -58,9 +58,15 @@ run_asan() {
   if ctest --test-dir build-asan -N -R '^python_tests$' | grep -q 'python_tests'; then
     # The bindings' module is instrumented, the interpreter is not: the ASan run-time must be
     # loaded first (LD_PRELOAD), and CPython's deliberate at-exit leaks are not the module's
-    # (leak checking stays on for every C++ suite above).
-    log "asan: ctest python_tests (ASan preloaded into python3, leak checking off)"
-    LD_PRELOAD="$(g++ -print-file-name=libasan.so)" \
+    # (leak checking stays on for every C++ suite above). libstdc++ is preloaded with it:
+    # python3 does not link libstdc++, so when the run-time starts it cannot find the real
+    # __cxa_throw for its interceptor, and the first C++ exception the module throws aborts the
+    # process ("AddressSanitizer: CHECK failed: asan_interceptors.cpp:320
+    # "((__interception::real___cxa_throw)) != (0)""). In the campaign tests that killed every
+    # Dask worker that refused a bad line, and the campaign waited for workers until ctest's
+    # 300 s timeout; with both preloaded the 31 tests pass in about 40 s.
+    log "asan: ctest python_tests (ASan and libstdc++ preloaded into python3, leak checking off)"
+    LD_PRELOAD="$(g++ -print-file-name=libasan.so):$(g++ -print-file-name=libstdc++.so.6)" \
       ASAN_OPTIONS="${ASAN_OPTIONS/detect_leaks=1/detect_leaks=0}" \
       ctest --test-dir build-asan --output-on-failure -R '^python_tests$' || st=1
   fi
