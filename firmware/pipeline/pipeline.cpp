@@ -111,11 +111,11 @@ Pipeline::Pipeline(PipelineConfig config, PipelineDevices devices, const Calibra
     slots_.push_back(std::move(s));
   }
   queues_ = std::make_unique<Queues>(slots_.size());
-  pixel_radiance_.resize(bands_);
-  out_emission_.resize(bands_);
-  out_temperature_.resize(bands_);
-  out_glint_.resize(bands_);
-  out_delta_.resize(bands_);
+  pixel_radiance_.resize(std::size_t{kPixelTile} * bands_);
+  out_emission_.resize(std::size_t{kPixelTile} * bands_);
+  out_temperature_.resize(std::size_t{kPixelTile} * bands_);
+  out_glint_.resize(std::size_t{kPixelTile} * bands_);
+  out_delta_.resize(std::size_t{kPixelTile} * bands_);
   view_.resize(std::size_t{3} * width_);
   product_data_.reserve(kProductCount);
   log_.reserve(kMaxLogLines + 1);
@@ -414,30 +414,47 @@ void Pipeline::correct(Slot& slot) {
 
   const rt::Corrector& corrector = *lut->corrector;
   const std::uint32_t material = lut->material;
-  const rt::PixelOutputs outs{std::span<float>(out_emission_), std::span<float>(out_temperature_),
-                              std::span<float>(out_glint_), std::span<float>(out_delta_)};
-  const std::size_t w = width_;
+  const std::size_t w = width_, nb = bands_;
   std::uint32_t masked = 0, glint = 0;
-  for (std::size_t x = 0; x < w; ++x) {
-    for (std::uint32_t b = 0; b < bands_; ++b) pixel_radiance_[b] = slot.radiance[b * w + x];
-    const double* ws = view_.data() + 3 * x;
-    const rt::PixelGeometry g = rt::prepare_geometry(wi.data(), ws);
-    const std::uint32_t f = corrector.correct_pixel(pixel_radiance_, g, material, outs);
-    for (std::uint32_t b = 0; b < bands_; ++b) {
-      slot.emission[b * w + x] = out_emission_[b];
-      slot.temperature[b * w + x] = out_temperature_[b];
-      slot.glint[b * w + x] = out_glint_[b];
-      slot.delta[b * w + x] = out_delta_[b];
+  // The line is band-interleaved (value (b, x) at b * w + x), the kernel takes one pixel's bands
+  // contiguous: tiles of kPixelTile pixels are transposed into scratch (reads and writes of the
+  // line stay contiguous runs of the tile's width), corrected pixel by pixel, and transposed back.
+  for (std::size_t x0 = 0; x0 < w; x0 += kPixelTile) {
+    const std::size_t n = std::min<std::size_t>(kPixelTile, w - x0);
+    for (std::size_t b = 0; b < nb; ++b) {
+      const float* src = slot.radiance.data() + b * w + x0;
+      for (std::size_t p = 0; p < n; ++p) pixel_radiance_[p * nb + b] = src[p];
     }
-    const std::uint32_t all = slot.flags[x] | f;
-    slot.flags[x] = all;
-    slot.flags16[x] = static_cast<std::uint16_t>(all & 0xFFFFu);
-    slot.glint_mask[x] = (f & rt::kFlagGlint) != 0 ? 1 : 0;
-    masked += (all & (kMaskingFlags | kFwSaturatedCounts | kFwBadPixel)) != 0 ? 1 : 0;
-    glint += slot.glint_mask[x];
-    for (int k = 0; k < 3; ++k) {
-      slot.geometry[k * w + x] = wi[static_cast<std::size_t>(k)];
-      slot.geometry[(3 + k) * w + x] = ws[k];
+    for (std::size_t p = 0; p < n; ++p) {
+      const std::size_t x = x0 + p, o = p * nb;
+      const double* ws = view_.data() + 3 * x;
+      const rt::PixelGeometry g = rt::prepare_geometry(wi.data(), ws);
+      const std::uint32_t f = corrector.correct_pixel(
+          std::span<const float>(pixel_radiance_.data() + o, nb), g, material,
+          {std::span<float>(out_emission_.data() + o, nb), std::span<float>(out_temperature_.data() + o, nb),
+           std::span<float>(out_glint_.data() + o, nb), std::span<float>(out_delta_.data() + o, nb)});
+      const std::uint32_t all = slot.flags[x] | f;
+      slot.flags[x] = all;
+      slot.flags16[x] = static_cast<std::uint16_t>(all & 0xFFFFu);
+      slot.glint_mask[x] = (f & rt::kFlagGlint) != 0 ? 1 : 0;
+      masked += (all & (kMaskingFlags | kFwSaturatedCounts | kFwBadPixel)) != 0 ? 1 : 0;
+      glint += slot.glint_mask[x];
+      for (int k = 0; k < 3; ++k) {
+        slot.geometry[k * w + x] = wi[static_cast<std::size_t>(k)];
+        slot.geometry[(3 + k) * w + x] = ws[k];
+      }
+    }
+    for (std::size_t b = 0; b < nb; ++b) {
+      float* e = slot.emission.data() + b * w + x0;
+      float* t = slot.temperature.data() + b * w + x0;
+      float* gl = slot.glint.data() + b * w + x0;
+      float* d = slot.delta.data() + b * w + x0;
+      for (std::size_t p = 0; p < n; ++p) {
+        e[p] = out_emission_[p * nb + b];
+        t[p] = out_temperature_[p * nb + b];
+        gl[p] = out_glint_[p * nb + b];
+        d[p] = out_delta_[p * nb + b];
+      }
     }
   }
   rec.masked_pixels = masked;

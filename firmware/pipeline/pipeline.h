@@ -207,6 +207,8 @@ class Pipeline {
   // Correction state (one thread).
   std::uint32_t last_generation_ = 0;
   std::uint64_t last_rejected_ = 0;
+  // Scratch of the correction stage: kPixelTile pixels, each with its bands contiguous.
+  static constexpr std::uint32_t kPixelTile = 16;
   std::vector<float> pixel_radiance_, out_emission_, out_temperature_, out_glint_, out_delta_;
   std::vector<double> view_;
 
