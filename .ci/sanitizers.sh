@@ -55,7 +55,16 @@ run_asan() {
   log "asan: ctest (the C++ suites)"
   local st=0
   ctest --test-dir build-asan --output-on-failure -j "$JOBS" -E '^python_tests$' || st=1
-  if ctest --test-dir build-asan -N -R '^python_tests$' | grep -q 'python_tests'; then
+  # The listing is read whole before it is searched: `ctest -N | grep -q` under pipefail fails
+  # whenever grep exits before ctest has written its last line (SIGPIPE), which skipped
+  # python_tests without a word.
+  local listing
+  listing=$(ctest --test-dir build-asan -N -R '^python_tests$')
+  if [[ "$listing" != *python_tests* ]]; then
+    echo "sanitizers: python_tests is not in build-asan (the Python module was not configured:" \
+         "see the cmake output of build-asan); the asan job runs the whole suite" >&2
+    st=1
+  else
     # The bindings' module is instrumented, the interpreter is not: the ASan run-time must be
     # loaded first (LD_PRELOAD), and CPython's deliberate at-exit leaks are not the module's
     # (leak checking stays on for every C++ suite above). libstdc++ is preloaded with it:
@@ -64,7 +73,7 @@ run_asan() {
     # process ("AddressSanitizer: CHECK failed: asan_interceptors.cpp:320
     # "((__interception::real___cxa_throw)) != (0)""). In the campaign tests that killed every
     # Dask worker that refused a bad line, and the campaign waited for workers until ctest's
-    # 300 s timeout; with both preloaded the 31 tests pass in about 40 s.
+    # 300 s timeout; with both preloaded the 31 tests pass in about 25 s.
     log "asan: ctest python_tests (ASan and libstdc++ preloaded into python3, leak checking off)"
     LD_PRELOAD="$(g++ -print-file-name=libasan.so):$(g++ -print-file-name=libstdc++.so.6)" \
       ASAN_OPTIONS="${ASAN_OPTIONS/detect_leaks=1/detect_leaks=0}" \
