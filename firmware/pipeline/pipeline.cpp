@@ -769,7 +769,7 @@ std::string Pipeline::status_json(double p50, double p99, double cpu_percent) co
                 "\"gaps\":%llu,\"gap_lines\":%llu,\"timeouts\":%llu,\"corrupt_buffers\":%llu,"
                 "\"dqbuf_errors\":%llu,\"stream_restarts\":%llu,\"pps_lost\":%llu,"
                 "\"lut_generation\":%u,\"lut_swaps\":%llu,\"lut_rejected\":%llu,"
-                "\"write_errors\":%llu,\"p50_latency_ms\":%.3f,\"p99_latency_ms\":%.3f,"
+                "\"lut_signature_refused\":%llu,\"write_errors\":%llu,\"p50_latency_ms\":%.3f,\"p99_latency_ms\":%.3f,"
                 "\"cpu_percent\":%.1f}",
                 static_cast<unsigned long long>(c.lines_captured.load()),
                 static_cast<unsigned long long>(c.lines_written.load()),
@@ -782,6 +782,7 @@ std::string Pipeline::status_json(double p50, double p99, double cpu_percent) co
                 static_cast<unsigned long long>(c.pps_lost.load()), lut_.generation(),
                 static_cast<unsigned long long>(lut_.swaps()),
                 static_cast<unsigned long long>(lut_.rejected()),
+                static_cast<unsigned long long>(lut_.signature_refused()),
                 static_cast<unsigned long long>(c.write_errors.load()), p50, p99, cpu_percent);
   return buf;
 }
@@ -801,7 +802,7 @@ std::string Pipeline::summary_json(const PipelineResult& result) const {
       "{\"status\":\"%s\",\"lines_captured\":%llu,\"lines_written\":%llu,\"gap_lines\":%llu,"
       "\"gaps\":%llu,\"timeouts\":%llu,\"corrupt_buffers\":%llu,\"dqbuf_errors\":%llu,"
       "\"stream_restarts\":%llu,\"sequence_errors\":%llu,\"lut_swaps\":%llu,"
-      "\"lut_rejected\":%llu,\"lut_generation\":%u,\"pps_lost\":%llu,"
+      "\"lut_rejected\":%llu,\"lut_signature_refused\":%llu,\"lut_generation\":%u,\"pps_lost\":%llu,"
       "\"pps_missed_seconds\":%llu,\"lines_not_pps_locked\":%llu,\"gpio_errors\":%llu,"
       "\"nav_records\":%llu,\"nav_corrupt\":%llu,\"nav_rejected\":%llu,"
       "\"lines_nav_degraded\":%llu,\"saturated_samples\":%llu,\"bad_pixel_samples\":%llu,"
@@ -812,7 +813,8 @@ std::string Pipeline::summary_json(const PipelineResult& result) const {
       status_name(result.status), u(c.lines_captured), u(c.lines_written), u(c.gap_lines),
       u(c.gaps), u(c.timeouts), u(c.corrupt_buffers), u(c.dqbuf_errors), u(c.stream_restarts),
       u(c.sequence_errors), static_cast<unsigned long long>(lut_.swaps()),
-      static_cast<unsigned long long>(lut_.rejected()), lut_.generation(), u(c.pps_lost),
+      static_cast<unsigned long long>(lut_.rejected()),
+      static_cast<unsigned long long>(lut_.signature_refused()), lut_.generation(), u(c.pps_lost),
       u(c.pps_missed_seconds), u(c.lines_not_pps_locked), u(c.gpio_errors), u(c.nav_records),
       u(c.nav_corrupt), u(c.nav_rejected), u(c.lines_nav_degraded), u(c.saturated_samples),
       u(c.bad_pixel_samples), u(c.masked_pixels), u(c.glint_pixels), u(c.write_errors),

@@ -568,6 +568,7 @@ TEST(Simulate, FaultRateRunAccountsForEveryFrame) {
   EXPECT_THAT(r.json, HasSubstr("\"dqbuf_errors\":" + std::to_string(plan.expected_dqbuf_errors) + ","));
   EXPECT_THAT(r.json, HasSubstr("\"lut_swaps\":1,"));
   EXPECT_THAT(r.json, HasSubstr("\"lut_rejected\":1,"));
+  EXPECT_THAT(r.json, HasSubstr("\"lut_signature_refused\":0,"));  // corrupt, not a signature refusal
   EXPECT_THAT(r.json, HasSubstr("\"pps_lost\":1,"));
   EXPECT_THAT(r.json, HasSubstr("\"nav_corrupt\":" + std::to_string(plan.corrupt_nav_records.size()) + ","));
   EXPECT_THAT(r.json, HasSubstr("\"saturated_samples\":" +

@@ -157,7 +157,8 @@ TEST(TrustKey, BadLiveSwapsKeepTheOldTableAndAreRecorded) {
   EXPECT_THAT(rejected[1], StartsWith("lut_rejected,30,30,1,"));
   EXPECT_THAT(rejected[2], StartsWith("lut_rejected,40,40,1,"));
   const std::string summary = flight.pipeline()->summary_json(PipelineResult{});
-  EXPECT_THAT(summary, HasSubstr("\"lut_swaps\":1,\"lut_rejected\":3,\"lut_generation\":2,"));
+  EXPECT_THAT(summary,
+              HasSubstr("\"lut_swaps\":1,\"lut_rejected\":3,\"lut_signature_refused\":3,\"lut_generation\":2,"));
 }
 
 TEST(TrustKey, AReloadRequestForAnUnsignedTableIsRefusedInTheThreadedPipeline) {
