@@ -53,6 +53,29 @@ std::string tick_text(double v, double span) {
   return buf;
 }
 
+// Round tick values for an axis of whole numbers 0..max_value: multiples of a step of 1, 2 or 5
+// times a power of ten (2.5 from 25 up), about n + 1 of them, 0 included.
+std::vector<std::size_t> integer_ticks(std::size_t max_value, int n) {
+  if (max_value == 0) return {0};
+  const double raw = static_cast<double>(max_value) / std::max(1, n);
+  std::size_t step = 1;
+  for (std::size_t mag = 1; step == 1 || static_cast<double>(step) < raw; mag *= 10) {
+    bool found = false;
+    for (const double m : {1.0, 2.0, 2.5, 5.0}) {
+      if (m == 2.5 && mag < 10) continue;  // keep the step whole
+      step = static_cast<std::size_t>(m * static_cast<double>(mag));
+      if (static_cast<double>(step) >= raw) {
+        found = true;
+        break;
+      }
+    }
+    if (found) break;
+  }
+  std::vector<std::size_t> t;
+  for (std::size_t v = 0; v <= max_value; v += step) t.push_back(v);
+  return t;
+}
+
 void save(const std::string& path, const cv::Mat& img) {
   bool ok = false;
   try {
@@ -176,9 +199,7 @@ std::pair<double, double> write_map_png(const std::string& path, const std::vect
 
   // Sample axis (below the map).
   const int ay = top + map_h + 1;
-  for (int k = 0; k <= 4; ++k) {
-    const std::size_t x = std::min(samples - 1, static_cast<std::size_t>(std::lround((samples - 1) * k / 4.0)));
-    if (k > 0 && samples < 5 && x == std::min(samples - 1, static_cast<std::size_t>(std::lround((samples - 1) * (k - 1) / 4.0)))) continue;
+  for (const std::size_t x : integer_ticks(samples - 1, 4)) {
     const int cx = left + col_of(x) * zoom + zoom / 2;
     cv::line(canvas, cv::Point(cx, ay), cv::Point(cx, ay + 4), kAxis, 1);
     const std::string t = std::to_string(x);
@@ -188,13 +209,14 @@ std::pair<double, double> write_map_png(const std::string& path, const std::vect
   }
   cv::putText(canvas, across, cv::Point(left, ay + 38), kFont, f_text, kBlack, 1, cv::LINE_AA);
 
-  // Line axis (left of the map): ticks at cube line numbers.
-  for (int k = 0; k <= 4; ++k) {
-    const std::size_t r = std::min(rows - 1, static_cast<std::size_t>(std::lround((rows - 1) * k / 4.0)));
-    if (k > 0 && rows < 5 && r == std::min(rows - 1, static_cast<std::size_t>(std::lround((rows - 1) * (k - 1) / 4.0)))) continue;
-    const int cy = top + row_of(r) * zoom + zoom / 2;
+  // Line axis (left of the map): ticks at round cube line numbers, placed at the shown row that
+  // holds that line (row r shows cube line r * line_step).
+  for (const std::size_t v : integer_ticks((rows - 1) * line_step, 4)) {
+    const double r = static_cast<double>(v) / static_cast<double>(line_step);
+    const double shown = style.flight_up ? static_cast<double>(rows - 1) - r : r;
+    const int cy = top + static_cast<int>(std::lround(shown * zoom)) + zoom / 2;
     cv::line(canvas, cv::Point(left - 5, cy), cv::Point(left - 1, cy), kAxis, 1);
-    const std::string t = std::to_string(r * line_step);
+    const std::string t = std::to_string(v);
     cv::putText(canvas, t, cv::Point(left - 7 - width_of(t, f_tick), cy + 5), kFont, f_tick, kBlack,
                 1, cv::LINE_AA);
   }
