@@ -225,6 +225,28 @@ TEST(Cli, BenchWritesTheIssueJsonKeysAndAPlot) {
   std::remove(png.c_str());
 }
 
+// --variants picks the configurations by name; an unknown name is refused before any bake.
+TEST(Cli, BenchVariantsAreChosenByName) {
+  const std::string js = scratch("bench_variants.json");
+  const std::string scene = bake::testing::examples_dir() + "/scenes/tiny_test.toml";
+  const CliRun bad = run("bench --scene " + scene + " --json " + js + " --variants rank-1,rank-2");
+  EXPECT_EQ(bad.status, 2) << bad.out << bad.err;
+  EXPECT_THAT(bad.err, HasSubstr("--variants: unknown variant 'rank-2' (rank-1, loose-x8, tight-x0.25, "
+                                 "bt-16-per-octave, all-tables, or all)"));
+  EXPECT_THAT(bad.err, Not(HasSubstr("baking")));
+  const CliRun both = run("bench --scene " + scene + " --json " + js + " --variants loose-x8 --no-variants");
+  EXPECT_EQ(both.status, 2);
+  EXPECT_THAT(both.err, HasSubstr("--no-variants and --variants exclude each other"));
+  const CliRun r = run("bench --scene " + scene + " --json " + js +
+                       " --quick --variants bt-16-per-octave --pixels 16 --seconds 0.01");
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  const std::string j = slurp(js);
+  EXPECT_THAT(j, HasSubstr("\"name\": \"default\""));
+  EXPECT_THAT(j, HasSubstr("\"name\": \"bt-16-per-octave\""));
+  EXPECT_THAT(j, Not(HasSubstr("\"name\": \"rank-1\"")));
+  std::remove(js.c_str());
+}
+
 TEST(Cli, HelpOfEveryTableSubcommandExplainsUnits) {
   for (const char* sub : {"bake", "lut-info", "lut-check", "bench"}) {
     const CliRun r = run(std::string(sub) + " --help");

@@ -33,7 +33,8 @@ namespace {
 
 const char* kHelp =
     "usage: brdf bench --scene S.toml --json OUT.json [--png PLOT.png] [--pixels N]\n"
-    "                  [--seconds S] [--mbk-model M.toml] [--quick]\n"
+    "                  [--seconds S] [--mbk-model M.toml] [--quick] [--default-lut S.lut]\n"
+    "                  [--variants LIST | --no-variants]\n"
     "\n"
     "A benchmark, not a test: on one core (one thread), in one run, for several table\n"
     "configurations of the scene -- 'default' (exactly what `brdf bake` picks), and variants:\n"
@@ -64,7 +65,10 @@ const char* kHelp =
     "memcpy_time_ratio (kernel time / memcpy time of the same bytes, 1 = memory speed),\n"
     "timing_spread (worst / best of the three timings), table_kib; and PLOT.png, worst error\n"
     "against throughput (log-log) with the baselines and the budget.\n"
-    "  --quick   three configurations and fewer check samples (a smoke run)\n"
+    "  --quick   fewer check samples, and (unless --variants says otherwise) only the default,\n"
+    "            rank-1 and loose-x8 (a smoke run)\n"
+    "  --variants LIST  the variants to measure beside the default, comma-separated names from\n"
+    "            the list above, or 'all' (default: all; with --quick: rank-1,loose-x8)\n"
     "  --default-lut S.lut  take the default configuration from a file `brdf bake` wrote for\n"
     "            this scene instead of baking it again (bands and material names must match)\n"
     "  --no-variants  measure the default configuration only\n";
@@ -103,7 +107,7 @@ Workload make_workload(const bake::Reference& ref, const rt::CorrectionTable& t,
     k.emissivity(g, m, eps);
     const double T = ref.scene().object_T_lo_K + (ref.scene().object_T_hi_K - ref.scene().object_T_lo_K) * u(rng);
     for (std::size_t b = 0; b < w.bands; ++b)
-      w.radiance.push_back(static_cast<float>(ref.forward(b, ls[b], 1.0 - eps[b], T)));
+      w.radiance.push_back(static_cast<float>(ref.forward(b, ls[b], 1.0 - static_cast<double>(eps[b]), T)));
   }
   return w;
 }
@@ -250,7 +254,7 @@ void plot(const std::vector<Row>& rows, double ct_rate, double mbk_rate, double 
 }
 
 int run_bench(int argc, char** argv) {
-  Args args(argc, argv, {"scene", "json", "png", "pixels", "seconds", "mbk-model", "default-lut"},
+  Args args(argc, argv, {"scene", "json", "png", "pixels", "seconds", "mbk-model", "default-lut", "variants"},
             {"quick", "no-variants"});
   if (args.help()) {
     std::fputs(kHelp, stdout);
@@ -281,27 +285,46 @@ int run_bench(int argc, char** argv) {
   if (quick) base.check = bake::CheckOptions{4, 10, 2, 1};
   base.log = &std::cerr;
   configs.push_back({"default", base, true});
-  const bool variants = !args.has("no-variants");
-  if (variants) {
+  // The variants, by name (each a change of the baker's options).
+  std::vector<Config> all_variants;
+  {
     Config c{"rank-1", base};
     c.opt.max_rank = 1;
-    configs.push_back(c);
-  }
-  if (variants) {
-    Config c{"loose-x8", base};
+    all_variants.push_back(c);
+    c = Config{"loose-x8", base};
     c.opt.share_scale = 8.0;
-    configs.push_back(c);
+    all_variants.push_back(c);
+    c = Config{"tight-x0.25", base};
+    c.opt.share_scale = 0.25;
+    all_variants.push_back(c);
+    c = Config{"bt-16-per-octave", base};
+    c.opt.force_bt_shift = 19;
+    all_variants.push_back(c);
+    c = Config{"all-tables", base};
+    c.opt.force_table = true;
+    all_variants.push_back(c);
   }
-  if (variants && !quick) {
-    Config f{"tight-x0.25", base};
-    f.opt.share_scale = 0.25;
-    configs.push_back(f);
-    Config b{"bt-16-per-octave", base};
-    b.opt.force_bt_shift = 19;
-    configs.push_back(b);
-    Config a{"all-tables", base};
-    a.opt.force_table = true;
-    configs.push_back(a);
+  std::string wanted = quick ? "rank-1,loose-x8" : "all";
+  if (auto v = args.get("variants")) wanted = *v;
+  if (args.has("no-variants")) {
+    if (args.get("variants")) throw UsageError("--no-variants and --variants exclude each other");
+    wanted.clear();
+  }
+  if (wanted == "all") {
+    configs.insert(configs.end(), all_variants.begin(), all_variants.end());
+  } else {
+    for (std::size_t at = 0; at < wanted.size();) {
+      const std::size_t comma = std::min(wanted.find(',', at), wanted.size());
+      const std::string name = wanted.substr(at, comma - at);
+      at = comma + 1;
+      const auto it = std::find_if(all_variants.begin(), all_variants.end(),
+                                   [&](const Config& c) { return c.name == name; });
+      if (it == all_variants.end())
+        throw UsageError("--variants: unknown variant '" + name +
+                         "' (rank-1, loose-x8, tight-x0.25, bt-16-per-octave, all-tables, or all)");
+      if (std::none_of(configs.begin(), configs.end(), [&](const Config& c) { return c.name == name; }))
+        configs.push_back(*it);
+    }
   }
 
   std::vector<Row> rows;
