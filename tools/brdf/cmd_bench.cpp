@@ -286,24 +286,18 @@ int run_bench(int argc, char** argv) {
   base.log = &std::cerr;
   configs.push_back({"default", base, true});
   // The variants, by name (each a change of the baker's options).
-  std::vector<Config> all_variants;
-  {
-    Config c{"rank-1", base};
-    c.opt.max_rank = 1;
-    all_variants.push_back(c);
-    c = Config{"loose-x8", base};
-    c.opt.share_scale = 8.0;
-    all_variants.push_back(c);
-    c = Config{"tight-x0.25", base};
-    c.opt.share_scale = 0.25;
-    all_variants.push_back(c);
-    c = Config{"bt-16-per-octave", base};
-    c.opt.force_bt_shift = 19;
-    all_variants.push_back(c);
-    c = Config{"all-tables", base};
-    c.opt.force_table = true;
-    all_variants.push_back(c);
-  }
+  const auto variant = [&](const char* name, auto&& change) {
+    Config c{name, base};
+    change(c.opt);
+    return c;
+  };
+  const std::vector<Config> all_variants{
+      variant("rank-1", [](bake::BakeOptions& o) { o.max_rank = 1; }),
+      variant("loose-x8", [](bake::BakeOptions& o) { o.share_scale = 8.0; }),
+      variant("tight-x0.25", [](bake::BakeOptions& o) { o.share_scale = 0.25; }),
+      variant("bt-16-per-octave", [](bake::BakeOptions& o) { o.force_bt_shift = 19; }),
+      variant("all-tables", [](bake::BakeOptions& o) { o.force_table = true; }),
+  };
   std::string wanted = quick ? "rank-1,loose-x8" : "all";
   if (auto v = args.get("variants")) wanted = *v;
   if (args.has("no-variants")) {
