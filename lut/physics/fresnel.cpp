@@ -7,9 +7,11 @@ namespace brdf::phys {
 
 namespace {
 
-// sqrt(n~^2 - sin^2) on the decaying branch (see header).
-std::complex<double> transmitted_cosine_factor(double sin2, std::complex<double> index) {
-  std::complex<double> a = index * index - sin2;
+// sqrt(n~^2 - sin^2) on the decaying branch (see header), from n~^2 - 1 (accurate: see
+// fresnel_amplitudes) and cos^2: n~^2 - sin^2 = (n~^2 - 1) + cos^2 does not cancel near index
+// matching, so w^2 agrees with the rationalized numerators below to rounding.
+std::complex<double> transmitted_cosine_factor(double cos_theta, std::complex<double> n2m1) {
+  std::complex<double> a = n2m1 + cos_theta * cos_theta;
   // n~^2 has Im = 2 n kappa >= 0 for n, kappa >= 0; a -0.0 imaginary part from rounding would
   // flip the principal square root to the growing branch.
   if (a.imag() == 0.0) a = {a.real(), 0.0};
@@ -22,14 +24,24 @@ std::complex<double> transmitted_cosine_factor(double sin2, std::complex<double>
 
 FresnelAmplitudes fresnel_amplitudes(double cos_theta, std::complex<double> index) {
   const double c = std::clamp(cos_theta, 0.0, 1.0);
-  const double sin2 = (1.0 - c) * (1.0 + c);
-  const std::complex<double> w = transmitted_cosine_factor(sin2, index);
-  const std::complex<double> n2c = index * index * c;
+  // n~^2 - 1 as (n~ - 1)(n~ + 1): exact to rounding also near index matching (n~ -> 1, e.g. a
+  // dielectric at its Christiansen wavelength), where n~^2 - 1 would cancel.
+  const std::complex<double> n2m1 = (index - 1.0) * (index + 1.0);
+  const std::complex<double> w = transmitted_cosine_factor(c, n2m1);
+  const std::complex<double> n2 = index * index;
+  const std::complex<double> n2c = n2 * c;
   FresnelAmplitudes r;
-  // eq 20
-  r.r_s = (c - w) / (c + w);
-  // eq 19 (multiplied through by n~)
-  r.r_p = (n2c - w) / (n2c + w);
+  // eq 20, r_s = (c - w) / (c + w), with the numerator rationalized: c^2 - w^2 = 1 - n~^2
+  // (c^2 + sin^2 = 1), so r_s = (1 - n~^2) / (c + w)^2. The literal numerator cancels as
+  // n~ -> 1 (c - w -> 0) and loses 1e-16 / |n~ - 1| of relative accuracy; this form keeps it.
+  const std::complex<double> cw = c + w;
+  r.r_s = -n2m1 / (cw * cw);
+  // eq 19 (multiplied through by n~): (n~^2 c - w) / (n~^2 c + w), rationalized the same way:
+  // n~^4 c^2 - w^2 = (n~^2 - 1)((n~^2 + 1) c^2 - 1). Zero at Brewster's angle
+  // ((n~^2 + 1) c^2 = 1, real n~) and at index matching, both without cancellation of the
+  // (n~^2 - 1) factor.
+  const std::complex<double> pw = n2c + w;
+  r.r_p = n2m1 * ((n2 + 1.0) * (c * c) - 1.0) / (pw * pw);
   return r;
 }
 
