@@ -236,16 +236,58 @@ void plot(const std::vector<Row>& rows, double ct_rate, double mbk_rate, double 
   const std::pair<double, std::string> lines[] = {
       {ct_rate, "direct CT"}, {mbk_rate, "direct MBK"}, {memcpy_rate, "memcpy"}};
   int label_row = 0;  // staggered: the two direct baselines are often close together
+  const int label_right = W - R - 4;
   for (const auto& [rate, label] : lines) {
     const int x = X(rate);
     cv::line(img, {x, T}, {x, H - B}, cv::Scalar(160, 90, 0), 1);
-    cv::putText(img, label, {x + 4, T + 18 + 18 * label_row++}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(160, 90, 0),
-                1);
+    int base = 0;
+    const int w = cv::getTextSize(label, cv::FONT_HERSHEY_SIMPLEX, 0.5, 1, &base).width;
+    cv::putText(img, label, {std::min(x + 4, label_right - w), T + 18 + 18 * label_row++}, cv::FONT_HERSHEY_SIMPLEX,
+                0.5, cv::Scalar(160, 90, 0), 1);
   }
+  // The two speed targets of the default configuration, dashed: 1e8 samples/s and a tenth of
+  // the memcpy rate (within 10x of its time).
+  const cv::Scalar target(0, 140, 0);
+  const std::pair<double, std::string> targets[] = {{1e8, "1e8/s target"}, {memcpy_rate / 10, "memcpy/10 target"}};
+  for (const auto& [rate, label] : targets) {
+    const int x = X(rate);
+    for (int y = T; y < H - B; y += 12) cv::line(img, {x, y}, {x, std::min(y + 6, H - B)}, target, 1);
+    int base = 0;
+    const int w = cv::getTextSize(label, cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, &base).width;
+    cv::putText(img, label, {std::min(x + 4, label_right - w), H - B - 10 - 18 * (label_row++ % 2)},
+                cv::FONT_HERSHEY_SIMPLEX, 0.45, target, 1);
+  }
+  // Points, then their labels where they overlap no other label or point (configurations often
+  // lie close together): the first free place of a ring of candidates around the point.
+  std::vector<cv::Rect> taken;
   for (const auto& r : rows) {
     const cv::Point pt{X(r.samples_per_s), Y(r.worst)};
     cv::circle(img, pt, r.is_default ? 7 : 5, r.is_default ? cv::Scalar(0, 140, 0) : black, cv::FILLED);
-    cv::putText(img, r.name, {pt.x + 8, pt.y - 6}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1);
+    taken.emplace_back(pt.x - 7, pt.y - 7, 15, 15);
+  }
+  for (const auto& r : rows) {
+    const cv::Point pt{X(r.samples_per_s), Y(r.worst)};
+    int base = 0;
+    const cv::Size sz = cv::getTextSize(r.name, cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, &base);
+    cv::Point at{pt.x + 8, pt.y - 6};
+    bool placed = false;
+    for (int ring = 0; ring < 8 && !placed; ++ring)
+      for (const int side : {1, -1})
+        for (const int dy : {-6 - 16 * ring, 14 + 16 * ring}) {
+          const cv::Point p{side > 0 ? pt.x + 8 : pt.x - 8 - sz.width, pt.y + dy};
+          const cv::Rect box(p.x, p.y - sz.height, sz.width, sz.height + base);
+          const bool inside = box.x > L && box.x + box.width < W - R && box.y > T && box.y + box.height < H - B;
+          const bool free = std::none_of(taken.begin(), taken.end(),
+                                         [&](const cv::Rect& t) { return (t & box).area() > 0; });
+          if (!placed && inside && free) {
+            at = p;
+            taken.push_back(box);
+            placed = true;
+          }
+        }
+    if (placed && std::abs(at.y - pt.y) > 16)  // a label moved away: a leader line to its point
+      cv::line(img, pt, {at.x + (at.x > pt.x ? 0 : sz.width), at.y - sz.height / 2}, grey, 1);
+    cv::putText(img, r.name, at, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1);
   }
   cv::putText(img, "throughput (pixel-band samples/s, one core)", {W / 2 - 200, H - 30}, cv::FONT_HERSHEY_SIMPLEX,
               0.6, black, 1);
