@@ -180,6 +180,12 @@ EnviHeader parse_envi_header(const std::string& text, const std::string& source)
                            "' is never closed");
         value += "\n" + trim(lines[j]);
       }
+      // Nothing may follow the closing brace: text there would be kept inside the value (a
+      // second field run into the line, "{b1, b2}map info = {...}"), which no writer reproduces.
+      const std::size_t close = value.find('}');
+      if (close + 1 != value.size())
+        throw InputError(where(source, static_cast<int>(j) + 1) + ": text after the '}' of '" +
+                         key + "': '" + trim(value.substr(close + 1)) + "'");
       i = j;
     }
     fields.push_back({key, {value, line_no}});
