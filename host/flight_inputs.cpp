@@ -102,7 +102,11 @@ LineNav blend(const fw::NavRecord& a, const fw::NavRecord& b, double t) {
   n.height_m = lerp(a.height_m, b.height_m);
   n.roll_deg = lerp(a.roll_deg, b.roll_deg);
   n.pitch_deg = lerp(a.pitch_deg, b.pitch_deg);
+  // The shorter way round, then back into the record format's [-360, 360] (350 -> 10 passes
+  // 360; the endpoints are inside it and the step is at most 180, so one turn is enough).
   n.yaw_deg = a.yaw_deg + f * wrap180(b.yaw_deg - a.yaw_deg);
+  if (n.yaw_deg > 360.0) n.yaw_deg -= 360.0;
+  if (n.yaw_deg < -360.0) n.yaw_deg += 360.0;
   return n;
 }
 
