@@ -172,7 +172,8 @@ EnviHeader parse_envi_header(const std::string& text, const std::string& source)
       throw InputError(where(source, line_no) + ": expected 'key = value', got '" + line + "'");
     const std::string key = lower(trim(line.substr(0, eq)));
     std::string value = trim(line.substr(eq + 1));
-    if (!value.empty() && value.front() == '{') {
+    const bool braced = !value.empty() && value.front() == '{';
+    if (braced) {
       std::size_t j = i;
       while (value.find('}') == std::string::npos) {
         if (++j >= lines.size())
@@ -187,6 +188,16 @@ EnviHeader parse_envi_header(const std::string& text, const std::string& source)
         throw InputError(where(source, static_cast<int>(j) + 1) + ": text after the '}' of '" +
                          key + "': '" + trim(value.substr(close + 1)) + "'");
       i = j;
+    }
+    // ENVI values do not nest braces: a '{' or '}' inside one ("{a {b}", "x}y") cannot be
+    // written back (the rewrite's first '}' would end the value early).
+    const std::size_t inner_end = braced ? value.size() - 1 : value.size();
+    const std::size_t stray = value.find_first_of("{}", braced ? 1 : 0);
+    if (stray < inner_end) {
+      const auto before = value.begin() + static_cast<std::ptrdiff_t>(stray);
+      const int at = line_no + static_cast<int>(std::count(value.begin(), before, '\n'));
+      throw InputError(where(source, at) + ": a '" + std::string(1, value[stray]) +
+                       "' inside the value of '" + key + "' (ENVI values do not nest braces)");
     }
     fields.push_back({key, {value, line_no}});
     h.key_lines.push_back({key, line_no});
