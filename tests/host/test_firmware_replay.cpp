@@ -63,6 +63,16 @@ void expect_identical_products(const std::string& ours, const std::string& fw_pr
   }
 }
 
+// The replay of the firmware's products `fwp` (PREFIX path) from the cube `product` (radiance or
+// raw) and the lines CSV, with the table `lut`; no geometry raster unless the caller adds it.
+ReplayInputs inputs_of(const std::string& fwp, const std::string& product, const std::string& lut) {
+  ReplayInputs in;
+  in.cube = fwp + "_" + product + ".hdr";
+  in.nav = fwp + "_lines.csv";
+  in.lut = lut;
+  return in;
+}
+
 ReplayOptions options_into(const std::string& dir) {
   ReplayOptions o;
   o.out_dir = dir;
@@ -80,11 +90,8 @@ TEST(FirmwareReplay, ProductsAgreeWithTheFirmwareBitForBit) {
   s.pixels = kPixels;
   s.fov_deg = 40.0;
   const std::string fwp = fly(d, d + "/t.lut", s);
-  ReplayInputs in;
-  in.cube = fwp + "_radiance.hdr";
+  ReplayInputs in = inputs_of(fwp, "radiance", d + "/t.lut");
   in.geometry = fwp + "_geometry.hdr";
-  in.nav = fwp + "_lines.csv";
-  in.lut = d + "/t.lut";
   const ReplayOptions o = options_into(d + "/re");
   const ReplayStats st = replay(in, o);
   EXPECT_EQ(st.lines, kLines);
@@ -140,10 +147,7 @@ TEST(FirmwareReplay, FromTheProductsAloneTheHeadersSensorModelAndTheCsvRebuildTh
   }
 
   // Replay with no geometry product and no sensor options: identical products.
-  ReplayInputs in;
-  in.cube = fwp + "_radiance.hdr";
-  in.nav = fwp + "_lines.csv";
-  in.lut = d + "/t.lut";
+  ReplayInputs in = inputs_of(fwp, "radiance", d + "/t.lut");
   const ReplayOptions o = options_into(d + "/re");
   const ReplayStats st = replay(in, o);
   EXPECT_EQ(st.geometry_note.rfind("sensor model of the cube header (FOV 36.7 deg, boresight "
@@ -169,10 +173,7 @@ TEST(FirmwareReplay, RawCountsWithTheCopiedCalibrationReplayToTheFirmwaresProduc
   EXPECT_TRUE(std::filesystem::exists(d + "/fw/sim_calibration.cal"));
   EXPECT_EQ(calibration_from_header(read_envi_header(fwp + "_raw.hdr")),
             (std::filesystem::path(d + "/fw") / "sim_calibration.cal").string());
-  ReplayInputs in;
-  in.cube = fwp + "_raw.hdr";
-  in.nav = fwp + "_lines.csv";
-  in.lut = d + "/t.lut";
+  ReplayInputs in = inputs_of(fwp, "raw", d + "/t.lut");
   const ReplayOptions o = options_into(d + "/re");
   const ReplayStats st = replay(in, o);
   EXPECT_EQ(st.calibration_note,
