@@ -163,12 +163,15 @@ Corrector::Corrector(const CorrectionTable& table)
       x.lambertian.assign(np, 0.0f);
       for (std::uint32_t b = 0; b < nb; ++b) x.lambertian[b] = static_cast<float>(mt.lambertian.value(0, b));
     }
-    x.eps.assign(std::size_t{mt.eps.rows} * np, 1.0);
-    for (std::uint32_t r = 0; r < mt.eps.rows; ++r)
-      for (std::uint32_t b = 0; b < nb; ++b) x.eps[std::size_t{r} * np + b] = mt.eps.value(r, b);
-    if (mt.emissivity == EmissivityKind::kTable) x.theta_s = AxisFrame(mt.axis_theta_s);
-    if (mt.emissivity == EmissivityKind::kConstant)
-      for (std::uint32_t b = 0; b < np; ++b) x.eps_constant.push_back(static_cast<float>(x.eps[b]));
+    if (mt.emissivity == EmissivityKind::kTable) {
+      x.eps.assign(std::size_t{mt.eps.rows} * np, 1.0);
+      for (std::uint32_t r = 0; r < mt.eps.rows; ++r)
+        for (std::uint32_t b = 0; b < nb; ++b) x.eps[std::size_t{r} * np + b] = mt.eps.value(r, b);
+      x.theta_s = AxisFrame(mt.axis_theta_s);
+    } else {
+      x.eps_constant.assign(np, 1.0f);
+      for (std::uint32_t b = 0; b < nb; ++b) x.eps_constant[b] = static_cast<float>(mt.eps.value(0, b));
+    }
     mat_.push_back(std::move(x));
   }
   const BrightnessTable& bt = table.bt;
