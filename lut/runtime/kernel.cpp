@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "lut/runtime/fast_math.h"
+#include "lut/runtime/kernel_paths.h"
 
 // Instruction sets. The kernel is written as plain loops over blocks of bands that the compiler
 // vectorizes for whatever the target offers (SSE2 on any x86-64, NEON on the aarch64 board).
@@ -106,8 +107,24 @@ PixelGeometry geometry_from_angles_deg(double theta_i_deg, double theta_s_deg, d
   return prepare_geometry(wi, ws);
 }
 
-Corrector::Corrector(const CorrectionTable& table)
-    : table_(table), bands_(table.bands()), padded_((table.bands() + kBlock - 1) / kBlock * kBlock) {
+KernelPath best_kernel_path() {
+#if defined(BRDF_KERNEL_HAS_X86_V3)
+  static const bool v3 = detail::cpu_runs_x86_v3();
+  if (v3) return KernelPath::kX86V3;
+#endif
+  return KernelPath::kPortable;
+}
+
+const char* kernel_path_name(KernelPath p) { return p == KernelPath::kX86V3 ? "x86-64-v3" : "portable"; }
+
+Corrector::Corrector(const CorrectionTable& table, KernelPath path)
+    : table_(table), bands_(table.bands()), padded_((table.bands() + kBlock - 1) / kBlock * kBlock),
+      path_kind_(path) {
+  static_assert(kBlock == detail::kBlock, "the kernel and its paths pad bands alike");
+  if (path == KernelPath::kX86V3 && best_kernel_path() != KernelPath::kX86V3)
+    throw std::invalid_argument("Corrector: this CPU (or this build) does not run the x86-64-v3 kernel");
+  if (path != KernelPath::kPortable && path != KernelPath::kX86V3)
+    throw std::invalid_argument("Corrector: unknown kernel path");
   const ScaledColumns& a = table.atmosphere;
   const std::uint32_t nb = bands_, np = padded_;
   // Padding lanes: a harmless band (tau 1, no path, no sun, never saturated); never output.
@@ -177,6 +194,11 @@ Corrector::Corrector(const CorrectionTable& table)
   const BrightnessTable& bt = table.bt;
   bt_shift_ = bt.segment_shift;
   bt_frac_scale_ = std::ldexp(1.0f, -static_cast<int>(bt.segment_shift));
+  // Nodes in kelvin: float(raw) is the UQ16.16 value rounded once to float32, and the scaling
+  // by 2^-16 is exact, so every lookup gives the same bits as scaling after interpolating.
+  bt_nodes_K_.resize(bt.values.size());
+  for (std::size_t i = 0; i < bt.values.size(); ++i)
+    bt_nodes_K_[i] = static_cast<float>(bt.values[i]) * (1.0f / 65536.0f);
   bt_first_.assign(np, nb > 0 ? bt.first[0] : 0);
   bt_last_.assign(np, nb > 0 ? bt.count[0] - 1 : 0);
   bt_offset_.assign(np, nb > 0 ? bt.offset[0] : 0);
@@ -185,28 +207,55 @@ Corrector::Corrector(const CorrectionTable& table)
     bt_last_[b] = bt.count[b] - 1;
     bt_offset_[b] = bt.offset[b];
   }
+  if (path_kind_ == KernelPath::kX86V3) {
+    // Per band, the pair (T_j, T_j+1) at every node j, (T_last, T_last) at its last node.
+    bt_pairs_K_.assign(2 * bt_nodes_K_.size(), 0.0f);
+    for (std::uint32_t b = 0; b < nb; ++b)
+      for (std::uint32_t j = 0; j < bt.count[b]; ++j) {
+        const std::size_t i = std::size_t{bt.offset[b]} + j;
+        bt_pairs_K_[2 * i] = bt_nodes_K_[i];
+        bt_pairs_K_[2 * i + 1] = bt_nodes_K_[j + 1 < bt.count[b] ? i + 1 : i];
+      }
+    // The band constants by block of 8 (padding lanes: the padded arrays' benign values).
+    blocks_.resize(np / kBlock);
+    for (std::uint32_t i = 0; i < np / kBlock; ++i) {
+      detail::BandBlock& c = blocks_[i];
+      for (std::uint32_t j = 0; j < kBlock; ++j) {
+        const std::uint32_t b = i * kBlock + j;
+        c.path[j] = path_[b];
+        c.inv_tau[j] = inv_tau_[b];
+        c.tau[j] = tau_[b];
+        c.down[j] = down_[b];
+        c.sun[j] = sun_[b];
+        c.sat[j] = sat_[b];
+        c.first_pos[j] = bt_first_[b] << bt_shift_;
+        c.last_pos[j] = bt_last_[b] << bt_shift_;
+        c.last[j] = bt_last_[b];
+        c.offset[j] = bt_offset_[b];
+      }
+    }
+  }
 }
 
 namespace {
 
 // Brightness temperature by linear interpolation in radiance within the segment of L's bit
-// pattern (correction_table.h), branch-free so that a loop over bands vectorizes (gathers where
-// the target has them). `values` holds the bands' UQ16.16 nodes; (first, last, offset) are
-// the band's. Returns NaN and sets *outside for radiances outside the table.
+// pattern (correction_table.h), branch-free so that a loop over bands vectorizes. `nodes_K`
+// holds the bands' nodes in kelvin as float32; (first, last, offset) are the band's. Returns
+// NaN and sets *outside for radiances outside the table.
 // Guard: non-positive, NaN, infinite or subnormal radiances and radiances beyond the table are
 // "outside"; the last node itself is inside. Negative radiances have the sign bit set, so
 // their segment index is far above any table's (and 0 or subnormals far below, since
 // first >= 1 for a table of normal radiances); unsigned wrap-around of seg - first puts every
 // segment below the table above it too: one comparison decides. An outside lane reads node 0
 // (always present) so that the loads stay inside the table.
-// Arithmetic in float32: T0 = float(t0) and T1 = float(t1) are the nodes rounded to float
+// Arithmetic in float32: the nodes are the UQ16.16 values rounded to float, times 2^-16 (exact)
 // (<= 2^-17 K off below 256 K, <= 2^-16 K above), T1 - T0 is exact (Sterbenz), and
 // T0 + frac (T1 - T0) gives T0 at the segment start and T1 at its end exactly: node values
 // come back as the float of the stored value; in between, <= 3e-5 K from the exact
 // interpolant.
-inline float bt_interpolate(const std::uint32_t* values, std::uint32_t first, std::uint32_t last,
-                            std::uint32_t offset, std::uint32_t shift, float frac_scale, float radiance,
-                            bool* outside) {
+inline float bt_interpolate(const float* nodes_K, std::uint32_t first, std::uint32_t last, std::uint32_t offset,
+                            std::uint32_t shift, float frac_scale, float radiance, bool* outside) {
   const std::uint32_t bits = std::bit_cast<std::uint32_t>(radiance);
   const std::uint32_t j = (bits >> shift) - first;
   const std::uint32_t rem = bits & ((1u << shift) - 1u);
@@ -217,9 +266,9 @@ inline float bt_interpolate(const std::uint32_t* values, std::uint32_t first, st
   const std::uint32_t j0 = inside ? (at_last ? j - 1 : j) : 0;
   const float within = static_cast<float>(rem) * frac_scale;  // computed, then selected
   const float frac = at_last ? 1.0f : within;
-  const float t0 = static_cast<float>(values[offset + j0]);
-  const float t1 = static_cast<float>(values[offset + j0 + 1]);
-  const float t = (t0 + frac * (t1 - t0)) * (1.0f / 65536.0f);
+  const float t0 = nodes_K[offset + j0];
+  const float t1 = nodes_K[offset + j0 + 1];
+  const float t = t0 + frac * (t1 - t0);
   return inside ? t : kNaN;
 }
 
@@ -249,35 +298,84 @@ inline float bt_interpolate(const std::uint32_t* values, std::uint32_t first, st
 template <std::uint32_t RP>
 inline void interpolate_coefficients(const std::int32_t* basis, const Stencil& s0, const Stencil& s1,
                                      const Stencil& s2, std::uint32_t n1, std::uint32_t n2, double* c_out) {
-  double c[RP] = {};
+  // One accumulator per parity of the (theta_i, p) node pair, each weighted by the product of
+  // the three axis weights: no partial sums through memory (a store-forwarding stall when the
+  // compiler stores them at one vector width and reloads them at another), and a dependent
+  // chain half as long as with a single running sum.
+  double c[2][RP] = {};
+  std::uint32_t turn = 0;
   for (std::uint32_t a = 0; a < s0.count; ++a) {
-    for (std::uint32_t bb = 0; bb < s1.count; ++bb) {
+    for (std::uint32_t bb = 0; bb < s1.count; ++bb, turn ^= 1u) {
       const std::int32_t* rows = basis + ((std::size_t{s0.first + a} * n1 + (s1.first + bb)) * n2 + s2.first) * RP;
-      double t[RP] = {};
-      for (std::uint32_t d = 0; d < s2.count; ++d) {
-        const double wd = s2.w[d];
-        for (std::uint32_t k = 0; k < RP; ++k) t[k] += wd * static_cast<double>(rows[std::size_t{d} * RP + k]);
-      }
       const double wab = s0.w[a] * s1.w[bb];
-      for (std::uint32_t k = 0; k < RP; ++k) c[k] += wab * t[k];
+      for (std::uint32_t d = 0; d < s2.count; ++d) {
+        const double w = wab * s2.w[d];
+        for (std::uint32_t k = 0; k < RP; ++k) c[turn][k] += w * static_cast<double>(rows[std::size_t{d} * RP + k]);
+      }
     }
   }
-  for (std::uint32_t k = 0; k < RP; ++k) c_out[k] = c[k];
+  for (std::uint32_t k = 0; k < RP; ++k) c_out[k] = c[0][k] + c[1][k];
 }
 
 }  // namespace
 
 float Corrector::brightness_temperature(std::uint32_t band, float radiance, bool* outside) const {
   bool out = true;
-  const float t = band < bands_ ? bt_interpolate(table_.bt.values.data(), bt_first_[band], bt_last_[band],
+  const float t = band < bands_ ? bt_interpolate(bt_nodes_K_.data(), bt_first_[band], bt_last_[band],
                                                  bt_offset_[band], bt_shift_, bt_frac_scale_, radiance, &out)
                                 : kNaN;
   if (outside != nullptr) *outside = out;
   return t;
 }
 
+namespace detail {
+
+void solar_table_portable(const SolarArgs& x, const Stencil& s0, const Stencil& s1, const Stencil& s2, float* ls) {
+  alignas(32) std::array<double, kMaxRank> c{};
+  switch (x.rank_padded) {  // the rank fixed at compile time: the sums stay in registers
+    case 4: interpolate_coefficients<4>(x.basis, s0, s1, s2, x.n1, x.n2, c.data()); break;
+    case 8: interpolate_coefficients<8>(x.basis, s0, s1, s2, x.n1, x.n2, c.data()); break;
+    case 12: interpolate_coefficients<12>(x.basis, s0, s1, s2, x.n1, x.n2, c.data()); break;
+    default: interpolate_coefficients<16>(x.basis, s0, s1, s2, x.n1, x.n2, c.data()); break;
+  }
+  const std::uint32_t rank = x.rank, np = x.padded_bands;
+  for (std::uint32_t k = 0; k < rank; ++k) c[k] *= x.basis_scale[k];
+  // Per band: y_b = offset_b + sum_k c_k V_k(b) (double: y reaches ~20 and L_S must be right to
+  // ~1e-7 relative, beyond float32), then L_S = 2^y - floor, clamped at 0, to float.
+  const double floor = x.floor;
+  const double* w = x.weight;
+  const double* off = x.offset;
+  for (std::uint32_t b0 = 0; b0 < np; b0 += kBlock) {
+    double acc[kBlock];
+    for (std::uint32_t j = 0; j < kBlock; ++j) acc[j] = off[b0 + j];
+    for (std::uint32_t k = 0; k < rank; ++k) {
+      const double ck = c[k];
+      const double* wk = w + std::size_t{k} * np + b0;
+      for (std::uint32_t j = 0; j < kBlock; ++j) acc[j] += ck * wk[j];
+    }
+    // exp2_approx's guard |y| <= 1000 only where the constructor could not prove it
+    // (fast_math.h: with the clamp in the same loop the loop would not vectorize).
+    if (x.needs_exp2_clamp)
+      for (std::uint32_t j = 0; j < kBlock; ++j) acc[j] = exp2_clamp(acc[j]);
+    solar_from_log2(acc, floor, ls + b0);
+  }
+}
+
+void emissivity_table_portable(const double* rows, std::uint32_t np, const Stencil& s, float* eps) {
+  // Unused stencil slots have weight 0 and repeat the first row (always readable).
+  const std::uint32_t f = s.first;
+  const double* const r0 = rows + std::size_t{f} * np;
+  const double* const r1 = rows + std::size_t{f + 1} * np;
+  const double* const r2 = rows + std::size_t{s.count > 2 ? f + 2 : f} * np;
+  const double* const r3 = rows + std::size_t{s.count > 3 ? f + 3 : f} * np;
+  const double w0 = s.w[0], w1 = s.w[1], w2 = s.count > 2 ? s.w[2] : 0.0, w3 = s.count > 3 ? s.w[3] : 0.0;
+  for (std::uint32_t b0 = 0; b0 < np; b0 += kBlock)
+    lagrange4_to_float(r0 + b0, r1 + b0, r2 + b0, r3 + b0, w0, w1, w2, w3, eps + b0);
+}
+
+}  // namespace detail
+
 // L_S for all padded bands into ls[padded_].
-BRDF_KERNEL_CLONES
 void Corrector::solar_block(const PixelGeometry& g, std::uint32_t material, float* ls) const {
   const MaterialTable& mt = table_.materials[material];
   const Expanded& x = mat_[material];
@@ -295,40 +393,17 @@ void Corrector::solar_block(const PixelGeometry& g, std::uint32_t material, floa
   const Stencil s0 = axis_stencil(x.theta_i, g.theta_i_rad);
   const Stencil s1 = axis_stencil(x.p, g.p());
   const Stencil s2 = axis_stencil(x.q, g.q());
-  const std::uint32_t n1 = mt.axis_p.n, n2 = mt.axis_q.n;
-  alignas(32) std::array<double, kMaxRank> c{};
-  switch (x.rank_padded) {  // the rank fixed at compile time: the sums stay in registers
-    case 4: interpolate_coefficients<4>(x.basis.data(), s0, s1, s2, n1, n2, c.data()); break;
-    case 8: interpolate_coefficients<8>(x.basis.data(), s0, s1, s2, n1, n2, c.data()); break;
-    case 12: interpolate_coefficients<12>(x.basis.data(), s0, s1, s2, n1, n2, c.data()); break;
-    default: interpolate_coefficients<16>(x.basis.data(), s0, s1, s2, n1, n2, c.data()); break;
-  }
-  const std::uint32_t rank = x.rank;
-  for (std::uint32_t k = 0; k < rank; ++k) c[k] *= x.basis_scale[k];
-  // Per band: y_b = offset_b + sum_k c_k V_k(b) (double: y reaches ~20 and L_S must be right to
-  // ~1e-7 relative, beyond float32), then L_S = 2^y - floor, clamped at 0, to float.
-  const double floor = mt.floor_radiance;
-  const double* w = x.weight.data();
-  const double* off = x.offset.data();
-  for (std::uint32_t b0 = 0; b0 < np; b0 += kBlock) {
-    double acc[kBlock];
-    for (std::uint32_t j = 0; j < kBlock; ++j) acc[j] = off[b0 + j];
-    for (std::uint32_t k = 0; k < rank; ++k) {
-      const double ck = c[k];
-      const double* wk = w + std::size_t{k} * np + b0;
-      for (std::uint32_t j = 0; j < kBlock; ++j) acc[j] += ck * wk[j];
-    }
-    // exp2_approx's guard |y| <= 1000 only where the constructor could not prove it
-    // (fast_math.h: with the clamp in the same loop the loop would not vectorize).
-    if (x.needs_exp2_clamp)
-      for (std::uint32_t j = 0; j < kBlock; ++j) acc[j] = exp2_clamp(acc[j]);
-    solar_from_log2(acc, floor, ls + b0);
-  }
+  const detail::SolarArgs args{x.basis.data(), x.rank,        x.rank_padded,       mt.axis_p.n,
+                               mt.axis_q.n,    np,            x.basis_scale.data(), x.weight.data(),
+                               x.offset.data(), mt.floor_radiance, x.needs_exp2_clamp};
+#if defined(BRDF_KERNEL_HAS_X86_V3)
+  if (path_kind_ == KernelPath::kX86V3) return detail::solar_table_x86_v3(args, s0, s1, s2, ls);
+#endif
+  detail::solar_table_portable(args, s0, s1, s2, ls);
 }
 
 // eps_b = 1 - rho_H,b(theta_s) for all padded bands into eps[padded_] (cubic Lagrange in
 // double over the expanded nodes, then float).
-BRDF_KERNEL_CLONES
 void Corrector::emissivity_block(const PixelGeometry& g, std::uint32_t material, float* eps) const {
   const MaterialTable& mt = table_.materials[material];
   const Expanded& x = mat_[material];
@@ -338,16 +413,10 @@ void Corrector::emissivity_block(const PixelGeometry& g, std::uint32_t material,
     return;
   }
   const Stencil s = axis_stencil(x.theta_s, g.theta_s_rad);
-  // Unused stencil slots have weight 0 and repeat the first row (always readable).
-  const double* const base = x.eps.data();
-  const std::uint32_t f = s.first;
-  const double* const r0 = base + std::size_t{f} * np;
-  const double* const r1 = base + std::size_t{f + 1} * np;
-  const double* const r2 = base + std::size_t{s.count > 2 ? f + 2 : f} * np;
-  const double* const r3 = base + std::size_t{s.count > 3 ? f + 3 : f} * np;
-  const double w0 = s.w[0], w1 = s.w[1], w2 = s.count > 2 ? s.w[2] : 0.0, w3 = s.count > 3 ? s.w[3] : 0.0;
-  for (std::uint32_t b0 = 0; b0 < np; b0 += kBlock)
-    lagrange4_to_float(r0 + b0, r1 + b0, r2 + b0, r3 + b0, w0, w1, w2, w3, eps + b0);
+#if defined(BRDF_KERNEL_HAS_X86_V3)
+  if (path_kind_ == KernelPath::kX86V3) return detail::emissivity_table_x86_v3(x.eps.data(), np, s, eps);
+#endif
+  detail::emissivity_table_portable(x.eps.data(), np, s, eps);
 }
 
 void Corrector::solar_radiance(const PixelGeometry& g, std::uint32_t material, std::span<float> out) const {
@@ -364,89 +433,105 @@ void Corrector::emissivity(const PixelGeometry& g, std::uint32_t material, std::
   for (std::uint32_t b = 0; b < bands_ && b < out.size(); ++b) out[b] = eps[b];
 }
 
+namespace detail {
+
+namespace {
+
 // The inversion of one block of kBlock bands starting at b0, branch-free over its lanes (the
 // float32 arithmetic of eqs 2-3 inverted, validity, the two brightness-table lookups), so that
 // it vectorizes. Lanes j >= live are padding: computed, but add no flag. A saturated or
 // invalid band contributes no glint (its fraction is not known) and gets NaN outputs.
-struct Corrector::Block {
-  // Per-band arrays (padded), read through plain pointers so that the stores of a block cannot
-  // be taken to alias them (a std::vector's data pointer would be reloaded per lane).
-  const float *path, *inv_tau, *tau, *down, *sun, *sat, *ls, *eps;
-  const std::uint32_t *bt_first, *bt_last, *bt_offset, *bt_values;
-  std::uint32_t bt_shift;
-  float bt_frac_scale, lamb_scale, glint_threshold;
-
-  Block(const Corrector& k, const float* ls_in, const float* eps_in, float lamb, float threshold)
-      : path(k.path_.data()), inv_tau(k.inv_tau_.data()), tau(k.tau_.data()), down(k.down_.data()),
-        sun(k.sun_.data()), sat(k.sat_.data()), ls(ls_in), eps(eps_in), bt_first(k.bt_first_.data()),
-        bt_last(k.bt_last_.data()), bt_offset(k.bt_offset_.data()), bt_values(k.table_.bt.values.data()),
-        bt_shift(k.bt_shift_), bt_frac_scale(k.bt_frac_scale_), lamb_scale(lamb), glint_threshold(threshold) {}
-
-  // Bands b0 .. b0 + kBlock - 1: radiances lp[0 .. kBlock), outputs to the first `live` values
-  // of oe, ot, og, od (through scratch, so that the block's stores cannot alias its inputs).
-  // Returns the flags of the live lanes.
-  [[gnu::always_inline]] std::uint32_t operator()(std::uint32_t b0, std::uint32_t live, const float* lp, float* oe,
-                                                  float* ot, float* og, float* od) const {
-    constexpr float kInf = std::numeric_limits<float>::infinity();
-    alignas(32) float e_out[kBlock], t_out_k[kBlock], g_out[kBlock], d_out[kBlock];
-    alignas(32) std::uint32_t lane_flags[kBlock];
-    for (std::uint32_t j = 0; j < kBlock; ++j) {
-      const std::uint32_t b = b0 + j;
-      const float l = lp[j];
-      const float e = eps[b];
-      const float inv_e = 1.0f / e;
-      const float rho = 1.0f - e;
-      const float lq = (l - path[b]) * inv_tau[b];
-      // eq 3 inverted: L_e = L_p' - L_S - rho_H L_down
-      const float le = lq - ls[b] - rho * down[b];
-      const float lb = le * inv_e;
-      // Lambertian treatment with the same rho_H: L_S,lamb = E_sun cos(theta_i) rho_H / pi.
-      const float lbl = lb + (ls[b] - sun[b] * lamb_scale * rho) * inv_e;
-      // Guard: the glint fraction of a zero radiance is 0, not 0/0 (the quotient is computed
-      // for every lane and selected away: a division on one branch only is not if-converted).
-      const float quotient = tau[b] * ls[b] / l;
-      const float g_frac = l > 0.0f ? quotient : 0.0f;
-      // Bitwise & and | (not && and ||): both sides are evaluated, so the lane stays free of
-      // branches (a comparison that may raise an FP flag is not speculated past a branch).
-      const bool finite = (l >= 0.0f) & (l < kInf);  // false for NaN and negative radiances
-      const bool saturated = finite & (l >= sat[b]);
-      const bool valid = finite & !saturated;
-      const bool physical = (le > 0.0f) & (e > 0.0f);
-      bool t_outside = true, l_outside = true;
-      const float t_raw = bt_interpolate(bt_values, bt_first[b], bt_last[b], bt_offset[b], bt_shift, bt_frac_scale,
-                                         lb, &t_outside);
-      const float tl = bt_interpolate(bt_values, bt_first[b], bt_last[b], bt_offset[b], bt_shift, bt_frac_scale,
-                                      lbl, &l_outside);
-      const float t = physical ? t_raw : kNaN;
-      const bool live_lane = j < live;
-      const bool glint = g_frac > glint_threshold;
-      std::uint32_t f = 0;
-      f |= (live_lane & saturated) ? std::uint32_t{kFlagSaturated} : 0u;
-      f |= (live_lane & !finite) ? std::uint32_t{kFlagInvalidInput} : 0u;
-      f |= (live_lane & valid & glint) ? std::uint32_t{kFlagGlint} : 0u;
-      f |= (live_lane & valid & !physical) ? std::uint32_t{kFlagNonPhysical} : 0u;
-      f |= (live_lane & valid & physical & t_outside) ? std::uint32_t{kFlagTemperatureRange} : 0u;
-      f |= (live_lane & valid & l_outside) ? std::uint32_t{kFlagLambertianRange} : 0u;
-      lane_flags[j] = f;
-      const float delta = tl - t;
-      e_out[j] = valid ? le : kNaN;
-      t_out_k[j] = valid ? t : kNaN;
-      g_out[j] = valid ? g_frac : kNaN;
-      d_out[j] = valid ? delta : kNaN;
-    }
-    std::uint32_t flags = 0;
-    for (std::uint32_t j = 0; j < kBlock; ++j) flags |= lane_flags[j];
-    for (std::uint32_t j = 0; j < live; ++j) {
-      oe[j] = e_out[j];
-      ot[j] = t_out_k[j];
-      og[j] = g_out[j];
-      od[j] = d_out[j];
-    }
-    return flags;
+// Radiances lp[0 .. kBlock); outputs to the first `live` values of oe, ot, og, od (through
+// scratch, so that the block's stores cannot alias its inputs). Returns the live lanes' flags.
+[[gnu::always_inline]] inline std::uint32_t invert_block(const InversionArgs& a, std::uint32_t b0, std::uint32_t live,
+                                                         const float* lp, float* oe, float* ot, float* og,
+                                                         float* od) {
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  // Per-band arrays through local restrict-free pointers: the stores below go to scratch, so
+  // nothing the loop reads can change under it.
+  const float *path = a.path, *inv_tau = a.inv_tau, *tau = a.tau, *down = a.down, *sun = a.sun, *sat = a.sat;
+  const float *ls = a.ls, *eps = a.eps, *nodes = a.bt_nodes_K;
+  const std::uint32_t *bt_first = a.bt_first, *bt_last = a.bt_last, *bt_offset = a.bt_offset;
+  const std::uint32_t bt_shift = a.bt_shift;
+  const float bt_frac_scale = a.bt_frac_scale, lamb_scale = a.lamb_scale, glint_threshold = a.glint_threshold;
+  alignas(32) float e_out[kBlock], t_out_k[kBlock], g_out[kBlock], d_out[kBlock];
+  alignas(32) std::uint32_t lane_flags[kBlock];
+  for (std::uint32_t j = 0; j < kBlock; ++j) {
+    const std::uint32_t b = b0 + j;
+    const float l = lp[j];
+    const float e = eps[b];
+    const float inv_e = 1.0f / e;
+    const float rho = 1.0f - e;
+    const float lq = (l - path[b]) * inv_tau[b];
+    // eq 3 inverted: L_e = L_p' - L_S - rho_H L_down
+    const float le = lq - ls[b] - rho * down[b];
+    const float lb = le * inv_e;
+    // Lambertian treatment with the same rho_H: L_S,lamb = E_sun cos(theta_i) rho_H / pi.
+    const float lbl = lb + (ls[b] - sun[b] * lamb_scale * rho) * inv_e;
+    // Guard: the glint fraction of a zero radiance is 0, not 0/0 (the quotient is computed
+    // for every lane and selected away: a division on one branch only is not if-converted).
+    const float quotient = tau[b] * ls[b] / l;
+    const float g_frac = l > 0.0f ? quotient : 0.0f;
+    // Bitwise & and | (not && and ||): both sides are evaluated, so the lane stays free of
+    // branches (a comparison that may raise an FP flag is not speculated past a branch).
+    const bool finite = (l >= 0.0f) & (l < kInf);  // false for NaN and negative radiances
+    const bool saturated = finite & (l >= sat[b]);
+    const bool valid = finite & !saturated;
+    const bool physical = (le > 0.0f) & (e > 0.0f);
+    bool t_outside = true, l_outside = true;
+    const float t_raw =
+        bt_interpolate(nodes, bt_first[b], bt_last[b], bt_offset[b], bt_shift, bt_frac_scale, lb, &t_outside);
+    const float tl =
+        bt_interpolate(nodes, bt_first[b], bt_last[b], bt_offset[b], bt_shift, bt_frac_scale, lbl, &l_outside);
+    const float t = physical ? t_raw : kNaN;
+    const bool live_lane = j < live;
+    const bool glint = g_frac > glint_threshold;
+    std::uint32_t f = 0;
+    f |= (live_lane & saturated) ? std::uint32_t{kFlagSaturated} : 0u;
+    f |= (live_lane & !finite) ? std::uint32_t{kFlagInvalidInput} : 0u;
+    f |= (live_lane & valid & glint) ? std::uint32_t{kFlagGlint} : 0u;
+    f |= (live_lane & valid & !physical) ? std::uint32_t{kFlagNonPhysical} : 0u;
+    f |= (live_lane & valid & physical & t_outside) ? std::uint32_t{kFlagTemperatureRange} : 0u;
+    f |= (live_lane & valid & l_outside) ? std::uint32_t{kFlagLambertianRange} : 0u;
+    lane_flags[j] = f;
+    const float delta = tl - t;
+    e_out[j] = valid ? le : kNaN;
+    t_out_k[j] = valid ? t : kNaN;
+    g_out[j] = valid ? g_frac : kNaN;
+    d_out[j] = valid ? delta : kNaN;
   }
-};
+  std::uint32_t flags = 0;
+  for (std::uint32_t j = 0; j < kBlock; ++j) flags |= lane_flags[j];
+  for (std::uint32_t j = 0; j < live; ++j) {
+    oe[j] = e_out[j];
+    ot[j] = t_out_k[j];
+    og[j] = g_out[j];
+    od[j] = d_out[j];
+  }
+  return flags;
+}
 
-BRDF_KERNEL_CLONES
+}  // namespace
+
+std::uint32_t invert_bands_portable(const InversionArgs& a, const float* rad, std::uint32_t nb,
+                                    const InversionOutputs& out) {
+  std::uint32_t flags = 0;
+  // Whole blocks read the radiances in place; the last partial block reads them padded with 0.
+  const std::uint32_t whole = nb / kBlock * kBlock;
+  for (std::uint32_t b0 = 0; b0 < whole; b0 += kBlock)
+    flags |= invert_block(a, b0, kBlock, rad + b0, out.emission + b0, out.temperature_K + b0, out.glint + b0,
+                          out.lambertian_delta_K + b0);
+  if (whole < nb) {
+    alignas(32) float lp[kBlock] = {};
+    for (std::uint32_t j = 0; j < nb - whole; ++j) lp[j] = rad[whole + j];
+    flags |= invert_block(a, whole, nb - whole, lp, out.emission + whole, out.temperature_K + whole,
+                          out.glint + whole, out.lambertian_delta_K + whole);
+  }
+  return flags;
+}
+
+}  // namespace detail
+
 std::uint32_t Corrector::correct_pixel(std::span<const float> rad, const PixelGeometry& g,
                                        std::uint32_t material, const PixelOutputs& out) const {
   const std::uint32_t nb = bands_;
@@ -479,19 +564,19 @@ std::uint32_t Corrector::correct_pixel(std::span<const float> rad, const PixelGe
   emissivity_block(g, material, eps.data());
 
   const float cos_i = g.sun_below_horizon ? 0.0f : static_cast<float>(g.cos_theta_i);
-  const Block block(*this, ls.data(), eps.data(), static_cast<float>(kInvPi) * cos_i,
-                    static_cast<float>(table_.glint_threshold));
-  // Whole blocks read the radiances in place; the last partial block reads them padded with 0.
-  const std::uint32_t whole = nb / kBlock * kBlock;
-  for (std::uint32_t b0 = 0; b0 < whole; b0 += kBlock)
-    flags |= block(b0, kBlock, rad.data() + b0, out.emission.data() + b0, out.temperature_K.data() + b0,
-                   out.glint.data() + b0, out.lambertian_delta_K.data() + b0);
-  if (whole < nb) {
-    alignas(32) float lp[kBlock] = {};
-    for (std::uint32_t j = 0; j < nb - whole; ++j) lp[j] = rad[whole + j];
-    flags |= block(whole, nb - whole, lp, out.emission.data() + whole, out.temperature_K.data() + whole,
-                   out.glint.data() + whole, out.lambertian_delta_K.data() + whole);
-  }
+  const detail::InversionArgs args{path_.data(),     inv_tau_.data(),   tau_.data(),
+                                   down_.data(),     sun_.data(),       sat_.data(),
+                                   ls.data(),        eps.data(),        bt_first_.data(),
+                                   bt_last_.data(),  bt_offset_.data(), bt_nodes_K_.data(),
+                                   blocks_.data(),   bt_pairs_K_.data(),
+                                   bt_shift_,        bt_frac_scale_,    static_cast<float>(kInvPi) * cos_i,
+                                   static_cast<float>(table_.glint_threshold)};
+  const detail::InversionOutputs outs{out.emission.data(), out.temperature_K.data(), out.glint.data(),
+                                      out.lambertian_delta_K.data()};
+#if defined(BRDF_KERNEL_HAS_X86_V3)
+  if (path_kind_ == KernelPath::kX86V3) return flags | detail::invert_bands_x86_v3(args, rad.data(), nb, outs);
+#endif
+  flags |= detail::invert_bands_portable(args, rad.data(), nb, outs);
   return flags;
 }
 

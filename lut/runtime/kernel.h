@@ -21,6 +21,7 @@
 #include <span>
 
 #include "lut/runtime/correction_table.h"
+#include "lut/runtime/kernel_paths.h"
 
 namespace brdf::rt {
 
@@ -61,11 +62,23 @@ struct PixelOutputs {
   std::span<float> emission, temperature_K, glint, lambertian_delta_K;
 };
 
+// Which version of the per-band inversion a Corrector runs. kPortable: plain loops the compiler
+// vectorizes for the target (SSE2 on any x86-64, NEON on the aarch64 board). kX86V3: AVX2 + FMA
+// intrinsics with hardware gathers for the brightness lookups (x86-64 CPUs since 2013-2015).
+// They compute the same float32 formulas in the same order and differ by rounding only (the
+// AVX2 one contracts a * b + c into one FMA); tests/lut/test_kernel.cpp compares them.
+enum class KernelPath : std::uint32_t { kPortable = 0, kX86V3 = 1 };
+// The fastest path this build and this CPU run (kX86V3 on an x86-64 CPU with AVX2 and FMA).
+KernelPath best_kernel_path();
+const char* kernel_path_name(KernelPath p);  // "portable", "x86-64-v3"
+
 class Corrector {
  public:
   // The table must outlive the corrector (the firmware swaps both together between lines).
-  explicit Corrector(const CorrectionTable& table);
+  // `path`: the inversion to run; a path the CPU cannot run is refused (std::invalid_argument).
+  explicit Corrector(const CorrectionTable& table, KernelPath path = best_kernel_path());
 
+  KernelPath path() const { return path_kind_; }
   std::uint32_t bands() const { return bands_; }
   const CorrectionTable& table() const { return table_; }
 
@@ -103,7 +116,6 @@ class Corrector {
     AxisFrame theta_s;                // the emissivity table's axis
     bool needs_exp2_clamp = false;    // |y_b| could exceed 1000 (never for a baked table)
   };
-  struct Block;  // the per-block inversion (kernel.cpp)
   void solar_block(const PixelGeometry& g, std::uint32_t material, float* ls) const;
   void emissivity_block(const PixelGeometry& g, std::uint32_t material, float* eps) const;
 
@@ -115,6 +127,12 @@ class Corrector {
   // Brightness tables per padded band: segment of the first node, index of the last node
   // (count - 1), offset of the band's nodes in table_.bt.values. Padding lanes repeat band 0.
   std::vector<std::uint32_t> bt_first_, bt_last_, bt_offset_;
+  std::vector<float> bt_nodes_K_;  // the brightness nodes (UQ16.16) as float32 kelvin
+  // x86-64-v3 path: per band node j the pair (T_j, T_j+1) (at the last node (T_last, T_last)),
+  // and the band constants by block (kernel_paths.h).
+  std::vector<float> bt_pairs_K_;
+  std::vector<detail::BandBlock> blocks_;
+  KernelPath path_kind_;
   std::uint32_t bt_shift_ = 0;
   float bt_frac_scale_ = 0;
 };

@@ -49,9 +49,24 @@ std::vector<float> forward(const Fixture& fx, std::uint32_t m, const PixelGeomet
   return lp;
 }
 
-TEST(BrightnessTable, NodesExactAndInterpolationWithinBound) {
+// The tests below run on every kernel path this CPU runs (kernel.h: KernelPath): the portable
+// loops everywhere, the x86-64-v3 intrinsics where the CPU has AVX2 and FMA.
+class KernelOnPath : public ::testing::TestWithParam<KernelPath> {};
+
+std::vector<KernelPath> paths_here() {
+  std::vector<KernelPath> p = {KernelPath::kPortable};
+  if (best_kernel_path() == KernelPath::kX86V3) p.push_back(KernelPath::kX86V3);
+  return p;
+}
+
+INSTANTIATE_TEST_SUITE_P(Paths, KernelOnPath, ::testing::ValuesIn(paths_here()),
+                         [](const ::testing::TestParamInfo<KernelPath>& i) {
+                           return std::string(i.param == KernelPath::kX86V3 ? "x86_64_v3" : "portable");
+                         });
+
+TEST_P(KernelOnPath, BrightnessNodesExactAndInterpolationWithinBound) {
   const Fixture fx;
-  const Corrector k(fx.table);
+  const Corrector k(fx.table, GetParam());
   // At a node the stored UQ16.16 value comes back (float32 of it).
   for (std::uint32_t j = 0; j < fx.table.bt.count[1]; j += 37) {
     const float L = bt_node_radiance(fx.table.bt, 1, j);
@@ -90,9 +105,9 @@ TEST(BrightnessTable, NodesExactAndInterpolationWithinBound) {
 // The solar term of the log2-domain table against its closed form: basis, weights and
 // offsets are polynomials of degree <= 2 per axis, so the error is quantization (2^-31 of each
 // column's peak), exp2_approx (1e-8) and the float32 output (6e-8): bound 3e-7 relative.
-TEST(Kernel, SolarTableMatchesClosedFormIncludingEdgesAndSpecular) {
+TEST_P(KernelOnPath, SolarTableMatchesClosedFormIncludingEdgesAndSpecular) {
   const Fixture fx;
-  const Corrector k(fx.table);
+  const Corrector k(fx.table, GetParam());
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> ui(20, 50), us(0, 40), up(0, 360);
   std::vector<PixelGeometry> gs;
@@ -125,9 +140,9 @@ TEST(Kernel, SolarTableMatchesClosedFormIncludingEdgesAndSpecular) {
   EXPECT_NEAR(ls[0], expected, 3e-7 * expected);
 }
 
-TEST(Kernel, EmissivityTableIsExactForLinearData) {
+TEST_P(KernelOnPath, EmissivityTableIsExactForLinearData) {
   const Fixture fx;
-  const Corrector k(fx.table);
+  const Corrector k(fx.table, GetParam());
   std::vector<float> e(3);
   for (double ts = 0; ts <= 40; ts += 0.7) {
     k.emissivity(geometry_from_angles_deg(30, ts, 10), 1, e);
@@ -138,9 +153,9 @@ TEST(Kernel, EmissivityTableIsExactForLinearData) {
 // Inversion of eqs 2-3: the recovered temperature equals the temperature the radiance was
 // made from, to the brightness table's bound (1.5e-3 K) plus float32 rounding amplified by
 // 1/eps (gloss: eps >= 0.03): 2e-3 K in all.
-TEST(Kernel, RecoversTheTemperatureTheRadianceWasMadeFrom) {
+TEST_P(KernelOnPath, RecoversTheTemperatureTheRadianceWasMadeFrom) {
   const Fixture fx;
-  const Corrector k(fx.table);
+  const Corrector k(fx.table, GetParam());
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> ui(20, 50), us(0, 40), up(0, 360), ut(250, 350);
   for (std::uint32_t m = 0; m < 3; ++m) {
@@ -170,9 +185,9 @@ TEST(Kernel, RecoversTheTemperatureTheRadianceWasMadeFrom) {
 
 // Lambertian difference: for the Lambertian paint it is zero (to float rounding: 1e-4 K);
 // for the glossy material it equals T(Lambertian inversion) - T_o from the closed forms.
-TEST(Kernel, LambertianDifference) {
+TEST_P(KernelOnPath, LambertianDifference) {
   const Fixture fx;
-  const Corrector k(fx.table);
+  const Corrector k(fx.table, GetParam());
   Out o;
   const PixelGeometry g = geometry_from_angles_deg(35, 30, 175);  // near specular
   k.correct_pixel(forward(fx, 0, g, 300), g, 0, o.view());
@@ -238,11 +253,11 @@ CorrectionTable repeat_bands(const CorrectionTable& t, std::uint32_t n) {
 // may be evaluated with different instructions than the tail), a flag raised by one band
 // only is raised by the pixel, padding lanes raise none, and a saturated band inside a whole
 // block gets NaN while its neighbours do not.
-TEST(Kernel, EveryBlockAndTheTailGiveEachBandItsOwnResult) {
+TEST_P(KernelOnPath, EveryBlockAndTheTailGiveEachBandItsOwnResult) {
   const Fixture fx;
   const CorrectionTable wide_table = repeat_bands(fx.table, 19);
   validate_table(wide_table, "19-band table");
-  const Corrector narrow(fx.table), wide(wide_table);
+  const Corrector narrow(fx.table, GetParam()), wide(wide_table, GetParam());
   ASSERT_EQ(wide.bands(), 19u);
   std::mt19937_64 rng(23);
   std::uniform_real_distribution<double> ui(20, 50), us(0, 40), up(0, 360), ut(250, 350);
@@ -288,9 +303,9 @@ TEST(Kernel, EveryBlockAndTheTailGiveEachBandItsOwnResult) {
   }
 }
 
-TEST(Kernel, FlagsEveryInvalidCaseAndNeverClampsSilently) {
+TEST_P(KernelOnPath, FlagsEveryInvalidCaseAndNeverClampsSilently) {
   const Fixture fx;
-  const Corrector k(fx.table);
+  const Corrector k(fx.table, GetParam());
   Out o;
   const PixelGeometry g = geometry_from_angles_deg(30, 20, 90);
   auto lp = forward(fx, 2, g, 300);
@@ -361,6 +376,94 @@ TEST(Kernel, FlagsEveryInvalidCaseAndNeverClampsSilently) {
   const PixelGeometry spec = geometry_from_angles_deg(30, 30, 180);
   EXPECT_NE(k.correct_pixel(forward(fx, 1, spec, 300), spec, 1, o.view()) & kFlagGlint, 0u);
   EXPECT_GT(o.gl[0], 0.1f);
+}
+
+// The two inversion paths agree: the same flags and NaN pattern everywhere, hard inputs
+// included (zero, negative, NaN, infinite, subnormal, saturated, exactly on a brightness node,
+// beyond either end of the brightness table), and the same numbers to rounding. The x86-64-v3
+// path contracts a * b + c into one FMA: L_e differs by a few float32 roundings of the terms
+// that cancel in it (L_p' ~ L_S + rho L_down + eps L_B), amplified in T by 1/eps (>= 0.03 here)
+// and the slope dT/dL; the bound is computed per sample. The solar and emissivity terms are
+// double until the final rounding to float32: at most one float32 ulp apart.
+TEST(Kernel, PortableAndX86V3PathsAgree) {
+  if (best_kernel_path() != KernelPath::kX86V3) GTEST_SKIP() << "this CPU does not run the x86-64-v3 kernel";
+  const Fixture fx;
+  const CorrectionTable table = repeat_bands(fx.table, 19);
+  const Corrector portable(table, KernelPath::kPortable), v3(table, KernelPath::kX86V3);
+  EXPECT_EQ(portable.path(), KernelPath::kPortable);
+  EXPECT_EQ(v3.path(), KernelPath::kX86V3);
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> ui(15, 55), us(0, 45), up(0, 360), ut(220, 380), u01(0, 1);
+  const float hard[] = {0.0f,
+                        -1.0f,
+                        std::numeric_limits<float>::quiet_NaN(),
+                        std::numeric_limits<float>::infinity(),
+                        std::numeric_limits<float>::denorm_min(),
+                        40.0f,  // = L_sat
+                        bt_node_radiance(table.bt, 4, 0),
+                        bt_node_radiance(table.bt, 4, table.bt.count[4] - 1),
+                        bt_node_radiance(table.bt, 4, 17),
+                        static_cast<float>(planck_ld(10.0, 140)),
+                        static_cast<float>(planck_ld(10.0, 470))};
+  const auto same_nan = [](float a, float b) { return std::isnan(a) == std::isnan(b); };
+  const auto ulp_close = [](float a, float b) {
+    return (std::isnan(a) && std::isnan(b)) || a == b || std::nextafter(a, b) == b;
+  };
+  std::size_t compared = 0, hard_pixels = 0;
+  double worst_t = 0;
+  std::vector<float> e[2], t[2], gl[2], d[2], ls[2], eps[2];
+  for (int i = 0; i < 2; ++i) {
+    e[i].resize(19), t[i].resize(19), gl[i].resize(19), d[i].resize(19), ls[i].resize(19), eps[i].resize(19);
+  }
+  for (std::uint32_t m = 0; m < 3; ++m) {
+    for (int i = 0; i < 1500; ++i) {
+      const PixelGeometry g = geometry_from_angles_deg(ui(rng), us(rng), up(rng));
+      const auto lp3 = forward(fx, m, g, ut(rng));
+      std::vector<float> lp(19);
+      for (std::size_t b = 0; b < 19; ++b) lp[b] = lp3[b % 3];
+      if (i % 3 == 0) {  // a third of the pixels get hard values in a few bands
+        ++hard_pixels;
+        for (int k = 0; k < 3; ++k) lp[std::size_t(u01(rng) * 19) % 19] = hard[std::size_t(u01(rng) * 11) % 11];
+      }
+      const std::uint32_t fp = portable.correct_pixel(lp, g, m, {e[0], t[0], gl[0], d[0]});
+      const std::uint32_t fv = v3.correct_pixel(lp, g, m, {e[1], t[1], gl[1], d[1]});
+      ASSERT_EQ(fv, fp) << "material " << m << " pixel " << i;
+      portable.solar_radiance(g, m, ls[0]);
+      v3.solar_radiance(g, m, ls[1]);
+      portable.emissivity(g, m, eps[0]);
+      v3.emissivity(g, m, eps[1]);
+      for (std::size_t b = 0; b < 19; ++b) {
+        ASSERT_TRUE(ulp_close(ls[1][b], ls[0][b])) << "L_S band " << b << ": " << ls[1][b] << " vs " << ls[0][b];
+        ASSERT_TRUE(ulp_close(eps[1][b], eps[0][b])) << "eps band " << b;
+        ASSERT_TRUE(same_nan(e[1][b], e[0][b]) && same_nan(t[1][b], t[0][b]) && same_nan(gl[1][b], gl[0][b]) &&
+                    same_nan(d[1][b], d[0][b]))
+            << "material " << m << " pixel " << i << " band " << b << " L_p " << lp[b];
+        if (std::isnan(t[0][b])) continue;
+        // Rounding bound: a few float32 roundings (4 x 2^-24) of the terms that cancel in L_e,
+        // divided by eps, through the slope dT/dL of the brightness table at L_e / eps, plus
+        // four float32 ulps of T (the interpolation's own rounding).
+        const double lq = (static_cast<double>(lp[b]) - fx.path[b % 3]) / fx.tau[b % 3];
+        const double e_b = eps[0][b], terms = std::abs(lq) + ls[0][b] + (1 - e_b) * fx.down[b % 3];
+        const double de = 4 * 0x1p-24 * terms;
+        const float lb = static_cast<float>(e[0][b] / e_b), h = 1e-3f * lb;
+        const double slope = std::abs(portable.brightness_temperature(static_cast<std::uint32_t>(b), lb + h) -
+                                      portable.brightness_temperature(static_cast<std::uint32_t>(b), lb)) / h;
+        const double tol_t = 4 * 0x1p-24 * 400.0 + 2 * slope * de / e_b;  // 2: the slope varies within a segment
+        EXPECT_NEAR(e[1][b], e[0][b], de) << "band " << b;
+        EXPECT_NEAR(t[1][b], t[0][b], tol_t) << "band " << b << " eps " << e_b;
+        EXPECT_NEAR(gl[1][b], gl[0][b], 1e-6) << "band " << b;
+        if (!std::isnan(d[0][b])) EXPECT_NEAR(d[1][b], d[0][b], 2 * tol_t + 1e-4) << "band " << b;
+        worst_t = std::max(worst_t, std::abs(static_cast<double>(t[1][b]) - t[0][b]));
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(hard_pixels, 1000u);
+  EXPECT_GT(compared, 50000u);
+  EXPECT_LT(worst_t, 2e-3);  // and in absolute terms far inside the 0.01 K budget
+  // A path the CPU runs is accepted; the names are the ones tools print.
+  EXPECT_STREQ(kernel_path_name(KernelPath::kPortable), "portable");
+  EXPECT_STREQ(kernel_path_name(KernelPath::kX86V3), "x86-64-v3");
 }
 
 TEST(Kernel, NearlyNormalSunHasAnAzimuthFreeGeometry) {

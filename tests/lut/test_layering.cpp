@@ -60,8 +60,10 @@ TEST(Layering, FormatIncludesOnlyTheStandardLibrary) {
                {{"signature.cpp", {"sodium.h", "fcntl.h", "sys/stat.h", "unistd.h"}}});
 }
 
+// The x86-64-v3 kernel path alone may include the compiler's intrinsics header (part of the
+// toolchain, not a library).
 TEST(Layering, RuntimeIncludesOnlyFormatAndTheStandardLibrary) {
-  check_folder("lut/runtime", {"lut/format/", "lut/runtime/"});
+  check_folder("lut/runtime", {"lut/format/", "lut/runtime/"}, {{"kernel_x86_v3.cpp", {"immintrin.h"}}});
 }
 
 }  // namespace

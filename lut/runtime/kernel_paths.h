@@ -1,0 +1,83 @@
+#pragma once
+// Internal to the kernel (kernel.cpp and its instruction-set versions): the per-band inversion
+// of one pixel as a function of plain arrays, written twice, once as portable loops that the
+// compiler vectorizes for any target (SSE2, NEON on the board) and once with AVX2 + FMA
+// intrinsics (x86-64-v3) where the CPU has them: there the brightness lookups are hardware
+// gathers and the flags stay vector masks until the end of the pixel, which the compiler does
+// not find by itself. Both compute the same float32 formulas in the same order (the AVX2 one
+// contracts a * b + c into one FMA), so they differ by rounding only; a test compares them.
+// Standard library only.
+#include <cstdint>
+
+#include "lut/runtime/interpolation.h"
+
+namespace brdf::rt::detail {
+
+// Bands per block: the per-band arrays are padded to a multiple of it with benign values.
+inline constexpr std::uint32_t kBlock = 8;
+
+// The band constants of one block of 8 bands as the x86-64-v3 inversion reads them: one
+// 32-byte row per quantity, so that a block is a few adjacent cache lines behind one pointer.
+// Brightness tables: first_pos = bits of the band's first node (first << shift), last_pos =
+// last << shift (the last node's position), last = count - 1, offset of the band's nodes.
+struct alignas(32) BandBlock {
+  float path[kBlock], inv_tau[kBlock], tau[kBlock], down[kBlock], sun[kBlock], sat[kBlock];
+  std::uint32_t first_pos[kBlock], last_pos[kBlock], last[kBlock], offset[kBlock];
+};
+
+// Everything the inversion reads for one pixel. Per-band arrays hold the padded band count.
+struct InversionArgs {
+  const float *path, *inv_tau, *tau, *down, *sun, *sat;  // atmosphere, saturation
+  const float *ls, *eps;  // this pixel: L_S and eps_b (32-byte aligned)
+  // Brightness tables: per band the segment of the first node, the last node's index
+  // (count - 1), the offset of the band's nodes; the nodes in kelvin (float32: the UQ16.16
+  // values times 2^-16, rounded once, see kernel.cpp).
+  const std::uint32_t *bt_first, *bt_last, *bt_offset;
+  const float* bt_nodes_K;
+  // x86-64-v3 only: the band constants by block, and per node j of a band the pair
+  // (T_j, T_j+1) (at the band's last node: (T_last, T_last)).
+  const BandBlock* blocks;
+  const float* bt_pairs_K;
+  std::uint32_t bt_shift;
+  float bt_frac_scale;
+  float lamb_scale;       // cos(theta_i) / pi (0 with the sun below the horizon)
+  float glint_threshold;  // glint fraction above which kFlagGlint is set
+};
+
+struct InversionOutputs {
+  float *emission, *temperature_K, *glint, *lambertian_delta_K;
+};
+
+// A material's solar table (log2 domain, spectral x angular factorization; correction_table.h)
+// as the kernel expands it: L_S,b = 2^(offset_b + sum_k c_k V_k(b)) - floor, where c_k is the
+// tricubic interpolation of the basis at (theta_i, p, q).
+struct SolarArgs {
+  const std::int32_t* basis;  // nodes x rank_padded (zero columns beyond rank)
+  std::uint32_t rank, rank_padded, n1, n2;  // n1, n2: nodes of the p and q axes
+  std::uint32_t padded_bands;
+  const double* basis_scale;  // per padded column: 2^-n of the basis raw values
+  const double* weight;       // rank x padded bands: V_k(b)
+  const double* offset;       // padded bands
+  double floor;               // W m^-2 sr^-1 um^-1
+  bool needs_exp2_clamp;      // |y| may exceed 1000 (never for a baked table)
+};
+// L_S for all padded bands into ls, from the three axis stencils.
+void solar_table_portable(const SolarArgs& a, const Stencil& s0, const Stencil& s1, const Stencil& s2, float* ls);
+// eps_b by 4-point Lagrange along theta_s over `rows` (nodes x padded bands), into eps.
+void emissivity_table_portable(const double* rows, std::uint32_t padded_bands, const Stencil& s, float* eps);
+
+// Bands 0 .. bands-1 of one pixel: radiances in, outputs written for those bands only (the
+// outputs may not overlap the inputs). Returns the pixel's flags (PixelFlag bits).
+std::uint32_t invert_bands_portable(const InversionArgs& a, const float* radiance, std::uint32_t bands,
+                                    const InversionOutputs& out);
+#if defined(__x86_64__) && defined(__GNUC__)
+#define BRDF_KERNEL_HAS_X86_V3 1
+std::uint32_t invert_bands_x86_v3(const InversionArgs& a, const float* radiance, std::uint32_t bands,
+                                  const InversionOutputs& out);
+void solar_table_x86_v3(const SolarArgs& a, const Stencil& s0, const Stencil& s1, const Stencil& s2, float* ls);
+void emissivity_table_x86_v3(const double* rows, std::uint32_t padded_bands, const Stencil& s, float* eps);
+// True when this CPU runs AVX2 + FMA (and the OS saves the YMM state).
+bool cpu_runs_x86_v3();
+#endif
+
+}  // namespace brdf::rt::detail

@@ -1,0 +1,298 @@
+// The per-band inversion with AVX2 + FMA intrinsics (x86-64-v3), for CPUs that have them; the
+// portable loops in kernel.cpp are the reference it must agree with (kernel_paths.h). Only the
+// functions below carry the target attribute (the translation unit is compiled for the
+// baseline), so nothing else in the program can pick up an AVX2 instruction by accident; the
+// kernel calls them only when cpu_runs_x86_v3() says so.
+#include "lut/runtime/kernel_paths.h"
+
+#if defined(BRDF_KERNEL_HAS_X86_V3)
+
+#include <immintrin.h>
+
+#include <cstdint>
+
+#include "lut/runtime/kernel.h"
+
+namespace brdf::rt::detail {
+
+bool cpu_runs_x86_v3() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+}
+
+namespace {
+
+#define BRDF_V3 __attribute__((target("avx2,fma"), always_inline)) inline
+
+// The brightness lookup of bt_interpolate (kernel.cpp) on 8 lanes, with the band constants
+// of BandBlock: pos = bits(L) - bits(first node) is the position in the band's table in units
+// of 2^-shift segments, so that one unsigned comparison, pos <= last_pos, is the whole guard
+// (below the table pos wraps around above it; NaN, infinite, negative and subnormal radiances
+// land outside too; the last node itself is inside). The pair at the last node is (T_last,
+// T_last), so j0 = min(j, last) reads a pair of the band for every lane, outside ones
+// included, and the last node comes back exactly (fraction 0 there). The arithmetic is
+// bt_interpolate's, T0 + frac (T1 - T0) with one FMA. Returns NaN outside; *inside gets the
+// lanes inside.
+BRDF_V3 __m256 bt_lookup8(const BandBlock& c, const long long* pairs, __m128i shift, __m256i rem_mask,
+                          __m256 frac_scale, __m256 radiance, __m256i* inside) {
+  const __m256i pos = _mm256_sub_epi32(_mm256_castps_si256(radiance), _mm256_load_si256(reinterpret_cast<const __m256i*>(c.first_pos)));
+  const __m256i last_pos = _mm256_load_si256(reinterpret_cast<const __m256i*>(c.last_pos));
+  const __m256i in = _mm256_cmpeq_epi32(_mm256_min_epu32(pos, last_pos), pos);  // pos <= last_pos, unsigned
+  const __m256i j = _mm256_srl_epi32(pos, shift);
+  const __m256i j0 = _mm256_min_epu32(j, _mm256_load_si256(reinterpret_cast<const __m256i*>(c.last)));
+  const __m256 frac = _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_and_si256(pos, rem_mask)), frac_scale);
+  const __m256i idx = _mm256_add_epi32(_mm256_load_si256(reinterpret_cast<const __m256i*>(c.offset)), j0);
+  // Both nodes of a segment in one 64-bit element: two gathers of 4 pairs, lanes {0, 1, 4, 5}
+  // and {2, 3, 6, 7}, so that one in-lane shuffle puts every T0 (and every T1) in lane order.
+  const __m256i order = _mm256_permutevar8x32_epi32(idx, _mm256_setr_epi32(0, 1, 4, 5, 2, 3, 6, 7));
+  const __m256 ga = _mm256_castsi256_ps(_mm256_i32gather_epi64(pairs, _mm256_castsi256_si128(order), 8));
+  const __m256 gb = _mm256_castsi256_ps(_mm256_i32gather_epi64(pairs, _mm256_extracti128_si256(order, 1), 8));
+  const __m256 t0 = _mm256_shuffle_ps(ga, gb, _MM_SHUFFLE(2, 0, 2, 0));
+  const __m256 t1 = _mm256_shuffle_ps(ga, gb, _MM_SHUFFLE(3, 1, 3, 1));
+  const __m256 t = _mm256_fmadd_ps(frac, _mm256_sub_ps(t1, t0), t0);
+  *inside = in;
+  return _mm256_blendv_ps(_mm256_set1_ps(__builtin_nanf("")), t, _mm256_castsi256_ps(in));
+}
+
+// The flag bit where the mask is set, 0 elsewhere.
+BRDF_V3 __m256i bit(__m256 mask, std::uint32_t flag) {
+  return _mm256_and_si256(_mm256_castps_si256(mask), _mm256_set1_epi32(static_cast<int>(flag)));
+}
+
+// Per-pixel values of the inversion, in registers.
+struct PixelConstants {
+  const long long* pairs;
+  __m128i shift;
+  __m256i rem_mask;
+  __m256 frac_scale, lamb_scale, glint_threshold;
+};
+
+// One block of 8 bands: outputs into *e_out .. *d_out, the lanes' flag bits (PixelFlag, live
+// lanes only) OR-ed into *flags. The float32 formulas and their order are invert_block's
+// (kernel.cpp), a * b + c contracted into one FMA.
+BRDF_V3 void invert_block8(const BandBlock& c, const PixelConstants& k, const float* ls_b, const float* eps_b, __m256 l,
+                           __m256 live, __m256i* flags, __m256* e_out, __m256* t_out, __m256* g_out, __m256* d_out) {
+  const __m256 nan = _mm256_set1_ps(__builtin_nanf(""));
+  const __m256 zero = _mm256_setzero_ps();
+  const __m256 one = _mm256_set1_ps(1.0f);
+  const __m256 e = _mm256_load_ps(eps_b);
+  const __m256 ls = _mm256_load_ps(ls_b);
+  const __m256 inv_e = _mm256_div_ps(one, e);
+  const __m256 rho = _mm256_sub_ps(one, e);
+  const __m256 lq = _mm256_mul_ps(_mm256_sub_ps(l, _mm256_load_ps(c.path)), _mm256_load_ps(c.inv_tau));
+  // eq 3 inverted: L_e = L_p' - L_S - rho_H L_down
+  const __m256 le = _mm256_fnmadd_ps(rho, _mm256_load_ps(c.down), _mm256_sub_ps(lq, ls));
+  const __m256 lb = _mm256_mul_ps(le, inv_e);
+  // Lambertian treatment with the same rho_H: L_S,lamb = E_sun cos(theta_i) rho_H / pi.
+  const __m256 sun_l = _mm256_mul_ps(_mm256_mul_ps(_mm256_load_ps(c.sun), k.lamb_scale), rho);
+  const __m256 lbl = _mm256_fmadd_ps(_mm256_sub_ps(ls, sun_l), inv_e, lb);
+  // Glint fraction, 0 for a zero radiance (the quotient is selected away there).
+  const __m256 quotient = _mm256_div_ps(_mm256_mul_ps(_mm256_load_ps(c.tau), ls), l);
+  const __m256 g_frac = _mm256_and_ps(quotient, _mm256_cmp_ps(l, zero, _CMP_GT_OQ));
+  // Ordered comparisons: false for NaN.
+  const __m256 finite = _mm256_and_ps(_mm256_cmp_ps(l, zero, _CMP_GE_OQ),
+                                      _mm256_cmp_ps(l, _mm256_set1_ps(__builtin_inff()), _CMP_LT_OQ));
+  const __m256 saturated = _mm256_and_ps(finite, _mm256_cmp_ps(l, _mm256_load_ps(c.sat), _CMP_GE_OQ));
+  const __m256 valid = _mm256_andnot_ps(saturated, finite);
+  const __m256 physical = _mm256_and_ps(_mm256_cmp_ps(le, zero, _CMP_GT_OQ), _mm256_cmp_ps(e, zero, _CMP_GT_OQ));
+  __m256i t_inside, l_inside;
+  const __m256 t_raw = bt_lookup8(c, k.pairs, k.shift, k.rem_mask, k.frac_scale, lb, &t_inside);
+  const __m256 tl = bt_lookup8(c, k.pairs, k.shift, k.rem_mask, k.frac_scale, lbl, &l_inside);
+  const __m256 t = _mm256_blendv_ps(nan, t_raw, physical);
+  const __m256 glint = _mm256_cmp_ps(g_frac, k.glint_threshold, _CMP_GT_OQ);
+  // The lanes' flags as one word each (one accumulator, not one per flag).
+  const __m256 live_valid = _mm256_and_ps(live, valid);
+  const __m256i f0 = _mm256_or_si256(bit(_mm256_and_ps(live, saturated), kFlagSaturated),
+                                     bit(_mm256_andnot_ps(finite, live), kFlagInvalidInput));
+  const __m256i f1 = _mm256_or_si256(bit(_mm256_and_ps(live_valid, glint), kFlagGlint),
+                                     bit(_mm256_andnot_ps(physical, live_valid), kFlagNonPhysical));
+  const __m256i f2 =
+      _mm256_or_si256(bit(_mm256_andnot_ps(_mm256_castsi256_ps(t_inside), _mm256_and_ps(live_valid, physical)),
+                          kFlagTemperatureRange),
+                      bit(_mm256_andnot_ps(_mm256_castsi256_ps(l_inside), live_valid), kFlagLambertianRange));
+  *flags = _mm256_or_si256(*flags, _mm256_or_si256(f0, _mm256_or_si256(f1, f2)));
+  *e_out = _mm256_blendv_ps(nan, le, valid);
+  *t_out = _mm256_blendv_ps(nan, t, valid);
+  *g_out = _mm256_blendv_ps(nan, g_frac, valid);
+  *d_out = _mm256_blendv_ps(nan, _mm256_sub_ps(tl, t), valid);
+}
+
+// 2^y - floor on 4 lanes: exp2_clamped (fast_math.h) step by step, the final product and the
+// subtraction of the floor as one FMA.
+BRDF_V3 __m256d exp2_minus_floor4(__m256d y, __m256d floor) {
+  const __m256d shifter = _mm256_set1_pd(6755399441055744.0);  // 1.5 * 2^52
+  const __m256d t = _mm256_add_pd(y, shifter);
+  const __m256d n = _mm256_sub_pd(t, shifter);
+  const __m256d x = _mm256_mul_pd(_mm256_sub_pd(y, n), _mm256_set1_pd(0.69314718055994530942));
+  __m256d p = _mm256_set1_pd(1.0 / 5040.0);
+  p = _mm256_fmadd_pd(p, x, _mm256_set1_pd(1.0 / 720.0));
+  p = _mm256_fmadd_pd(p, x, _mm256_set1_pd(1.0 / 120.0));
+  p = _mm256_fmadd_pd(p, x, _mm256_set1_pd(1.0 / 24.0));
+  p = _mm256_fmadd_pd(p, x, _mm256_set1_pd(1.0 / 6.0));
+  p = _mm256_fmadd_pd(p, x, _mm256_set1_pd(0.5));
+  p = _mm256_fmadd_pd(p, x, _mm256_set1_pd(1.0));
+  p = _mm256_fmadd_pd(p, x, _mm256_set1_pd(1.0));
+  const __m256i bits = _mm256_add_epi64(_mm256_castpd_si256(t), _mm256_set1_epi64x(1023));
+  const __m256d scale = _mm256_castsi256_pd(_mm256_slli_epi64(bits, 52));
+  return _mm256_fmsub_pd(p, scale, floor);
+}
+
+// The basis at 4 int32 as doubles (exact).
+BRDF_V3 __m256d load_int4_pd(const std::int32_t* p) {
+  return _mm256_cvtepi32_pd(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)));
+}
+
+// The q-axis stencil as row offsets (in int32) and weights; unused slots: row 0, weight 0.
+struct QRows {
+  std::uint32_t d1, d2, d3;
+  double w0, w1, w2, w3;
+};
+
+// Node pair i (theta_i node i / count_p, p node i % count_p): its 4 q-rows, weighted, into acc.
+template <std::uint32_t V>
+BRDF_V3 void add_pair(const SolarArgs& x, const Stencil& s0, const Stencil& s1, std::uint32_t q_first, const QRows& q,
+                      std::uint32_t i, __m256d* acc) {
+  constexpr std::uint32_t RP = 4 * V;
+  const std::uint32_t a = i / s1.count, bb = i % s1.count;
+  const std::int32_t* rows = x.basis + ((std::size_t{s0.first + a} * x.n1 + (s1.first + bb)) * x.n2 + q_first) * RP;
+  const double wab = s0.w[a] * s1.w[bb];
+  const __m256d w0 = _mm256_set1_pd(wab * q.w0), w1 = _mm256_set1_pd(wab * q.w1), w2 = _mm256_set1_pd(wab * q.w2),
+                w3 = _mm256_set1_pd(wab * q.w3);
+  for (std::uint32_t v = 0; v < V; ++v) {
+    const __m256d t01 = _mm256_fmadd_pd(w1, load_int4_pd(rows + q.d1 + 4 * v), _mm256_mul_pd(w0, load_int4_pd(rows + 4 * v)));
+    const __m256d t23 =
+        _mm256_fmadd_pd(w3, load_int4_pd(rows + q.d3 + 4 * v), _mm256_mul_pd(w2, load_int4_pd(rows + q.d2 + 4 * v)));
+    acc[v] = _mm256_add_pd(acc[v], _mm256_add_pd(t01, t23));
+  }
+}
+
+// c_k for k < 4 V: the tricubic sum of solar_table_portable, with the (theta_i, p) node pairs
+// taken two at a time into two accumulators (independent chains), each pair's 4 q-rows summed
+// as two FMA chains. Unused q slots read the first row with weight 0.
+template <std::uint32_t V>
+BRDF_V3 void solar_coefficients(const SolarArgs& x, const Stencil& s0, const Stencil& s1, const Stencil& s2,
+                                __m256d* c) {
+  constexpr std::uint32_t RP = 4 * V;
+  const std::uint32_t d1 = s2.count > 1 ? RP : 0, d2 = s2.count > 2 ? 2 * RP : 0, d3 = s2.count > 3 ? 3 * RP : 0;
+  const double q1 = s2.count > 1 ? s2.w[1] : 0.0, q2 = s2.count > 2 ? s2.w[2] : 0.0, q3 = s2.count > 3 ? s2.w[3] : 0.0;
+  __m256d acc[2][V];
+  for (std::uint32_t v = 0; v < V; ++v) acc[0][v] = acc[1][v] = _mm256_setzero_pd();
+  const std::uint32_t pairs = s0.count * s1.count;
+  const QRows q{d1, d2, d3, s2.w[0], q1, q2, q3};
+  std::uint32_t i = 0;
+  for (; i + 1 < pairs; i += 2) {
+    add_pair<V>(x, s0, s1, s2.first, q, i, acc[0]);
+    add_pair<V>(x, s0, s1, s2.first, q, i + 1, acc[1]);
+  }
+  if (i < pairs) add_pair<V>(x, s0, s1, s2.first, q, i, acc[0]);
+  for (std::uint32_t v = 0; v < V; ++v)
+    c[v] = _mm256_mul_pd(_mm256_add_pd(acc[0][v], acc[1][v]), _mm256_loadu_pd(x.basis_scale + 4 * v));
+}
+
+}  // namespace
+
+__attribute__((target("avx2,fma"))) void solar_table_x86_v3(const SolarArgs& x, const Stencil& s0, const Stencil& s1,
+                                                              const Stencil& s2, float* ls) {
+  alignas(32) double c[16];
+  __m256d cv[4];
+  const std::uint32_t v = x.rank_padded / 4;
+  switch (v) {  // the rank fixed at compile time: the sums stay in registers
+    case 1: solar_coefficients<1>(x, s0, s1, s2, cv); break;
+    case 2: solar_coefficients<2>(x, s0, s1, s2, cv); break;
+    case 3: solar_coefficients<3>(x, s0, s1, s2, cv); break;
+    default: solar_coefficients<4>(x, s0, s1, s2, cv); break;
+  }
+  for (std::uint32_t k = 0; k < v && k < 4; ++k) _mm256_store_pd(c + 4 * k, cv[k]);
+  // Per band: y_b = offset_b + sum_k c_k V_k(b) in double, then L_S = 2^y - floor clamped at 0
+  // (max with +0: NaN and -0 give +0, as in the portable select).
+  const std::uint32_t np = x.padded_bands, rank = x.rank;
+  const __m256d floor = _mm256_set1_pd(x.floor);
+  const __m256d lo = _mm256_set1_pd(-1000.0), hi = _mm256_set1_pd(1000.0);
+  for (std::uint32_t b0 = 0; b0 < np; b0 += kBlock) {
+    __m256d y0 = _mm256_loadu_pd(x.offset + b0), y1 = _mm256_loadu_pd(x.offset + b0 + 4);
+    for (std::uint32_t k = 0; k < rank; ++k) {
+      const __m256d ck = _mm256_broadcast_sd(c + k);
+      const double* wk = x.weight + std::size_t{k} * np + b0;
+      y0 = _mm256_fmadd_pd(ck, _mm256_loadu_pd(wk), y0);
+      y1 = _mm256_fmadd_pd(ck, _mm256_loadu_pd(wk + 4), y1);
+    }
+    if (x.needs_exp2_clamp) {  // exp2_clamp: NaN stays NaN (max/min return it as the second operand)
+      y0 = _mm256_min_pd(hi, _mm256_max_pd(lo, y0));
+      y1 = _mm256_min_pd(hi, _mm256_max_pd(lo, y1));
+    }
+    const __m128 f0 = _mm256_cvtpd_ps(exp2_minus_floor4(y0, floor));
+    const __m128 f1 = _mm256_cvtpd_ps(exp2_minus_floor4(y1, floor));
+    _mm256_storeu_ps(ls + b0, _mm256_max_ps(_mm256_set_m128(f1, f0), _mm256_setzero_ps()));
+  }
+}
+
+__attribute__((target("avx2,fma"))) void emissivity_table_x86_v3(const double* rows, std::uint32_t np, const Stencil& s,
+                                                                   float* eps) {
+  // Unused stencil slots have weight 0 and repeat the first row (always readable).
+  const std::uint32_t f = s.first;
+  const double* const r0 = rows + std::size_t{f} * np;
+  const double* const r1 = rows + std::size_t{f + 1} * np;
+  const double* const r2 = rows + std::size_t{s.count > 2 ? f + 2 : f} * np;
+  const double* const r3 = rows + std::size_t{s.count > 3 ? f + 3 : f} * np;
+  const __m256d w0 = _mm256_set1_pd(s.w[0]), w1 = _mm256_set1_pd(s.w[1]),
+                w2 = _mm256_set1_pd(s.count > 2 ? s.w[2] : 0.0), w3 = _mm256_set1_pd(s.count > 3 ? s.w[3] : 0.0);
+  for (std::uint32_t b = 0; b < np; b += 4) {
+    __m256d t = _mm256_mul_pd(w0, _mm256_loadu_pd(r0 + b));
+    t = _mm256_fmadd_pd(w1, _mm256_loadu_pd(r1 + b), t);
+    t = _mm256_fmadd_pd(w2, _mm256_loadu_pd(r2 + b), t);
+    t = _mm256_fmadd_pd(w3, _mm256_loadu_pd(r3 + b), t);
+    _mm_storeu_ps(eps + b, _mm256_cvtpd_ps(t));
+  }
+}
+
+__attribute__((target("avx2,fma"))) std::uint32_t invert_bands_x86_v3(const InversionArgs& a, const float* radiance,
+                                                                       std::uint32_t bands,
+                                                                       const InversionOutputs& out) {
+  const BandBlock* const blocks = a.blocks;
+  const float* const ls = a.ls;
+  const float* const eps = a.eps;
+  float* const oe = out.emission;
+  float* const ot = out.temperature_K;
+  float* const og = out.glint;
+  float* const od = out.lambertian_delta_K;
+  const PixelConstants k{reinterpret_cast<const long long*>(a.bt_pairs_K),
+                         _mm_cvtsi32_si128(static_cast<int>(a.bt_shift)),
+                         _mm256_set1_epi32(static_cast<int>((1u << a.bt_shift) - 1u)),
+                         _mm256_set1_ps(a.bt_frac_scale),
+                         _mm256_set1_ps(a.lamb_scale),
+                         _mm256_set1_ps(a.glint_threshold)};
+  __m256i flags = _mm256_setzero_si256();
+  const __m256 all = _mm256_castsi256_ps(_mm256_set1_epi32(-1));
+  __m256 e, t, g, d;
+  const std::uint32_t whole = bands / kBlock;
+  for (std::uint32_t i = 0; i < whole; ++i) {
+    const std::uint32_t b0 = i * kBlock;
+    invert_block8(blocks[i], k, ls + b0, eps + b0, _mm256_loadu_ps(radiance + b0), all, &flags, &e, &t, &g, &d);
+    _mm256_storeu_ps(oe + b0, e);
+    _mm256_storeu_ps(ot + b0, t);
+    _mm256_storeu_ps(og + b0, g);
+    _mm256_storeu_ps(od + b0, d);
+  }
+  if (whole * kBlock < bands) {
+    // The last partial block: radiances padded with 0 (nothing read beyond the span), outputs
+    // written under the mask of the live lanes.
+    const std::uint32_t b0 = whole * kBlock;
+    const int live_n = static_cast<int>(bands - b0);
+    const __m256i live = _mm256_cmpgt_epi32(_mm256_set1_epi32(live_n), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+    invert_block8(blocks[whole], k, ls + b0, eps + b0, _mm256_maskload_ps(radiance + b0, live),
+                  _mm256_castsi256_ps(live), &flags, &e, &t, &g, &d);
+    _mm256_maskstore_ps(oe + b0, live, e);
+    _mm256_maskstore_ps(ot + b0, live, t);
+    _mm256_maskstore_ps(og + b0, live, g);
+    _mm256_maskstore_ps(od + b0, live, d);
+  }
+  // OR of the 8 lanes' words.
+  __m128i f = _mm_or_si128(_mm256_castsi256_si128(flags), _mm256_extracti128_si256(flags, 1));
+  f = _mm_or_si128(f, _mm_shuffle_epi32(f, _MM_SHUFFLE(1, 0, 3, 2)));
+  f = _mm_or_si128(f, _mm_shuffle_epi32(f, _MM_SHUFFLE(2, 3, 0, 1)));
+  return static_cast<std::uint32_t>(_mm_cvtsi128_si32(f));
+}
+
+}  // namespace brdf::rt::detail
+
+#endif  // BRDF_KERNEL_HAS_X86_V3
