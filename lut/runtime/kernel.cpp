@@ -181,9 +181,9 @@ Corrector::Corrector(const CorrectionTable& table, KernelPath path)
       for (std::uint32_t b = 0; b < nb; ++b) x.lambertian[b] = static_cast<float>(mt.lambertian.value(0, b));
     }
     if (mt.emissivity == EmissivityKind::kTable) {
-      x.eps.assign(std::size_t{mt.eps.rows} * np, 1.0);
+      x.eps.assign(std::size_t{mt.eps.rows} * np, 1.0f);
       for (std::uint32_t r = 0; r < mt.eps.rows; ++r)
-        for (std::uint32_t b = 0; b < nb; ++b) x.eps[std::size_t{r} * np + b] = mt.eps.value(r, b);
+        for (std::uint32_t b = 0; b < nb; ++b) x.eps[std::size_t{r} * np + b] = static_cast<float>(mt.eps.value(r, b));
       x.theta_s = AxisFrame(mt.axis_theta_s);
     } else {
       x.eps_constant.assign(np, 1.0f);
@@ -285,14 +285,12 @@ inline float bt_interpolate(const float* nodes_K, std::uint32_t first, std::uint
   }
 }
 
-// One block of w0 r0 + w1 r1 + w2 r2 + w3 r3 (double), to float. Restrict pointers, for the
+// One block of w0 r0 + w1 r1 + w2 r2 + w3 r3 (float32). Restrict pointers, for the
 // same reason as solar_from_log2.
-[[gnu::always_inline]] inline void lagrange4_to_float(const double* __restrict r0, const double* __restrict r1,
-                                                      const double* __restrict r2, const double* __restrict r3,
-                                                      double w0, double w1, double w2, double w3,
-                                                      float* __restrict out) {
-  for (std::uint32_t j = 0; j < 8; ++j)
-    out[j] = static_cast<float>(((w0 * r0[j] + w1 * r1[j]) + w2 * r2[j]) + w3 * r3[j]);
+[[gnu::always_inline]] inline void lagrange4(const float* __restrict r0, const float* __restrict r1,
+                                             const float* __restrict r2, const float* __restrict r3, float w0,
+                                             float w1, float w2, float w3, float* __restrict out) {
+  for (std::uint32_t j = 0; j < 8; ++j) out[j] = ((w0 * r0[j] + w1 * r1[j]) + w2 * r2[j]) + w3 * r3[j];
 }
 
 template <std::uint32_t RP>
@@ -361,16 +359,16 @@ void solar_table_portable(const SolarArgs& x, const Stencil& s0, const Stencil& 
   }
 }
 
-void emissivity_table_portable(const double* rows, std::uint32_t np, const Stencil& s, float* eps) {
+void emissivity_table_portable(const float* rows, std::uint32_t np, const Stencil& s, float* eps) {
   // Unused stencil slots have weight 0 and repeat the first row (always readable).
   const std::uint32_t f = s.first;
-  const double* const r0 = rows + std::size_t{f} * np;
-  const double* const r1 = rows + std::size_t{f + 1} * np;
-  const double* const r2 = rows + std::size_t{s.count > 2 ? f + 2 : f} * np;
-  const double* const r3 = rows + std::size_t{s.count > 3 ? f + 3 : f} * np;
-  const double w0 = s.w[0], w1 = s.w[1], w2 = s.count > 2 ? s.w[2] : 0.0, w3 = s.count > 3 ? s.w[3] : 0.0;
-  for (std::uint32_t b0 = 0; b0 < np; b0 += kBlock)
-    lagrange4_to_float(r0 + b0, r1 + b0, r2 + b0, r3 + b0, w0, w1, w2, w3, eps + b0);
+  const float* const r0 = rows + std::size_t{f} * np;
+  const float* const r1 = rows + std::size_t{f + 1} * np;
+  const float* const r2 = rows + std::size_t{s.count > 2 ? f + 2 : f} * np;
+  const float* const r3 = rows + std::size_t{s.count > 3 ? f + 3 : f} * np;
+  const float w0 = static_cast<float>(s.w[0]), w1 = static_cast<float>(s.w[1]),
+              w2 = s.count > 2 ? static_cast<float>(s.w[2]) : 0.0f, w3 = s.count > 3 ? static_cast<float>(s.w[3]) : 0.0f;
+  for (std::uint32_t b0 = 0; b0 < np; b0 += kBlock) lagrange4(r0 + b0, r1 + b0, r2 + b0, r3 + b0, w0, w1, w2, w3, eps + b0);
 }
 
 }  // namespace detail
@@ -403,7 +401,7 @@ void Corrector::solar_block(const PixelGeometry& g, std::uint32_t material, floa
 }
 
 // eps_b = 1 - rho_H,b(theta_s) for all padded bands into eps[padded_] (cubic Lagrange in
-// double over the expanded nodes, then float).
+// float32 over the expanded nodes).
 void Corrector::emissivity_block(const PixelGeometry& g, std::uint32_t material, float* eps) const {
   const MaterialTable& mt = table_.materials[material];
   const Expanded& x = mat_[material];

@@ -111,7 +111,7 @@ class Corrector {
     std::vector<double> offset;       // padded bands (log2 units)
     AxisFrame theta_i, p, q;          // the solar table's axes
     std::vector<float> lambertian;    // padded bands: c_b
-    std::vector<double> eps;          // kTable: n_theta_s x padded bands, eps_b at the nodes
+    std::vector<float> eps;           // kTable: n_theta_s x padded bands, eps_b at the nodes
     std::vector<float> eps_constant;  // kConstant: padded bands, eps_b as the kernel uses it
     AxisFrame theta_s;                // the emissivity table's axis
     bool needs_exp2_clamp = false;    // |y_b| could exceed 1000 (never for a baked table)

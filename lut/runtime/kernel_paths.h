@@ -63,8 +63,9 @@ struct SolarArgs {
 };
 // L_S for all padded bands into ls, from the three axis stencils.
 void solar_table_portable(const SolarArgs& a, const Stencil& s0, const Stencil& s1, const Stencil& s2, float* ls);
-// eps_b by 4-point Lagrange along theta_s over `rows` (nodes x padded bands), into eps.
-void emissivity_table_portable(const double* rows, std::uint32_t padded_bands, const Stencil& s, float* eps);
+// eps_b by 4-point Lagrange along theta_s over `rows` (nodes x padded bands, float32: eps
+// to 6e-8 relative, which moves T by < 2e-5 K), in float32, into eps.
+void emissivity_table_portable(const float* rows, std::uint32_t padded_bands, const Stencil& s, float* eps);
 
 // Bands 0 .. bands-1 of one pixel: radiances in, outputs written for those bands only (the
 // outputs may not overlap the inputs). Returns the pixel's flags (PixelFlag bits).
@@ -75,7 +76,7 @@ std::uint32_t invert_bands_portable(const InversionArgs& a, const float* radianc
 std::uint32_t invert_bands_x86_v3(const InversionArgs& a, const float* radiance, std::uint32_t bands,
                                   const InversionOutputs& out);
 void solar_table_x86_v3(const SolarArgs& a, const Stencil& s0, const Stencil& s1, const Stencil& s2, float* ls);
-void emissivity_table_x86_v3(const double* rows, std::uint32_t padded_bands, const Stencil& s, float* eps);
+void emissivity_table_x86_v3(const float* rows, std::uint32_t padded_bands, const Stencil& s, float* eps);
 // True when this CPU runs AVX2 + FMA (and the OS saves the YMM state).
 bool cpu_runs_x86_v3();
 #endif

@@ -148,12 +148,11 @@ struct QRows {
   double w0, w1, w2, w3;
 };
 
-// Node pair i (theta_i node i / count_p, p node i % count_p): its 4 q-rows, weighted, into acc.
+// Node pair (theta_i node a, p node bb): its 4 q-rows, weighted, into acc.
 template <std::uint32_t V>
 BRDF_V3 void add_pair(const SolarArgs& x, const Stencil& s0, const Stencil& s1, std::uint32_t q_first, const QRows& q,
-                      std::uint32_t i, __m256d* acc) {
+                      std::uint32_t a, std::uint32_t bb, __m256d* acc) {
   constexpr std::uint32_t RP = 4 * V;
-  const std::uint32_t a = i / s1.count, bb = i % s1.count;
   const std::int32_t* rows = x.basis + ((std::size_t{s0.first + a} * x.n1 + (s1.first + bb)) * x.n2 + q_first) * RP;
   const double wab = s0.w[a] * s1.w[bb];
   const __m256d w0 = _mm256_set1_pd(wab * q.w0), w1 = _mm256_set1_pd(wab * q.w1), w2 = _mm256_set1_pd(wab * q.w2),
@@ -167,7 +166,7 @@ BRDF_V3 void add_pair(const SolarArgs& x, const Stencil& s0, const Stencil& s1, 
 }
 
 // c_k for k < 4 V: the tricubic sum of solar_table_portable, with the (theta_i, p) node pairs
-// taken two at a time into two accumulators (independent chains), each pair's 4 q-rows summed
+// taken two at a time into two accumulators (independent chains; no index division), each pair's 4 q-rows summed
 // as two FMA chains. Unused q slots read the first row with weight 0.
 template <std::uint32_t V>
 BRDF_V3 void solar_coefficients(const SolarArgs& x, const Stencil& s0, const Stencil& s1, const Stencil& s2,
@@ -177,14 +176,15 @@ BRDF_V3 void solar_coefficients(const SolarArgs& x, const Stencil& s0, const Ste
   const double q1 = s2.count > 1 ? s2.w[1] : 0.0, q2 = s2.count > 2 ? s2.w[2] : 0.0, q3 = s2.count > 3 ? s2.w[3] : 0.0;
   __m256d acc[2][V];
   for (std::uint32_t v = 0; v < V; ++v) acc[0][v] = acc[1][v] = _mm256_setzero_pd();
-  const std::uint32_t pairs = s0.count * s1.count;
   const QRows q{d1, d2, d3, s2.w[0], q1, q2, q3};
-  std::uint32_t i = 0;
-  for (; i + 1 < pairs; i += 2) {
-    add_pair<V>(x, s0, s1, s2.first, q, i, acc[0]);
-    add_pair<V>(x, s0, s1, s2.first, q, i + 1, acc[1]);
+  for (std::uint32_t a = 0; a < s0.count; ++a) {
+    std::uint32_t bb = 0;
+    for (; bb + 1 < s1.count; bb += 2) {
+      add_pair<V>(x, s0, s1, s2.first, q, a, bb, acc[0]);
+      add_pair<V>(x, s0, s1, s2.first, q, a, bb + 1, acc[1]);
+    }
+    if (bb < s1.count) add_pair<V>(x, s0, s1, s2.first, q, a, bb, acc[a & 1]);
   }
-  if (i < pairs) add_pair<V>(x, s0, s1, s2.first, q, i, acc[0]);
   for (std::uint32_t v = 0; v < V; ++v)
     c[v] = _mm256_mul_pd(_mm256_add_pd(acc[0][v], acc[1][v]), _mm256_loadu_pd(x.basis_scale + 4 * v));
 }
@@ -226,24 +226,26 @@ __attribute__((target("avx2,fma"))) void solar_table_x86_v3(const SolarArgs& x, 
   }
 }
 
-__attribute__((target("avx2,fma"))) void emissivity_table_x86_v3(const double* rows, std::uint32_t np, const Stencil& s,
+__attribute__((target("avx2,fma"))) void emissivity_table_x86_v3(const float* rows, std::uint32_t np, const Stencil& s,
                                                                    float* eps) {
   // Unused stencil slots have weight 0 and repeat the first row (always readable).
   const std::uint32_t f = s.first;
-  const double* const r0 = rows + std::size_t{f} * np;
-  const double* const r1 = rows + std::size_t{f + 1} * np;
-  const double* const r2 = rows + std::size_t{s.count > 2 ? f + 2 : f} * np;
-  const double* const r3 = rows + std::size_t{s.count > 3 ? f + 3 : f} * np;
-  const __m256d w0 = _mm256_set1_pd(s.w[0]), w1 = _mm256_set1_pd(s.w[1]),
-                w2 = _mm256_set1_pd(s.count > 2 ? s.w[2] : 0.0), w3 = _mm256_set1_pd(s.count > 3 ? s.w[3] : 0.0);
-  for (std::uint32_t b = 0; b < np; b += 4) {
-    __m256d t = _mm256_mul_pd(w0, _mm256_loadu_pd(r0 + b));
-    t = _mm256_fmadd_pd(w1, _mm256_loadu_pd(r1 + b), t);
-    t = _mm256_fmadd_pd(w2, _mm256_loadu_pd(r2 + b), t);
-    t = _mm256_fmadd_pd(w3, _mm256_loadu_pd(r3 + b), t);
-    _mm_storeu_ps(eps + b, _mm256_cvtpd_ps(t));
+  const float* const r0 = rows + std::size_t{f} * np;
+  const float* const r1 = rows + std::size_t{f + 1} * np;
+  const float* const r2 = rows + std::size_t{s.count > 2 ? f + 2 : f} * np;
+  const float* const r3 = rows + std::size_t{s.count > 3 ? f + 3 : f} * np;
+  const __m256 w0 = _mm256_set1_ps(static_cast<float>(s.w[0])), w1 = _mm256_set1_ps(static_cast<float>(s.w[1])),
+               w2 = _mm256_set1_ps(s.count > 2 ? static_cast<float>(s.w[2]) : 0.0f),
+               w3 = _mm256_set1_ps(s.count > 3 ? static_cast<float>(s.w[3]) : 0.0f);
+  for (std::uint32_t b = 0; b < np; b += kBlock) {
+    __m256 t = _mm256_mul_ps(w0, _mm256_loadu_ps(r0 + b));
+    t = _mm256_fmadd_ps(w1, _mm256_loadu_ps(r1 + b), t);
+    t = _mm256_fmadd_ps(w2, _mm256_loadu_ps(r2 + b), t);
+    t = _mm256_fmadd_ps(w3, _mm256_loadu_ps(r3 + b), t);
+    _mm256_storeu_ps(eps + b, t);
   }
 }
+
 
 __attribute__((target("avx2,fma"))) std::uint32_t invert_bands_x86_v3(const InversionArgs& a, const float* radiance,
                                                                        std::uint32_t bands,

@@ -384,7 +384,8 @@ TEST_P(KernelOnPath, FlagsEveryInvalidCaseAndNeverClampsSilently) {
 // path contracts a * b + c into one FMA: L_e differs by a few float32 roundings of the terms
 // that cancel in it (L_p' ~ L_S + rho L_down + eps L_B), amplified in T by 1/eps (>= 0.03 here)
 // and the slope dT/dL; the bound is computed per sample. The solar and emissivity terms are
-// double until the final rounding to float32: at most one float32 ulp apart.
+// double until the final rounding to float32: at most one float32 ulp apart; eps is a float32
+// 4-point Lagrange sum (FMA or not: a few ulps of eps, the weights' absolute sum <= 1.63).
 TEST(Kernel, PortableAndX86V3PathsAgree) {
   if (best_kernel_path() != KernelPath::kX86V3) GTEST_SKIP() << "this CPU does not run the x86-64-v3 kernel";
   const Fixture fx;
@@ -405,6 +406,7 @@ TEST(Kernel, PortableAndX86V3PathsAgree) {
                         bt_node_radiance(table.bt, 4, 17),
                         static_cast<float>(planck_ld(10.0, 140)),
                         static_cast<float>(planck_ld(10.0, 470))};
+  constexpr float kEpsUlps = 8;
   const auto same_nan = [](float a, float b) { return std::isnan(a) == std::isnan(b); };
   const auto ulp_close = [](float a, float b) {
     return (std::isnan(a) && std::isnan(b)) || a == b || std::nextafter(a, b) == b;
@@ -434,26 +436,32 @@ TEST(Kernel, PortableAndX86V3PathsAgree) {
       v3.emissivity(g, m, eps[1]);
       for (std::size_t b = 0; b < 19; ++b) {
         ASSERT_TRUE(ulp_close(ls[1][b], ls[0][b])) << "L_S band " << b << ": " << ls[1][b] << " vs " << ls[0][b];
-        ASSERT_TRUE(ulp_close(eps[1][b], eps[0][b])) << "eps band " << b;
+        ASSERT_LE(std::abs(eps[1][b] - eps[0][b]), kEpsUlps * 0x1p-24f * eps[0][b]) << "eps band " << b;
         ASSERT_TRUE(same_nan(e[1][b], e[0][b]) && same_nan(t[1][b], t[0][b]) && same_nan(gl[1][b], gl[0][b]) &&
                     same_nan(d[1][b], d[0][b]))
             << "material " << m << " pixel " << i << " band " << b << " L_p " << lp[b];
         if (std::isnan(t[0][b])) continue;
         // Rounding bound: a few float32 roundings (4 x 2^-24) of the terms that cancel in L_e,
-        // divided by eps, through the slope dT/dL of the brightness table at L_e / eps, plus
-        // four float32 ulps of T (the interpolation's own rounding).
+        // plus the two paths' eps difference (allowed below) through rho L_down; L_b = L_e / eps
+        // then carries both relative errors; through the slope dT/dL of the brightness table at
+        // L_b, plus four float32 ulps of T (the interpolation's own rounding).
         const double lq = (static_cast<double>(lp[b]) - fx.path[b % 3]) / fx.tau[b % 3];
-        const double e_b = eps[0][b], terms = std::abs(lq) + ls[0][b] + (1 - e_b) * fx.down[b % 3];
-        const double de = 4 * 0x1p-24 * terms;
-        const float lb = static_cast<float>(e[0][b] / e_b), h = 1e-3f * lb;
-        const double slope = std::abs(portable.brightness_temperature(static_cast<std::uint32_t>(b), lb + h) -
-                                      portable.brightness_temperature(static_cast<std::uint32_t>(b), lb)) / h;
-        const double tol_t = 4 * 0x1p-24 * 400.0 + 2 * slope * de / e_b;  // 2: the slope varies within a segment
+        const double e_b = eps[0][b], d_eps = static_cast<double>(kEpsUlps) * 0x1p-24 * e_b;
+        const double terms = std::abs(lq) + static_cast<double>(ls[0][b]) + (1 - e_b) * fx.down[b % 3];
+        const double de = 4 * 0x1p-24 * terms + d_eps * fx.down[b % 3];
+        const float lb = static_cast<float>(static_cast<double>(e[0][b]) / e_b), h = 1e-3f * lb;
+        const double d_lb = de / e_b + static_cast<double>(lb) * d_eps / e_b;
+        const double slope = std::abs(static_cast<double>(portable.brightness_temperature(static_cast<std::uint32_t>(b), lb + h) -
+                                                          portable.brightness_temperature(static_cast<std::uint32_t>(b), lb))) /
+                             static_cast<double>(h);
+        const double tol_t = 4 * 0x1p-24 * 400.0 + 2 * slope * d_lb;  // 2: the slope varies within a segment
         EXPECT_NEAR(e[1][b], e[0][b], de) << "band " << b;
         EXPECT_NEAR(t[1][b], t[0][b], tol_t) << "band " << b << " eps " << e_b;
         EXPECT_NEAR(gl[1][b], gl[0][b], 1e-6) << "band " << b;
-        if (!std::isnan(d[0][b])) EXPECT_NEAR(d[1][b], d[0][b], 2 * tol_t + 1e-4) << "band " << b;
-        worst_t = std::max(worst_t, std::abs(static_cast<double>(t[1][b]) - t[0][b]));
+        if (!std::isnan(d[0][b])) {
+          EXPECT_NEAR(d[1][b], d[0][b], 2 * tol_t + 1e-4) << "band " << b;
+        }
+        worst_t = std::max(worst_t, std::abs(static_cast<double>(t[1][b] - t[0][b])));
         ++compared;
       }
     }
