@@ -18,6 +18,7 @@
 #include "lut/physics/errors.h"
 #include "lut/runtime/fixed_point.h"
 #include "lut/runtime/interpolation.h"
+#include "lut/runtime/kernel.h"
 
 namespace brdf::bake {
 
@@ -585,7 +586,8 @@ BakeResult bake(const Scene& sc, const BakeOptions& o, const Reference& ref) {
         << "\n";
   }
   rep << "total table size " << static_cast<double>(table_bytes(t)) / 1024.0 << " KiB; bake " << num(res.seconds) << " s\n";
-  rep << "achieved: " << describe(res.error) << "\n";
+  rep << "achieved: " << describe(res.error) << " (kernel path " << rt::kernel_path_name(rt::best_kernel_path())
+      << ")\n";
   rep << (res.meets_budget ? "budget met" : "BUDGET NOT MET") << "\n";
   res.report = rep.str();
   return res;
@@ -622,6 +624,7 @@ void write_lut(const BakeResult& r, const Scene& sc, const std::string& path, co
   prov << "achieved_rms_bt_K = " << r.error.rms_bt_K() << "\n";
   prov << "achieved_worst_rel_radiance = " << r.error.worst_rel_radiance << "\n";
   prov << "achieved_n_samples = " << r.error.n_samples << "\n";
+  prov << "achieved_kernel_path = " << rt::kernel_path_name(rt::best_kernel_path()) << "\n";
   prov << "meets_budget = " << (r.meets_budget ? "true" : "false") << "\n";
   w.add_text("PROV", prov.str());
   w.add_text("SCENE", sc.text);

@@ -11,21 +11,14 @@
 #include "lut/runtime/fast_math.h"
 #include "lut/runtime/kernel_paths.h"
 
-// Instruction sets. The kernel is written as plain loops over blocks of bands that the compiler
-// vectorizes for whatever the target offers (SSE2 on any x86-64, NEON on the aarch64 board).
-// On x86-64 with GCC, correct_pixel (with the inversion block inlined into it), solar_block and
-// emissivity_block are also compiled for x86-64-v3 (AVX2 + FMA, 2013 onwards), and the loader
-// picks the best version the CPU runs (target_clones: an ifunc resolved once at start-up). The
-// versions differ only in rounding (FMA contracts a*b+c into one rounding): both are inside the
-// budget the baker measures (with the version of the machine it runs on), and on one machine
-// every caller (the firmware, the host replay, the Python module) runs the same one. Not under
-// the sanitizers (their run-times and ifunc resolvers do not mix), not with clang.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__) && \
-    !defined(__SANITIZE_THREAD__)
-#define BRDF_KERNEL_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
-#else
-#define BRDF_KERNEL_CLONES
-#endif
+// Instruction sets. The per-band work (the inversion, the solar term, the emissivity) exists in
+// two versions (kernel_paths.h): plain loops over blocks of bands that the compiler vectorizes
+// for whatever the target offers (SSE2 on any x86-64, NEON on the aarch64 board), and AVX2 +
+// FMA intrinsics (kernel_x86_v3.cpp) that a Corrector runs when the CPU has them
+// (best_kernel_path(), decided once from CPUID). They differ only in rounding (FMA contracts
+// a*b+c into one rounding): both are inside the budget the baker measures (with the path of
+// the machine it runs on, which `brdf bake`, `lut-check` and `bench` print), and on one machine
+// every caller (the firmware, the host replay, the Python module) runs the same one.
 
 namespace brdf::rt {
 

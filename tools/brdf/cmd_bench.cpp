@@ -63,7 +63,9 @@ const char* kHelp =
     "worst_bt_error_K, rms_bt_error_K (kelvin), worst_rel_radiance_error (relative),\n"
     "speedup_vs_direct_ct and speedup_vs_direct_mbk (kernel rate / direct rate),\n"
     "memcpy_time_ratio (kernel time / memcpy time of the same bytes, 1 = memory speed),\n"
-    "timing_spread (worst / best of the three timings), table_kib; and PLOT.png, worst error\n"
+    "timing_spread (worst / best of the three timings), table_kib, kernel_path (the kernel\n"
+    "version this CPU runs: x86-64-v3 = AVX2 + FMA intrinsics, portable = compiler-vectorized\n"
+    "loops); and PLOT.png, worst error\n"
     "against throughput (log-log) with the baselines and the budget.\n"
     "  --quick   fewer check samples, and (unless --variants says otherwise) only the default,\n"
     "            rank-1 and loose-x8 (a smoke run)\n"
@@ -436,8 +438,9 @@ int run_bench(int argc, char** argv) {
     rows.push_back(r);
   }
 
-  std::printf("%zu pixels x %zu bands, one core; memcpy %.3g GB/s (%.3g samples/s at 20 B)\n", w.pixels, w.bands,
-              static_cast<double>(bytes) / memcpy_s / 1e9, samples / memcpy_s);
+  const char* path = rt::kernel_path_name(rt::best_kernel_path());
+  std::printf("%zu pixels x %zu bands, one core, kernel path %s; memcpy %.3g GB/s (%.3g samples/s at 20 B)\n",
+              w.pixels, w.bands, path, static_cast<double>(bytes) / memcpy_s / 1e9, samples / memcpy_s);
   std::printf("direct double evaluation: %s %.4g samples/s, %s %.4g samples/s\n",
               scene.materials[ct_m].model->info().name.c_str(), ct_sps, mbk->info().name.c_str(), mbk_sps);
   std::printf("%-18s %7s %12s %7s %11s %11s %11s %9s %10s %8s %9s\n", "configuration", "default", "samples/s",
@@ -457,9 +460,9 @@ int run_bench(int argc, char** argv) {
                   "  {\"name\": \"%s\", \"default\": %s, \"samples_per_s\": %.6g, \"worst_bt_error_K\": %.6g, "
                   "\"rms_bt_error_K\": %.6g, \"worst_rel_radiance_error\": %.6g, \"speedup_vs_direct_ct\": %.6g, "
                   "\"speedup_vs_direct_mbk\": %.6g, \"memcpy_time_ratio\": %.6g, \"timing_spread\": %.4g, "
-                  "\"n_check_samples\": %ld, \"table_kib\": %.6g}%s\n",
+                  "\"n_check_samples\": %ld, \"table_kib\": %.6g, \"kernel_path\": \"%s\"}%s\n",
                   r.name.c_str(), r.is_default ? "true" : "false", r.samples_per_s, r.worst, r.rms, r.rel, r.vs_ct,
-                  r.vs_mbk, r.memcpy_ratio, r.spread, r.n_samples, r.kib, i + 1 < rows.size() ? "," : "");
+                  r.vs_mbk, r.memcpy_ratio, r.spread, r.n_samples, r.kib, path, i + 1 < rows.size() ? "," : "");
     js << buf;
   }
   js << "]\n";

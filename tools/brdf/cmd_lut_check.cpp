@@ -12,6 +12,7 @@
 #include "lut/format/crc32.h"
 #include "lut/format/lut_file.h"
 #include "lut/runtime/correction_table.h"
+#include "lut/runtime/kernel.h"
 #include "tools/brdf/args.h"
 #include "tools/brdf/command.h"
 
@@ -43,7 +44,9 @@ const char* kHelp =
     "the report in degrees (theta_i, theta_s local zeniths, dphi = phi_s - phi_i, 180 = forward).\n"
     "  --json OUT.json  write one object with worst_bt_error_K, rms_bt_error_K,\n"
     "                   worst_rel_radiance_error, n_samples (band samples compared), and\n"
-    "                   n_saturated, budget_bt_K, budget_relative_radiance, within_budget\n"
+    "                   n_saturated, budget_bt_K, budget_relative_radiance, within_budget,\n"
+    "                   kernel_path (the kernel version measured: the one this CPU runs,\n"
+    "                   x86-64-v3 = AVX2 + FMA intrinsics, or portable; they differ by rounding)\n"
     "  --scene S.toml   the scene to measure against (default: the file's provenance)\n"
     "  --seed N         seed of the fresh samples (default 2)\n"
     "  --theta-s N      fresh view zeniths per material (default 10)\n"
@@ -128,6 +131,8 @@ int run_lut_check(int argc, char** argv) {
   for (std::size_t m = 0; m < per.size(); ++m)
     std::printf("material '%s': %s\n", table.materials[m].name.c_str(), bake::describe(per[m]).c_str());
   std::printf("total: %s\n", bake::describe(all).c_str());
+  const char* kernel_path = rt::kernel_path_name(rt::best_kernel_path());
+  std::printf("kernel path: %s\n", kernel_path);
   const bool ok = all.worst_bt_K <= scene.budget_bt_K && all.worst_rel_radiance <= scene.budget_relative_radiance &&
                   all.n_refused == 0 && all.n_outside_flags == 0;
   std::printf("%s (budget %.3g K, %.3g relative radiance)\n", ok ? "within budget" : "OUTSIDE BUDGET",
@@ -139,9 +144,10 @@ int run_lut_check(int argc, char** argv) {
     std::snprintf(buf, sizeof buf,
                   "{\n  \"worst_bt_error_K\": %.9g,\n  \"rms_bt_error_K\": %.9g,\n"
                   "  \"worst_rel_radiance_error\": %.9g,\n  \"n_samples\": %ld,\n  \"n_saturated\": %ld,\n"
-                  "  \"budget_bt_K\": %.9g,\n  \"budget_relative_radiance\": %.9g,\n  \"within_budget\": %s\n}\n",
+                  "  \"budget_bt_K\": %.9g,\n  \"budget_relative_radiance\": %.9g,\n  \"within_budget\": %s,\n"
+                  "  \"kernel_path\": \"%s\"\n}\n",
                   all.worst_bt_K, all.rms_bt_K(), all.worst_rel_radiance, all.n_samples, all.n_saturated,
-                  scene.budget_bt_K, scene.budget_relative_radiance, ok ? "true" : "false");
+                  scene.budget_bt_K, scene.budget_relative_radiance, ok ? "true" : "false", kernel_path);
     out << buf;
   }
   return ok ? 0 : 3;
