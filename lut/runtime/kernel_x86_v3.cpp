@@ -189,6 +189,35 @@ BRDF_V3 void solar_coefficients(const SolarArgs& x, const Stencil& s0, const Ste
     c[v] = _mm256_mul_pd(_mm256_add_pd(acc[0][v], acc[1][v]), _mm256_loadu_pd(x.basis_scale + 4 * v));
 }
 
+// Per band: y_b = offset_b + sum_k c_k V_k(b) in double, then L_S = 2^y - floor clamped at 0
+// (max with +0: NaN and -0 give +0, as in the portable select). R: the rank when it is known
+// at compile time (the c_k then stay broadcast in registers across the bands), 0 otherwise.
+template <std::uint32_t R>
+BRDF_V3 void solar_bands(const SolarArgs& x, const double* c, float* ls) {
+  const std::uint32_t np = x.padded_bands, rank = R > 0 ? R : x.rank;
+  __m256d ck[R > 0 ? R : 1];
+  if constexpr (R > 0)
+    for (std::uint32_t k = 0; k < R; ++k) ck[k] = _mm256_broadcast_sd(c + k);
+  const __m256d floor = _mm256_set1_pd(x.floor);
+  const __m256d lo = _mm256_set1_pd(-1000.0), hi = _mm256_set1_pd(1000.0);
+  for (std::uint32_t b0 = 0; b0 < np; b0 += kBlock) {
+    __m256d y0 = _mm256_loadu_pd(x.offset + b0), y1 = _mm256_loadu_pd(x.offset + b0 + 4);
+    for (std::uint32_t k = 0; k < rank; ++k) {
+      const __m256d cv = R > 0 ? ck[R > 0 ? k : 0] : _mm256_broadcast_sd(c + k);
+      const double* wk = x.weight + std::size_t{k} * np + b0;
+      y0 = _mm256_fmadd_pd(cv, _mm256_loadu_pd(wk), y0);
+      y1 = _mm256_fmadd_pd(cv, _mm256_loadu_pd(wk + 4), y1);
+    }
+    if (x.needs_exp2_clamp) {  // exp2_clamp: NaN stays NaN (max/min return it as the second operand)
+      y0 = _mm256_min_pd(hi, _mm256_max_pd(lo, y0));
+      y1 = _mm256_min_pd(hi, _mm256_max_pd(lo, y1));
+    }
+    const __m128 f0 = _mm256_cvtpd_ps(exp2_minus_floor4(y0, floor));
+    const __m128 f1 = _mm256_cvtpd_ps(exp2_minus_floor4(y1, floor));
+    _mm256_storeu_ps(ls + b0, _mm256_max_ps(_mm256_set_m128(f1, f0), _mm256_setzero_ps()));
+  }
+}
+
 }  // namespace
 
 __attribute__((target("avx2,fma"))) void solar_table_x86_v3(const SolarArgs& x, const Stencil& s0, const Stencil& s1,
@@ -203,26 +232,16 @@ __attribute__((target("avx2,fma"))) void solar_table_x86_v3(const SolarArgs& x, 
     default: solar_coefficients<4>(x, s0, s1, s2, cv); break;
   }
   for (std::uint32_t k = 0; k < v && k < 4; ++k) _mm256_store_pd(c + 4 * k, cv[k]);
-  // Per band: y_b = offset_b + sum_k c_k V_k(b) in double, then L_S = 2^y - floor clamped at 0
-  // (max with +0: NaN and -0 give +0, as in the portable select).
-  const std::uint32_t np = x.padded_bands, rank = x.rank;
-  const __m256d floor = _mm256_set1_pd(x.floor);
-  const __m256d lo = _mm256_set1_pd(-1000.0), hi = _mm256_set1_pd(1000.0);
-  for (std::uint32_t b0 = 0; b0 < np; b0 += kBlock) {
-    __m256d y0 = _mm256_loadu_pd(x.offset + b0), y1 = _mm256_loadu_pd(x.offset + b0 + 4);
-    for (std::uint32_t k = 0; k < rank; ++k) {
-      const __m256d ck = _mm256_broadcast_sd(c + k);
-      const double* wk = x.weight + std::size_t{k} * np + b0;
-      y0 = _mm256_fmadd_pd(ck, _mm256_loadu_pd(wk), y0);
-      y1 = _mm256_fmadd_pd(ck, _mm256_loadu_pd(wk + 4), y1);
-    }
-    if (x.needs_exp2_clamp) {  // exp2_clamp: NaN stays NaN (max/min return it as the second operand)
-      y0 = _mm256_min_pd(hi, _mm256_max_pd(lo, y0));
-      y1 = _mm256_min_pd(hi, _mm256_max_pd(lo, y1));
-    }
-    const __m128 f0 = _mm256_cvtpd_ps(exp2_minus_floor4(y0, floor));
-    const __m128 f1 = _mm256_cvtpd_ps(exp2_minus_floor4(y1, floor));
-    _mm256_storeu_ps(ls + b0, _mm256_max_ps(_mm256_set_m128(f1, f0), _mm256_setzero_ps()));
+  switch (x.rank) {  // the rank fixed at compile time: the c_k broadcast once, in registers
+    case 1: solar_bands<1>(x, c, ls); break;
+    case 2: solar_bands<2>(x, c, ls); break;
+    case 3: solar_bands<3>(x, c, ls); break;
+    case 4: solar_bands<4>(x, c, ls); break;
+    case 5: solar_bands<5>(x, c, ls); break;
+    case 6: solar_bands<6>(x, c, ls); break;
+    case 7: solar_bands<7>(x, c, ls); break;
+    case 8: solar_bands<8>(x, c, ls); break;
+    default: solar_bands<0>(x, c, ls); break;
   }
 }
 
