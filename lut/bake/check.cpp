@@ -31,7 +31,7 @@ void ErrorStats::merge(const ErrorStats& o) {
 ErrorStats measure_material(const Reference& ref, const rt::CorrectionTable& table, std::size_t m,
                             const CheckOptions& opt) {
   ErrorStats st;
-  const rt::Corrector corrector(table);
+  const rt::Corrector corrector(table, opt.path);
   const std::size_t nb = ref.bands();
   std::mt19937_64 rng(opt.seed * 1000003u + m);
   std::uniform_real_distribution<double> u01(0.0, 1.0);

@@ -17,6 +17,7 @@
 
 #include "lut/bake/reference.h"
 #include "lut/runtime/correction_table.h"
+#include "lut/runtime/kernel.h"
 
 namespace brdf::bake {
 
@@ -25,6 +26,7 @@ struct CheckOptions {
   int geometries_per_theta_s = 24;
   int temperatures = 3;
   std::uint64_t seed = 1;
+  rt::KernelPath path = rt::best_kernel_path();  // the kernel version measured
 };
 
 struct WorstSample {

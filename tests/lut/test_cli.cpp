@@ -17,6 +17,7 @@
 #include "lut/format/bytes.h"
 #include "lut/format/crc32.h"
 #include "lut/format/lut_file.h"
+#include "lut/runtime/kernel.h"
 #include "tiny_bake.h"
 
 namespace brdf {
@@ -232,18 +233,26 @@ TEST(Cli, BenchVariantsAreChosenByName) {
   const CliRun bad = run("bench --scene " + scene + " --json " + js + " --variants rank-1,rank-2");
   EXPECT_EQ(bad.status, 2) << bad.out << bad.err;
   EXPECT_THAT(bad.err, HasSubstr("--variants: unknown variant 'rank-2' (rank-1, loose-x8, tight-x0.25, "
-                                 "bt-16-per-octave, all-tables, or all)"));
+                                 "bt-16-per-octave, all-tables, portable-kernel, or all)"));
   EXPECT_THAT(bad.err, Not(HasSubstr("baking")));
   const CliRun both = run("bench --scene " + scene + " --json " + js + " --variants loose-x8 --no-variants");
   EXPECT_EQ(both.status, 2);
   EXPECT_THAT(both.err, HasSubstr("--no-variants and --variants exclude each other"));
   const CliRun r = run("bench --scene " + scene + " --json " + js +
-                       " --quick --variants bt-16-per-octave --pixels 16 --seconds 0.01");
+                       " --quick --variants bt-16-per-octave,portable-kernel --pixels 16 --seconds 0.01");
   ASSERT_EQ(r.status, 0) << r.out << r.err;
   const std::string j = slurp(js);
+  const std::string best = rt::kernel_path_name(rt::best_kernel_path());
   EXPECT_THAT(j, HasSubstr("\"name\": \"default\""));
   EXPECT_THAT(j, HasSubstr("\"name\": \"bt-16-per-octave\""));
   EXPECT_THAT(j, Not(HasSubstr("\"name\": \"rank-1\"")));
+  // The default runs the kernel this CPU picks; portable-kernel the default's table (not a
+  // bake of its own) on the portable loops.
+  EXPECT_THAT(j, HasSubstr("\"table_kib\""));
+  EXPECT_THAT(j, HasSubstr("\"kernel_path\": \"" + best + "\"}"));
+  EXPECT_THAT(j, HasSubstr("\"kernel_path\": \"portable\"}"));
+  EXPECT_THAT(r.out, HasSubstr("kernel path " + best));
+  EXPECT_THAT(r.err, Not(HasSubstr("baking configuration 'portable-kernel'")));
   std::remove(js.c_str());
 }
 

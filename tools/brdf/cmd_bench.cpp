@@ -40,7 +40,9 @@ const char* kHelp =
     "configurations of the scene -- 'default' (exactly what `brdf bake` picks), and variants:\n"
     "rank-1 (spectral x angular rank limited to 1), loose-x8 / tight-x0.25 (every error share\n"
     "times 8 / 0.25), bt-16-per-octave (coarse brightness tables), all-tables (no solar term\n"
-    "dropped or simplified) -- it measures\n"
+    "dropped or simplified), portable-kernel (the default's table run by the portable kernel\n"
+    "instead of the one this CPU picks: what the AVX2 intrinsics buy, and that both keep the\n"
+    "budget) -- it measures\n"
     "  * throughput: pixel-band samples per second (one sample = one band of one pixel with all\n"
     "    four products: emission, temperature, glint fraction, Lambertian difference) of the\n"
     "    runtime kernel, rt::prepare_geometry + rt::Corrector::correct_pixel, over N pixels of\n"
@@ -64,9 +66,9 @@ const char* kHelp =
     "speedup_vs_direct_ct and speedup_vs_direct_mbk (kernel rate / direct rate),\n"
     "memcpy_time_ratio (kernel time / memcpy time of the same bytes, 1 = memory speed),\n"
     "timing_spread (worst / best of the three timings), table_kib, kernel_path (the kernel\n"
-    "version this CPU runs: x86-64-v3 = AVX2 + FMA intrinsics, portable = compiler-vectorized\n"
-    "loops); and PLOT.png, worst error\n"
-    "against throughput (log-log) with the baselines and the budget.\n"
+    "version timed and re-measured: x86-64-v3 = AVX2 + FMA intrinsics, chosen wherever the CPU\n"
+    "has them, portable = compiler-vectorized loops); and PLOT.png, worst error against\n"
+    "throughput (log-log) with the baselines and the budget.\n"
     "  --quick   fewer check samples, and (unless --variants says otherwise) only the default,\n"
     "            rank-1 and loose-x8 (a smoke run)\n"
     "  --variants LIST  the variants to measure beside the default, comma-separated names from\n"
@@ -136,9 +138,9 @@ double time_per_pass(F&& run, double min_s, double* spread = nullptr) {
   return best;
 }
 
-double kernel_seconds(const rt::CorrectionTable& t, const Workload& w, double min_s, std::vector<float>& sink,
-                      double* spread) {
-  const rt::Corrector k(t);
+double kernel_seconds(const rt::CorrectionTable& t, rt::KernelPath path, const Workload& w, double min_s,
+                      std::vector<float>& sink, double* spread) {
+  const rt::Corrector k(t, path);
   const std::size_t nb = w.bands;
   std::vector<float> e(w.pixels * nb), tt(w.pixels * nb), gl(w.pixels * nb), d(w.pixels * nb);
   std::vector<std::uint32_t> flags(w.pixels);
@@ -204,6 +206,7 @@ struct Row {
   double samples_per_s = 0, worst = 0, rms = 0, rel = 0, vs_ct = 0, vs_mbk = 0, memcpy_ratio = 0, kib = 0;
   double spread = 1;
   long n_samples = 0;
+  rt::KernelPath path = rt::KernelPath::kPortable;
 };
 
 void plot(const std::vector<Row>& rows, double ct_rate, double mbk_rate, double memcpy_rate, double budget,
@@ -323,6 +326,8 @@ int run_bench(int argc, char** argv) {
     std::string name;
     bake::BakeOptions opt;
     bool is_default = false;
+    rt::KernelPath path = rt::best_kernel_path();
+    bool default_table = false;  // the default's table, not a bake of its own
   };
   std::vector<Config> configs;
   bake::BakeOptions base;  // the defaults of `brdf bake`
@@ -341,6 +346,7 @@ int run_bench(int argc, char** argv) {
       variant("tight-x0.25", [](bake::BakeOptions& o) { o.share_scale = 0.25; }),
       variant("bt-16-per-octave", [](bake::BakeOptions& o) { o.force_bt_shift = 19; }),
       variant("all-tables", [](bake::BakeOptions& o) { o.force_table = true; }),
+      Config{"portable-kernel", base, false, rt::KernelPath::kPortable, true},
   };
   std::string wanted = quick ? "rank-1,loose-x8" : "all";
   if (auto v = args.get("variants")) wanted = *v;
@@ -359,7 +365,7 @@ int run_bench(int argc, char** argv) {
                                    [&](const Config& c) { return c.name == name; });
       if (it == all_variants.end())
         throw UsageError("--variants: unknown variant '" + name +
-                         "' (rank-1, loose-x8, tight-x0.25, bt-16-per-octave, all-tables, or all)");
+                         "' (rank-1, loose-x8, tight-x0.25, bt-16-per-octave, all-tables, portable-kernel, or all)");
       if (std::none_of(configs.begin(), configs.end(), [&](const Config& c) { return c.name == name; }))
         configs.push_back(*it);
     }
@@ -380,6 +386,10 @@ int run_bench(int argc, char** argv) {
           throw UsageError(path + ": material " + std::to_string(m) + " is not '" + scene.materials[m].name + "'");
       std::fprintf(stderr, "bench: configuration 'default' from %s\n", path.c_str());
       results.push_back(std::move(r));
+      continue;
+    }
+    if (c.default_table) {  // the default's table, run by another kernel path
+      results.push_back(results.front());
       continue;
     }
     std::fprintf(stderr, "bench: baking configuration '%s'\n", c.name.c_str());
@@ -416,14 +426,16 @@ int run_bench(int argc, char** argv) {
   for (std::size_t i = 0; i < configs.size(); ++i) {
     const rt::CorrectionTable& t = results[i].table;
     double spread = 1;
-    const double s = kernel_seconds(t, w, min_s, sink, &spread);
+    const double s = kernel_seconds(t, configs[i].path, w, min_s, sink, &spread);
     Row r;
     r.name = configs[i].name;
+    r.path = configs[i].path;
     r.is_default = configs[i].is_default;
     r.samples_per_s = samples / s;
     // Fresh samples (seed 2, as `brdf lut-check`), not the bake's own acceptance check.
     bake::CheckOptions co = quick ? bake::CheckOptions{3, 8, 1, 2} : bake::CheckOptions{};
     co.seed = 2;
+    co.path = configs[i].path;
     std::fprintf(stderr, "bench: re-measuring configuration '%s'\n", configs[i].name.c_str());
     const bake::ErrorStats e = bake::measure_table(ref, t, co);
     r.spread = spread;
@@ -438,17 +450,17 @@ int run_bench(int argc, char** argv) {
     rows.push_back(r);
   }
 
-  const char* path = rt::kernel_path_name(rt::best_kernel_path());
   std::printf("%zu pixels x %zu bands, one core, kernel path %s; memcpy %.3g GB/s (%.3g samples/s at 20 B)\n",
-              w.pixels, w.bands, path, static_cast<double>(bytes) / memcpy_s / 1e9, samples / memcpy_s);
+              w.pixels, w.bands, rt::kernel_path_name(rt::best_kernel_path()),
+              static_cast<double>(bytes) / memcpy_s / 1e9, samples / memcpy_s);
   std::printf("direct double evaluation: %s %.4g samples/s, %s %.4g samples/s\n",
               scene.materials[ct_m].model->info().name.c_str(), ct_sps, mbk->info().name.c_str(), mbk_sps);
-  std::printf("%-18s %7s %12s %7s %11s %11s %11s %9s %10s %8s %9s\n", "configuration", "default", "samples/s",
-              "spread", "worst K", "rms K", "rel rad", "vs CT", "vs MBK", "memcpy x", "KiB");
+  std::printf("%-18s %7s %12s %7s %11s %11s %11s %9s %10s %8s %9s  %s\n", "configuration", "default",
+              "samples/s", "spread", "worst K", "rms K", "rel rad", "vs CT", "vs MBK", "memcpy x", "KiB", "kernel");
   for (const auto& r : rows)
-    std::printf("%-18s %7s %12.4g %7.3f %11.3g %11.3g %11.3g %9.3g %10.3g %8.3g %9.1f\n", r.name.c_str(),
+    std::printf("%-18s %7s %12.4g %7.3f %11.3g %11.3g %11.3g %9.3g %10.3g %8.3g %9.1f  %s\n", r.name.c_str(),
                 r.is_default ? "yes" : "", r.samples_per_s, r.spread, r.worst, r.rms, r.rel, r.vs_ct, r.vs_mbk,
-                r.memcpy_ratio, r.kib);
+                r.memcpy_ratio, r.kib, rt::kernel_path_name(r.path));
 
   std::ofstream js(json_path);
   if (!js) throw UsageError("cannot write " + json_path);
@@ -462,7 +474,8 @@ int run_bench(int argc, char** argv) {
                   "\"speedup_vs_direct_mbk\": %.6g, \"memcpy_time_ratio\": %.6g, \"timing_spread\": %.4g, "
                   "\"n_check_samples\": %ld, \"table_kib\": %.6g, \"kernel_path\": \"%s\"}%s\n",
                   r.name.c_str(), r.is_default ? "true" : "false", r.samples_per_s, r.worst, r.rms, r.rel, r.vs_ct,
-                  r.vs_mbk, r.memcpy_ratio, r.spread, r.n_samples, r.kib, path, i + 1 < rows.size() ? "," : "");
+                  r.vs_mbk, r.memcpy_ratio, r.spread, r.n_samples, r.kib, rt::kernel_path_name(r.path),
+                  i + 1 < rows.size() ? "," : "");
     js << buf;
   }
   js << "]\n";
