@@ -166,7 +166,7 @@ BRDF_V3 void add_pair(const SolarArgs& x, const Stencil& s0, const Stencil& s1, 
 }
 
 // c_k for k < 4 V: the tricubic sum of solar_table_portable, with the (theta_i, p) node pairs
-// taken two at a time into two accumulators (independent chains; no index division), each pair's 4 q-rows summed
+// taken two at a time into two accumulators (independent chains), each pair's 4 q-rows summed
 // as two FMA chains. Unused q slots read the first row with weight 0.
 template <std::uint32_t V>
 BRDF_V3 void solar_coefficients(const SolarArgs& x, const Stencil& s0, const Stencil& s1, const Stencil& s2,
