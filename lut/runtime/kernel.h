@@ -62,9 +62,10 @@ struct PixelOutputs {
   std::span<float> emission, temperature_K, glint, lambertian_delta_K;
 };
 
-// Which version of the per-band inversion a Corrector runs. kPortable: plain loops the compiler
-// vectorizes for the target (SSE2 on any x86-64, NEON on the aarch64 board). kX86V3: AVX2 + FMA
-// intrinsics with hardware gathers for the brightness lookups (x86-64 CPUs since 2013-2015).
+// Which version of the per-band work (the inversion, the solar term, the emissivity) a Corrector
+// runs. kPortable: plain loops the compiler vectorizes for the target (SSE2 on any x86-64, NEON
+// on the aarch64 board). kX86V3: AVX2 + FMA intrinsics with hardware gathers for the
+// brightness lookups (x86-64 CPUs since 2013-2015).
 // They compute the same float32 formulas in the same order and differ by rounding only (the
 // AVX2 one contracts a * b + c into one FMA); tests/lut/test_kernel.cpp compares them.
 enum class KernelPath : std::uint32_t { kPortable = 0, kX86V3 = 1 };
@@ -75,7 +76,7 @@ const char* kernel_path_name(KernelPath p);  // "portable", "x86-64-v3"
 class Corrector {
  public:
   // The table must outlive the corrector (the firmware swaps both together between lines).
-  // `path`: the inversion to run; a path the CPU cannot run is refused (std::invalid_argument).
+  // `path`: the version to run; a path the CPU cannot run is refused (std::invalid_argument).
   explicit Corrector(const CorrectionTable& table, KernelPath path = best_kernel_path());
 
   KernelPath path() const { return path_kind_; }

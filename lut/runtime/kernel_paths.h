@@ -1,12 +1,13 @@
 #pragma once
-// Internal to the kernel (kernel.cpp and its instruction-set versions): the per-band inversion
-// of one pixel as a function of plain arrays, written twice, once as portable loops that the
-// compiler vectorizes for any target (SSE2, NEON on the board) and once with AVX2 + FMA
-// intrinsics (x86-64-v3) where the CPU has them: there the brightness lookups are hardware
-// gathers and the flags stay vector masks until the end of the pixel, which the compiler does
-// not find by itself. Both compute the same float32 formulas in the same order (the AVX2 one
-// contracts a * b + c into one FMA), so they differ by rounding only; a test compares them.
-// Standard library only.
+// Internal to the kernel (kernel.cpp and its instruction-set versions): the per-band work of one
+// pixel (the inversion, the solar term, the emissivity) as functions of plain arrays, written
+// twice, once as portable loops that the compiler vectorizes for any target (SSE2, NEON on the
+// board) and once with AVX2 + FMA intrinsics (x86-64-v3) where the CPU has them: there the
+// brightness lookups are hardware gathers of node pairs and each lane's flags one word until the
+// end of the pixel, which the compiler does not find by itself. Both compute the same formulas
+// in the same order (the AVX2 one contracts a * b + c into one FMA), so they differ by rounding
+// only; tests/lut/test_kernel.cpp compares them. Standard library only (the x86 file adds the
+// compiler's <immintrin.h>).
 #include <cstdint>
 
 #include "lut/runtime/interpolation.h"
