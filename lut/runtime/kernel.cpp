@@ -352,16 +352,9 @@ void solar_table_portable(const SolarArgs& x, const Stencil& s0, const Stencil& 
   }
 }
 
-void emissivity_table_portable(const float* rows, std::uint32_t np, const Stencil& s, float* eps) {
-  // Unused stencil slots have weight 0 and repeat the first row (always readable).
-  const std::uint32_t f = s.first;
-  const float* const r0 = rows + std::size_t{f} * np;
-  const float* const r1 = rows + std::size_t{f + 1} * np;
-  const float* const r2 = rows + std::size_t{s.count > 2 ? f + 2 : f} * np;
-  const float* const r3 = rows + std::size_t{s.count > 3 ? f + 3 : f} * np;
-  const float w0 = static_cast<float>(s.w[0]), w1 = static_cast<float>(s.w[1]),
-              w2 = s.count > 2 ? static_cast<float>(s.w[2]) : 0.0f, w3 = s.count > 3 ? static_cast<float>(s.w[3]) : 0.0f;
-  for (std::uint32_t b0 = 0; b0 < np; b0 += kBlock) lagrange4(r0 + b0, r1 + b0, r2 + b0, r3 + b0, w0, w1, w2, w3, eps + b0);
+void emissivity_table_portable(const Lagrange4Rows& s, std::uint32_t np, float* eps) {
+  for (std::uint32_t b0 = 0; b0 < np; b0 += kBlock)
+    lagrange4(s.row[0] + b0, s.row[1] + b0, s.row[2] + b0, s.row[3] + b0, s.w[0], s.w[1], s.w[2], s.w[3], eps + b0);
 }
 
 }  // namespace detail
@@ -403,11 +396,11 @@ void Corrector::emissivity_block(const PixelGeometry& g, std::uint32_t material,
     std::memcpy(eps, x.eps_constant.data(), std::size_t{np} * sizeof(float));
     return;
   }
-  const Stencil s = axis_stencil(x.theta_s, g.theta_s_rad);
+  const detail::Lagrange4Rows s = detail::lagrange4_rows(x.eps.data(), np, axis_stencil(x.theta_s, g.theta_s_rad));
 #if defined(BRDF_KERNEL_HAS_X86_V3)
-  if (path_kind_ == KernelPath::kX86V3) return detail::emissivity_table_x86_v3(x.eps.data(), np, s, eps);
+  if (path_kind_ == KernelPath::kX86V3) return detail::emissivity_table_x86_v3(s, np, eps);
 #endif
-  detail::emissivity_table_portable(x.eps.data(), np, s, eps);
+  detail::emissivity_table_portable(s, np, eps);
 }
 
 void Corrector::solar_radiance(const PixelGeometry& g, std::uint32_t material, std::span<float> out) const {

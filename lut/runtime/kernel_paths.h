@@ -8,6 +8,7 @@
 // in the same order (the AVX2 one contracts a * b + c into one FMA), so they differ by rounding
 // only; tests/lut/test_kernel.cpp compares them. Standard library only (the x86 file adds the
 // compiler's <immintrin.h>).
+#include <cstddef>
 #include <cstdint>
 
 #include "lut/runtime/interpolation.h"
@@ -64,9 +65,26 @@ struct SolarArgs {
 };
 // L_S for all padded bands into ls, from the three axis stencils.
 void solar_table_portable(const SolarArgs& a, const Stencil& s0, const Stencil& s1, const Stencil& s2, float* ls);
-// eps_b by 4-point Lagrange along theta_s over `rows` (nodes x padded bands, float32: eps
-// to 6e-8 relative, which moves T by < 2e-5 K), in float32, into eps.
-void emissivity_table_portable(const float* rows, std::uint32_t padded_bands, const Stencil& s, float* eps);
+// A 4-point Lagrange stencil over a table of rows (nodes x padded bands), as both versions of
+// the emissivity read it: the four rows and their float32 weights. An axis of 2 or 3 nodes
+// leaves slots unused: they repeat the first row (always readable), and axis_stencil already
+// gives them weight 0.
+struct Lagrange4Rows {
+  const float* row[4];
+  float w[4];
+};
+inline Lagrange4Rows lagrange4_rows(const float* rows, std::uint32_t padded_bands, const Stencil& s) {
+  Lagrange4Rows r{};
+  for (std::uint32_t d = 0; d < 4; ++d) {
+    r.row[d] = rows + std::size_t{d < s.count ? s.first + d : s.first} * padded_bands;
+    r.w[d] = static_cast<float>(s.w[d]);
+  }
+  return r;
+}
+
+// eps_b = sum_d w_d row_d(b) (float32: eps to 6e-8 relative, which moves T by < 2e-5 K) for
+// all padded bands into eps.
+void emissivity_table_portable(const Lagrange4Rows& s, std::uint32_t padded_bands, float* eps);
 
 // Bands 0 .. bands-1 of one pixel: radiances in, outputs written for those bands only (the
 // outputs may not overlap the inputs). Returns the pixel's flags (PixelFlag bits).
@@ -77,7 +95,7 @@ std::uint32_t invert_bands_portable(const InversionArgs& a, const float* radianc
 std::uint32_t invert_bands_x86_v3(const InversionArgs& a, const float* radiance, std::uint32_t bands,
                                   const InversionOutputs& out);
 void solar_table_x86_v3(const SolarArgs& a, const Stencil& s0, const Stencil& s1, const Stencil& s2, float* ls);
-void emissivity_table_x86_v3(const float* rows, std::uint32_t padded_bands, const Stencil& s, float* eps);
+void emissivity_table_x86_v3(const Lagrange4Rows& s, std::uint32_t padded_bands, float* eps);
 // True when this CPU runs AVX2 + FMA (and the OS saves the YMM state).
 bool cpu_runs_x86_v3();
 #endif

@@ -172,11 +172,13 @@ template <std::uint32_t V>
 BRDF_V3 void solar_coefficients(const SolarArgs& x, const Stencil& s0, const Stencil& s1, const Stencil& s2,
                                 __m256d* c) {
   constexpr std::uint32_t RP = 4 * V;
-  const std::uint32_t d1 = s2.count > 1 ? RP : 0, d2 = s2.count > 2 ? 2 * RP : 0, d3 = s2.count > 3 ? 3 * RP : 0;
-  const double q1 = s2.count > 1 ? s2.w[1] : 0.0, q2 = s2.count > 2 ? s2.w[2] : 0.0, q3 = s2.count > 3 ? s2.w[3] : 0.0;
+  // Unused q slots (an axis of 2 or 3 nodes): the first row, with the weight 0 axis_stencil
+  // gives them.
+  const QRows q{s2.count > 1 ? RP : 0, s2.count > 2 ? 2 * RP : 0, s2.count > 3 ? 3 * RP : 0,
+                s2.w[0],               s2.w[1],                   s2.w[2],
+                s2.w[3]};
   __m256d acc[2][V];
   for (std::uint32_t v = 0; v < V; ++v) acc[0][v] = acc[1][v] = _mm256_setzero_pd();
-  const QRows q{d1, d2, d3, s2.w[0], q1, q2, q3};
   for (std::uint32_t a = 0; a < s0.count; ++a) {
     std::uint32_t bb = 0;
     for (; bb + 1 < s1.count; bb += 2) {
@@ -187,35 +189,6 @@ BRDF_V3 void solar_coefficients(const SolarArgs& x, const Stencil& s0, const Ste
   }
   for (std::uint32_t v = 0; v < V; ++v)
     c[v] = _mm256_mul_pd(_mm256_add_pd(acc[0][v], acc[1][v]), _mm256_loadu_pd(x.basis_scale + 4 * v));
-}
-
-// Per band: y_b = offset_b + sum_k c_k V_k(b) in double, then L_S = 2^y - floor clamped at 0
-// (max with +0: NaN and -0 give +0, as in the portable select). R: the rank when it is known
-// at compile time (the c_k then stay broadcast in registers across the bands), 0 otherwise.
-template <std::uint32_t R>
-BRDF_V3 void solar_bands(const SolarArgs& x, const double* c, float* ls) {
-  const std::uint32_t np = x.padded_bands, rank = R > 0 ? R : x.rank;
-  __m256d ck[R > 0 ? R : 1];
-  if constexpr (R > 0)
-    for (std::uint32_t k = 0; k < R; ++k) ck[k] = _mm256_broadcast_sd(c + k);
-  const __m256d floor = _mm256_set1_pd(x.floor);
-  const __m256d lo = _mm256_set1_pd(-1000.0), hi = _mm256_set1_pd(1000.0);
-  for (std::uint32_t b0 = 0; b0 < np; b0 += kBlock) {
-    __m256d y0 = _mm256_loadu_pd(x.offset + b0), y1 = _mm256_loadu_pd(x.offset + b0 + 4);
-    for (std::uint32_t k = 0; k < rank; ++k) {
-      const __m256d cv = R > 0 ? ck[R > 0 ? k : 0] : _mm256_broadcast_sd(c + k);
-      const double* wk = x.weight + std::size_t{k} * np + b0;
-      y0 = _mm256_fmadd_pd(cv, _mm256_loadu_pd(wk), y0);
-      y1 = _mm256_fmadd_pd(cv, _mm256_loadu_pd(wk + 4), y1);
-    }
-    if (x.needs_exp2_clamp) {  // exp2_clamp: NaN stays NaN (max/min return it as the second operand)
-      y0 = _mm256_min_pd(hi, _mm256_max_pd(lo, y0));
-      y1 = _mm256_min_pd(hi, _mm256_max_pd(lo, y1));
-    }
-    const __m128 f0 = _mm256_cvtpd_ps(exp2_minus_floor4(y0, floor));
-    const __m128 f1 = _mm256_cvtpd_ps(exp2_minus_floor4(y1, floor));
-    _mm256_storeu_ps(ls + b0, _mm256_max_ps(_mm256_set_m128(f1, f0), _mm256_setzero_ps()));
-  }
 }
 
 }  // namespace
@@ -232,39 +205,41 @@ __attribute__((target("avx2,fma"))) void solar_table_x86_v3(const SolarArgs& x, 
     default: solar_coefficients<4>(x, s0, s1, s2, cv); break;
   }
   for (std::uint32_t k = 0; k < v && k < 4; ++k) _mm256_store_pd(c + 4 * k, cv[k]);
-  switch (x.rank) {  // the rank fixed at compile time: the c_k broadcast once, in registers
-    case 1: solar_bands<1>(x, c, ls); break;
-    case 2: solar_bands<2>(x, c, ls); break;
-    case 3: solar_bands<3>(x, c, ls); break;
-    case 4: solar_bands<4>(x, c, ls); break;
-    case 5: solar_bands<5>(x, c, ls); break;
-    case 6: solar_bands<6>(x, c, ls); break;
-    case 7: solar_bands<7>(x, c, ls); break;
-    case 8: solar_bands<8>(x, c, ls); break;
-    default: solar_bands<0>(x, c, ls); break;
+  // Per band: y_b = offset_b + sum_k c_k V_k(b) in double, then L_S = 2^y - floor clamped at 0
+  // (max with +0: NaN and -0 give +0, as in the portable select).
+  const std::uint32_t np = x.padded_bands, rank = x.rank;
+  const __m256d floor = _mm256_set1_pd(x.floor);
+  const __m256d lo = _mm256_set1_pd(-1000.0), hi = _mm256_set1_pd(1000.0);
+  for (std::uint32_t b0 = 0; b0 < np; b0 += kBlock) {
+    __m256d y0 = _mm256_loadu_pd(x.offset + b0), y1 = _mm256_loadu_pd(x.offset + b0 + 4);
+    for (std::uint32_t k = 0; k < rank; ++k) {
+      const __m256d ck = _mm256_broadcast_sd(c + k);
+      const double* wk = x.weight + std::size_t{k} * np + b0;
+      y0 = _mm256_fmadd_pd(ck, _mm256_loadu_pd(wk), y0);
+      y1 = _mm256_fmadd_pd(ck, _mm256_loadu_pd(wk + 4), y1);
+    }
+    if (x.needs_exp2_clamp) {  // exp2_clamp: NaN stays NaN (max/min return it as the second operand)
+      y0 = _mm256_min_pd(hi, _mm256_max_pd(lo, y0));
+      y1 = _mm256_min_pd(hi, _mm256_max_pd(lo, y1));
+    }
+    const __m128 f0 = _mm256_cvtpd_ps(exp2_minus_floor4(y0, floor));
+    const __m128 f1 = _mm256_cvtpd_ps(exp2_minus_floor4(y1, floor));
+    _mm256_storeu_ps(ls + b0, _mm256_max_ps(_mm256_set_m128(f1, f0), _mm256_setzero_ps()));
   }
 }
 
-__attribute__((target("avx2,fma"))) void emissivity_table_x86_v3(const float* rows, std::uint32_t np, const Stencil& s,
+__attribute__((target("avx2,fma"))) void emissivity_table_x86_v3(const Lagrange4Rows& s, std::uint32_t np,
                                                                    float* eps) {
-  // Unused stencil slots have weight 0 and repeat the first row (always readable).
-  const std::uint32_t f = s.first;
-  const float* const r0 = rows + std::size_t{f} * np;
-  const float* const r1 = rows + std::size_t{f + 1} * np;
-  const float* const r2 = rows + std::size_t{s.count > 2 ? f + 2 : f} * np;
-  const float* const r3 = rows + std::size_t{s.count > 3 ? f + 3 : f} * np;
-  const __m256 w0 = _mm256_set1_ps(static_cast<float>(s.w[0])), w1 = _mm256_set1_ps(static_cast<float>(s.w[1])),
-               w2 = _mm256_set1_ps(s.count > 2 ? static_cast<float>(s.w[2]) : 0.0f),
-               w3 = _mm256_set1_ps(s.count > 3 ? static_cast<float>(s.w[3]) : 0.0f);
+  const __m256 w0 = _mm256_set1_ps(s.w[0]), w1 = _mm256_set1_ps(s.w[1]), w2 = _mm256_set1_ps(s.w[2]),
+               w3 = _mm256_set1_ps(s.w[3]);
   for (std::uint32_t b = 0; b < np; b += kBlock) {
-    __m256 t = _mm256_mul_ps(w0, _mm256_loadu_ps(r0 + b));
-    t = _mm256_fmadd_ps(w1, _mm256_loadu_ps(r1 + b), t);
-    t = _mm256_fmadd_ps(w2, _mm256_loadu_ps(r2 + b), t);
-    t = _mm256_fmadd_ps(w3, _mm256_loadu_ps(r3 + b), t);
+    __m256 t = _mm256_mul_ps(w0, _mm256_loadu_ps(s.row[0] + b));
+    t = _mm256_fmadd_ps(w1, _mm256_loadu_ps(s.row[1] + b), t);
+    t = _mm256_fmadd_ps(w2, _mm256_loadu_ps(s.row[2] + b), t);
+    t = _mm256_fmadd_ps(w3, _mm256_loadu_ps(s.row[3] + b), t);
     _mm256_storeu_ps(eps + b, t);
   }
 }
-
 
 __attribute__((target("avx2,fma"))) std::uint32_t invert_bands_x86_v3(const InversionArgs& a, const float* radiance,
                                                                        std::uint32_t bands,

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <stdexcept>
 
 #include "kernel_fixture.h"
 #include "lut/runtime/kernel.h"
@@ -472,6 +473,23 @@ TEST(Kernel, PortableAndX86V3PathsAgree) {
   // A path the CPU runs is accepted; the names are the ones tools print.
   EXPECT_STREQ(kernel_path_name(KernelPath::kPortable), "portable");
   EXPECT_STREQ(kernel_path_name(KernelPath::kX86V3), "x86-64-v3");
+}
+
+// A path the build or the CPU does not run is refused with a clear message, never run.
+TEST(Kernel, AnUnknownOrUnavailablePathIsRefused) {
+  const Fixture fx;
+  try {
+    const Corrector k(fx.table, static_cast<KernelPath>(7));
+    ADD_FAILURE() << "an unknown kernel path was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "Corrector: unknown kernel path");
+  }
+  if (best_kernel_path() == KernelPath::kPortable) {
+    EXPECT_THROW(Corrector(fx.table, KernelPath::kX86V3), std::invalid_argument);
+  } else {
+    EXPECT_EQ(Corrector(fx.table).path(), KernelPath::kX86V3);  // the default is the best path
+  }
+  EXPECT_EQ(Corrector(fx.table, KernelPath::kPortable).path(), KernelPath::kPortable);
 }
 
 TEST(Kernel, NearlyNormalSunHasAnAzimuthFreeGeometry) {
