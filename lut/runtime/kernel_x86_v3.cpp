@@ -25,17 +25,24 @@ namespace {
 
 #define BRDF_V3 __attribute__((target("avx2,fma"), always_inline)) inline
 
-// The brightness lookup of bt_interpolate (kernel.cpp) on 8 lanes, with the band constants
-// of BandBlock: pos = bits(L) - bits(first node) is the position in the band's table in units
-// of 2^-shift segments, so that one unsigned comparison, pos <= last_pos, is the whole guard
-// (below the table pos wraps around above it; NaN, infinite, negative and subnormal radiances
-// land outside too; the last node itself is inside). The pair at the last node is (T_last,
-// T_last), so j0 = min(j, last) reads a pair of the band for every lane, outside ones
-// included, and the last node comes back exactly (fraction 0 there). The arithmetic is
-// bt_interpolate's, T0 + frac (T1 - T0) with one FMA. Returns NaN outside; *inside gets the
-// lanes inside.
-BRDF_V3 __m256 bt_lookup8(const BandBlock& c, const long long* pairs, __m128i shift, __m256i rem_mask,
-                          __m256 frac_scale, __m256 radiance, __m256i* inside) {
+// The brightness lookup of bt_interpolate (kernel.cpp) on 8 lanes, in three steps (position,
+// gather, interpolation) so that the Lambertian lookup can reuse the pairs of the emission
+// lookup. Position, with the band constants of BandBlock: pos = bits(L) - bits(first node) is
+// the position in the band's table in units of 2^-shift segments, so that one unsigned
+// comparison, pos <= last_pos, is the whole guard (below the table pos wraps around above it;
+// NaN, infinite, negative and subnormal radiances land outside too; the last node itself is
+// inside). The pair at the last node is (T_last, T_last), so j0 = min(j, last) reads a pair of
+// the band for every lane, outside ones included, and the last node comes back exactly
+// (fraction 0 there). The arithmetic is bt_interpolate's, T0 + frac (T1 - T0) with one FMA.
+struct BtPosition8 {
+  __m256i inside;  // lanes inside the table (all ones)
+  __m256i idx;     // index of the segment's node pair, lane order
+  __m256i order;   // the same in gather order: lanes {0, 1, 4, 5}, then {2, 3, 6, 7}
+  __m256 frac;     // position within the segment, [0, 1)
+};
+
+BRDF_V3 BtPosition8 bt_position8(const BandBlock& c, __m128i shift, __m256i rem_mask, __m256 frac_scale,
+                                 __m256 radiance) {
   const __m256i pos = _mm256_sub_epi32(_mm256_castps_si256(radiance), _mm256_load_si256(reinterpret_cast<const __m256i*>(c.first_pos)));
   const __m256i last_pos = _mm256_load_si256(reinterpret_cast<const __m256i*>(c.last_pos));
   const __m256i in = _mm256_cmpeq_epi32(_mm256_min_epu32(pos, last_pos), pos);  // pos <= last_pos, unsigned
@@ -43,16 +50,47 @@ BRDF_V3 __m256 bt_lookup8(const BandBlock& c, const long long* pairs, __m128i sh
   const __m256i j0 = _mm256_min_epu32(j, _mm256_load_si256(reinterpret_cast<const __m256i*>(c.last)));
   const __m256 frac = _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_and_si256(pos, rem_mask)), frac_scale);
   const __m256i idx = _mm256_add_epi32(_mm256_load_si256(reinterpret_cast<const __m256i*>(c.offset)), j0);
-  // Both nodes of a segment in one 64-bit element: two gathers of 4 pairs, lanes {0, 1, 4, 5}
-  // and {2, 3, 6, 7}, so that one in-lane shuffle puts every T0 (and every T1) in lane order.
-  const __m256i order = _mm256_permutevar8x32_epi32(idx, _mm256_setr_epi32(0, 1, 4, 5, 2, 3, 6, 7));
-  const __m256 ga = _mm256_castsi256_ps(_mm256_i32gather_epi64(pairs, _mm256_castsi256_si128(order), 8));
-  const __m256 gb = _mm256_castsi256_ps(_mm256_i32gather_epi64(pairs, _mm256_extracti128_si256(order, 1), 8));
+  return {in, idx, _mm256_permutevar8x32_epi32(idx, _mm256_setr_epi32(0, 1, 4, 5, 2, 3, 6, 7)), frac};
+}
+
+// Both nodes of a segment in one 64-bit element: two gathers of 4 pairs (half a: lanes {0, 1,
+// 4, 5}, half b: {2, 3, 6, 7}), so that one in-lane shuffle puts every T0 (and every T1) in
+// lane order.
+struct BtPairs8 {
+  __m256i a, b;
+};
+
+BRDF_V3 BtPairs8 gather_pairs8(const long long* pairs, const BtPosition8& p) {
+  return {_mm256_i32gather_epi64(pairs, _mm256_castsi256_si128(p.order), 8),
+          _mm256_i32gather_epi64(pairs, _mm256_extracti128_si256(p.order, 1), 8)};
+}
+
+// The pairs of `p` in the lanes that are inside its table and need another segment than
+// `known`'s lookup; `known`'s pairs in the others (the same segment, or a lane outside, where
+// the value is selected away). A half with no such lane is not gathered: the Lambertian lookup
+// often lands in the emission lookup's segment, or outside the table (a metal's Lambertian
+// solar term is far larger than its BRDF's off the specular direction).
+BRDF_V3 BtPairs8 regather_pairs8(const long long* pairs, const BtPosition8& p, const BtPosition8& known,
+                                 BtPairs8 known_pairs) {
+  const __m256i need_lanes = _mm256_andnot_si256(_mm256_cmpeq_epi32(p.idx, known.idx), p.inside);
+  const __m256i need = _mm256_permutevar8x32_epi32(need_lanes, _mm256_setr_epi32(0, 1, 4, 5, 2, 3, 6, 7));
+  const __m128i need_a = _mm256_castsi256_si128(need), need_b = _mm256_extracti128_si256(need, 1);
+  if (!_mm_testz_si128(need_a, need_a))
+    known_pairs.a = _mm256_mask_i32gather_epi64(known_pairs.a, pairs, _mm256_castsi256_si128(p.order),
+                                                _mm256_cvtepi32_epi64(need_a), 8);
+  if (!_mm_testz_si128(need_b, need_b))
+    known_pairs.b = _mm256_mask_i32gather_epi64(known_pairs.b, pairs, _mm256_extracti128_si256(p.order, 1),
+                                                _mm256_cvtepi32_epi64(need_b), 8);
+  return known_pairs;
+}
+
+// T0 + frac (T1 - T0); NaN outside the table.
+BRDF_V3 __m256 bt_interpolate8(const BtPairs8& g, const BtPosition8& p) {
+  const __m256 ga = _mm256_castsi256_ps(g.a), gb = _mm256_castsi256_ps(g.b);
   const __m256 t0 = _mm256_shuffle_ps(ga, gb, _MM_SHUFFLE(2, 0, 2, 0));
   const __m256 t1 = _mm256_shuffle_ps(ga, gb, _MM_SHUFFLE(3, 1, 3, 1));
-  const __m256 t = _mm256_fmadd_ps(frac, _mm256_sub_ps(t1, t0), t0);
-  *inside = in;
-  return _mm256_blendv_ps(_mm256_set1_ps(__builtin_nanf("")), t, _mm256_castsi256_ps(in));
+  const __m256 t = _mm256_fmadd_ps(p.frac, _mm256_sub_ps(t1, t0), t0);
+  return _mm256_blendv_ps(_mm256_set1_ps(__builtin_nanf("")), t, _mm256_castsi256_ps(p.inside));
 }
 
 // The flag bit where the mask is set, 0 elsewhere.
@@ -96,9 +134,12 @@ BRDF_V3 void invert_block8(const BandBlock& c, const PixelConstants& k, const fl
   const __m256 saturated = _mm256_and_ps(finite, _mm256_cmp_ps(l, _mm256_load_ps(c.sat), _CMP_GE_OQ));
   const __m256 valid = _mm256_andnot_ps(saturated, finite);
   const __m256 physical = _mm256_and_ps(_mm256_cmp_ps(le, zero, _CMP_GT_OQ), _mm256_cmp_ps(e, zero, _CMP_GT_OQ));
-  __m256i t_inside, l_inside;
-  const __m256 t_raw = bt_lookup8(c, k.pairs, k.shift, k.rem_mask, k.frac_scale, lb, &t_inside);
-  const __m256 tl = bt_lookup8(c, k.pairs, k.shift, k.rem_mask, k.frac_scale, lbl, &l_inside);
+  const BtPosition8 pt = bt_position8(c, k.shift, k.rem_mask, k.frac_scale, lb);
+  const BtPosition8 pl = bt_position8(c, k.shift, k.rem_mask, k.frac_scale, lbl);
+  const BtPairs8 gt = gather_pairs8(k.pairs, pt);
+  const __m256 t_raw = bt_interpolate8(gt, pt);
+  const __m256 tl = bt_interpolate8(regather_pairs8(k.pairs, pl, pt, gt), pl);
+  const __m256i t_inside = pt.inside, l_inside = pl.inside;
   const __m256 t = _mm256_blendv_ps(nan, t_raw, physical);
   const __m256 glint = _mm256_cmp_ps(g_frac, k.glint_threshold, _CMP_GT_OQ);
   // The lanes' flags as one word each (one accumulator, not one per flag).

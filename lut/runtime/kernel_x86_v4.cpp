@@ -68,25 +68,55 @@ BRDF_V4 Bands16 load_bands16(const InversionArgs& a, std::uint32_t b0, __mmask16
           _mm512_maskz_loadu_epi32(live, a.bt_offset + b0)};
 }
 
-// bt_lookup8 of the v3 version on 16 lanes: pos <= last_pos (unsigned) is the whole guard, the
-// pair of node j0 = min(j, last) is gathered for every lane (lanes 0-7 and 8-15, one gather of
-// 8 pairs each; one two-source permutation puts every T0, and every T1, in lane order).
-BRDF_V4 __m512 bt_lookup16(const Bands16& c, const PixelConstants16& k, __m512 radiance, __mmask16* inside) {
+// The v3 version's brightness lookup (bt_position8, gather_pairs8, regather_pairs8,
+// bt_interpolate8) on 16 lanes: pos <= last_pos (unsigned) is the whole guard, the pair of node
+// j0 = min(j, last) is gathered for every lane (lanes 0-7 and 8-15, one gather of 8 pairs each;
+// one two-source permutation puts every T0, and every T1, in lane order), and the Lambertian
+// lookup gathers only the lanes inside its table whose segment differs from the emission
+// lookup's, skipping a half with none.
+struct BtPosition16 {
+  __mmask16 inside;
+  __m512i idx;  // index of the segment's node pair
+  __m512 frac;
+};
+
+BRDF_V4 BtPosition16 bt_position16(const Bands16& c, const PixelConstants16& k, __m512 radiance) {
   const __m512i pos = _mm512_sub_epi32(_mm512_castps_si512(radiance), c.first_pos);
   const __mmask16 in = _mm512_cmple_epu32_mask(pos, c.last_pos);
   const __m512i j = _mm512_srl_epi32(pos, k.shift);
   const __m512i j0 = _mm512_min_epu32(j, c.last);
   const __m512 frac = _mm512_mul_ps(_mm512_cvtepi32_ps(_mm512_and_si512(pos, k.rem_mask)), k.frac_scale);
-  const __m512i idx = _mm512_add_epi32(c.offset, j0);
-  const __m512 lo = _mm512_castsi512_ps(_mm512_i32gather_epi64(_mm512_castsi512_si256(idx), k.pairs, 8));
-  const __m512 hi = _mm512_castsi512_ps(_mm512_i32gather_epi64(_mm512_extracti64x4_epi64(idx, 1), k.pairs, 8));
+  return {in, _mm512_add_epi32(c.offset, j0), frac};
+}
+
+// The pairs of lanes 0-7 (lo) and 8-15 (hi).
+struct BtPairs16 {
+  __m512i lo, hi;
+};
+
+BRDF_V4 BtPairs16 gather_pairs16(const PixelConstants16& k, const BtPosition16& p) {
+  return {_mm512_i32gather_epi64(_mm512_castsi512_si256(p.idx), k.pairs, 8),
+          _mm512_i32gather_epi64(_mm512_extracti64x4_epi64(p.idx, 1), k.pairs, 8)};
+}
+
+BRDF_V4 BtPairs16 regather_pairs16(const PixelConstants16& k, const BtPosition16& p, const BtPosition16& known,
+                                   BtPairs16 known_pairs) {
+  const __mmask16 need = _mm512_mask_cmpneq_epi32_mask(p.inside, p.idx, known.idx);
+  const auto need_lo = static_cast<__mmask8>(need), need_hi = static_cast<__mmask8>(need >> 8);
+  if (need_lo) known_pairs.lo = _mm512_mask_i32gather_epi64(known_pairs.lo, need_lo, _mm512_castsi512_si256(p.idx), k.pairs, 8);
+  if (need_hi)
+    known_pairs.hi = _mm512_mask_i32gather_epi64(known_pairs.hi, need_hi, _mm512_extracti64x4_epi64(p.idx, 1), k.pairs, 8);
+  return known_pairs;
+}
+
+BRDF_V4 __m512 bt_interpolate16(const BtPairs16& g, const BtPosition16& p) {
   const __m512i even = _mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30);
   const __m512i odd = _mm512_setr_epi32(1, 3, 5, 7, 9, 11, 13, 15, 17, 19, 21, 23, 25, 27, 29, 31);
+  const __m512 lo = _mm512_castsi512_ps(g.lo), hi = _mm512_castsi512_ps(g.hi);
   const __m512 t0 = _mm512_permutex2var_ps(lo, even, hi);
   const __m512 t1 = _mm512_permutex2var_ps(lo, odd, hi);
-  const __m512 t = _mm512_fmadd_ps(frac, _mm512_sub_ps(t1, t0), t0);
-  *inside = in;
-  return _mm512_mask_blend_ps(in, _mm512_set1_ps(__builtin_nanf("")), t);
+  const __m512 t = _mm512_fmadd_ps(p.frac, _mm512_sub_ps(t1, t0), t0);
+  return _mm512_mask_blend_ps(p.inside, _mm512_set1_ps(__builtin_nanf("")), t);
 }
 
 // The flag bit in the lanes of `m`, OR-ed into the lanes' words.
@@ -122,9 +152,11 @@ BRDF_V4 void invert_block16(const Bands16& c, const PixelConstants16& k, const f
   const __mmask16 saturated = finite & _mm512_cmp_ps_mask(l, c.sat, _CMP_GE_OQ);
   const __mmask16 valid = static_cast<__mmask16>(finite & ~saturated);
   const __mmask16 physical = _mm512_cmp_ps_mask(le, zero, _CMP_GT_OQ) & _mm512_cmp_ps_mask(e, zero, _CMP_GT_OQ);
-  __mmask16 t_inside, l_inside;
-  const __m512 t_raw = bt_lookup16(c, k, lb, &t_inside);
-  const __m512 tl = bt_lookup16(c, k, lbl, &l_inside);
+  const BtPosition16 pt = bt_position16(c, k, lb), pl = bt_position16(c, k, lbl);
+  const BtPairs16 gt = gather_pairs16(k, pt);
+  const __m512 t_raw = bt_interpolate16(gt, pt);
+  const __m512 tl = bt_interpolate16(regather_pairs16(k, pl, pt, gt), pl);
+  const __mmask16 t_inside = pt.inside, l_inside = pl.inside;
   const __m512 t = _mm512_mask_blend_ps(physical, nan, t_raw);
   const __mmask16 glint = _mm512_cmp_ps_mask(g_frac, k.glint_threshold, _CMP_GT_OQ);
   const __mmask16 live_valid = live & valid;

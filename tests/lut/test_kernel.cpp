@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -254,6 +256,66 @@ CorrectionTable repeat_bands(const CorrectionTable& t, std::uint32_t n) {
     m.eps = repeat_columns(m.eps, n);
   }
   return w;
+}
+
+// The Lambertian brightness lookup (at L_b + (L_S - L_S,lamb) / eps) against the closed form,
+// band by band, in pixels whose lanes mix the three cases the x86 paths treat apart: the
+// Lambertian radiance in the emission radiance's own table segment (the paint: its L_S is the
+// Lambertian one), in another segment inside the table (the gloss off its lobe), and outside
+// the table (flagged, NaN). Each band gets its own temperature, so every 8- or 16-lane block
+// mixes the cases; the test counts that every case occurred. A lookup that read another
+// segment's nodes would be off by about one segment's temperature step (~0.7 K here).
+TEST_P(KernelOnPath, LambertianLookupIsRightInItsOwnSegmentAnotherOneAndOutside) {
+  const Fixture fx;
+  constexpr std::uint32_t kBands = 35;  // two 16-band vectors (four 8-band blocks) and a tail
+  const CorrectionTable table = repeat_bands(fx.table, kBands);
+  const Corrector k(table, GetParam());
+  const std::uint32_t shift = table.bt.segment_shift;
+  const auto segment = [&](double L) { return std::bit_cast<std::uint32_t>(static_cast<float>(L)) >> shift; };
+  // The case of a radiance with no doubt about it: its segment the same at +-1e-4 relative.
+  const auto firm_segment = [&](double L, std::uint32_t* s) {
+    *s = segment(L);
+    return segment(L * (1 - 1e-4)) == *s && segment(L * (1 + 1e-4)) == *s;
+  };
+  std::mt19937_64 rng(53);
+  std::uniform_real_distribution<double> ui(22, 48), us(0, 38), up(0, 360), ut(230, 370);
+  std::size_t same = 0, other = 0, outside = 0;
+  std::vector<float> lp(kBands), e(kBands), t(kBands), gl(kBands), d(kBands);
+  for (int i = 0; i < 900; ++i) {
+    const std::uint32_t m = static_cast<std::uint32_t>(i % 3);
+    const PixelGeometry g = geometry_from_angles_deg(ui(rng), us(rng), up(rng));
+    std::vector<double> lb(kBands), lbl(kBands);
+    for (std::uint32_t b = 0; b < kBands; ++b) {
+      const std::uint32_t s = b % 3;
+      const double T = ut(rng);
+      lp[b] = forward(fx, m, g, T)[s];
+      const Truth tr = truth(fx, m, s, g);
+      lb[b] = planck_ld(fx.table.center_um[s], T);
+      lbl[b] = lb[b] + (tr.ls - fx.sun[s] * g.cos_theta_i / kPi * (1 - tr.eps)) / tr.eps;
+    }
+    const std::uint32_t flags = k.correct_pixel(lp, g, m, {e, t, gl, d});
+    for (std::uint32_t b = 0; b < kBands; ++b) {
+      const std::uint32_t s = b % 3;
+      const double lo = bt_node_radiance(table.bt, s, 0), hi = bt_node_radiance(table.bt, s, table.bt.count[s] - 1);
+      std::uint32_t seg_b = 0, seg_l = 0;
+      if (!firm_segment(lb[b], &seg_b) || !firm_segment(lbl[b], &seg_l)) continue;
+      if (lbl[b] < lo * (1 - 1e-4) || lbl[b] > hi * (1 + 1e-4)) {
+        EXPECT_TRUE(std::isnan(d[b])) << "pixel " << i << " band " << b << ": L_b,lamb " << lbl[b] << " outside";
+        EXPECT_NE(flags & kFlagLambertianRange, 0u) << "pixel " << i;
+        ++outside;
+        continue;
+      }
+      if (lbl[b] < lo * (1 + 1e-4) || lbl[b] > hi * (1 - 1e-4)) continue;  // at a table end
+      const double um = fx.table.center_um[s];
+      EXPECT_NEAR(d[b], bt_ld(um, lbl[b]) - bt_ld(um, lb[b]), 3e-3)
+          << "material " << m << " pixel " << i << " band " << b << " segments " << seg_b << ", " << seg_l;
+      ++(seg_l == seg_b ? same : other);
+    }
+  }
+  EXPECT_GT(same, 500u);
+  EXPECT_GT(other, 500u);
+  EXPECT_GT(outside, 500u);
+  std::printf("Lambertian lookups: %zu in the emission segment, %zu in another, %zu outside\n", same, other, outside);
 }
 
 // Every band gets its own result whichever block it falls in: the 19-band kernel's outputs at
