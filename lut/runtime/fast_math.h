@@ -54,11 +54,12 @@ inline double exp2_approx(double y) { return exp2_clamped(exp2_clamp(y)); }
 // division exact to rounding), then, for r > tan(pi/8), atan(r) = pi/4 + atan((r - 1)/(r + 1)),
 // so that |t| <= tan(pi/8) and atan(t) = t + t z P(z), z = t^2, P of degree 10: the polynomial
 // interpolating (atan(sqrt z) - sqrt z) / z^1.5 at 11 Chebyshev nodes of [0, tan^2(pi/8)],
-// computed in 60-digit arithmetic (0.60 ulp from atan on that range in double). The constants
+// computed in 60-digit arithmetic (0.60 ulp from atan on that range in double). Always inlined:
+// prepare_geometry's two calls are independent chains that the CPU then overlaps. The constants
 // pi/4, pi/2, pi are added as a double and its remainder. Measured against std::atan2 within
 // 2 ulp (tests/lut/test_fixed_point.cpp). Guards: (0, +0) -> 0, (0, -0) -> pi, as atan2; NaN in
 // either argument gives NaN; a negative s is taken as |s| (callers pass a norm).
-inline double polar_angle_rad(double s, double c) {
+[[gnu::always_inline]] inline double polar_angle_rad(double s, double c) {
   constexpr double kPi4Hi = 0.78539816339744827900, kPi4Lo = 3.0616169978683830179e-17;
   constexpr double kPi2Hi = 1.5707963267948965580, kPi2Lo = 6.1232339957367660359e-17;
   constexpr double kPiHi = 3.1415926535897931160, kPiLo = 1.2246467991473532072e-16;
@@ -76,17 +77,18 @@ inline double polar_angle_rad(double s, double c) {
   const bool big = num > kTanPi8 * den;
   const double t = (big ? num - den : num) / (big ? num + den : den);
   const double z = t * t;
-  double p = -0.01917688711906226;
-  p = p * z + 0.03923165829558719;
-  p = p * z + -0.0508544973794026;
-  p = p * z + 0.0585814891280221;
-  p = p * z + -0.06664511447381948;
-  p = p * z + 0.07692183190826087;
-  p = p * z + -0.09090904578123903;
-  p = p * z + 0.11111111015256361;
-  p = p * z + -0.14285714284666542;
-  p = p * z + 0.1999999999999552;
-  p = p * z + -0.3333333333333333;
+  // P(z) by Estrin's scheme (pairs, then powers z^2, z^4, z^8): the call is on the pixel's
+  // critical path, and Estrin's dependent chain is 5 operations long where Horner's is 10 (4-8 %
+  // of the kernel's time on three_materials); the rounding stays far below an ulp of the result,
+  // since z P(z) <= 0.06 of t.
+  constexpr double k[11] = {-0.3333333333333333,  0.1999999999999552,  -0.14285714284666542, 0.11111111015256361,
+                            -0.09090904578123903, 0.07692183190826087, -0.06664511447381948, 0.0585814891280221,
+                            -0.0508544973794026,  0.03923165829558719, -0.01917688711906226};
+  const double z2 = z * z, z4 = z2 * z2, z8 = z4 * z4;
+  const double r0 = (k[0] + k[1] * z) + (k[2] + k[3] * z) * z2;
+  const double r1 = (k[4] + k[5] * z) + (k[6] + k[7] * z) * z2;
+  const double r2 = (k[8] + k[9] * z) + k[10] * z2;
+  const double p = (r0 + r1 * z4) + r2 * z8;
   double a = t + t * (z * p);
   a = (big ? kPi4Hi : 0.0) + (a + (big ? kPi4Lo : 0.0));  // exactly a when not big (a >= 0)
   a = swap ? kPi2Hi - (a - kPi2Lo) : a;
