@@ -197,6 +197,31 @@ Corrector::Corrector(const CorrectionTable& table, KernelPath path)
         x.offset[b] = mt.offset.value(0, b);
         for (std::uint32_t k = 0; k < rank; ++k) x.weight[std::size_t{k} * np + b] = mt.weights.value(k, b);
       }
+      // The floor pattern (y_b = log2(floor) in every band, where L_S = 0): its least-squares
+      // coefficients on the columns V_k (orthonormal from the factorization, up to their
+      // quantization, which floor_slack absorbs: it is measured with these very coefficients).
+      {
+        const double log2_floor = std::log2(mt.floor_radiance);
+        x.floor_c.assign(kMaxRank, 0.0);
+        x.weight_max.assign(kMaxRank, 0.0);
+        for (std::uint32_t k = 0; k < rank; ++k) {
+          double vy = 0, vv = 0;
+          for (std::uint32_t b = 0; b < nb; ++b) {
+            const double v = x.weight[std::size_t{k} * np + b];
+            vy += v * (log2_floor - x.offset[b]);
+            vv += v * v;
+            x.weight_max[k] = std::max(x.weight_max[k], std::abs(v));
+          }
+          x.floor_c[k] = vv > 0 ? vy / vv : 0.0;
+        }
+        double slack = -HUGE_VAL;
+        for (std::uint32_t b = 0; b < nb; ++b) {
+          double y = x.offset[b];
+          for (std::uint32_t k = 0; k < rank; ++k) y += x.floor_c[k] * x.weight[std::size_t{k} * np + b];
+          slack = std::max(slack, y - log2_floor);
+        }
+        x.floor_slack = std::isfinite(slack) ? slack : HUGE_VAL;
+      }
       // Bound of |y_b| over every interpolated geometry: the tricubic weights' absolute sum is at
       // most 1.63^3 < 8 (the Lebesgue constant of 4 equispaced nodes, end cells), so
       // |c_k| <= 8 max_node |basis_k|. Within 1000 for every band: exp2_approx's clamp cannot act.
@@ -375,6 +400,10 @@ void solar_table_portable(const SolarArgs& x, const Stencil& s0, const Stencil& 
   }
   const std::uint32_t rank = x.rank, np = x.padded_bands;
   for (std::uint32_t k = 0; k < rank; ++k) c[k] *= x.basis_scale[k];
+  if (solar_below_floor(x, c.data())) {
+    std::fill(ls, ls + x.padded_bands, 0.0f);
+    return;
+  }
   // Per band: y_b = offset_b + sum_k c_k V_k(b) (double: y reaches ~20 and L_S must be right to
   // ~1e-7 relative, beyond float32), then L_S = 2^y - floor, clamped at 0, to float.
   const double floor = x.floor;
@@ -423,7 +452,8 @@ void Corrector::solar_block(const PixelGeometry& g, std::uint32_t material, floa
   const Stencil s2 = axis_stencil(x.q, g.q());
   const detail::SolarArgs args{x.basis.data(), x.rank,        x.rank_padded,       mt.axis_p.n,
                                mt.axis_q.n,    np,            x.basis_scale.data(), x.weight.data(),
-                               x.offset.data(), mt.floor_radiance, x.needs_exp2_clamp};
+                               x.offset.data(), mt.floor_radiance, x.needs_exp2_clamp,
+                               x.floor_c.data(), x.weight_max.data(), x.floor_slack};
 #if defined(BRDF_KERNEL_HAS_X86_V3)
   if (path_kind_ == KernelPath::kX86V4) return detail::solar_table_x86_v4(args, s0, s1, s2, ls);
   if (path_kind_ == KernelPath::kX86V3) return detail::solar_table_x86_v3(args, s0, s1, s2, ls);

@@ -17,6 +17,7 @@
 //   lambertian_delta_K[b]  T_o from the same inversion with a Lambertian BRDF of equal rho_H
 //                    (f = rho_H / pi) minus T_o from the BRDF (NaN when either is undefined).
 // Returned: the pixel's flags (PixelFlag bits, OR over its bands).
+#include <cmath>
 #include <cstdint>
 #include <span>
 
@@ -122,6 +123,10 @@ class Corrector {
     std::vector<float> eps_constant;  // kConstant: padded bands, eps_b as the kernel uses it
     AxisFrame theta_s;                // the emissivity table's axis
     bool needs_exp2_clamp = false;    // |y_b| could exceed 1000 (never for a baked table)
+    // The floor test (kernel_paths.h: solar_below_floor): floor_c (kMaxRank), max_b |V_k(b)|
+    // (kMaxRank), the slack of the floor pattern (log2 units; +inf: the test never passes).
+    std::vector<double> floor_c, weight_max;
+    double floor_slack = HUGE_VAL;
   };
   void solar_block(const PixelGeometry& g, std::uint32_t material, float* ls) const;
   void emissivity_block(const PixelGeometry& g, std::uint32_t material, float* eps) const;

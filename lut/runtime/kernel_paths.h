@@ -9,6 +9,7 @@
 // in the same order (the AVX2 one contracts a * b + c into one FMA), so they differ by rounding
 // only; tests/lut/test_kernel.cpp compares them. Standard library only (the x86 file adds the
 // compiler's <immintrin.h>).
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 
@@ -63,7 +64,28 @@ struct SolarArgs {
   const double* offset;       // padded bands
   double floor;               // W m^-2 sr^-1 um^-1
   bool needs_exp2_clamp;      // |y| may exceed 1000 (never for a baked table)
+  // The floor test (solar_below_floor): coefficients of the table's floor pattern, per k
+  // max_b |V_k(b)|, and max_b (offset_b + sum_k floor_c_k V_k(b)) - log2(floor).
+  const double* floor_c;
+  const double* weight_max;
+  double floor_slack;
 };
+
+// True when the pixel's coefficients c_k (k < rank) prove that every band's L_S = 2^y_b - floor
+// is at most the floor, so that the per-band sum and 2^y can be skipped and L_S set to 0. The
+// floor is 1 % of the smallest radiance tolerance of the scene (docs/lut-format.md section 3):
+// an L_S below it cannot matter, and setting it to 0 moves the result by at most that 1 %.
+// Far from a narrow lobe every node the pixel interpolates holds log2(floor) in every band (the
+// floor pattern, coefficients floor_c), so c is close to floor_c and the bound
+//   y_b - log2(floor) <= floor_slack + sum_k |c_k - floor_c_k| max_b |V_k(b)| <= 1
+// (2^y_b <= 2 floor) holds: polished aluminium's pixels off its lobe, most of them on a scene.
+// The bound holds for any floor_c (floor_slack is computed from it); 1e-9 covers the rounding
+// of y_b in double. One test per pixel, rank multiply-adds.
+inline bool solar_below_floor(const SolarArgs& a, const double* c) {
+  double bound = a.floor_slack;
+  for (std::uint32_t k = 0; k < a.rank; ++k) bound += std::abs(c[k] - a.floor_c[k]) * a.weight_max[k];
+  return bound <= 1.0 - 1e-9;  // false for NaN
+}
 // L_S for all padded bands into ls, from the three axis stencils.
 void solar_table_portable(const SolarArgs& a, const Stencil& s0, const Stencil& s1, const Stencil& s2, float* ls);
 // A 4-point Lagrange stencil over a table of rows (nodes x padded bands), as both versions of

@@ -252,6 +252,10 @@ __attribute__((target("avx2,fma"))) void solar_table_x86_v3(const SolarArgs& x, 
                                                               const Stencil& s2, float* ls) {
   alignas(32) double c[kMaxRank];  // rank_padded <= kMaxRank
   solar_coefficients_x86_v3(x, s0, s1, s2, c);
+  if (solar_below_floor(x, c)) {  // kernel_paths.h: every band's L_S is below the floor
+    for (std::uint32_t b0 = 0; b0 < x.padded_bands; b0 += kBlock) _mm256_storeu_ps(ls + b0, _mm256_setzero_ps());
+    return;
+  }
   // Per band: y_b = offset_b + sum_k c_k V_k(b) in double, then L_S = 2^y - floor clamped at 0
   // (max with +0: NaN and -0 give +0, as in the portable select).
   const std::uint32_t np = x.padded_bands, rank = x.rank;

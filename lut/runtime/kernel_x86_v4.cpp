@@ -194,6 +194,10 @@ BRDF_V4_FN void solar_table_x86_v4(const SolarArgs& x, const Stencil& s0, const 
                                    float* ls) {
   alignas(64) double c[kMaxRank];  // rank_padded <= kMaxRank
   solar_coefficients_x86_v3(x, s0, s1, s2, c);
+  if (solar_below_floor(x, c)) {  // kernel_paths.h: every band's L_S is below the floor
+    for (std::uint32_t b0 = 0; b0 < x.padded_bands; b0 += kBlock) _mm256_storeu_ps(ls + b0, _mm256_setzero_ps());
+    return;
+  }
   // Per band (8 a vector: the padded band count is a multiple of 8): y_b = offset_b +
   // sum_k c_k V_k(b) in double, then L_S = 2^y - floor clamped at 0, as in the v3 version.
   const std::uint32_t np = x.padded_bands, rank = x.rank;

@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -17,6 +18,7 @@
 #include "lut/bake/scene.h"
 #include "lut/physics/constants.h"
 #include "lut/physics/errors.h"
+#include "lut/physics/geometry.h"
 #include "lut/physics/sun_position.h"
 #include "lut/runtime/kernel.h"
 #include "tiny_bake.h"
@@ -245,6 +247,64 @@ TEST(Bake, TestSceneMeetsTheBudgetAndPicksRepresentations) {
   EXPECT_EQ(again.n_refused, 0);
   EXPECT_EQ(again.n_outside_flags, 0);
   std::remove(path.c_str());
+}
+
+// The runtime sets a pixel's L_S to 0 where its interpolated coefficients prove every band's
+// L_S below the table's floor (kernel_paths.h: solar_below_floor; the floor is 1 % of the
+// smallest radiance tolerance). Over the tiny scene's domain, for polished aluminium's narrow
+// lobe: most pixels off the lobe take that shortcut on every kernel path, the reference L_S of
+// every one of them is below a few floors (a skip on a lit pixel would be off by orders of
+// magnitude: the lobe reaches 1e5 floors and more), and the pixels near the specular
+// direction keep their L_S.
+TEST(Bake, SolarTermIsSetToZeroOnlyWhereItIsBelowTheFloor) {
+  const BakeResult& r = testing::tiny_bake();
+  const rt::CorrectionTable& t = r.table;
+  const Reference ref(testing::tiny_scene());
+  constexpr std::uint32_t m = 0;  // polished aluminium
+  ASSERT_EQ(t.materials[m].solar, rt::SolarKind::kTable);
+  const double floor = t.materials[m].floor_radiance;
+  const std::size_t nb = t.bands();
+  for (const rt::KernelPath path : {rt::KernelPath::kPortable, rt::KernelPath::kX86V3, rt::KernelPath::kX86V4}) {
+    if (!rt::kernel_path_available(path)) continue;
+    const rt::Corrector k(t, path);
+    std::mt19937_64 rng(91);
+    std::uniform_real_distribution<double> u01(0, 1);
+    std::vector<float> ls(nb);
+    int zero = 0, lit_kept = 0, pixels = 0;
+    double worst_zeroed = 0;  // the largest reference L_S / floor among the zeroed pixels
+    for (int i = 0; i < 3000; ++i) {
+      const double ti = t.theta_i_lo + (t.theta_i_hi - t.theta_i_lo) * u01(rng);
+      const bool near_specular = i % 4 == 0 && ti <= t.theta_s_hi;
+      const double ts = near_specular ? std::min(ti * (1 + 0.01 * (u01(rng) - 0.5)), t.theta_s_hi)
+                                      : t.theta_s_hi * std::sqrt(u01(rng));
+      const double dphi = near_specular ? phys::kPi * (1 - 0.01 * u01(rng)) : 2 * phys::kPi * u01(rng);
+      const phys::Vec3 wi{std::sin(ti), 0.0, std::cos(ti)};
+      const phys::Vec3 ws{std::sin(ts) * std::cos(dphi), std::sin(ts) * std::sin(dphi), std::cos(ts)};
+      const double wia[3] = {wi.x, wi.y, wi.z}, wsa[3] = {ws.x, ws.y, ws.z};
+      const rt::PixelGeometry g = rt::prepare_geometry(wia, wsa);
+      ++pixels;
+      k.solar_radiance(g, m, ls);
+      const phys::ScatterGeometry sg = phys::make_scatter_geometry(wi, ws);
+      bool all_zero = true;
+      double ref_max = 0;
+      for (std::size_t b = 0; b < nb; ++b) {
+        all_zero = all_zero && ls[b] == 0.0f;
+        ref_max = std::max(ref_max, ref.solar(m, b, sg));
+      }
+      if (all_zero) {
+        ++zero;
+        worst_zeroed = std::max(worst_zeroed, ref_max / floor);
+      } else if (ref_max > 1e4 * floor) {
+        ++lit_kept;
+      }
+    }
+    const char* name = rt::kernel_path_name(path);
+    EXPECT_GT(zero, pixels / 2) << name << ": " << zero << " of " << pixels << " pixels zeroed";
+    EXPECT_GT(lit_kept, 300) << name;
+    EXPECT_LE(worst_zeroed, 4.0) << name << ": a zeroed pixel's reference L_S reaches " << worst_zeroed << " floors";
+    std::printf("%s: %d of %d pixels below the floor, zeroed (reference L_S <= %.3g floors there)\n", name, zero,
+                pixels, worst_zeroed);
+  }
 }
 
 }  // namespace
