@@ -5,9 +5,9 @@
 // board) and once with AVX2 + FMA intrinsics (x86-64-v3) where the CPU has them: there the
 // brightness lookups are hardware gathers of node pairs (the Lambertian lookup gathers only the
 // lanes that leave the emission lookup's segment and stay inside the table) and each lane's
-// flags one word until the end of the pixel, which the compiler does not find by itself. Both compute the same formulas
-// in the same order (the AVX2 one contracts a * b + c into one FMA), so they differ by rounding
-// only; tests/lut/test_kernel.cpp compares them. Standard library only (the x86 file adds the
+// flags one word until the end of the pixel, which the compiler does not find by itself. Both
+// compute the same formulas in the same order (the AVX2 one contracts a * b + c into one FMA),
+// so they differ by rounding only; tests/lut/test_kernel.cpp compares them. Standard library only (the x86 file adds the
 // compiler's <immintrin.h>).
 #include <cmath>
 #include <cstddef>
