@@ -149,6 +149,35 @@ const char* kernel_path_name(KernelPath p) {
   }
 }
 
+// The floor test's constants (kernel_paths.h: solar_below_floor) of an expanded log2 table:
+// the floor pattern is y_b = log2(floor) in every band (where L_S = 0); floor_c are its
+// least-squares coefficients on the columns V_k (orthonormal from the factorization, up to
+// their quantization, which floor_slack absorbs: it is measured with these very coefficients).
+// A zero floor (log2 = -inf) or any non-finite value leaves floor_slack = +inf: no pixel passes.
+void Corrector::set_floor_pattern(double floor_radiance, std::uint32_t nb, std::uint32_t np, Expanded* x) {
+  const std::uint32_t rank = x->rank;
+  const double log2_floor = std::log2(floor_radiance);
+  x->floor_c.assign(rank, 0.0);
+  x->weight_max.assign(rank, 0.0);
+  for (std::uint32_t k = 0; k < rank; ++k) {
+    const double* v = x->weight.data() + std::size_t{k} * np;
+    double vy = 0, vv = 0;
+    for (std::uint32_t b = 0; b < nb; ++b) {
+      vy += v[b] * (log2_floor - x->offset[b]);
+      vv += v[b] * v[b];
+      x->weight_max[k] = std::max(x->weight_max[k], std::abs(v[b]));
+    }
+    x->floor_c[k] = vv > 0 ? vy / vv : 0.0;
+  }
+  double slack = -HUGE_VAL;
+  for (std::uint32_t b = 0; b < nb; ++b) {
+    double y = x->offset[b];
+    for (std::uint32_t k = 0; k < rank; ++k) y += x->floor_c[k] * x->weight[std::size_t{k} * np + b];
+    slack = std::max(slack, y - log2_floor);
+  }
+  x->floor_slack = std::isfinite(slack) ? slack : HUGE_VAL;
+}
+
 Corrector::Corrector(const CorrectionTable& table, KernelPath path)
     : table_(table), bands_(table.bands()), padded_((table.bands() + kBlock - 1) / kBlock * kBlock),
       path_kind_(path) {
@@ -197,31 +226,7 @@ Corrector::Corrector(const CorrectionTable& table, KernelPath path)
         x.offset[b] = mt.offset.value(0, b);
         for (std::uint32_t k = 0; k < rank; ++k) x.weight[std::size_t{k} * np + b] = mt.weights.value(k, b);
       }
-      // The floor pattern (y_b = log2(floor) in every band, where L_S = 0): its least-squares
-      // coefficients on the columns V_k (orthonormal from the factorization, up to their
-      // quantization, which floor_slack absorbs: it is measured with these very coefficients).
-      {
-        const double log2_floor = std::log2(mt.floor_radiance);
-        x.floor_c.assign(kMaxRank, 0.0);
-        x.weight_max.assign(kMaxRank, 0.0);
-        for (std::uint32_t k = 0; k < rank; ++k) {
-          double vy = 0, vv = 0;
-          for (std::uint32_t b = 0; b < nb; ++b) {
-            const double v = x.weight[std::size_t{k} * np + b];
-            vy += v * (log2_floor - x.offset[b]);
-            vv += v * v;
-            x.weight_max[k] = std::max(x.weight_max[k], std::abs(v));
-          }
-          x.floor_c[k] = vv > 0 ? vy / vv : 0.0;
-        }
-        double slack = -HUGE_VAL;
-        for (std::uint32_t b = 0; b < nb; ++b) {
-          double y = x.offset[b];
-          for (std::uint32_t k = 0; k < rank; ++k) y += x.floor_c[k] * x.weight[std::size_t{k} * np + b];
-          slack = std::max(slack, y - log2_floor);
-        }
-        x.floor_slack = std::isfinite(slack) ? slack : HUGE_VAL;
-      }
+      set_floor_pattern(mt.floor_radiance, nb, np, &x);
       // Bound of |y_b| over every interpolated geometry: the tricubic weights' absolute sum is at
       // most 1.63^3 < 8 (the Lebesgue constant of 4 equispaced nodes, end cells), so
       // |c_k| <= 8 max_node |basis_k|. Within 1000 for every band: exp2_approx's clamp cannot act.

@@ -123,11 +123,13 @@ class Corrector {
     std::vector<float> eps_constant;  // kConstant: padded bands, eps_b as the kernel uses it
     AxisFrame theta_s;                // the emissivity table's axis
     bool needs_exp2_clamp = false;    // |y_b| could exceed 1000 (never for a baked table)
-    // The floor test (kernel_paths.h: solar_below_floor): floor_c (kMaxRank), max_b |V_k(b)|
-    // (kMaxRank), the slack of the floor pattern (log2 units; +inf: the test never passes).
+    // The floor test (kernel_paths.h: solar_below_floor; set_floor_pattern): floor_c and
+    // max_b |V_k(b)| per k < rank, the slack of the floor pattern (log2 units; +inf: the test
+    // never passes).
     std::vector<double> floor_c, weight_max;
     double floor_slack = HUGE_VAL;
   };
+  static void set_floor_pattern(double floor_radiance, std::uint32_t bands, std::uint32_t padded, Expanded* x);
   void solar_block(const PixelGeometry& g, std::uint32_t material, float* ls) const;
   void emissivity_block(const PixelGeometry& g, std::uint32_t material, float* eps) const;
 

@@ -36,10 +36,14 @@ namespace {
 // (fraction 0 there). The arithmetic is bt_interpolate's, T0 + frac (T1 - T0) with one FMA.
 struct BtPosition8 {
   __m256i inside;  // lanes inside the table (all ones)
-  __m256i idx;     // index of the segment's node pair, lane order
-  __m256i order;   // the same in gather order: lanes {0, 1, 4, 5}, then {2, 3, 6, 7}
+  __m256i order;   // index of the segment's node pair, in gather order (to_gather_order)
   __m256 frac;     // position within the segment, [0, 1)
 };
+
+// The lane permutation to gather order: lanes {0, 1, 4, 5}, then {2, 3, 6, 7}.
+BRDF_V3 __m256i to_gather_order(__m256i lanes) {
+  return _mm256_permutevar8x32_epi32(lanes, _mm256_setr_epi32(0, 1, 4, 5, 2, 3, 6, 7));
+}
 
 BRDF_V3 BtPosition8 bt_position8(const BandBlock& c, __m128i shift, __m256i rem_mask, __m256 frac_scale,
                                  __m256 radiance) {
@@ -50,7 +54,7 @@ BRDF_V3 BtPosition8 bt_position8(const BandBlock& c, __m128i shift, __m256i rem_
   const __m256i j0 = _mm256_min_epu32(j, _mm256_load_si256(reinterpret_cast<const __m256i*>(c.last)));
   const __m256 frac = _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_and_si256(pos, rem_mask)), frac_scale);
   const __m256i idx = _mm256_add_epi32(_mm256_load_si256(reinterpret_cast<const __m256i*>(c.offset)), j0);
-  return {in, idx, _mm256_permutevar8x32_epi32(idx, _mm256_setr_epi32(0, 1, 4, 5, 2, 3, 6, 7)), frac};
+  return {in, to_gather_order(idx), frac};
 }
 
 // Both nodes of a segment in one 64-bit element: two gathers of 4 pairs (half a: lanes {0, 1,
@@ -72,8 +76,8 @@ BRDF_V3 BtPairs8 gather_pairs8(const long long* pairs, const BtPosition8& p) {
 // solar term is far larger than its BRDF's off the specular direction).
 BRDF_V3 BtPairs8 regather_pairs8(const long long* pairs, const BtPosition8& p, const BtPosition8& known,
                                  BtPairs8 known_pairs) {
-  const __m256i need_lanes = _mm256_andnot_si256(_mm256_cmpeq_epi32(p.idx, known.idx), p.inside);
-  const __m256i need = _mm256_permutevar8x32_epi32(need_lanes, _mm256_setr_epi32(0, 1, 4, 5, 2, 3, 6, 7));
+  // In gather order: the lanes inside, compared by pair index.
+  const __m256i need = _mm256_andnot_si256(_mm256_cmpeq_epi32(p.order, known.order), to_gather_order(p.inside));
   const __m128i need_a = _mm256_castsi256_si128(need), need_b = _mm256_extracti128_si256(need, 1);
   if (!_mm_testz_si128(need_a, need_a))
     known_pairs.a = _mm256_mask_i32gather_epi64(known_pairs.a, pairs, _mm256_castsi256_si128(p.order),

@@ -103,7 +103,8 @@ BRDF_V4 BtPairs16 regather_pairs16(const PixelConstants16& k, const BtPosition16
                                    BtPairs16 known_pairs) {
   const __mmask16 need = _mm512_mask_cmpneq_epi32_mask(p.inside, p.idx, known.idx);
   const auto need_lo = static_cast<__mmask8>(need), need_hi = static_cast<__mmask8>(need >> 8);
-  if (need_lo) known_pairs.lo = _mm512_mask_i32gather_epi64(known_pairs.lo, need_lo, _mm512_castsi512_si256(p.idx), k.pairs, 8);
+  if (need_lo)
+    known_pairs.lo = _mm512_mask_i32gather_epi64(known_pairs.lo, need_lo, _mm512_castsi512_si256(p.idx), k.pairs, 8);
   if (need_hi)
     known_pairs.hi = _mm512_mask_i32gather_epi64(known_pairs.hi, need_hi, _mm512_extracti64x4_epi64(p.idx, 1), k.pairs, 8);
   return known_pairs;

@@ -123,8 +123,6 @@ Workload make_workload(const bake::Reference& ref, const rt::CorrectionTable& t,
   return w;
 }
 
-// Seconds per pass of `run`: three timings, each repeating it for at least `min_s`; the best,
-// and the spread (worst / best) in *spread.
 // Seconds per pass of `run`, repeated for at least `at_least` seconds.
 template <class F>
 double seconds_per_pass(F&& run, double at_least) {
@@ -139,6 +137,8 @@ double seconds_per_pass(F&& run, double at_least) {
   return (t1 - t0) / static_cast<double>(reps);
 }
 
+// Seconds per pass of `run`: three timings, each repeating it for at least `min_s`; the best,
+// and the spread (worst / best) in *spread.
 template <class F>
 double time_per_pass(F&& run, double min_s, double* spread = nullptr) {
   double best = 1e300, worst = 0;
