@@ -21,8 +21,10 @@ include(Warnings)
 
 option(BRDF_BUILD_TESTS "Build the test suites" ON)
 
-# Reference data that tests read in place (never copied into the project).
-set(BRDF_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH "Location of the shared/ folder (nk data)")
+# Reference data the examples and tests read in place: data/ (nk files, CC0; data/nk/README.md).
+# Nothing outside the repository is read by the build, the tests, the examples or the demo
+# (.ci/check-standalone.sh enforces it).
+set(BRDF_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 add_subdirectory(lut)
 add_subdirectory(tools)

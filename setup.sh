@@ -15,7 +15,7 @@ DEPS=(cmake ninja-build g++ pkg-config
       libgpiod-dev
       libgdal-dev gdal-bin python3 python3-spectral
       libsodium-dev
-      pybind11-dev python3-dev python3-numpy python3-pytest python3-dask python3-distributed)
+      pybind11-dev python3-dev python3-numpy python3-pytest python3-dask python3-distributed python3-xarray)
 
 missing=()
 for p in "${DEPS[@]}"; do
@@ -28,13 +28,14 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
-cmake --preset default >/dev/null
-cmake --build --preset default -j "$(nproc)"
-
 what="${1:-build}"; [ $# -gt 0 ] && shift
+cmake --preset default >/dev/null
 case "$what" in
-  demo)  exec ./build/tools/brdf demo "$@" ;;
-  test)  exec ctest --preset default "$@" ;;
-  build) ;;
+  # The demo needs only the `brdf` command: build that (and what it links), not the test suites.
+  demo)  cmake --build --preset default -j "$(nproc)" --target brdf
+         exec ./build/tools/brdf demo "$@" ;;
+  test)  cmake --build --preset default -j "$(nproc)"
+         exec ctest --preset default "$@" ;;
+  build) cmake --build --preset default -j "$(nproc)" ;;
   *) echo "setup: unknown step '$what' (use demo, test or build)" >&2; exit 2 ;;
 esac

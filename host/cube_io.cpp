@@ -121,8 +121,8 @@ CubeReader::CubeReader(const std::string& path, const Options& options) : option
   ensure_gdal_registered();
   QuietGdal quiet;
   const char* drivers[] = {"ENVI", nullptr};
-  dataset_ = GDALOpenEx(data_path_.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, drivers, nullptr,
-                        nullptr);
+  dataset_ =
+      GDALOpenEx(data_path_.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, drivers, nullptr, nullptr);
   if (!dataset_)
     throw InputError(data_path_ + ": GDAL's ENVI driver cannot open it: " + QuietGdal::last());
   auto* ds = static_cast<GDALDatasetH>(dataset_);
@@ -171,9 +171,9 @@ std::size_t CubeReader::read_lines(std::size_t first, std::size_t count, std::sp
   raw_.resize(out.size());
   const CPLErr e = GDALDatasetRasterIO(
       ds, GF_Read, 0, static_cast<int>(first), static_cast<int>(ns), static_cast<int>(count),
-      raw_.data(), static_cast<int>(ns), static_cast<int>(count), GDT_Float64,
-      static_cast<int>(nb), nullptr, static_cast<int>(nb * sizeof(double)),
-      static_cast<int>(ns * nb * sizeof(double)), static_cast<int>(sizeof(double)));
+      raw_.data(), static_cast<int>(ns), static_cast<int>(count), GDT_Float64, static_cast<int>(nb),
+      nullptr, static_cast<int>(nb * sizeof(double)), static_cast<int>(ns * nb * sizeof(double)),
+      static_cast<int>(sizeof(double)));
   if (e != CE_None)
     throw InputError(data_path_ + ": reading lines " + std::to_string(first) + ".." +
                      std::to_string(first + count - 1) + " failed: " + QuietGdal::last());
@@ -223,8 +223,8 @@ RasterWriter::RasterWriter(RasterSpec spec) : spec_(std::move(spec)) {
       throw InputError(s.path + ": cannot create (" + std::string(std::strerror(errno)) + ")");
     // Full size up front: BSQ writes land at band offsets, and a reader of a partial run sees
     // zeros, never a shorter file than the header.
-    const auto bytes = static_cast<off_t>(s.samples * s.lines * s.bands *
-                                          envi_data_type_size(s.type));
+    const auto bytes =
+        static_cast<off_t>(s.samples * s.lines * s.bands * envi_data_type_size(s.type));
     if (::ftruncate(fd_, bytes) != 0)
       throw InputError(s.path + ": cannot size the file (" + std::string(std::strerror(errno)) +
                        ")");
@@ -235,14 +235,14 @@ RasterWriter::RasterWriter(RasterSpec spec) : spec_(std::move(spec)) {
   GDALDriverH drv = GDALGetDriverByName("GTiff");
   if (!drv) throw InputError(s.path + ": GDAL has no GTiff driver");
   const char* options[] = {"INTERLEAVE=PIXEL", "TILED=NO", "COMPRESS=NONE", nullptr};
-  dataset_ = GDALCreate(drv, s.path.c_str(), checked_int(s.samples, "samples", s.path),
-                        checked_int(s.lines, "lines", s.path),
-                        checked_int(s.bands, "bands", s.path), gdal_type(s.type),
-                        const_cast<char**>(options));
+  dataset_ =
+      GDALCreate(drv, s.path.c_str(), checked_int(s.samples, "samples", s.path),
+                 checked_int(s.lines, "lines", s.path), checked_int(s.bands, "bands", s.path),
+                 gdal_type(s.type), const_cast<char**>(options));
   if (!dataset_) throw InputError(s.path + ": GDAL cannot create it: " + QuietGdal::last());
   auto* ds = static_cast<GDALDatasetH>(dataset_);
-  if (!s.description.empty()) GDALSetMetadataItem(ds, "TIFFTAG_IMAGEDESCRIPTION",
-                                                  s.description.c_str(), nullptr);
+  if (!s.description.empty())
+    GDALSetMetadataItem(ds, "TIFFTAG_IMAGEDESCRIPTION", s.description.c_str(), nullptr);
   if (!s.units.empty()) GDALSetMetadataItem(ds, "units", s.units.c_str(), nullptr);
   for (std::size_t b = 0; b < s.bands; ++b) {
     GDALRasterBandH band = GDALGetRasterBand(ds, static_cast<int>(b + 1));
@@ -276,17 +276,17 @@ void RasterWriter::write_lines(std::size_t first, std::size_t count,
   const std::size_t size = envi_data_type_size(s.type);
   const std::size_t line_items = s.samples * s.bands;
   if (closed_ || first + count > s.lines || bip.size() != count * line_items * size)
-    throw std::invalid_argument("RasterWriter::write_lines: block outside the raster or wrong size");
+    throw std::invalid_argument(
+        "RasterWriter::write_lines: block outside the raster or wrong size");
   if (count == 0) return;
   if (s.format == RasterFormat::kGeoTiff) {
     QuietGdal quiet;
     const CPLErr e = GDALDatasetRasterIO(
         static_cast<GDALDatasetH>(dataset_), GF_Write, 0, static_cast<int>(first),
-        static_cast<int>(s.samples), static_cast<int>(count),
-        const_cast<std::uint8_t*>(bip.data()), static_cast<int>(s.samples),
-        static_cast<int>(count), gdal_type(s.type), static_cast<int>(s.bands), nullptr,
-        static_cast<int>(s.bands * size), static_cast<int>(line_items * size),
-        static_cast<int>(size));
+        static_cast<int>(s.samples), static_cast<int>(count), const_cast<std::uint8_t*>(bip.data()),
+        static_cast<int>(s.samples), static_cast<int>(count), gdal_type(s.type),
+        static_cast<int>(s.bands), nullptr, static_cast<int>(s.bands * size),
+        static_cast<int>(line_items * size), static_cast<int>(size));
     if (e != CE_None) throw InputError(s.path + ": write failed: " + QuietGdal::last());
     return;
   }
@@ -305,9 +305,7 @@ void RasterWriter::write_lines(std::size_t first, std::size_t count,
   };
   const std::size_t line_bytes = line_items * size;
   switch (s.interleave) {
-    case Interleave::kBip:
-      put(bip.data(), bip.size(), first * line_bytes);
-      break;
+    case Interleave::kBip: put(bip.data(), bip.size(), first * line_bytes); break;
     case Interleave::kBil: {
       scratch_.resize(bip.size());
       for (std::size_t l = 0; l < count; ++l)

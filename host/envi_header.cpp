@@ -59,8 +59,10 @@ void put_list(std::ostringstream& o, const char* key, std::size_t n, F&& item) {
   o << key << " = {";
   for (std::size_t i = 0; i < n; ++i) {
     if (i > 0) o << ",";
-    if (i % 8 == 0 && n > 8) o << "\n  ";
-    else if (i > 0) o << " ";
+    if (i % 8 == 0 && n > 8)
+      o << "\n  ";
+    else if (i > 0)
+      o << " ";
     o << item(i);
   }
   o << "}\n";
@@ -80,8 +82,11 @@ const char* interleave_name(Interleave i) {
 std::size_t envi_data_type_size(EnviDataType t) {
   switch (t) {
     case EnviDataType::kU8: return 1;
-    case EnviDataType::kI16: case EnviDataType::kU16: return 2;
-    case EnviDataType::kI32: case EnviDataType::kU32: case EnviDataType::kF32: return 4;
+    case EnviDataType::kI16:
+    case EnviDataType::kU16: return 2;
+    case EnviDataType::kI32:
+    case EnviDataType::kU32:
+    case EnviDataType::kF32: return 4;
     case EnviDataType::kF64: return 8;
   }
   return 0;
@@ -177,8 +182,7 @@ EnviHeader parse_envi_header(const std::string& text, const std::string& source)
       std::size_t j = i;
       while (value.find('}') == std::string::npos) {
         if (++j >= lines.size())
-          throw InputError(where(source, line_no) + ": the '{' of '" + key +
-                           "' is never closed");
+          throw InputError(where(source, line_no) + ": the '{' of '" + key + "' is never closed");
         value += "\n" + trim(lines[j]);
       }
       // Nothing may follow the closing brace: text there would be kept inside the value (a
@@ -247,9 +251,12 @@ EnviHeader parse_envi_header(const std::string& text, const std::string& source)
 
   const auto& il = require("interleave");
   const std::string ilv = lower(trim(il.first));
-  if (ilv == "bsq") h.interleave = Interleave::kBsq;
-  else if (ilv == "bil") h.interleave = Interleave::kBil;
-  else if (ilv == "bip") h.interleave = Interleave::kBip;
+  if (ilv == "bsq")
+    h.interleave = Interleave::kBsq;
+  else if (ilv == "bil")
+    h.interleave = Interleave::kBil;
+  else if (ilv == "bip")
+    h.interleave = Interleave::kBip;
   else
     throw InputError(where(source, il.second) + ": interleave '" + trim(il.first) +
                      "' is not supported (bsq, bil or bip)");
@@ -265,9 +272,12 @@ EnviHeader parse_envi_header(const std::string& text, const std::string& source)
   double to_um = 1.0;
   if (const auto* f = find("wavelength units")) {
     const std::string u = lower(trim(f->first));
-    if (u == "micrometers" || u == "um" || u == "micrometer" || u == "microns") to_um = 1.0;
-    else if (u == "nanometers" || u == "nm" || u == "nanometer") to_um = 1e-3;
-    else if (u == "unknown") to_um = 1.0;
+    if (u == "micrometers" || u == "um" || u == "micrometer" || u == "microns")
+      to_um = 1.0;
+    else if (u == "nanometers" || u == "nm" || u == "nanometer")
+      to_um = 1e-3;
+    else if (u == "unknown")
+      to_um = 1.0;
     else
       throw InputError(where(source, f->second) + ": wavelength units '" + trim(f->first) +
                        "' are not supported (Micrometers or Nanometers)");
@@ -277,8 +287,8 @@ EnviHeader parse_envi_header(const std::string& text, const std::string& source)
       out = parse_number_list(f->first, where(source, f->second));
       if (out.size() != h.bands)
         throw InputError(where(source, f->second) + ": '" + key + "' has " +
-                         std::to_string(out.size()) + " values, the header says bands = " +
-                         std::to_string(h.bands));
+                         std::to_string(out.size()) +
+                         " values, the header says bands = " + std::to_string(h.bands));
     }
   };
   band_list("wavelength", h.wavelength_um);
@@ -295,10 +305,21 @@ EnviHeader parse_envi_header(const std::string& text, const std::string& source)
     h.description = trim(d);
   }
 
-  static const char* kKnown[] = {"samples", "lines", "bands", "header offset", "data type",
-                                 "interleave", "byte order", "wavelength units", "wavelength",
-                                 "fwhm", "data gain values", "data offset values",
-                                 "band names", "description", "file type"};
+  static const char* kKnown[] = {"samples",
+                                 "lines",
+                                 "bands",
+                                 "header offset",
+                                 "data type",
+                                 "interleave",
+                                 "byte order",
+                                 "wavelength units",
+                                 "wavelength",
+                                 "fwhm",
+                                 "data gain values",
+                                 "data offset values",
+                                 "band names",
+                                 "description",
+                                 "file type"};
   for (const auto& [key, v] : fields) {
     if (std::find(std::begin(kKnown), std::end(kKnown), key) != std::end(kKnown)) continue;
     h.extra.push_back({key, v.first});
@@ -346,7 +367,8 @@ void write_envi_header(const std::string& path, const EnviHeader& h) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path + ": cannot write the ENVI header (" + std::strerror(errno) + ")");
+    if (!out)
+      throw InputError(path + ": cannot write the ENVI header (" + std::strerror(errno) + ")");
     out << format_envi_header(h);
     out.flush();
     if (!out) throw InputError(path + ": write failed (" + std::strerror(errno) + ")");

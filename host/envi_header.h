@@ -28,10 +28,16 @@ const char* interleave_name(Interleave i);  // "bsq", "bil", "bip"
 
 // ENVI data type codes.
 enum class EnviDataType : int {
-  kU8 = 1, kI16 = 2, kI32 = 3, kF32 = 4, kF64 = 5, kU16 = 12, kU32 = 13,
+  kU8 = 1,
+  kI16 = 2,
+  kI32 = 3,
+  kF32 = 4,
+  kF64 = 5,
+  kU16 = 12,
+  kU32 = 13,
 };
-std::size_t envi_data_type_size(EnviDataType t);   // 0 for an unknown code
-const char* envi_data_type_name(int code);          // "uint16", ... or "unknown"
+std::size_t envi_data_type_size(EnviDataType t);  // 0 for an unknown code
+const char* envi_data_type_name(int code);        // "uint16", ... or "unknown"
 
 struct EnviHeader {
   std::string path;  // where it was read from (for messages); empty when built in memory

@@ -59,7 +59,8 @@ std::vector<LineNav> from_lines_csv(const std::string& path) {
 
 std::vector<fw::NavRecord> nav_records(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open the navigation file (" + std::strerror(errno) + ")");
+  if (!in)
+    throw InputError(path + ": cannot open the navigation file (" + std::strerror(errno) + ")");
   std::vector<fw::NavRecord> out;
   std::string line;
   int line_no = 0;
@@ -79,8 +80,8 @@ std::vector<fw::NavRecord> nav_records(const std::string& path) {
     }
     first_content = false;
     if (!out.empty() && !(r.t_utc_s > out.back().t_utc_s))
-      throw InputError(path + ":" + std::to_string(line_no) + ": time " + std::to_string(r.t_utc_s) +
-                       " s is not after the previous record's");
+      throw InputError(path + ":" + std::to_string(line_no) + ": time " +
+                       std::to_string(r.t_utc_s) + " s is not after the previous record's");
     out.push_back(r);
   }
   return out;
@@ -120,7 +121,9 @@ std::string where_in(const EnviHeader& h, const char* key) {
 
 std::vector<double> header_numbers(const EnviHeader& h, const char* key, std::size_t n) {
   const auto v = h.field(key);
-  if (!v) throw InputError(h.path + ": '" + key + "' is missing (the header has other sensor model keys)");
+  if (!v)
+    throw InputError(h.path + ": '" + key +
+                     "' is missing (the header has other sensor model keys)");
   const std::vector<double> x = parse_number_list(*v, where_in(h, key));
   if (x.size() != n)
     throw InputError(where_in(h, key) + ": '" + key + "' has " + std::to_string(x.size()) +
@@ -164,7 +167,8 @@ std::string calibration_from_header(const EnviHeader& h) {
   std::string name = *v;
   while (!name.empty() && (name.front() == '{' || name.front() == ' ')) name.erase(0, 1);
   while (!name.empty() && (name.back() == '}' || name.back() == ' ')) name.pop_back();
-  if (name.empty()) throw InputError(where_in(h, "calibration file") + ": 'calibration file' is empty");
+  if (name.empty())
+    throw InputError(where_in(h, "calibration file") + ": 'calibration file' is empty");
   const std::filesystem::path p(name);
   if (p.is_absolute()) return name;
   return (std::filesystem::path(h.path).parent_path() / p).string();
@@ -175,7 +179,8 @@ std::vector<LineNav> read_line_nav(const std::string& path, std::size_t cube_lin
   std::string first;
   {
     std::ifstream in(path);
-    if (!in) throw InputError(path + ": cannot open the navigation file (" + std::strerror(errno) + ")");
+    if (!in)
+      throw InputError(path + ": cannot open the navigation file (" + std::strerror(errno) + ")");
     while (std::getline(in, first))
       if (!first.empty() && first[0] != '#') break;
   }
@@ -197,8 +202,9 @@ std::vector<LineNav> read_line_nav(const std::string& path, std::size_t cube_lin
       throw InputError(path + ": " + std::to_string(rec.size()) + " navigation records for the " +
                        std::to_string(cube_lines) + " lines of " + cube_path +
                        " (one record per line is needed when the cube header has no 'line time "
-                       "utc'; lines " + std::to_string(rec.size()) + ".." +
-                       std::to_string(cube_lines - 1) + " have none)");
+                       "utc'; lines " +
+                       std::to_string(rec.size()) + ".." + std::to_string(cube_lines - 1) +
+                       " have none)");
     for (std::size_t l = 0; l < cube_lines; ++l) {
       const fw::NavRecord& r = rec[l];
       nav.push_back({r.t_utc_s, r.lat_deg, r.lon_deg, r.height_m, r.roll_deg, r.pitch_deg,
@@ -221,8 +227,8 @@ std::vector<LineNav> read_line_nav(const std::string& path, std::size_t cube_lin
       char buf[200];
       std::snprintf(buf, sizeof buf, "%.6f s, outside the records (%.6f .. %.6f s)", t,
                     rec.front().t_utc_s, rec.back().t_utc_s);
-      throw InputError(path + ": no navigation for line " + std::to_string(l) + " of " +
-                       cube_path + " at " + buf);
+      throw InputError(path + ": no navigation for line " + std::to_string(l) + " of " + cube_path +
+                       " at " + buf);
     }
     while (k + 2 < rec.size() && rec[k + 1].t_utc_s < t) ++k;
     nav.push_back(blend(rec[k], rec[k + 1], t));
@@ -240,7 +246,8 @@ AuxRaster::AuxRaster(const std::string& path, std::size_t samples, std::size_t l
   const EnviHeader& h = header_;
   std::error_code ec;
   const std::uint64_t have = std::filesystem::file_size(data_path_, ec);
-  if (ec) throw InputError(data_path_ + ": cannot read the " + what + " raster (" + ec.message() + ")");
+  if (ec)
+    throw InputError(data_path_ + ": cannot read the " + what + " raster (" + ec.message() + ")");
   if (have != h.header_offset + h.data_bytes())
     throw InputError(data_path_ + ": " + std::to_string(have) + " bytes, but " + hdr + " needs " +
                      std::to_string(h.header_offset + h.data_bytes()));
@@ -251,10 +258,12 @@ AuxRaster::AuxRaster(const std::string& path, std::size_t samples, std::size_t l
   ensure_gdal_registered();
   CPLPushErrorHandler(CPLQuietErrorHandler);
   const char* drivers[] = {"ENVI", nullptr};
-  dataset_ = GDALOpenEx(data_path_.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, drivers, nullptr, nullptr);
+  dataset_ =
+      GDALOpenEx(data_path_.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, drivers, nullptr, nullptr);
   const std::string msg = CPLGetLastErrorMsg();
   CPLPopErrorHandler();
-  if (!dataset_) throw InputError(data_path_ + ": GDAL cannot open the " + what + " raster: " + msg);
+  if (!dataset_)
+    throw InputError(data_path_ + ": GDAL cannot open the " + what + " raster: " + msg);
 }
 
 AuxRaster::~AuxRaster() {
@@ -317,7 +326,8 @@ fw::SensorModelConfig flat_of(fw::SensorModelConfig c) {
 NavGeometry::NavGeometry(const fw::SensorModelConfig& sensor, double delta_t_s)
     : sensor_(sensor), flat_(flat_of(sensor)), delta_t_s_(delta_t_s) {}
 
-void NavGeometry::line(const LineNav& nav, const double* normals_enu, double* wi, double* ws) const {
+void NavGeometry::line(const LineNav& nav, const double* normals_enu, double* wi,
+                       double* ws) const {
   const fw::SunAngles sun =
       fw::sun_angles(nav.t_utc_s, nav.lat_deg, nav.lon_deg, nav.height_m, delta_t_s_);
   const fw::Attitude att{nav.roll_deg, nav.pitch_deg, nav.yaw_deg};
@@ -327,7 +337,8 @@ void NavGeometry::line(const LineNav& nav, const double* normals_enu, double* wi
     const fw::Vec3d s = sensor_.to_surface({sun.east, sun.north, sun.up});
     sensor_.view_vectors(att, ws);
     for (std::size_t p = 0; p < n; ++p)
-      for (int k = 0; k < 3; ++k) wi[3 * p + static_cast<std::size_t>(k)] = s[static_cast<std::size_t>(k)];
+      for (int k = 0; k < 3; ++k)
+        wi[3 * p + static_cast<std::size_t>(k)] = s[static_cast<std::size_t>(k)];
     return;
   }
   flat_.view_vectors(att, ws);  // ENU

@@ -52,8 +52,8 @@ struct LineNav {
   double t_utc_s = 0;
   double lat_deg = 0, lon_deg = 0, height_m = 0;
   double roll_deg = 0, pitch_deg = 0, yaw_deg = 0;
-  bool time_locked = true;     // firmware CSV: time_quality == pps_locked
-  bool nav_stale = false;      // firmware CSV: nav_quality stale or none
+  bool time_locked = true;  // firmware CSV: time_quality == pps_locked
+  bool nav_stale = false;   // firmware CSV: nav_quality stale or none
 };
 
 // The sensor model a firmware product header declares (see above), or nullopt when the header

@@ -13,8 +13,7 @@
 namespace brdf::host {
 namespace {
 
-const cv::Scalar kWhite(255, 255, 255), kBlack(0, 0, 0), kGrey(128, 128, 128),
-    kAxis(60, 60, 60);
+const cv::Scalar kWhite(255, 255, 255), kBlack(0, 0, 0), kGrey(128, 128, 128), kAxis(60, 60, 60);
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 
 // Blue (negative) - white (0) - red (positive), BGR.
@@ -44,12 +43,18 @@ cv::Mat colourize(const cv::Mat& u8, ColorScale scale) {
 std::string tick_text(double v, double span) {
   char buf[32];
   const double a = std::abs(v);
-  if (span != 0 && span < 1e-3) std::snprintf(buf, sizeof buf, "%.2e", v);
-  else if (a >= 1e4 || (a > 0 && a < 1e-3)) std::snprintf(buf, sizeof buf, "%.2e", v);
-  else if (span >= 20) std::snprintf(buf, sizeof buf, "%.0f", v);
-  else if (span >= 2) std::snprintf(buf, sizeof buf, "%.1f", v);
-  else if (span >= 0.2) std::snprintf(buf, sizeof buf, "%.2f", v);
-  else std::snprintf(buf, sizeof buf, "%.4f", v);
+  if (span != 0 && span < 1e-3)
+    std::snprintf(buf, sizeof buf, "%.2e", v);
+  else if (a >= 1e4 || (a > 0 && a < 1e-3))
+    std::snprintf(buf, sizeof buf, "%.2e", v);
+  else if (span >= 20)
+    std::snprintf(buf, sizeof buf, "%.0f", v);
+  else if (span >= 2)
+    std::snprintf(buf, sizeof buf, "%.1f", v);
+  else if (span >= 0.2)
+    std::snprintf(buf, sizeof buf, "%.2f", v);
+  else
+    std::snprintf(buf, sizeof buf, "%.4f", v);
   return buf;
 }
 
@@ -88,7 +93,8 @@ void save(const std::string& path, const cv::Mat& img) {
 
 double percentile(std::vector<float> v, double p) {
   if (v.empty()) return 0.0;
-  const auto k = static_cast<std::size_t>(std::clamp(p, 0.0, 1.0) * static_cast<double>(v.size() - 1));
+  const auto k =
+      static_cast<std::size_t>(std::clamp(p, 0.0, 1.0) * static_cast<double>(v.size() - 1));
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
   return static_cast<double>(v[k]);
 }
@@ -126,10 +132,12 @@ std::pair<double, double> write_map_png(const std::string& path, const std::vect
   // Rows shown (every k-th row of a long flight) and the enlargement factor.
   const std::size_t step = std::max<std::size_t>(1, (lines + style.max_rows - 1) / style.max_rows);
   const std::size_t rows = (lines + step - 1) / step;
-  const std::size_t line_step = std::max<std::size_t>(1, style.line_step) * step;  // cube lines per row
+  const std::size_t line_step =
+      std::max<std::size_t>(1, style.line_step) * step;  // cube lines per row
   const std::size_t cube_lines = lines * std::max<std::size_t>(1, style.line_step);
   const int zoom = static_cast<int>(std::clamp<std::size_t>(
-      std::min(640 / std::max<std::size_t>(samples, 1), 640 / std::max<std::size_t>(rows, 1)), 1, 8));
+      std::min(640 / std::max<std::size_t>(samples, 1), 640 / std::max<std::size_t>(rows, 1)), 1,
+      8));
   // Display position of a sample and a row (view from above, flight up, left wing left).
   auto col_of = [&](std::size_t x) {
     return static_cast<int>(style.sample0_right_wing ? samples - 1 - x : x);
@@ -163,27 +171,31 @@ std::pair<double, double> write_map_png(const std::string& path, const std::vect
     return cv::getTextSize(t, kFont, f, 1, &baseline).width;
   };
   char sub[200];
-  std::snprintf(sub, sizeof sub, "%zu samples x %zu lines%s; grey = masked / no value", samples,
-                cube_lines, line_step > 1 ? (", every " + std::to_string(line_step) + "th line shown").c_str() : "");
+  std::snprintf(
+      sub, sizeof sub, "%zu samples x %zu lines%s; grey = masked / no value", samples, cube_lines,
+      line_step > 1 ? (", every " + std::to_string(line_step) + "th line shown").c_str() : "");
   std::vector<std::string> ticks_text;
   for (int k = 0; k <= 4; ++k) ticks_text.push_back(tick_text(lo + (hi - lo) * k / 4.0, hi - lo));
   int tick_w = width_of(style.units, f_text);
   for (const auto& t : ticks_text) tick_w = std::max(tick_w, width_of(t, f_tick) + 8);
-  std::string along = style.flight_up ? "line (along track), flight up" : "line (along track), flight down";
+  std::string along =
+      style.flight_up ? "line (along track), flight up" : "line (along track), flight down";
   if (style.heading_deg) {
     char h[64];
     std::snprintf(h, sizeof h, ", heading %.0f deg", *style.heading_deg);
     along += h;
   }
   const std::string across = "sample (across track): left wing to right wing";
-  const int margin = 12, line_label_w = std::max(width_of(std::to_string(cube_lines - 1), f_tick), 8) + 8;
+  const int margin = 12,
+            line_label_w = std::max(width_of(std::to_string(cube_lines - 1), f_tick), 8) + 8;
   const int left = margin + 18 + line_label_w + 6;  // rotated axis name, tick labels, ticks
   const int top = 64, bar_gap = 16, bar_w = 18;
   const int map_h = big.rows, bar_h = std::max(big.rows, 160);
   const int bottom = 52 + (style.note.empty() ? 0 : 20);
-  const int W = std::max({left + big.cols + bar_gap + bar_w + 6 + tick_w + margin,
-                          2 * margin + width_of(style.title, f_title), 2 * margin + width_of(sub, f_text),
-                          2 * margin + width_of(style.note, f_text), left + width_of(across, f_text) + margin});
+  const int W = std::max(
+      {left + big.cols + bar_gap + bar_w + 6 + tick_w + margin,
+       2 * margin + width_of(style.title, f_title), 2 * margin + width_of(sub, f_text),
+       2 * margin + width_of(style.note, f_text), left + width_of(across, f_text) + margin});
   const int H = top + std::max(bar_h, map_h) + bottom;
   cv::Mat canvas(H, W, CV_8UC3, kWhite);
   big.copyTo(canvas(cv::Rect(left, top, big.cols, big.rows)));
@@ -236,16 +248,19 @@ std::pair<double, double> write_map_png(const std::string& path, const std::vect
     rotated(cv::Rect(0, 0, rw, rh)).copyTo(canvas(cv::Rect(margin, ry, rw, rh)));
     const int ax = margin + 8, a0 = top + 18, a1 = top + 2;
     cv::arrowedLine(canvas, style.flight_up ? cv::Point(ax, a0) : cv::Point(ax, a1),
-                    style.flight_up ? cv::Point(ax, a1) : cv::Point(ax, a0), kBlack, 1, cv::LINE_AA, 0, 0.4);
+                    style.flight_up ? cv::Point(ax, a1) : cv::Point(ax, a0), kBlack, 1, cv::LINE_AA,
+                    0, 0.4);
   }
   if (!style.note.empty())
-    cv::putText(canvas, style.note, cv::Point(margin, H - 12), kFont, f_text, kAxis, 1, cv::LINE_AA);
+    cv::putText(canvas, style.note, cv::Point(margin, H - 12), kFont, f_text, kAxis, 1,
+                cv::LINE_AA);
 
   // Colour bar, its units above it.
   const int bx = left + big.cols + bar_gap;
   cv::Mat ramp(bar_h, 1, CV_8UC1);
   for (int y = 0; y < bar_h; ++y)
-    ramp.at<unsigned char>(y) = static_cast<unsigned char>(std::lround(255.0 * (bar_h - 1 - y) / (bar_h - 1)));
+    ramp.at<unsigned char>(y) =
+        static_cast<unsigned char>(std::lround(255.0 * (bar_h - 1 - y) / (bar_h - 1)));
   cv::Mat ramp_c = colourize(ramp, style.scale), ramp_big;
   cv::resize(ramp_c, ramp_big, cv::Size(bar_w, bar_h), 0, 0, cv::INTER_NEAREST);
   ramp_big.copyTo(canvas(cv::Rect(bx, top, bar_w, bar_h)));
@@ -309,22 +324,28 @@ void write_spectrum_png(const std::string& path, const SpectrumPlot& plot) {
   const double xpad = xspan > 0 ? 0.05 * xspan : 0.1;
   const double xlo = wl.front() - xpad, xhi = wl.back() + xpad;
   const int pw = W - L - R;
-  auto px = [&](double x) { return L + static_cast<int>(std::lround((x - xlo) / (xhi - xlo) * pw)); };
-  auto py = [&](double y) { return H - B - static_cast<int>(std::lround((y - ylo) / (yhi - ylo) * (H - T - B))); };
+  auto px = [&](double x) {
+    return L + static_cast<int>(std::lround((x - xlo) / (xhi - xlo) * pw));
+  };
+  auto py = [&](double y) {
+    return H - B - static_cast<int>(std::lround((y - ylo) / (yhi - ylo) * (H - T - B)));
+  };
   const cv::Scalar grid(225, 225, 225);
   const std::vector<double> yt = nice_ticks(ylo, yhi, 6), xt = nice_ticks(xlo, xhi, 8);
   for (double y : yt) {
     cv::line(img, cv::Point(L, py(y)), cv::Point(L + pw, py(y)), grid, 1);
     cv::line(img, cv::Point(L - 4, py(y)), cv::Point(L, py(y)), kAxis, 1);
     const std::string t = tick_text(y, yhi - ylo);
-    cv::putText(img, t, cv::Point(L - 8 - width_of(t, 0.4), py(y) + 5), kFont, 0.4, kBlack, 1, cv::LINE_AA);
+    cv::putText(img, t, cv::Point(L - 8 - width_of(t, 0.4), py(y) + 5), kFont, 0.4, kBlack, 1,
+                cv::LINE_AA);
   }
   for (double x : xt) {
     cv::line(img, cv::Point(px(x), T), cv::Point(px(x), H - B), grid, 1);
     cv::line(img, cv::Point(px(x), H - B), cv::Point(px(x), H - B + 4), kAxis, 1);
     char t[16];
     std::snprintf(t, sizeof t, "%g", x);
-    cv::putText(img, t, cv::Point(px(x) - width_of(t, 0.4) / 2, H - B + 20), kFont, 0.4, kBlack, 1, cv::LINE_AA);
+    cv::putText(img, t, cv::Point(px(x) - width_of(t, 0.4) / 2, H - B + 20), kFont, 0.4, kBlack, 1,
+                cv::LINE_AA);
   }
   cv::rectangle(img, cv::Point(L, T), cv::Point(L + pw, H - B), kAxis, 1);
   cv::putText(img, plot.title, cv::Point(12, 24), kFont, 0.55, kBlack, 1, cv::LINE_AA);
@@ -332,7 +353,7 @@ void write_spectrum_png(const std::string& path, const SpectrumPlot& plot) {
   cv::putText(img, xl, cv::Point(L + pw / 2 - width_of(xl, 0.45) / 2, H - 18), kFont, 0.45, kBlack,
               1, cv::LINE_AA);
   cv::putText(img, plot.y_label, cv::Point(12, T - 10), kFont, 0.45, kBlack, 1, cv::LINE_AA);
-  static const cv::Scalar palette[] = {{40, 40, 200}, {200, 90, 30}, {40, 150, 40},
+  static const cv::Scalar palette[] = {{40, 40, 200},  {200, 90, 30},  {40, 150, 40},
                                        {150, 40, 150}, {20, 140, 200}, {90, 90, 90}};
   int legend_y = T + 14;
   const int lx = L + pw + 14;
@@ -342,19 +363,21 @@ void write_spectrum_png(const std::string& path, const SpectrumPlot& plot) {
     for (std::size_t i = 1; i < wl.size() && i < ser.values.size(); ++i) {
       if (!std::isfinite(ser.values[i - 1]) || !std::isfinite(ser.values[i])) continue;
       if (ser.style == 1 && i % 2 == 0) continue;  // dashed: every other segment
-      if (ser.style == 2) continue;                 // markers only
+      if (ser.style == 2) continue;                // markers only
       cv::line(img, cv::Point(px(wl[i - 1]), py(ser.values[i - 1])),
                cv::Point(px(wl[i]), py(ser.values[i])), c, 2, cv::LINE_AA);
     }
     if (ser.style == 2 || wl.size() == 1)
       for (std::size_t i = 0; i < wl.size() && i < ser.values.size(); ++i)
-        if (std::isfinite(ser.values[i])) cv::circle(img, cv::Point(px(wl[i]), py(ser.values[i])), 3, c, -1);
+        if (std::isfinite(ser.values[i]))
+          cv::circle(img, cv::Point(px(wl[i]), py(ser.values[i])), 3, c, -1);
     // Legend sample drawn in the series' own style.
     if (ser.style == 1) {
       cv::line(img, cv::Point(lx, legend_y - 4), cv::Point(lx + 10, legend_y - 4), c, 2);
       cv::line(img, cv::Point(lx + 16, legend_y - 4), cv::Point(lx + 26, legend_y - 4), c, 2);
     } else if (ser.style == 2) {
-      for (int k = 0; k < 3; ++k) cv::circle(img, cv::Point(lx + 3 + 10 * k, legend_y - 4), 3, c, -1);
+      for (int k = 0; k < 3; ++k)
+        cv::circle(img, cv::Point(lx + 3 + 10 * k, legend_y - 4), 3, c, -1);
     } else {
       cv::line(img, cv::Point(lx, legend_y - 4), cv::Point(lx + 26, legend_y - 4), c, 2);
     }

@@ -39,8 +39,8 @@ struct MapStyle {
   std::vector<std::pair<std::size_t, std::size_t>> marks;
   // The rows of `values` are every line_step-th line of the cube (the caller reduced them).
   std::size_t line_step = 1;
-  bool flight_up = true;            // false: line 0 at the top (recording order)
-  bool sample0_right_wing = false;  // the sensor's across-track order is flipped
+  bool flight_up = true;              // false: line 0 at the top (recording order)
+  bool sample0_right_wing = false;    // the sensor's across-track order is flipped
   std::optional<double> heading_deg;  // mean flight heading, for the direction arrow
 };
 

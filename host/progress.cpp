@@ -10,8 +10,12 @@ namespace brdf::host {
 bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }
 
 Progress::Progress(std::string label, std::uint64_t total, double unit_samples, bool enabled)
-    : label_(std::move(label)), total_(total), unit_samples_(unit_samples), enabled_(enabled),
-      start_(std::chrono::steady_clock::now()), last_draw_(start_) {}
+    : label_(std::move(label)),
+      total_(total),
+      unit_samples_(unit_samples),
+      enabled_(enabled),
+      start_(std::chrono::steady_clock::now()),
+      last_draw_(start_) {}
 
 Progress::Progress(std::string label, std::uint64_t total, double unit_samples)
     : Progress(std::move(label), total, unit_samples, ::isatty(STDERR_FILENO) == 1) {}
@@ -32,15 +36,16 @@ void Progress::finish() {
 
 std::string Progress::format(const std::string& label, std::uint64_t done, std::uint64_t total,
                              double unit_samples, double elapsed_s, int width) {
-  const double f = total > 0 ? std::min(1.0, static_cast<double>(done) / static_cast<double>(total)) : 1.0;
+  const double f =
+      total > 0 ? std::min(1.0, static_cast<double>(done) / static_cast<double>(total)) : 1.0;
   const int filled = static_cast<int>(std::lround(f * width));
   std::string bar(static_cast<std::size_t>(filled), '#');
   bar.append(static_cast<std::size_t>(width - filled), '.');
   const double rate = elapsed_s > 0 ? static_cast<double>(done) * unit_samples / elapsed_s : 0.0;
   char eta[32] = "--:--:--";
   if (done > 0 && elapsed_s > 0) {
-    const double left_s = elapsed_s * static_cast<double>(total - std::min(done, total)) /
-                          static_cast<double>(done);
+    const double left_s =
+        elapsed_s * static_cast<double>(total - std::min(done, total)) / static_cast<double>(done);
     const long s = std::lround(left_s);
     std::snprintf(eta, sizeof eta, "%ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
   }
@@ -58,8 +63,8 @@ void Progress::draw(bool force) {
   if (!force && now - last_draw_ < std::chrono::milliseconds(100)) return;
   last_draw_ = now;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
-  const std::string text = format(label_, done_.load(std::memory_order_relaxed), total_,
-                                  unit_samples_, elapsed);
+  const std::string text =
+      format(label_, done_.load(std::memory_order_relaxed), total_, unit_samples_, elapsed);
   std::fprintf(stderr, "\r%s\033[K", text.c_str());
   std::fflush(stderr);
 }

@@ -82,8 +82,8 @@ std::uint32_t resolve_material(const std::string& wanted, const rt::CorrectionTa
       note = "material '" + n + "' (the cube header's 'lut material')";
       return *m;
     }
-    throw InputError(cube.path + ": 'lut material' = '" + n + "' is not in the table (" +
-                     names() + ")");
+    throw InputError(cube.path + ": 'lut material' = '" + n + "' is not in the table (" + names() +
+                     ")");
   }
   if (table.materials.size() == 1) {
     note = "material '" + table.materials[0].name + "' (the table's only material)";
@@ -135,7 +135,8 @@ ReplayStats replay(const ReplayInputs& in, const ReplayOptions& opt, LineObserve
   // header's gain/offset.
   CubeReader::Options cube_options;
   cube_options.external_calibration =
-      !in.calibration.empty() || !calibration_from_header(read_envi_header(header_path_for(in.cube))).empty();
+      !in.calibration.empty() ||
+      !calibration_from_header(read_envi_header(header_path_for(in.cube))).empty();
   CubeReader cube(in.cube, cube_options);
   const EnviHeader& ch = cube.header();
   const std::size_t ns = cube.samples(), nb = cube.bands();
@@ -153,8 +154,9 @@ ReplayStats replay(const ReplayInputs& in, const ReplayOptions& opt, LineObserve
   for (std::size_t b = 0; b < nb; ++b)
     if (std::abs(table.center_um[b] - ch.wavelength_um[b]) > 1e-4 * table.center_um[b]) {
       char buf[160];
-      std::snprintf(buf, sizeof buf, "band %zu is centred at %.6f um in the cube, %.6f um in the table",
-                    b, ch.wavelength_um[b], table.center_um[b]);
+      std::snprintf(buf, sizeof buf,
+                    "band %zu is centred at %.6f um in the cube, %.6f um in the table", b,
+                    ch.wavelength_um[b], table.center_um[b]);
       throw InputError(ch.path + ": " + buf + " (" + in.lut + ")");
     }
   const rt::Corrector corrector(table);
@@ -180,8 +182,10 @@ ReplayStats replay(const ReplayInputs& in, const ReplayOptions& opt, LineObserve
   if (!in.geometry.empty()) {
     geometry = std::make_unique<AuxRaster>(in.geometry, ns, nl, "geometry");
     if (geometry->bands() != 6)
-      throw InputError(geometry->path() + ": a geometry raster has 6 bands (w_i x, y, z, w_s x, "
-                       "y, z), this one " + std::to_string(geometry->bands()));
+      throw InputError(geometry->path() +
+                       ": a geometry raster has 6 bands (w_i x, y, z, w_s x, "
+                       "y, z), this one " +
+                       std::to_string(geometry->bands()));
   } else if (nav.empty()) {
     throw InputError("no geometry: give --nav (with the sensor model options) or --geometry");
   }
@@ -189,8 +193,10 @@ ReplayStats replay(const ReplayInputs& in, const ReplayOptions& opt, LineObserve
     if (geometry) throw InputError("--normals applies to geometry from --nav, not to --geometry");
     normals = std::make_unique<AuxRaster>(in.normals, ns, nl, "normals");
     if (normals->bands() != 2 && normals->bands() != 3)
-      throw InputError(normals->path() + ": a normals raster has 3 bands (east, north, up) or 2 "
-                       "(slope_deg, aspect_deg), this one " + std::to_string(normals->bands()));
+      throw InputError(normals->path() +
+                       ": a normals raster has 3 bands (east, north, up) or 2 "
+                       "(slope_deg, aspect_deg), this one " +
+                       std::to_string(normals->bands()));
   }
   fw::SensorModelConfig sensor = in.sensor;
   sensor.pixels = static_cast<std::uint32_t>(ns);
@@ -216,20 +222,19 @@ ReplayStats replay(const ReplayInputs& in, const ReplayOptions& opt, LineObserve
       st.geometry_note = "sensor model of the cube header (" + describe(sensor, delta_t_s) + ")";
     } else {
       st.geometry_note = "sensor model of the options (" + describe(sensor, delta_t_s) + ")";
-      if (declared && describe(declared->sensor, declared->delta_t_s) != describe(sensor, delta_t_s))
+      if (declared &&
+          describe(declared->sensor, declared->delta_t_s) != describe(sensor, delta_t_s))
         st.warnings.push_back(ch.path + " declares the sensor model " +
                               describe(declared->sensor, declared->delta_t_s) +
                               "; the options' differs and is used");
     }
     try {
       nav_geometry = std::make_unique<NavGeometry>(sensor, delta_t_s);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(ch.path + ": " + e.what());
-    }
+    } catch (const std::invalid_argument& e) { throw InputError(ch.path + ": " + e.what()); }
   }
 
-  st.sample0_right_wing = nav_geometry ? sensor.flip_across_track
-                                       : (declared && declared->sensor.flip_across_track);
+  st.sample0_right_wing =
+      nav_geometry ? sensor.flip_across_track : (declared && declared->sensor.flip_across_track);
   if (!nav.empty()) {
     double e = 0, n = 0;
     for (std::size_t l = 0; l < nl; ++l) {
@@ -249,7 +254,8 @@ ReplayStats replay(const ReplayInputs& in, const ReplayOptions& opt, LineObserve
   std::string cal_path = in.calibration;
   if (cal_path.empty() && cube.is_counts()) {
     cal_path = calibration_from_header(ch);
-    if (!cal_path.empty()) st.calibration_note = "calibration " + cal_path + " (the cube header's 'calibration file')";
+    if (!cal_path.empty())
+      st.calibration_note = "calibration " + cal_path + " (the cube header's 'calibration file')";
   } else if (!cal_path.empty()) {
     st.calibration_note = "calibration " + cal_path + " (--calibration)";
   }
@@ -259,14 +265,11 @@ ReplayStats replay(const ReplayInputs& in, const ReplayOptions& opt, LineObserve
                        " holds radiance");
     try {
       calibration = std::make_unique<fw::Calibration>(fw::Calibration::read(cal_path));
-    } catch (const std::exception& e) {
-      throw InputError(e.what());
-    }
+    } catch (const std::exception& e) { throw InputError(e.what()); }
     if (calibration->pixels() != ns || calibration->bands() != nb)
-      throw InputError(cal_path + ": calibration for " +
-                       std::to_string(calibration->pixels()) + " pixels x " +
-                       std::to_string(calibration->bands()) + " bands, the cube is " +
-                       std::to_string(ns) + " x " + std::to_string(nb));
+      throw InputError(cal_path + ": calibration for " + std::to_string(calibration->pixels()) +
+                       " pixels x " + std::to_string(calibration->bands()) +
+                       " bands, the cube is " + std::to_string(ns) + " x " + std::to_string(nb));
   }
 
   // Products.
@@ -305,7 +308,8 @@ ReplayStats replay(const ReplayInputs& in, const ReplayOptions& opt, LineObserve
       {"glint", "solar glint fraction per band", "1", EnviDataType::kF32, true},
       {"lambertian_delta", "temperature of the Lambertian treatment minus BRDF-corrected", "K",
        EnviDataType::kF32, true},
-      {"glint_mask", "glint mask (1 = glint above the table threshold)", "1", EnviDataType::kU8, false},
+      {"glint_mask", "glint mask (1 = glint above the table threshold)", "1", EnviDataType::kU8,
+       false},
       {"flags", "pixel flags (lut/runtime/kernel.h bits 0-8, firmware pixel_flags.h bits 9-12)",
        "bits", EnviDataType::kU16, false},
   };
@@ -355,7 +359,8 @@ ReplayStats replay(const ReplayInputs& in, const ReplayOptions& opt, LineObserve
   }
 
   unsigned threads = opt.threads ? opt.threads : std::max(1u, std::thread::hardware_concurrency());
-  threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(1, opt.block_lines)));
+  threads = static_cast<unsigned>(
+      std::min<std::size_t>(threads, std::max<std::size_t>(1, opt.block_lines)));
   st.threads = threads;
   if (observer) observer->start(threads, table);
   std::vector<ThreadState> ts(threads);
@@ -386,7 +391,8 @@ ReplayStats replay(const ReplayInputs& in, const ReplayOptions& opt, LineObserve
     cal_line.resize(ns * nb);
   }
 
-  Progress progress(opt.label, nl, static_cast<double>(ns * nb), opt.progress && stderr_is_terminal());
+  Progress progress(opt.label, nl, static_cast<double>(ns * nb),
+                    opt.progress && stderr_is_terminal());
   for (std::size_t first = 0; first < nl; first += block) {
     const std::size_t count = std::min(block, nl - first);
     const auto t_read = Clock::now();
@@ -412,7 +418,7 @@ ReplayStats replay(const ReplayInputs& in, const ReplayOptions& opt, LineObserve
       for (std::size_t i = 0; i < count * ns; ++i) {
         const double v = matraw[i];
         mat[i] = (v >= 0 && v < 65536 && v == std::floor(v)) ? static_cast<std::uint32_t>(v)
-                                                              : 0xFFFFFFFFu;
+                                                             : 0xFFFFFFFFu;
       }
     }
     st.seconds_read += seconds_since(t_read);
@@ -426,8 +432,10 @@ ReplayStats replay(const ReplayInputs& in, const ReplayOptions& opt, LineObserve
         if (geometry) {
           for (std::size_t x = 0; x < ns; ++x)
             for (int k = 0; k < 3; ++k) {
-              t.wi[3 * x + static_cast<std::size_t>(k)] = geo[(l * ns + x) * 6 + static_cast<std::size_t>(k)];
-              t.ws[3 * x + static_cast<std::size_t>(k)] = geo[(l * ns + x) * 6 + 3 + static_cast<std::size_t>(k)];
+              t.wi[3 * x + static_cast<std::size_t>(k)] =
+                  geo[(l * ns + x) * 6 + static_cast<std::size_t>(k)];
+              t.ws[3 * x + static_cast<std::size_t>(k)] =
+                  geo[(l * ns + x) * 6 + 3 + static_cast<std::size_t>(k)];
             }
         } else {
           const double* n_enu = nullptr;
@@ -458,11 +466,11 @@ ReplayStats replay(const ReplayInputs& in, const ReplayOptions& opt, LineObserve
         for (std::size_t x = 0; x < ns; ++x) {
           const std::size_t p = l * ns + x, o = p * nb;
           const rt::PixelGeometry g = rt::prepare_geometry(&t.wi[3 * x], &t.ws[3 * x]);
-          const rt::PixelOutputs outs{std::span<float>(&emission[o], nb),
-                                      std::span<float>(&temperature[o], nb),
-                                      std::span<float>(&glint[o], nb), std::span<float>(&delta[o], nb)};
-          const std::uint32_t f = corrector.correct_pixel(std::span<const float>(&rad[o], nb), g,
-                                                          mat[p], outs);
+          const rt::PixelOutputs outs{
+              std::span<float>(&emission[o], nb), std::span<float>(&temperature[o], nb),
+              std::span<float>(&glint[o], nb), std::span<float>(&delta[o], nb)};
+          const std::uint32_t f =
+              corrector.correct_pixel(std::span<const float>(&rad[o], nb), g, mat[p], outs);
           flags[p] |= f | line_flags;
         }
         t.kernel_s += seconds_since(t_k);
@@ -471,8 +479,10 @@ ReplayStats replay(const ReplayInputs& in, const ReplayOptions& opt, LineObserve
           const std::size_t p = l * ns + x, o = p * nb;
           std::uint32_t& fl = flags[p];
           for (std::size_t b = 0; b < nb; ++b) {
-            if (rad[o + b] == FLT_MAX) fl |= fw::kFwSaturatedCounts;
-            else if (std::isnan(rad[o + b])) fl |= fw::kFwBadPixel;
+            if (rad[o + b] == FLT_MAX)
+              fl |= fw::kFwSaturatedCounts;
+            else if (std::isnan(rad[o + b]))
+              fl |= fw::kFwBadPixel;
           }
           flags16[p] = static_cast<std::uint16_t>(fl & 0xFFFFu);
           gmask[p] = (fl & rt::kFlagGlint) ? 1 : 0;
@@ -490,7 +500,8 @@ ReplayStats replay(const ReplayInputs& in, const ReplayOptions& opt, LineObserve
             for (std::size_t b = 0; b < nb; ++b)
               if (!(rad[o + b] >= 0) || !std::isfinite(rad[o + b])) {
                 char buf[96];
-                std::snprintf(buf, sizeof buf, "band %zu radiance %g", b, static_cast<double>(rad[o + b]));
+                std::snprintf(buf, sizeof buf, "band %zu radiance %g", b,
+                              static_cast<double>(rad[o + b]));
                 why = buf;
                 break;
               }
@@ -507,7 +518,8 @@ ReplayStats replay(const ReplayInputs& in, const ReplayOptions& opt, LineObserve
               dsum += static_cast<double>(delta[o + b]);
               ++dn;
             }
-            if (std::isfinite(glint[o + b])) gmax = std::max(gmax, static_cast<double>(glint[o + b]));
+            if (std::isfinite(glint[o + b]))
+              gmax = std::max(gmax, static_cast<double>(glint[o + b]));
           }
           if (opt.pictures && line % maps.step == 0) {
             // A Lambertian treatment outside the table voids only the difference map (its
@@ -531,9 +543,11 @@ ReplayStats replay(const ReplayInputs& in, const ReplayOptions& opt, LineObserve
             c.t_brdf.assign(nb, NAN);
             c.t_lamb.assign(nb, NAN);
             for (std::size_t b = 0; b < nb; ++b) {
-              c.bt_sensor[b] = corrector.brightness_temperature(static_cast<std::uint32_t>(b), rad[o + b]);
+              c.bt_sensor[b] =
+                  corrector.brightness_temperature(static_cast<std::uint32_t>(b), rad[o + b]);
               c.t_brdf[b] = temperature[o + b];
-              c.t_lamb[b] = static_cast<double>(temperature[o + b]) + static_cast<double>(delta[o + b]);
+              c.t_lamb[b] =
+                  static_cast<double>(temperature[o + b]) + static_cast<double>(delta[o + b]);
             }
           };
           if (!is_masked && tn == static_cast<int>(nb)) {
@@ -581,8 +595,12 @@ ReplayStats replay(const ReplayInputs& in, const ReplayOptions& opt, LineObserve
         case 1: wr.write_lines(first, count, std::span<const float>(temperature.data(), n)); break;
         case 2: wr.write_lines(first, count, std::span<const float>(glint.data(), n)); break;
         case 3: wr.write_lines(first, count, std::span<const float>(delta.data(), n)); break;
-        case 4: wr.write_lines(first, count, std::span<const std::uint8_t>(gmask.data(), count * ns)); break;
-        case 5: wr.write_lines(first, count, std::span<const std::uint16_t>(flags16.data(), count * ns)); break;
+        case 4:
+          wr.write_lines(first, count, std::span<const std::uint8_t>(gmask.data(), count * ns));
+          break;
+        case 5:
+          wr.write_lines(first, count, std::span<const std::uint16_t>(flags16.data(), count * ns));
+          break;
       }
     }
     st.seconds_write += seconds_since(t_write);
@@ -658,15 +676,16 @@ ReplayStats replay(const ReplayInputs& in, const ReplayOptions& opt, LineObserve
       const std::string mname =
           c.material < table.materials.size() ? table.materials[c.material].name : "?";
       char title[200];
-      std::snprintf(title, sizeof title, "Pixel (sample %zu, line %zu), %s", c.x, c.line, mname.c_str());
+      std::snprintf(title, sizeof title, "Pixel (sample %zu, line %zu), %s", c.x, c.line,
+                    mname.c_str());
       plot.title = title;
       plot.y_label = "temperature (K)";
       plot.wavelength_um = table.center_um;
       plot.series.push_back({"at-sensor brightness T", c.bt_sensor, 2, 5});
       plot.series.push_back({"T_o, BRDF-corrected", c.t_brdf, 0, 0});
       plot.series.push_back({"T_o, Lambertian assumption", c.t_lamb, 1, 1});
-      const std::string path = base + "spectrum_s" + std::to_string(c.x) + "_l" +
-                               std::to_string(c.line) + ".png";
+      const std::string path =
+          base + "spectrum_s" + std::to_string(c.x) + "_l" + std::to_string(c.line) + ".png";
       write_spectrum_png(path, plot);
       st.pictures.push_back(path);
       st.spectrum_pixels.push_back({c.x, c.line});
@@ -699,7 +718,8 @@ ProductComparison compare_products(const std::string& ours, const std::string& t
   std::vector<char> ba(1 << 20), bb(1 << 20);
   std::uint64_t index = 0;
   while (index < total) {
-    const std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(ba.size() / size, total - index));
+    const std::size_t n =
+        static_cast<std::size_t>(std::min<std::uint64_t>(ba.size() / size, total - index));
     fa.read(ba.data(), static_cast<std::streamsize>(n * size));
     fb.read(bb.data(), static_cast<std::streamsize>(n * size));
     if (!fa || !fb) throw InputError("short read comparing " + c.ours + " and " + c.theirs);
@@ -709,9 +729,21 @@ ProductComparison compare_products(const std::string& ours, const std::string& t
         const std::uint64_t k = index + i;
         std::uint64_t line = 0, band = 0, x = 0;
         switch (a.interleave) {
-          case Interleave::kBil: line = k / (a.samples * a.bands); band = (k / a.samples) % a.bands; x = k % a.samples; break;
-          case Interleave::kBip: line = k / (a.samples * a.bands); x = (k / a.bands) % a.samples; band = k % a.bands; break;
-          case Interleave::kBsq: band = k / (a.samples * a.lines); line = (k / a.samples) % a.lines; x = k % a.samples; break;
+          case Interleave::kBil:
+            line = k / (a.samples * a.bands);
+            band = (k / a.samples) % a.bands;
+            x = k % a.samples;
+            break;
+          case Interleave::kBip:
+            line = k / (a.samples * a.bands);
+            x = (k / a.bands) % a.samples;
+            band = k % a.bands;
+            break;
+          case Interleave::kBsq:
+            band = k / (a.samples * a.lines);
+            line = (k / a.samples) % a.lines;
+            x = k % a.samples;
+            break;
         }
         std::ostringstream os;
         os << "line " << line << " band " << band << " sample " << x;

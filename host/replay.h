@@ -63,7 +63,7 @@ struct ReplayInputs {
   // "sensor fov deg", ...), which is used unless sensor_explicit (options given: they win, and
   // a difference from the header is reported as a warning). Pixels are taken from the cube.
   fw::SensorModelConfig sensor;
-  double delta_t_s = -1.0;       // TT - UT1 for the ephemeris (< 0: built-in)
+  double delta_t_s = -1.0;  // TT - UT1 for the ephemeris (< 0: built-in)
   bool sensor_explicit = false;
 };
 
@@ -72,15 +72,15 @@ struct ReplayOptions {
   std::string prefix = "replay";
   RasterFormat format = RasterFormat::kEnvi;
   Interleave interleave = Interleave::kBil;
-  bool geotiff_too = false;        // also write GeoTIFF copies of the products
+  bool geotiff_too = false;  // also write GeoTIFF copies of the products
   std::size_t block_lines = 64;
-  unsigned threads = 0;            // 0: std::thread::hardware_concurrency()
-  std::size_t max_lines = 0;       // 0: the whole cube
+  unsigned threads = 0;       // 0: std::thread::hardware_concurrency()
+  std::size_t max_lines = 0;  // 0: the whole cube
   bool pictures = true;
   // Spectrum pixels (sample, line); empty: the pixel of largest glint fraction and the pixel of
   // largest |Lambertian difference|.
   std::vector<std::pair<std::size_t, std::size_t>> spectrum_pixels;
-  bool progress = true;            // progress bar (drawn only on a terminal)
+  bool progress = true;  // progress bar (drawn only on a terminal)
   std::string label = "replay";
 };
 
@@ -95,7 +95,7 @@ struct LineView {
   const float* temperature = nullptr;
   const float* glint = nullptr;
   const float* lambertian_delta = nullptr;
-  const std::uint32_t* flags = nullptr;     // samples, full 32-bit flags
+  const std::uint32_t* flags = nullptr;  // samples, full 32-bit flags
 };
 
 class LineObserver {
@@ -110,8 +110,8 @@ class LineObserver {
 struct ReplayStats {
   std::size_t lines = 0, samples = 0, bands = 0;
   std::uint64_t pixels = 0;
-  std::uint64_t masked_pixels = 0;        // any masking flag
-  std::uint64_t invalid_input_pixels = 0; // NaN/negative radiance or unknown material
+  std::uint64_t masked_pixels = 0;         // any masking flag
+  std::uint64_t invalid_input_pixels = 0;  // NaN/negative radiance or unknown material
   std::uint64_t saturated_pixels = 0;
   std::uint64_t outside_domain_pixels = 0;
   std::uint64_t nonphysical_pixels = 0;
@@ -120,14 +120,14 @@ struct ReplayStats {
   std::array<std::uint64_t, 16> flag_counts{};  // pixels with flag bit i
   std::vector<std::string> first_invalid;       // "line L sample X band B: value"
   double seconds_total = 0, seconds_kernel = 0, seconds_read = 0, seconds_write = 0;
-  double kernel_samples_per_s = 0;    // pixel-band samples / kernel CPU seconds, per core
-  double total_samples_per_s = 0;     // pixel-band samples / wall seconds, end to end
+  double kernel_samples_per_s = 0;  // pixel-band samples / kernel CPU seconds, per core
+  double total_samples_per_s = 0;   // pixel-band samples / wall seconds, end to end
   unsigned threads = 1;
   std::vector<std::string> products;  // paths written
   std::vector<std::string> pictures;
-  std::string material_note;          // how the material was chosen
-  std::string geometry_note;          // where the geometry came from (sensor model, geometry raster)
-  std::string calibration_note;       // counts cubes: which calibration converted them
+  std::string material_note;     // how the material was chosen
+  std::string geometry_note;     // where the geometry came from (sensor model, geometry raster)
+  std::string calibration_note;  // counts cubes: which calibration converted them
   std::vector<std::string> material_names;
   std::vector<std::pair<std::size_t, std::size_t>> spectrum_pixels;
   std::vector<std::string> warnings;

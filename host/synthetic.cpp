@@ -36,9 +36,11 @@ fw::NavRecord nominal_nav(const SyntheticFlightConfig& c, std::size_t l, std::mt
   // Along the heading on a sphere of the mean Earth radius (metres to degrees).
   const double R = 6371008.8;
   r.lat_deg = c.lat_deg + along * std::cos(c.yaw_deg * kDeg) / R / kDeg;
-  r.lon_deg = c.lon_deg + along * std::sin(c.yaw_deg * kDeg) / (R * std::cos(c.lat_deg * kDeg)) / kDeg;
+  r.lon_deg =
+      c.lon_deg + along * std::sin(c.yaw_deg * kDeg) / (R * std::cos(c.lat_deg * kDeg)) / kDeg;
   r.height_m = c.height_m;
-  const double phase = 2 * phys::kPi * static_cast<double>(l) / static_cast<double>(std::max<std::size_t>(c.lines, 2));
+  const double phase = 2 * phys::kPi * static_cast<double>(l) /
+                       static_cast<double>(std::max<std::size_t>(c.lines, 2));
   r.roll_deg = c.attitude_amplitude_deg * std::sin(phase) + noise(rng);
   r.pitch_deg = 0.5 * c.attitude_amplitude_deg * std::sin(2 * phase + 0.7) + noise(rng);
   r.yaw_deg = c.yaw_deg + 0.3 * c.attitude_amplitude_deg * std::cos(phase) + noise(rng);
@@ -46,7 +48,8 @@ fw::NavRecord nominal_nav(const SyntheticFlightConfig& c, std::size_t l, std::mt
 }
 
 LineNav to_line_nav(const fw::NavRecord& r) {
-  return {r.t_utc_s, r.lat_deg, r.lon_deg, r.height_m, r.roll_deg, r.pitch_deg, r.yaw_deg, true, false};
+  return {r.t_utc_s,   r.lat_deg, r.lon_deg, r.height_m, r.roll_deg,
+          r.pitch_deg, r.yaw_deg, true,      false};
 }
 
 std::uint32_t material_at(const SyntheticFlightConfig& c, std::size_t line, std::size_t x,
@@ -62,18 +65,22 @@ std::uint32_t material_at(const SyntheticFlightConfig& c, std::size_t line, std:
       (line / std::max<std::size_t>(1, L / 12)) % 2 == 0)
     return c.polished;
   // Rough-metal roofs: a checker of rectangles.
-  const std::size_t bx = x / std::max<std::size_t>(1, W / 8), by = line / std::max<std::size_t>(1, L / 10);
+  const std::size_t bx = x / std::max<std::size_t>(1, W / 8),
+                    by = line / std::max<std::size_t>(1, L / 10);
   if ((bx + 2 * by) % 5 == 1) return c.rough;
   return c.paint;
 }
 
-double temperature_at(const SyntheticFlightConfig& c, std::size_t line, std::size_t x, std::uint32_t m) {
+double temperature_at(const SyntheticFlightConfig& c, std::size_t line, std::size_t x,
+                      std::uint32_t m) {
   const double u = static_cast<double>(x) / static_cast<double>(c.samples);
   const double v = static_cast<double>(line) / static_cast<double>(c.lines);
   double T = c.T_mean_K + c.T_amplitude_K * std::sin(2 * phys::kPi * (1.3 * u + 0.4 * v)) *
                               std::cos(2 * phys::kPi * 0.8 * v);
-  if (m == c.polished) T += 4.0;
-  else if (m == c.rough) T += 2.0;
+  if (m == c.polished)
+    T += 4.0;
+  else if (m == c.rough)
+    T += 2.0;
   return T;
 }
 
@@ -99,7 +106,8 @@ FlightGeometrySummary summarize_flight(const SyntheticFlightConfig& c) {
   double best = 1e9;
   for (std::size_t x = 0; x < c.samples; ++x) {
     // Angle between w_s and the mirror of w_i (the specular direction over flat ground).
-    const double d = -wi[3 * x] * ws[3 * x] - wi[3 * x + 1] * ws[3 * x + 1] + wi[3 * x + 2] * ws[3 * x + 2];
+    const double d =
+        -wi[3 * x] * ws[3 * x] - wi[3 * x + 1] * ws[3 * x + 1] + wi[3 * x + 2] * ws[3 * x + 2];
     const double ang = std::acos(std::clamp(d, -1.0, 1.0));
     if (ang < best) {
       best = ang;

@@ -46,7 +46,7 @@ struct SyntheticFlightConfig {
 struct SyntheticFlight {
   std::string cube, nav, materials, truth;  // paths (.bil / .csv)
   double sun_zenith_deg = 0, sun_azimuth_deg = 0;
-  std::size_t glint_sample = 0;              // across-track position of the specular point
+  std::size_t glint_sample = 0;  // across-track position of the specular point
   double view_zenith_max_deg = 0;
   double seconds = 0;
 };

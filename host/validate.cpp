@@ -54,8 +54,8 @@ struct PerThread {
 
 class Validator final : public LineObserver {
  public:
-  Validator(const bake::Reference& ref, const ReferenceRho& rho,
-            std::size_t k_worst, std::size_t lines, std::size_t samples)
+  Validator(const bake::Reference& ref, const ReferenceRho& rho, std::size_t k_worst,
+            std::size_t lines, std::size_t samples)
       : ref_(ref), rho_(rho), k_(k_worst), samples_(samples) {
     step_ = map_step(lines);
     rows_ = (lines + step_ - 1) / step_;
@@ -76,8 +76,8 @@ class Validator final : public LineObserver {
   void on_line(const LineView& v, unsigned thread) override {
     const auto t0 = Clock::now();
     PerThread& t = threads_[thread];
-    const std::uint32_t skip_pixel = rt::kFlagOutsideDomain | rt::kFlagViewBelowHorizon |
-                                     rt::kFlagInvalidInput;
+    const std::uint32_t skip_pixel =
+        rt::kFlagOutsideDomain | rt::kFlagViewBelowHorizon | rt::kFlagInvalidInput;
     for (std::size_t x = 0; x < v.samples; ++x) {
       const std::uint32_t f = v.flags[x];
       const std::uint32_t m = v.material[x];
@@ -91,8 +91,8 @@ class Validator final : public LineObserver {
       // returns 0 for cos theta_i <= 0); the scatter geometry wants both directions above it.
       const phys::Vec3 wi_up{wi.x, wi.y, std::max(wi.z, 0.0)};
       const double ni = std::sqrt(wi_up.x * wi_up.x + wi_up.y * wi_up.y + wi_up.z * wi_up.z);
-      const phys::ScatterGeometry g = phys::make_scatter_geometry(
-          phys::Vec3{wi_up.x / ni, wi_up.y / ni, wi_up.z / ni}, ws);
+      const phys::ScatterGeometry g =
+          phys::make_scatter_geometry(phys::Vec3{wi_up.x / ni, wi_up.y / ni, wi_up.z / ni}, ws);
       const double cos_i = wi.z;
       const double theta_s = std::atan2(g.sin_theta_s, g.cos_theta_s);
       double pixel_worst = -1;
@@ -111,13 +111,17 @@ class Validator final : public LineObserver {
         const bool ref_has = std::isfinite(r.temperature_K), k_has = std::isfinite(tk);
         if (ref_has && !k_has) {
           // The kernel may refuse a temperature outside its brightness table (flagged).
-          if (f & rt::kFlagTemperatureRange) ++t.not_compared;
-          else ++t.refused;
+          if (f & rt::kFlagTemperatureRange)
+            ++t.not_compared;
+          else
+            ++t.refused;
           continue;
         }
         if (!ref_has) {
-          if (k_has) ++t.spurious;
-          else ++t.not_compared;
+          if (k_has)
+            ++t.spurious;
+          else
+            ++t.not_compared;
           continue;
         }
         ++t.compared;
@@ -126,9 +130,11 @@ class Validator final : public LineObserver {
         if (std::abs(err) > std::abs(be.worst_K)) be.worst_K = err;
         be.sum_sq_K += err * err;
         ++be.n;
-        const double rel = std::abs(static_cast<double>(v.emission[o]) - r.emission) / std::abs(r.emission);
+        const double rel =
+            std::abs(static_cast<double>(v.emission[o]) - r.emission) / std::abs(r.emission);
         be.worst_rel_radiance = std::max(be.worst_rel_radiance, rel);
-        t.worst_glint = std::max(t.worst_glint, std::abs(static_cast<double>(v.glint[o]) - r.glint));
+        t.worst_glint =
+            std::max(t.worst_glint, std::abs(static_cast<double>(v.glint[o]) - r.glint));
         const double dk = static_cast<double>(v.lambertian_delta[o]);
         if (std::isfinite(dk) && std::isfinite(r.lambertian_delta_K))
           t.worst_lamb = std::max(t.worst_lamb, std::abs(dk - r.lambertian_delta_K));
@@ -142,7 +148,8 @@ class Validator final : public LineObserver {
         }
       }
       if (pixel_worst < 0) continue;
-      if (v.line % step_ == 0) map_[(v.line / step_) * samples_ + x] = static_cast<float>(pixel_worst);
+      if (v.line % step_ == 0)
+        map_[(v.line / step_) * samples_ + x] = static_cast<float>(pixel_worst);
       if (k_ > 0 && (t.worst.size() < k_ || pixel_worst > std::abs(t.worst.back().error_K))) {
         wp.line = v.line;
         wp.sample = x;
@@ -151,8 +158,9 @@ class Validator final : public LineObserver {
         wp.theta_s_deg = theta_s * phys::kRadToDeg;
         wp.dphi_deg = std::atan2(g.sin_dphi, g.cos_dphi) * phys::kRadToDeg;
         t.worst.push_back(wp);
-        std::sort(t.worst.begin(), t.worst.end(),
-                  [](const WorstPixel& a, const WorstPixel& c) { return std::abs(a.error_K) > std::abs(c.error_K); });
+        std::sort(t.worst.begin(), t.worst.end(), [](const WorstPixel& a, const WorstPixel& c) {
+          return std::abs(a.error_K) > std::abs(c.error_K);
+        });
         if (t.worst.size() > k_) t.worst.pop_back();
       }
     }
@@ -189,8 +197,9 @@ class Validator final : public LineObserver {
       n += b.n;
     }
     out.rms_bt_K = n ? std::sqrt(sum_sq / static_cast<double>(n)) : 0.0;
-    std::sort(out.worst.begin(), out.worst.end(),
-              [](const WorstPixel& a, const WorstPixel& c) { return std::abs(a.error_K) > std::abs(c.error_K); });
+    std::sort(out.worst.begin(), out.worst.end(), [](const WorstPixel& a, const WorstPixel& c) {
+      return std::abs(a.error_K) > std::abs(c.error_K);
+    });
     if (out.worst.size() > k_) out.worst.resize(k_);
     out.reference_samples_per_s =
         out.reference_seconds > 0 ? static_cast<double>(out.compared) / out.reference_seconds : 0.0;
@@ -225,8 +234,8 @@ std::vector<double> chebyshev_fit(const std::vector<double>& values) {
   for (std::size_t k = 0; k < n; ++k) {
     double s = 0;
     for (std::size_t j = 0; j < n; ++j)
-      s += values[j] * std::cos(phys::kPi * static_cast<double>(k) * (static_cast<double>(j) + 0.5) /
-                                static_cast<double>(n));
+      s += values[j] * std::cos(phys::kPi * static_cast<double>(k) *
+                                (static_cast<double>(j) + 0.5) / static_cast<double>(n));
     c[k] = 2.0 * s / static_cast<double>(n);
   }
   return c;
@@ -275,10 +284,12 @@ ReferenceRho::ReferenceRho(const bake::Reference& ref, double lo, double hi, std
         for (std::size_t k = 0; k < n; ++k) v[k] = ref.rho_h(m, b, chebyshev_node(k, n, lo, hi));
         c = chebyshev_fit(v);
         err = 0;
-        const double checks[] = {lo, hi,
-                                 0.5 * (chebyshev_node(n / 3, n, lo, hi) + chebyshev_node(n / 3 + 1, n, lo, hi)),
-                                 0.5 * (chebyshev_node(2 * n / 3, n, lo, hi) + chebyshev_node(2 * n / 3 + 1, n, lo, hi))};
-        for (double t : checks) err = std::max(err, std::abs(chebyshev_eval(c, lo, hi, t) - ref.rho_h(m, b, t)));
+        const double checks[] = {
+            lo, hi, 0.5 * (chebyshev_node(n / 3, n, lo, hi) + chebyshev_node(n / 3 + 1, n, lo, hi)),
+            0.5 *
+                (chebyshev_node(2 * n / 3, n, lo, hi) + chebyshev_node(2 * n / 3 + 1, n, lo, hi))};
+        for (double t : checks)
+          err = std::max(err, std::abs(chebyshev_eval(c, lo, hi, t) - ref.rho_h(m, b, t)));
         if (err <= tolerance || n >= 48 || !(hi > lo)) break;
       }
       std::lock_guard<std::mutex> lock(mu);
@@ -303,7 +314,8 @@ std::pair<double, double> declared_budget(const std::string& lut_path) {
   const auto prov = prov_fields(lut_path);
   const auto a = prov.find("budget_bt_K"), b = prov.find("budget_relative_radiance");
   if (a == prov.end() || b == prov.end())
-    throw InputError(lut_path + ": the table declares no error budget (PROV budget_bt_K, "
+    throw InputError(lut_path +
+                     ": the table declares no error budget (PROV budget_bt_K, "
                      "budget_relative_radiance)");
   return {std::stod(a->second), std::stod(b->second)};
 }
@@ -328,7 +340,8 @@ ValidationResult validate(const ReplayInputs& in, const ReplayOptions& opt,
   if (scene.bands.size() != table.bands() || scene.materials.size() != table.materials.size())
     throw InputError(scene_path + ": " + std::to_string(scene.bands.size()) + " bands and " +
                      std::to_string(scene.materials.size()) + " materials, " + in.lut + " has " +
-                     std::to_string(table.bands()) + " and " + std::to_string(table.materials.size()));
+                     std::to_string(table.bands()) + " and " +
+                     std::to_string(table.materials.size()));
   const bake::Reference ref(scene);
 
   // Materials in use.
@@ -341,7 +354,8 @@ ValidationResult validate(const ReplayInputs& in, const ReplayOptions& opt,
       const std::size_t n = std::min<std::size_t>(256, probe.lines() - l);
       mats.read_lines(l, n, v);
       for (double m : v)
-        if (m >= 0 && m < static_cast<double>(used.size())) used[static_cast<std::size_t>(m)] = true;
+        if (m >= 0 && m < static_cast<double>(used.size()))
+          used[static_cast<std::size_t>(m)] = true;
     }
   } else {
     // Resolved exactly as the replay resolves it.
@@ -349,8 +363,10 @@ ValidationResult validate(const ReplayInputs& in, const ReplayOptions& opt,
     for (std::size_t m = 0; m < table.materials.size(); ++m) {
       const bool named = in.material == table.materials[m].name || in.material == std::to_string(m);
       const auto f = probe.header().field("lut material");
-      const bool header = in.material.empty() && f && f->find(table.materials[m].name) != std::string::npos;
-      if (named || header || (in.material.empty() && !f && table.materials.size() == 1)) used[m] = true;
+      const bool header =
+          in.material.empty() && f && f->find(table.materials[m].name) != std::string::npos;
+      if (named || header || (in.material.empty() && !f && table.materials.size() == 1))
+        used[m] = true;
     }
   }
 
@@ -402,20 +418,23 @@ std::string format_validation_summary(const ValidationResult& v) {
                 v.scene.c_str(), static_cast<unsigned long long>(v.compared),
                 static_cast<unsigned long long>(v.not_compared));
   o << buf;
-  std::snprintf(buf, sizeof buf,
-                "temperature error: worst %.3g K, RMS %.3g K (budget %.3g K); relative radiance: "
-                "worst %.3g (budget %.3g); glint: worst %.3g; Lambertian difference: worst %.3g K\n",
-                v.worst_bt_K, v.rms_bt_K, v.budget_bt_K, v.worst_rel_radiance,
-                v.budget_relative_radiance, v.worst_glint, v.worst_lambertian_K);
+  std::snprintf(
+      buf, sizeof buf,
+      "temperature error: worst %.3g K, RMS %.3g K (budget %.3g K); relative radiance: "
+      "worst %.3g (budget %.3g); glint: worst %.3g; Lambertian difference: worst %.3g K\n",
+      v.worst_bt_K, v.rms_bt_K, v.budget_bt_K, v.worst_rel_radiance, v.budget_relative_radiance,
+      v.worst_glint, v.worst_lambertian_K);
   o << buf;
   if (v.refused || v.spurious) {
     std::snprintf(buf, sizeof buf, "FAILURES: %llu samples refused by the kernel, %llu spurious\n",
-                  static_cast<unsigned long long>(v.refused), static_cast<unsigned long long>(v.spurious));
+                  static_cast<unsigned long long>(v.refused),
+                  static_cast<unsigned long long>(v.spurious));
     o << buf;
   }
-  std::snprintf(buf, sizeof buf,
-                "reference: %.3g samples/s per core; rho_H interpolant %d nodes, measured error %.2g\n",
-                v.reference_samples_per_s, v.reference_rho_nodes, v.reference_rho_error);
+  std::snprintf(
+      buf, sizeof buf,
+      "reference: %.3g samples/s per core; rho_H interpolant %d nodes, measured error %.2g\n",
+      v.reference_samples_per_s, v.reference_rho_nodes, v.reference_rho_error);
   o << buf;
   for (std::size_t i = 0; i < v.worst.size() && i < 5; ++i) {
     const WorstPixel& w = v.worst[i];
@@ -441,17 +460,22 @@ void write_report(const std::string& path, const std::string& title, const Repla
   o << "- cube: `" << in.cube << "` (" << r.lines << " lines x " << r.samples << " samples x "
     << r.bands << " bands)\n";
   o << "- table: `" << in.lut << "`\n";
-  o << "- geometry: " << (in.geometry.empty() ? "navigation `" + in.nav + "` through the firmware sensor model and ephemeris" : "the geometry product `" + in.geometry + "`");
+  o << "- geometry: "
+    << (in.geometry.empty()
+            ? "navigation `" + in.nav + "` through the firmware sensor model and ephemeris"
+            : "the geometry product `" + in.geometry + "`");
   if (in.geometry.empty() && !r.geometry_note.empty()) o << "; " << r.geometry_note;
   o << "\n";
   if (!r.calibration_note.empty()) o << "- counts: " << r.calibration_note << "\n";
   o << "- materials: " << r.material_note << "\n";
   for (const auto& n : notes) o << "- " << n << "\n";
   o << "\n## Speed and error\n\n";
-  o << "| path | throughput (pixel-band samples/s) | worst abs dT (K) | RMS dT (K) | worst rel. radiance |\n";
+  o << "| path | throughput (pixel-band samples/s) | worst abs dT (K) | RMS dT (K) | worst rel. "
+       "radiance |\n";
   o << "|---|---|---|---|---|\n";
   if (v)
-    std::snprintf(buf, sizeof buf, "| fixed-point kernel (per core) | %.3g | %.3g | %.3g | %.3g |\n",
+    std::snprintf(buf, sizeof buf,
+                  "| fixed-point kernel (per core) | %.3g | %.3g | %.3g | %.3g |\n",
                   r.kernel_samples_per_s, v->worst_bt_K, v->rms_bt_K, v->worst_rel_radiance);
   else
     std::snprintf(buf, sizeof buf, "| fixed-point kernel (per core) | %.3g | - | - | - |\n",
@@ -462,7 +486,8 @@ void write_report(const std::string& path, const std::string& title, const Repla
                 r.total_samples_per_s);
   o << buf;
   if (v) {
-    std::snprintf(buf, sizeof buf, "| double-precision reference (per core) | %.3g | 0 (by definition) | 0 | 0 |\n",
+    std::snprintf(buf, sizeof buf,
+                  "| double-precision reference (per core) | %.3g | 0 (by definition) | 0 | 0 |\n",
                   v->reference_samples_per_s);
     o << buf;
     if (v->reference_samples_per_s > 0) {
@@ -470,30 +495,35 @@ void write_report(const std::string& path, const std::string& title, const Repla
                     r.kernel_samples_per_s / v->reference_samples_per_s);
       o << buf;
     }
-    std::snprintf(buf, sizeof buf,
-                  "\nDeclared budget: %g K, %g relative radiance. Result: **%s** (%llu band "
-                  "samples compared, %llu flagged and not compared, %llu refused, %llu spurious).\n",
-                  v->budget_bt_K, v->budget_relative_radiance, v->passed ? "PASS" : "FAIL",
-                  static_cast<unsigned long long>(v->compared),
-                  static_cast<unsigned long long>(v->not_compared),
-                  static_cast<unsigned long long>(v->refused),
-                  static_cast<unsigned long long>(v->spurious));
+    std::snprintf(
+        buf, sizeof buf,
+        "\nDeclared budget: %g K, %g relative radiance. Result: **%s** (%llu band "
+        "samples compared, %llu flagged and not compared, %llu refused, %llu spurious).\n",
+        v->budget_bt_K, v->budget_relative_radiance, v->passed ? "PASS" : "FAIL",
+        static_cast<unsigned long long>(v->compared),
+        static_cast<unsigned long long>(v->not_compared),
+        static_cast<unsigned long long>(v->refused), static_cast<unsigned long long>(v->spurious));
     o << buf;
     std::snprintf(buf, sizeof buf,
                   "Reference rho_H: Chebyshev interpolant of exact HDR integrals, %d nodes, "
                   "measured error %.2g (setup %.1f s).\n",
                   v->reference_rho_nodes, v->reference_rho_error, v->reference_setup_seconds);
     o << buf;
-    o << "\n## Error per band\n\n| band | centre (um) | worst dT (K) | RMS dT (K) | worst rel. radiance | samples |\n|---|---|---|---|---|---|\n";
+    o << "\n## Error per band\n\n| band | centre (um) | worst dT (K) | RMS dT (K) | worst rel. "
+         "radiance | samples |\n|---|---|---|---|---|---|\n";
     for (std::size_t b = 0; b < v->bands.size(); ++b) {
       const BandError& e = v->bands[b];
-      std::snprintf(buf, sizeof buf, "| %zu | %.4f | %+.3g | %.3g | %.3g | %llu |\n", b, e.center_um,
-                    e.worst_K, e.rms_K(), e.worst_rel_radiance, static_cast<unsigned long long>(e.n));
+      std::snprintf(buf, sizeof buf, "| %zu | %.4f | %+.3g | %.3g | %.3g | %llu |\n", b,
+                    e.center_um, e.worst_K, e.rms_K(), e.worst_rel_radiance,
+                    static_cast<unsigned long long>(e.n));
       o << buf;
     }
-    o << "\n## Worst pixels\n\n| line | sample | band | material | theta_i (deg) | theta_s (deg) | dphi (deg) | L_p | T ref (K) | T kernel (K) | dT (K) |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+    o << "\n## Worst pixels\n\n| line | sample | band | material | theta_i (deg) | theta_s (deg) | "
+         "dphi (deg) | L_p | T ref (K) | T kernel (K) | dT (K) "
+         "|\n|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const WorstPixel& w : v->worst) {
-      std::snprintf(buf, sizeof buf, "| %zu | %zu | %zu | %s | %.3f | %.3f | %.2f | %.6g | %.6f | %.6f | %+.3g |\n",
+      std::snprintf(buf, sizeof buf,
+                    "| %zu | %zu | %zu | %s | %.3f | %.3f | %.2f | %.6g | %.6f | %.6f | %+.3g |\n",
                     w.line, w.sample, w.band, w.material.c_str(), w.theta_i_deg, w.theta_s_deg,
                     w.dphi_deg, w.radiance, w.T_reference_K, w.T_kernel_K, w.error_K);
       o << buf;
@@ -503,7 +533,8 @@ void write_report(const std::string& path, const std::string& title, const Repla
   std::snprintf(buf, sizeof buf,
                 "%llu of %llu pixels masked: invalid input %llu, saturated %llu, outside the "
                 "table's domain %llu, non-physical %llu. Glint-masked: %llu.\n",
-                static_cast<unsigned long long>(r.masked_pixels), static_cast<unsigned long long>(r.pixels),
+                static_cast<unsigned long long>(r.masked_pixels),
+                static_cast<unsigned long long>(r.pixels),
                 static_cast<unsigned long long>(r.invalid_input_pixels),
                 static_cast<unsigned long long>(r.saturated_pixels),
                 static_cast<unsigned long long>(r.outside_domain_pixels),
@@ -512,10 +543,13 @@ void write_report(const std::string& path, const std::string& title, const Repla
   o << buf;
   o << "\n## Products and pictures\n\n";
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
-  auto rel = [&](const std::string& p) { return std::filesystem::relative(p, dir.empty() ? "." : dir).string(); };
+  auto rel = [&](const std::string& p) {
+    return std::filesystem::relative(p, dir.empty() ? "." : dir).string();
+  };
   for (const auto& p : r.products) o << "- `" << rel(p) << "`\n";
   o << "\n";
-  for (const auto& p : r.pictures) o << "![" << std::filesystem::path(p).stem().string() << "](" << rel(p) << ")\n\n";
+  for (const auto& p : r.pictures)
+    o << "![" << std::filesystem::path(p).stem().string() << "](" << rel(p) << ")\n\n";
   if (v && !v->error_map.empty()) o << "![error map](" << rel(v->error_map) << ")\n";
   std::ofstream f(path);
   if (!f) throw InputError(path + ": cannot write the report");

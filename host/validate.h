@@ -89,8 +89,8 @@ struct ValidationResult {
   std::vector<BandError> bands;
   double worst_bt_K = 0, rms_bt_K = 0, worst_rel_radiance = 0, worst_glint = 0,
          worst_lambertian_K = 0;
-  std::uint64_t compared = 0;         // band samples compared
-  std::uint64_t not_compared = 0;     // flagged band samples (outside, saturated, invalid)
+  std::uint64_t compared = 0;      // band samples compared
+  std::uint64_t not_compared = 0;  // flagged band samples (outside, saturated, invalid)
   std::uint64_t refused = 0, spurious = 0;
   std::vector<WorstPixel> worst;
   double budget_bt_K = 0, budget_relative_radiance = 0;

@@ -10,7 +10,7 @@ function(brdf_test_suite name folder)
   add_executable(${name} ${sources})
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main GTest::gmock)
   target_compile_definitions(${name} PRIVATE
-    BRDF_SHARED_DIR="${BRDF_SHARED_DIR}"
+    BRDF_DATA_DIR="${BRDF_DATA_DIR}"
     BRDF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     BRDF_TOOL_PATH="$<TARGET_FILE:brdf>")
   brdf_warnings(${name})
@@ -87,3 +87,9 @@ if(TARGET brdf_python)
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/tools/python;PYTHONDONTWRITEBYTECODE=1;BRDF_TOOL=$<TARGET_FILE:brdf>;BRDF_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
     TIMEOUT 300)
 endif()
+
+# The repository stands alone: no tracked file outside the documentation refers outside the tree
+# (.ci/check_standalone.py; a user's clone has nothing beside it).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME repository_stands_alone
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/.ci/check_standalone.py ${PROJECT_SOURCE_DIR})

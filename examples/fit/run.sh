@@ -2,8 +2,8 @@
 # The worked example of docs/fitting.md, end to end: a synthetic CASI-like scan of rough nickel
 # (MBK truth, 3.39/8.0/10.6 um), fitted by MBK with the material's n,k and by Cook-Torrance with a
 # power law in lambda; the fits evaluated at LWIR bands beside the truth. Writes into OUT
-# (default: a temporary folder) and prints where. The nk file comes from the shared data folder
-# next to the project (../shared), as in the tests.
+# (default: a temporary folder) and prints where. The nk file comes from the repository's
+# data/nk/ folder (refractiveindex.info, CC0), as in the tests.
 #   examples/fit/run.sh [OUT]     (after ./setup.sh build)
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)

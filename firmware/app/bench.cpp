@@ -66,7 +66,8 @@ std::string json_of(const Measured& m, std::uint64_t samples_per_line) {
                 "{\"lines_written\":%llu,\"gap_lines\":%llu,\"driver_drops\":%llu,"
                 "\"elapsed_s\":%.3f,\"lines_per_s\":%.1f,\"pixel_band_samples_per_s\":%.4g,"
                 "\"p50_latency_ms\":%.4f,\"p99_latency_ms\":%.4f}",
-                static_cast<unsigned long long>(m.lines), static_cast<unsigned long long>(m.gap_lines),
+                static_cast<unsigned long long>(m.lines),
+                static_cast<unsigned long long>(m.gap_lines),
                 static_cast<unsigned long long>(m.driver_drops), m.elapsed_s, m.lines_per_s,
                 m.lines_per_s * static_cast<double>(samples_per_line), m.p50_ms, m.p99_ms);
   return buf;
@@ -77,14 +78,16 @@ std::string json_of(const Measured& m, std::uint64_t samples_per_line) {
 std::string run_benchmark(const BenchConfig& b) {
   LutHolder probe(LutRequirements{0, {}, 1e-3, b.material});
   std::string message;
-  if (!probe.load(b.lut_path, message)) return "{\"status\":\"invalid\",\"error\":\"" + message + "\"}";
+  if (!probe.load(b.lut_path, message))
+    return "{\"status\":\"invalid\",\"error\":\"" + message + "\"}";
   const std::uint32_t bands = probe.current()->table.bands();
   const std::uint64_t samples = std::uint64_t{b.pixels} * bands;
   const Measured one = measure(b, false, 0.0);
   if (!one.ok) return "{\"status\":\"failed\",\"error\":\"" + one.error + "\"}";
   const Measured three = measure(b, true, 0.0);
   BenchConfig paced_config = b;
-  paced_config.lines = std::max<std::uint64_t>(1000, static_cast<std::uint64_t>(2.0 * b.paced_rate_hz));
+  paced_config.lines =
+      std::max<std::uint64_t>(1000, static_cast<std::uint64_t>(2.0 * b.paced_rate_hz));
   const Measured paced = measure(paced_config, true, b.paced_rate_hz);
   char head[512];
   std::snprintf(head, sizeof head,

@@ -8,16 +8,20 @@ namespace brdf::fw {
 
 const std::vector<OptionSpec>& Options::specs() {
   static const std::vector<OptionSpec> kSpecs = {
-      {"config", nullptr, "general", "configuration file: lines 'name = value' for any option below"},
+      {"config", nullptr, "general",
+       "configuration file: lines 'name = value' for any option below"},
       {"lut", nullptr, "general", "correction table file (from `brdf bake`); SIGHUP reloads it"},
-      {"trust-key", nullptr, "general", "public key file (`brdf keygen`, KEYBASE.pub): accept only "
-                                        "tables signed by it, at start and on every reload"},
+      {"trust-key", nullptr, "general",
+       "public key file (`brdf keygen`, KEYBASE.pub): accept only "
+       "tables signed by it, at start and on every reload"},
       {"material", "0", "general", "material of the table applied to every pixel: name or index"},
-      {"calibration", nullptr, "general", "radiometric calibration file (gain/offset per pixel-band)"},
+      {"calibration", nullptr, "general",
+       "radiometric calibration file (gain/offset per pixel-band)"},
       {"out", ".", "output", "directory of the ENVI products"},
       {"prefix", "flight", "output", "file name prefix: PREFIX_NNNN_PRODUCT.bil/.hdr"},
-      {"products", "all", "output", "comma list of raw,radiance,emission,temperature,glint,"
-                                    "glint_mask,lambertian_delta,flags,geometry, or all"},
+      {"products", "all", "output",
+       "comma list of raw,radiance,emission,temperature,glint,"
+       "glint_mask,lambertian_delta,flags,geometry, or all"},
       {"rotate-mb", "4096", "output", "start a new file set beyond this many MB (all products)"},
       {"rotate-seconds", "600", "output", "start a new file set after this many seconds of lines"},
       {"threads", "3", "pipeline", "3: capture, correction and output threads; 1: one thread"},
@@ -25,7 +29,8 @@ const std::vector<OptionSpec>& Options::specs() {
       {"dequeue-timeout-ms", "100", "pipeline", "wait for a frame before counting a timeout"},
       {"watchdog-timeouts", "5", "pipeline", "consecutive timeouts that restart the stream"},
       {"watchdog-errors", "3", "pipeline", "consecutive DQBUF errors that restart the stream"},
-      {"status-period-ms", "1000", "pipeline", "period of the JSON status line on stderr (0: none)"},
+      {"status-period-ms", "1000", "pipeline",
+       "period of the JSON status line on stderr (0: none)"},
       {"video", "/dev/video0", "sensor", "V4L2 capture device"},
       {"width", "384", "sensor", "spatial pixels per line (frame width)"},
       {"height", "103", "sensor", "bands per line (frame height)"},
@@ -44,8 +49,9 @@ const std::vector<OptionSpec>& Options::specs() {
       {"trigger-line", "0", "sync", "frame trigger input line offset"},
       {"pps-line", "1", "sync", "GPS PPS input line offset"},
       {"healthy-line", "2", "sync", "\"LUT loaded / healthy\" output line offset"},
-      {"nav", "none", "nav", "navigation input: file:PATH (file or named pipe), udp:PORT "
-                             "(127.0.0.1), - (stdin) or none"},
+      {"nav", "none", "nav",
+       "navigation input: file:PATH (file or named pipe), udp:PORT "
+       "(127.0.0.1), - (stdin) or none"},
       {"delta-t-s", "-1", "nav", "TT - UT1 in seconds for the sun ephemeris (<0: built in)"},
       {"simulate", nullptr, "simulation", "run N_LINES of a simulated flight on the fake drivers"},
       {"fault-rate", "0", "simulation", "per-frame fault probability of the simulation"},
@@ -129,7 +135,8 @@ void Options::parse(int argc, char** argv) {
   std::map<std::string, std::string> flags;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
-    if (a.rfind("--", 0) != 0) throw UsageError("unexpected argument '" + a + "' (options start with --)");
+    if (a.rfind("--", 0) != 0)
+      throw UsageError("unexpected argument '" + a + "' (options start with --)");
     a = a.substr(2);
     std::string value;
     const std::size_t eq = a.find('=');
@@ -171,7 +178,8 @@ void Options::parse(int argc, char** argv) {
       line = trim(line);
       if (line.empty()) continue;
       const std::size_t eq = line.find('=');
-      if (eq == std::string::npos) throw UsageError(where + "expected 'name = value', got '" + line + "'");
+      if (eq == std::string::npos)
+        throw UsageError(where + "expected 'name = value', got '" + line + "'");
       const std::string name = trim(line.substr(0, eq));
       if (name == "config") throw UsageError(where + "a configuration file cannot name another");
       set(name, trim(line.substr(eq + 1)), where);

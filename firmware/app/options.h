@@ -15,7 +15,7 @@ struct OptionSpec {
   const char* default_value;  // nullptr: no default (required where used)
   const char* section;
   const char* help;
-  bool is_switch = false;     // on/off, given without a value on the command line
+  bool is_switch = false;  // on/off, given without a value on the command line
 };
 
 class UsageError : public std::runtime_error {

@@ -143,8 +143,8 @@ int run_board(const Options& o) {
     return 1;
   }
   if (cal->pixels() != v.width || cal->bands() != v.height) {
-    std::fprintf(stderr, "brdf-sensor: %s is for %u x %u, the sensor is %u x %u\n", cal_path.c_str(),
-                 cal->pixels(), cal->bands(), v.width, v.height);
+    std::fprintf(stderr, "brdf-sensor: %s is for %u x %u, the sensor is %u x %u\n",
+                 cal_path.c_str(), cal->pixels(), cal->bands(), v.width, v.height);
     return 1;
   }
   LutHolder holder(LutRequirements{v.height, {}, 1e-3, o.text("material")}, trust_key(o));
@@ -164,8 +164,8 @@ int run_board(const Options& o) {
     g.healthy_line = static_cast<unsigned>(o.integer("healthy-line", 0, 4095));
     gpio = std::make_unique<GpiodSyncLines>(clock, g);
     if (const Status s = gpio->open(); s != Status::kOk) {
-      std::fprintf(stderr, "brdf-sensor: %s (%s; --gpio off runs without PPS)\n", gpio->last_error(),
-                   status_name(s));
+      std::fprintf(stderr, "brdf-sensor: %s (%s; --gpio off runs without PPS)\n",
+                   gpio->last_error(), status_name(s));
       return 1;
     }
   }
@@ -182,9 +182,7 @@ int run_board(const Options& o) {
     long long p = 0;
     try {
       p = std::stoll(nav_spec.substr(4));
-    } catch (const std::exception&) {
-      p = -1;
-    }
+    } catch (const std::exception&) { p = -1; }
     if (p < 1 || p > 65535) throw UsageError("--nav: '" + nav_spec + "' needs a port 1-65535");
     auto s = std::make_unique<UdpNavSource>(static_cast<std::uint16_t>(p));
     if (s->open() != Status::kOk) {
@@ -209,7 +207,8 @@ int run_board(const Options& o) {
   const std::string cal_dst = sc.directory + "/" + cal_copy;
   if (!std::filesystem::equivalent(cal_path, cal_dst, ec)) {  // not already the same file
     ec.clear();
-    std::filesystem::copy_file(cal_path, cal_dst, std::filesystem::copy_options::overwrite_existing, ec);
+    std::filesystem::copy_file(cal_path, cal_dst, std::filesystem::copy_options::overwrite_existing,
+                               ec);
   }
   if (ec) {
     std::fprintf(stderr, "brdf-sensor: copying %s to %s: %s\n", cal_path.c_str(),

@@ -7,7 +7,8 @@ namespace brdf::fw {
 namespace {
 
 std::atomic<Pipeline*> g_pipeline{nullptr};
-static_assert(std::atomic<Pipeline*>::is_always_lock_free, "signal handlers need a lock-free pointer");
+static_assert(std::atomic<Pipeline*>::is_always_lock_free,
+              "signal handlers need a lock-free pointer");
 
 struct sigaction g_old_term, g_old_int, g_old_hup;
 

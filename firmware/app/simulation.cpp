@@ -26,10 +26,11 @@ void draw_frame_faults(std::mt19937_64& rng, const SimulationConfig& c, double r
                        int watchdog_timeouts, FaultPlan& plan) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::uniform_int_distribution<int> kind(0, 6), drop_count(1, 3);
-  const std::int64_t timeout_ns = static_cast<std::int64_t>(dequeue_timeout.count()) * kNsPerMillisecond;
+  const std::int64_t timeout_ns =
+      static_cast<std::int64_t>(dequeue_timeout.count()) * kNsPerMillisecond;
   const auto stall = static_cast<std::uint32_t>(timeout_ns / c.frame_period_ns + 2);
-  const auto watchdog_frames =
-      static_cast<std::uint32_t>(timeout_ns * std::max(watchdog_timeouts, 1) / c.frame_period_ns + 2);
+  const auto watchdog_frames = static_cast<std::uint32_t>(
+      timeout_ns * std::max(watchdog_timeouts, 1) / c.frame_period_ns + 2);
   std::uniform_int_distribution<std::uint32_t> long_count(watchdog_frames, 2 * watchdog_frames + 5);
   for (std::uint64_t k = 1; k + 3 < c.lines; ++k) {
     const bool long_stall = long_stall_rate > 0 && u(rng) < long_stall_rate;
@@ -37,8 +38,14 @@ void draw_frame_faults(std::mt19937_64& rng, const SimulationConfig& c, double r
     ScriptedFault f;
     f.frame = k;
     switch (long_stall ? 1 : kind(rng)) {
-      case 0: f.fault = FrameFault::kDrop; f.count = static_cast<std::uint32_t>(drop_count(rng)); break;
-      case 1: f.fault = FrameFault::kStall; f.count = stall; break;
+      case 0:
+        f.fault = FrameFault::kDrop;
+        f.count = static_cast<std::uint32_t>(drop_count(rng));
+        break;
+      case 1:
+        f.fault = FrameFault::kStall;
+        f.count = stall;
+        break;
       case 2: f.fault = FrameFault::kDqbufError; break;
       case 3: f.fault = FrameFault::kErrorFlag; break;
       case 4: f.fault = FrameFault::kShortBuffer; break;
@@ -48,7 +55,10 @@ void draw_frame_faults(std::mt19937_64& rng, const SimulationConfig& c, double r
     if (long_stall) f.count = long_count(rng);
     if (k + f.count + 3 >= c.lines) continue;  // keep the last frames clean
     switch (f.fault) {
-      case FrameFault::kDrop: plan.lost_frames += f.count; ++plan.expected_gaps; break;
+      case FrameFault::kDrop:
+        plan.lost_frames += f.count;
+        ++plan.expected_gaps;
+        break;
       case FrameFault::kStall: {
         plan.lost_frames += f.count;
         ++plan.expected_gaps;
@@ -58,12 +68,21 @@ void draw_frame_faults(std::mt19937_64& rng, const SimulationConfig& c, double r
         const std::int64_t wait = static_cast<std::int64_t>(f.count + 1) * c.frame_period_ns;
         const auto timeouts = static_cast<std::uint64_t>((wait + timeout_ns - 1) / timeout_ns - 1);
         plan.expected_timeouts += timeouts;
-        plan.expected_restarts += timeouts / static_cast<std::uint64_t>(std::max(watchdog_timeouts, 1));
+        plan.expected_restarts +=
+            timeouts / static_cast<std::uint64_t>(std::max(watchdog_timeouts, 1));
         break;
       }
-      case FrameFault::kDqbufError: ++plan.lost_frames; ++plan.expected_gaps; ++plan.expected_dqbuf_errors; break;
+      case FrameFault::kDqbufError:
+        ++plan.lost_frames;
+        ++plan.expected_gaps;
+        ++plan.expected_dqbuf_errors;
+        break;
       case FrameFault::kErrorFlag:
-      case FrameFault::kShortBuffer: ++plan.lost_frames; ++plan.expected_gaps; ++plan.expected_corrupt; break;
+      case FrameFault::kShortBuffer:
+        ++plan.lost_frames;
+        ++plan.expected_gaps;
+        ++plan.expected_corrupt;
+        break;
       default: break;
     }
     plan.frame_faults.push_back(f);
@@ -79,9 +98,11 @@ FaultPlan make_fault_plan(const SimulationConfig& c, std::chrono::milliseconds d
   std::mt19937_64 rng(c.seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   // The default watchdog (PipelineConfig) never trips on make_fault_plan's short stalls.
-  draw_frame_faults(rng, c, c.fault_rate, 0.0, dequeue_timeout, PipelineConfig{}.watchdog_timeouts, plan);
+  draw_frame_faults(rng, c, c.fault_rate, 0.0, dequeue_timeout, PipelineConfig{}.watchdog_timeouts,
+                    plan);
   const double start = c.nav.start_utc_s;
-  const double duration = static_cast<double>(c.lines) * static_cast<double>(c.frame_period_ns) / 1e9;
+  const double duration =
+      static_cast<double>(c.lines) * static_cast<double>(c.frame_period_ns) / 1e9;
   if (duration > 8.0) {
     const auto s0 = static_cast<std::int64_t>(std::floor(start)) + 3;
     plan.pps_outages.push_back({s0, s0 + 3});
@@ -106,12 +127,14 @@ FaultRates FaultRates::all(double r) {
 }
 
 FaultSchedule make_fault_schedule(const SimulationConfig& c, const FaultRates& rates,
-                                  std::chrono::milliseconds dequeue_timeout, int watchdog_timeouts) {
+                                  std::chrono::milliseconds dequeue_timeout,
+                                  int watchdog_timeouts) {
   FaultSchedule s;
   if (c.lines < 8) return s;
   std::mt19937_64 rng(c.seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  draw_frame_faults(rng, c, rates.frame, rates.long_stall, dequeue_timeout, watchdog_timeouts, s.plan);
+  draw_frame_faults(rng, c, rates.frame, rates.long_stall, dequeue_timeout, watchdog_timeouts,
+                    s.plan);
   const double period_s = static_cast<double>(c.frame_period_ns) / 1e9;
   const double start = c.nav.start_utc_s;
   const double duration = static_cast<double>(c.lines) * period_s;
@@ -119,7 +142,8 @@ FaultSchedule make_fault_schedule(const SimulationConfig& c, const FaultRates& r
   // PPS: outages of 2-4 s (so that lock is lost for longer than a watchdog stall) from 3 s after the start to 4 s before the end, 3 good seconds apart
   // (lock is regained on the second edge after an outage).
   std::uniform_int_distribution<std::int64_t> pps_len(2, 4);
-  for (std::int64_t sec = first_second + 3; sec + 7 < first_second + static_cast<std::int64_t>(duration); ++sec) {
+  for (std::int64_t sec = first_second + 3;
+       sec + 7 < first_second + static_cast<std::int64_t>(duration); ++sec) {
     if (!(u(rng) < rates.pps_outage)) continue;
     const std::int64_t n = pps_len(rng);
     s.plan.pps_outages.push_back({sec, sec + n});
@@ -139,7 +163,8 @@ FaultSchedule make_fault_schedule(const SimulationConfig& c, const FaultRates& r
   // (the run may end before reading them).
   const double rate_hz = c.nav.rate_hz;
   const double history_s = c.nav.history_s > 0 ? c.nav.history_s : 1.0;  // as SimulatedFlight
-  const auto records = static_cast<std::uint64_t>(std::max(0.0, (history_s + duration - 1.5) * rate_hz));
+  const auto records =
+      static_cast<std::uint64_t>(std::max(0.0, (history_s + duration - 1.5) * rate_hz));
   for (std::uint64_t i = 1; i < records; ++i) {
     if (!(u(rng) < rates.nav_corrupt)) continue;
     const double t = start - history_s + static_cast<double>(i) / rate_hz;
@@ -216,8 +241,14 @@ SimulatedResponse simulated_response(const rt::CorrectionTable& table, std::uint
 SceneSimulator::SceneSimulator(const LoadedLut& lut, const SimulatedResponse& response,
                                const SensorModel& sensor, const FakeNavSource& nav,
                                const FakeClock& clock, const SimulationConfig& config)
-    : lut_(lut), response_(response), sensor_(sensor), nav_(nav), clock_(clock), config_(config),
-      width_(sensor.pixels()), bands_(lut.table.bands()) {
+    : lut_(lut),
+      response_(response),
+      sensor_(sensor),
+      nav_(nav),
+      clock_(clock),
+      config_(config),
+      width_(sensor.pixels()),
+      bands_(lut.table.bands()) {
   view_.resize(std::size_t{3} * width_);
   ls_.resize(bands_);
   eps_.resize(bands_);
@@ -254,11 +285,13 @@ void SceneSimulator::render(std::uint64_t frame, std::uint16_t* pixels, std::uin
   if (std::binary_search(saturated_.begin(), saturated_.end(), frame)) {
     // A hot spot: three pixels saturate in every band.
     for (std::uint32_t b = 0; b < bands_; ++b)
-      for (std::uint32_t x = 50; x < 53 && x < width_; ++x) pixels[std::size_t{b} * stride + x] = 0xFFFF;
+      for (std::uint32_t x = 50; x < 53 && x < width_; ++x)
+        pixels[std::size_t{b} * stride + x] = 0xFFFF;
   }
 }
 
-void SceneSimulator::render_scene(std::uint64_t frame, std::uint16_t* pixels, std::uint32_t stride) {
+void SceneSimulator::render_scene(std::uint64_t frame, std::uint16_t* pixels,
+                                  std::uint32_t stride) {
   const rt::CorrectionTable& t = lut_.table;
   const rt::Corrector& k = *lut_.corrector;
   const double utc = frame_utc_s(frame);
@@ -277,10 +310,12 @@ void SceneSimulator::render_scene(std::uint64_t frame, std::uint16_t* pixels, st
       const double down = t.atmosphere.value(b, rt::kColDownwelling);
       const double eps = static_cast<double>(eps_[b]);
       // eqs 2-3 forward: what the sensor sees.
-      const double lp =
-          tau * (static_cast<double>(ls_[b]) + eps * radiance_for_temperature(t, b, temp) + (1.0 - eps) * down) + path;
+      const double lp = tau * (static_cast<double>(ls_[b]) +
+                               eps * radiance_for_temperature(t, b, temp) + (1.0 - eps) * down) +
+                        path;
       const std::size_t i = std::size_t{b} * width_ + x;
-      const double c = (lp - static_cast<double>(response_.offset[i])) / static_cast<double>(response_.gain[i]);
+      const double c =
+          (lp - static_cast<double>(response_.offset[i])) / static_cast<double>(response_.gain[i]);
       const double counts = response_.dead[i] ? 1000.0 : std::clamp(std::round(c), 0.0, 65534.0);
       pixels[std::size_t{b} * stride + x] = static_cast<std::uint16_t>(counts);
     }
@@ -320,8 +355,8 @@ SimulatedFlight::SimulatedFlight(const SimulationConfig& config, const std::stri
   FakeNavConfig nav_config = c.nav;
   nav_config.corrupt_records = std::move(corrupt_nav_records);
   if (nav_config.history_s <= 0) nav_config.history_s = 1.0;
-  clock_ = std::make_unique<FakeClock>(1000 * kNsPerSecond,
-                                       static_cast<std::int64_t>(std::llround(c.nav.start_utc_s * 1e9)));
+  clock_ = std::make_unique<FakeClock>(
+      1000 * kNsPerSecond, static_cast<std::int64_t>(std::llround(c.nav.start_utc_s * 1e9)));
   nav_ = std::make_unique<FakeNavSource>(*clock_, nav_config);
   FakeSyncConfig sync_config;
   sync_config.first_trigger_ns = clock_->monotonic_ns() + c.frame_period_ns - c.trigger_lead_ns;
@@ -356,9 +391,7 @@ SimulatedFlight::SimulatedFlight(const SimulationConfig& config, const std::stri
   try {
     std::filesystem::create_directories(out_dir);
     response_->calibration.write(out_dir + "/sim_calibration.cal");
-  } catch (const std::exception& e) {
-    error_ = out_dir + "/sim_calibration.cal: " + e.what();
-  }
+  } catch (const std::exception& e) { error_ = out_dir + "/sim_calibration.cal: " + e.what(); }
 }
 
 SimulatedFlight::~SimulatedFlight() = default;
@@ -374,13 +407,14 @@ PipelineConfig SimulatedFlight::pipeline_config(PipelineConfig pc) const {
   return pc;
 }
 
-PipelineResult SimulatedFlight::run(PipelineConfig pc, const std::function<void(Pipeline&)>& configure) {
+PipelineResult SimulatedFlight::run(PipelineConfig pc,
+                                    const std::function<void(Pipeline&)>& configure) {
   if (!ok()) return PipelineResult{Status::kInvalid, error_, 0.0};
-  pipeline_ = std::make_unique<Pipeline>(pipeline_config(std::move(pc)),
-                                         PipelineDevices{*source_, sync_.get(), nav_.get(),
-                                                         sink_override_ != nullptr ? *sink_override_ : *sink_,
-                                                         *clock_},
-                                         response_->calibration, *holder_);
+  pipeline_ = std::make_unique<Pipeline>(
+      pipeline_config(std::move(pc)),
+      PipelineDevices{*source_, sync_.get(), nav_.get(),
+                      sink_override_ != nullptr ? *sink_override_ : *sink_, *clock_},
+      response_->calibration, *holder_);
   if (configure) configure(*pipeline_);
   return pipeline_->run();
 }
@@ -412,13 +446,17 @@ void write_bytes(const std::string& path, const char* data, std::size_t n) {
 FaultedFlight::FaultedFlight(const SimulationConfig& config, const FaultRates& rates,
                              const std::string& lut_path, const std::string& out_dir,
                              const std::string& material, PipelineConfig pipeline, bool write_envi)
-    : config_(config), pipeline_config_(std::move(pipeline)), lut_path_(lut_path), out_dir_(out_dir) {
+    : config_(config),
+      pipeline_config_(std::move(pipeline)),
+      lut_path_(lut_path),
+      out_dir_(out_dir) {
   schedule_ = make_fault_schedule(config_, rates, pipeline_config_.dequeue_timeout,
                                   pipeline_config_.watchdog_timeouts);
   SimulationConfig fc = config_;
   fc.nav.outages = schedule_.nav_outages;
-  flight_ = std::make_unique<SimulatedFlight>(fc, lut_path, out_dir, material, schedule_.plan.pps_outages,
-                                              schedule_.plan.corrupt_nav_records);
+  flight_ =
+      std::make_unique<SimulatedFlight>(fc, lut_path, out_dir, material, schedule_.plan.pps_outages,
+                                        schedule_.plan.corrupt_nav_records);
   if (!flight_->ok()) return;
   for (const ScriptedFault& f : schedule_.plan.frame_faults) flight_->device().script(f);
   flight_->scene().set_saturated_frames(schedule_.plan.saturated_frames);
@@ -427,8 +465,10 @@ FaultedFlight::FaultedFlight(const SimulationConfig& config, const FaultRates& r
   const Calibration& cal = flight_->response().calibration;
   bad_mask_.resize(std::size_t{cal.bands()} * cal.pixels());
   for (std::uint32_t b = 0; b < cal.bands(); ++b)
-    for (std::uint32_t x = 0; x < cal.pixels(); ++x) bad_mask_[std::size_t{b} * cal.pixels() + x] = cal.bad(b, x);
-  fake_sink_ = std::make_unique<FakeSink>(write_envi ? &flight_->sink() : nullptr, bad_mask_.data());
+    for (std::uint32_t x = 0; x < cal.pixels(); ++x)
+      bad_mask_[std::size_t{b} * cal.pixels() + x] = cal.bad(b, x);
+  fake_sink_ =
+      std::make_unique<FakeSink>(write_envi ? &flight_->sink() : nullptr, bad_mask_.data());
   for (const SinkFullWindow& w : schedule_.sink_full) fake_sink_->add_full_window(w);
   // The evidence lists of a short flight; a soak run keeps only the O(1) checks.
   const std::size_t keep = config_.lines <= 200'000 ? static_cast<std::size_t>(config_.lines) : 0;
@@ -440,7 +480,8 @@ FaultedFlight::FaultedFlight(const SimulationConfig& config, const FaultRates& r
                 out_dir + "/.offered-truncated.lut", out_dir + "/.offered-empty.lut"};
   if (!schedule_.lut_events.empty()) {
     std::vector<char> flipped = bytes;
-    if (flipped.size() > 200) flipped[flipped.size() / 2] = static_cast<char>(flipped[flipped.size() / 2] ^ 0x5A);
+    if (flipped.size() > 200)
+      flipped[flipped.size() / 2] = static_cast<char>(flipped[flipped.size() / 2] ^ 0x5A);
     write_bytes(lut_paths_[0], bytes.data(), bytes.size());
     write_bytes(lut_paths_[1], flipped.data(), flipped.size());
     write_bytes(lut_paths_[2], bytes.data(), bytes.size() / 2);
@@ -477,7 +518,8 @@ std::vector<std::string> FaultedFlight::check() const {
   std::vector<std::string> broken;
   auto expect_eq = [&](const char* what, std::uint64_t got, std::uint64_t want) {
     if (got != want)
-      broken.push_back(std::string(what) + ": " + std::to_string(got) + ", expected " + std::to_string(want));
+      broken.push_back(std::string(what) + ": " + std::to_string(got) + ", expected " +
+                       std::to_string(want));
   };
   if (!ok()) {
     broken.push_back("flight not built: " + error());
@@ -490,7 +532,8 @@ std::vector<std::string> FaultedFlight::check() const {
     return broken;
   }
   if (result_.status != Status::kOk)
-    broken.push_back(std::string("run status ") + status_name(result_.status) + ": " + result_.message);
+    broken.push_back(std::string("run status ") + status_name(result_.status) + ": " +
+                     result_.message);
   const Counters& c = p->counters();
   const FakeSink& sink = *fake_sink_;
   const FaultPlan& plan = schedule_.plan;
@@ -500,13 +543,14 @@ std::vector<std::string> FaultedFlight::check() const {
   // Coverage.
   expect_eq("frames accounted (covered_until)", sink.covered_until(), frames);
   if (sink.holes() != 0)
-    broken.push_back(std::to_string(sink.holes()) + " holes (" + std::to_string(sink.hole_frames()) +
-                     " frames), first: " + sink.first_hole());
+    broken.push_back(std::to_string(sink.holes()) + " holes (" +
+                     std::to_string(sink.hole_frames()) + " frames), first: " + sink.first_hole());
   expect_eq("duplicate or out-of-order lines", sink.duplicates(), 0);
 
   // Accounting.
   expect_eq("lines_captured + gap_lines", n(c.lines_captured) + n(c.gap_lines), frames);
-  expect_eq("lines_written + lines_unwritten", n(c.lines_written) + n(c.lines_unwritten), n(c.lines_captured));
+  expect_eq("lines_written + lines_unwritten", n(c.lines_written) + n(c.lines_unwritten),
+            n(c.lines_captured));
   expect_eq("lines_corrected", n(c.lines_corrected), n(c.lines_captured));
   expect_eq("lines the sink took", sink.lines_accepted(), n(c.lines_written));
   expect_eq("lines the sink refused", sink.failed_lines().size(), n(c.lines_unwritten));
@@ -520,8 +564,9 @@ std::vector<std::string> FaultedFlight::check() const {
   expect_eq("corrupt_buffers", n(c.corrupt_buffers), plan.expected_corrupt);
   expect_eq("dqbuf_errors", n(c.dqbuf_errors), plan.expected_dqbuf_errors);
   expect_eq("sequence_errors", n(c.sequence_errors), 0);
-  expect_eq("saturated_samples", n(c.saturated_samples),
-            plan.saturated_frames.size() * saturated_per_frame_ * flight.response().calibration.bands());
+  expect_eq(
+      "saturated_samples", n(c.saturated_samples),
+      plan.saturated_frames.size() * saturated_per_frame_ * flight.response().calibration.bands());
   expect_eq("nav_corrupt", n(c.nav_corrupt), plan.corrupt_nav_records.size());
   expect_eq("pps_lost", n(c.pps_lost), plan.pps_outages.size());
   expect_eq("pps_missed_seconds", n(c.pps_missed_seconds), schedule_.pps_missed_seconds);
@@ -537,18 +582,24 @@ std::vector<std::string> FaultedFlight::check() const {
   for (const Marker& m : sink.markers()) {
     switch (m.kind) {
       case MarkerKind::kGap:
-        if (m.reasons & kGapWriteError) ++write_gaps;
-        else capture_gap_frames += m.count;
+        if (m.reasons & kGapWriteError)
+          ++write_gaps;
+        else
+          capture_gap_frames += m.count;
         break;
       case MarkerKind::kTimeout: timeouts += m.count; break;
       case MarkerKind::kStreamRestart: restarts += m.count; break;
       case MarkerKind::kPpsLost: ++pps_lost; break;
-      case MarkerKind::kPpsRegained: ++pps_regained; regained_seconds += m.count; break;
+      case MarkerKind::kPpsRegained:
+        ++pps_regained;
+        regained_seconds += m.count;
+        break;
       case MarkerKind::kLutSwap: ++swaps; break;
       case MarkerKind::kLutRejected: ++refusals; break;
     }
   }
-  capture_gaps_whole = n(c.write_gaps) == 0;  // a write gap may take the place of a refused gap marker
+  capture_gaps_whole =
+      n(c.write_gaps) == 0;  // a write gap may take the place of a refused gap marker
   expect_eq("write-gap markers", write_gaps, n(c.write_gaps));
   if (capture_gaps_whole) expect_eq("frames in gap markers", capture_gap_frames, n(c.gap_lines));
   expect_eq("timeout markers (sum of counts)", timeouts, n(c.timeouts));
@@ -561,8 +612,9 @@ std::vector<std::string> FaultedFlight::check() const {
 
   // Masking.
   if (sink.masked_violations() != 0)
-    broken.push_back(std::to_string(sink.masked_violations()) +
-                     " product samples computed from a masked input; first: " + sink.first_violation());
+    broken.push_back(
+        std::to_string(sink.masked_violations()) +
+        " product samples computed from a masked input; first: " + sink.first_violation());
   std::uint64_t stale_unflagged = 0;
   std::uint32_t generation = 0;
   for (const FakeSinkLine& l : sink.lines()) {
@@ -589,7 +641,8 @@ SimulationResult run_simulation(const SimulationConfig& config, const std::strin
   SimulationResult result;
   result.plan = make_fault_plan(config, pc.dequeue_timeout);
   const FaultPlan& plan = result.plan;
-  SimulatedFlight flight(config, lut_path, out_dir, material, plan.pps_outages, plan.corrupt_nav_records);
+  SimulatedFlight flight(config, lut_path, out_dir, material, plan.pps_outages,
+                         plan.corrupt_nav_records);
   if (!flight.ok()) {
     result.pipeline.status = Status::kInvalid;
     result.pipeline.message = flight.error();
@@ -604,15 +657,17 @@ SimulationResult run_simulation(const SimulationConfig& config, const std::strin
   for (const ScriptedFault& f : plan.frame_faults) flight.device().script(f);
   flight.scene().set_saturated_frames(plan.saturated_frames);
   const SimulationConfig& c = flight.config();
-  pc.header_fields.emplace_back("simulation", "{brdf-sensor --simulate, seed " + std::to_string(c.seed) +
-                                                  ", fault rate " + std::to_string(c.fault_rate) + "}");
+  pc.header_fields.emplace_back("simulation", "{brdf-sensor --simulate, seed " +
+                                                  std::to_string(c.seed) + ", fault rate " +
+                                                  std::to_string(c.fault_rate) + "}");
 
   // The table events of a faulty run: a reload at one third, a corrupt table at two thirds.
   const std::string corrupt_path = out_dir + "/.offered-corrupt.lut";
   const bool table_events = c.fault_rate > 0 && c.lines >= 30;
   if (table_events) {
     std::vector<char> bytes = file_bytes(lut_path);
-    if (bytes.size() > 200) bytes[bytes.size() / 2] = static_cast<char>(bytes[bytes.size() / 2] ^ 0x5A);
+    if (bytes.size() > 200)
+      bytes[bytes.size() / 2] = static_cast<char>(bytes[bytes.size() / 2] ^ 0x5A);
     write_bytes(corrupt_path, bytes.data(), bytes.size());
   }
   LutHolder& holder = flight.holder();

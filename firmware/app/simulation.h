@@ -58,7 +58,7 @@ struct FaultPlan {
   std::vector<std::uint64_t> saturated_frames;  // frames with saturated pixels
   std::vector<PpsOutage> pps_outages;
   std::vector<std::uint64_t> corrupt_nav_records;
-  std::uint64_t lost_frames = 0;  // frames that never reach the output
+  std::uint64_t lost_frames = 0;    // frames that never reach the output
   std::uint64_t expected_gaps = 0;  // maximal runs of lost frames
   std::uint64_t expected_timeouts = 0;
   std::uint64_t expected_corrupt = 0;
@@ -68,7 +68,8 @@ struct FaultPlan {
 
 // Draws the faults for `lines` frames at `rate` (none on the first and last two frames, so the
 // stream's first frame anchors the sequence and the last ones close the run).
-FaultPlan make_fault_plan(const SimulationConfig& config, std::chrono::milliseconds dequeue_timeout);
+FaultPlan make_fault_plan(const SimulationConfig& config,
+                          std::chrono::milliseconds dequeue_timeout);
 
 // Fault injection (tests/firmware/test_fault_injection.cpp) and the soak run (soak.h): every
 // fault kind the firmware must survive, each at its own rate, drawn from one seed.
@@ -120,9 +121,8 @@ SimulatedResponse simulated_response(const rt::CorrectionTable& table, std::uint
 
 class SceneSimulator {
  public:
-  SceneSimulator(const LoadedLut& lut, const SimulatedResponse& response,
-                 const SensorModel& sensor, const FakeNavSource& nav, const FakeClock& clock,
-                 const SimulationConfig& config);
+  SceneSimulator(const LoadedLut& lut, const SimulatedResponse& response, const SensorModel& sensor,
+                 const FakeNavSource& nav, const FakeClock& clock, const SimulationConfig& config);
   // FrameGenerator for FakeV4l2Device.
   void render(std::uint64_t frame, std::uint16_t* pixels, std::uint32_t stride_px);
   // The scene's surface temperature at (frame, pixel).
@@ -207,9 +207,9 @@ class SimulatedFlight {
 class FaultedFlight {
  public:
   // write_envi: the FakeSink forwards to the flight's EnviSink in out_dir (else it only checks).
-  FaultedFlight(const SimulationConfig& config, const FaultRates& rates, const std::string& lut_path,
-                const std::string& out_dir, const std::string& material, PipelineConfig pipeline,
-                bool write_envi = true);
+  FaultedFlight(const SimulationConfig& config, const FaultRates& rates,
+                const std::string& lut_path, const std::string& out_dir,
+                const std::string& material, PipelineConfig pipeline, bool write_envi = true);
   ~FaultedFlight();
 
   bool ok() const { return flight_ != nullptr && flight_->ok(); }

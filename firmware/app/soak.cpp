@@ -50,19 +50,24 @@ std::string run_soak(const SoakConfig& cfg, std::FILE* progress, bool& ok) {
   ok = false;
   const double total_s = cfg.hours * 3600.0;
   const auto frames_total = static_cast<std::uint64_t>(std::llround(total_s * cfg.line_rate_hz));
-  const auto per_segment = static_cast<std::uint64_t>(std::llround(cfg.segment_s * cfg.line_rate_hz));
+  const auto per_segment =
+      static_cast<std::uint64_t>(std::llround(cfg.segment_s * cfg.line_rate_hz));
   if (cfg.lut_path.empty() || frames_total < 100 || per_segment < 100 || !(cfg.line_rate_hz > 0))
-    return "{\"status\":\"invalid\",\"error\":\"soak: needs --lut, and at least 100 lines in the flight and in a segment\"}";
+    return "{\"status\":\"invalid\",\"error\":\"soak: needs --lut, and at least 100 lines in the "
+           "flight and in a segment\"}";
   std::string bad;
   const std::uint32_t products = parse_products(cfg.products, bad);
-  if (products == 0) return "{\"status\":\"invalid\",\"error\":\"soak: unknown product '" + escaped(bad) + "'\"}";
+  if (products == 0)
+    return "{\"status\":\"invalid\",\"error\":\"soak: unknown product '" + escaped(bad) + "'\"}";
   LutRequirements req;
   req.material = cfg.material;
   LutHolder probe(req);
   std::string message;
-  if (!probe.load(cfg.lut_path, message)) return "{\"status\":\"invalid\",\"error\":\"" + escaped(message) + "\"}";
+  if (!probe.load(cfg.lut_path, message))
+    return "{\"status\":\"invalid\",\"error\":\"" + escaped(message) + "\"}";
   const std::uint32_t bands = probe.current()->table.bands();
-  const std::string base = cfg.envi_directory.empty() ? std::string("/dev/shm") : cfg.envi_directory;
+  const std::string base =
+      cfg.envi_directory.empty() ? std::string("/dev/shm") : cfg.envi_directory;
 
   Totals t;
   LatencyHistogram::Snapshot latency{};
@@ -85,10 +90,13 @@ std::string run_soak(const SoakConfig& cfg, std::FILE* progress, bool& ok) {
     pc.threaded = cfg.threaded;
     // Without ENVI files every product goes to the FakeSink (pointers, no copy): the masked-
     // input check needs the raw counts and the floating-point products.
-    pc.products = cfg.envi_directory.empty() ? kAllProducts : products | (1u << kProductRaw) | (1u << kProductFlags);
+    pc.products = cfg.envi_directory.empty()
+                      ? kAllProducts
+                      : products | (1u << kProductRaw) | (1u << kProductFlags);
     std::string dir = base + "/brdf-soak-XXXXXX";
     if (::mkdtemp(dir.data()) == nullptr)
-      return "{\"status\":\"invalid\",\"error\":\"soak: cannot create a directory in " + escaped(base) + "\"}";
+      return "{\"status\":\"invalid\",\"error\":\"soak: cannot create a directory in " +
+             escaped(base) + "\"}";
     std::vector<std::string> broken;
     {
       FaultedFlight f(c, FaultRates::all(cfg.fault_rate), cfg.lut_path, dir, cfg.material, pc,
@@ -135,51 +143,62 @@ std::string run_soak(const SoakConfig& cfg, std::FILE* progress, bool& ok) {
     rss_max = std::max(rss_max, rss_last);
     if (segments == 0) rss_first = rss_last;
     if (!broken.empty()) {
-      if (broken_segments++ == 0) first_broken = "segment " + std::to_string(segments) + " (seed " +
-                                                 std::to_string(c.seed) + "): " + broken.front();
+      if (broken_segments++ == 0)
+        first_broken = "segment " + std::to_string(segments) + " (seed " + std::to_string(c.seed) +
+                       "): " + broken.front();
     }
     if (progress != nullptr) {
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-      std::fprintf(progress,
-                   "brdf-soak: segment %llu: %llu of %llu frames, %.0f simulated s in %.1f s; so far: "
-                   "%llu lines, %llu gaps (%llu frames), latency p50 %.4f p99 %.4f p99.9 %.4f max %.4f ms, "
-                   "rss %llu kB (peak %llu); %s\n",
-                   static_cast<unsigned long long>(segments), static_cast<unsigned long long>(done),
-                   static_cast<unsigned long long>(frames_total), static_cast<double>(done) / cfg.line_rate_hz,
-                   wall, static_cast<unsigned long long>(t.captured), static_cast<unsigned long long>(t.gaps),
-                   static_cast<unsigned long long>(t.gap_lines), latency.percentile_ms(0.5),
-                   latency.percentile_ms(0.99), latency.percentile_ms(0.999), latency.percentile_ms(1.0),
-                   static_cast<unsigned long long>(rss_last), static_cast<unsigned long long>(peak_rss_kb(rss_max)),
-                   broken.empty() ? "invariants hold" : broken.front().c_str());
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+      std::fprintf(
+          progress,
+          "brdf-soak: segment %llu: %llu of %llu frames, %.0f simulated s in %.1f s; so far: "
+          "%llu lines, %llu gaps (%llu frames), latency p50 %.4f p99 %.4f p99.9 %.4f max %.4f ms, "
+          "rss %llu kB (peak %llu); %s\n",
+          static_cast<unsigned long long>(segments), static_cast<unsigned long long>(done),
+          static_cast<unsigned long long>(frames_total),
+          static_cast<double>(done) / cfg.line_rate_hz, wall,
+          static_cast<unsigned long long>(t.captured), static_cast<unsigned long long>(t.gaps),
+          static_cast<unsigned long long>(t.gap_lines), latency.percentile_ms(0.5),
+          latency.percentile_ms(0.99), latency.percentile_ms(0.999), latency.percentile_ms(1.0),
+          static_cast<unsigned long long>(rss_last),
+          static_cast<unsigned long long>(peak_rss_kb(rss_max)),
+          broken.empty() ? "invariants hold" : broken.front().c_str());
       std::fflush(progress);
     }
   }
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const double simulated_s = static_cast<double>(t.frames) / cfg.line_rate_hz;
   ok = broken_segments == 0;
   auto u = [](std::uint64_t v) { return static_cast<unsigned long long>(v); };
   char buf[3072];
   std::snprintf(
       buf, sizeof buf,
-      "{\"status\":\"%s\",\"simulated_hours\":%.3f,\"segments\":%llu,\"sensor\":\"%ux%u\",\"line_rate_hz\":%g,"
+      "{\"status\":\"%s\",\"simulated_hours\":%.3f,\"segments\":%llu,\"sensor\":\"%ux%u\",\"line_"
+      "rate_hz\":%g,"
       "\"fault_rate\":%g,\"seed\":%llu,\"threads\":%d,\"frames\":%llu,\"lines_processed\":%llu,"
       "\"lines_written\":%llu,\"lines_unwritten\":%llu,\"gaps\":%llu,\"gap_lines\":%llu,"
       "\"write_gaps\":%llu,\"disk_full_spells\":%llu,\"timeouts\":%llu,\"corrupt_buffers\":%llu,"
-      "\"dqbuf_errors\":%llu,\"stream_restarts\":%llu,\"pps_lost\":%llu,\"pps_missed_seconds\":%llu,"
+      "\"dqbuf_errors\":%llu,\"stream_restarts\":%llu,\"pps_lost\":%llu,\"pps_missed_seconds\":%"
+      "llu,"
       "\"nav_corrupt\":%llu,\"lines_nav_degraded\":%llu,\"saturated_samples\":%llu,"
-      "\"masked_samples_checked\":%llu,\"lut_swaps\":%llu,\"lut_rejected\":%llu,\"markers_written\":%llu,"
+      "\"masked_samples_checked\":%llu,\"lut_swaps\":%llu,\"lut_rejected\":%llu,\"markers_"
+      "written\":%llu,"
       "\"segments_with_broken_invariants\":%llu,\"first_broken\":\"%s\",\"peak_rss_kb\":%llu,"
       "\"rss_after_first_segment_kb\":%llu,\"rss_after_last_segment_kb\":%llu,"
-      "\"p50_latency_ms\":%.4f,\"p99_latency_ms\":%.4f,\"p999_latency_ms\":%.4f,\"max_latency_ms\":%.4f,"
+      "\"p50_latency_ms\":%.4f,\"p99_latency_ms\":%.4f,\"p999_latency_ms\":%.4f,\"max_latency_ms\":"
+      "%.4f,"
       "\"wall_s\":%.1f,\"lines_per_s\":%.0f,\"simulated_s_per_wall_s\":%.1f}",
       ok ? "ok" : "failed", simulated_s / 3600.0, u(segments), cfg.pixels, bands, cfg.line_rate_hz,
       cfg.fault_rate, u(cfg.seed), cfg.threaded ? 3 : 1, u(t.frames), u(t.captured), u(t.written),
-      u(t.unwritten), u(t.gaps), u(t.gap_lines), u(t.write_gaps), u(t.disk_full_spells), u(t.timeouts),
-      u(t.corrupt), u(t.dqbuf), u(t.restarts), u(t.pps_lost), u(t.pps_missed), u(t.nav_corrupt),
-      u(t.nav_degraded), u(t.saturated), u(t.masked), u(t.lut_swaps), u(t.lut_rejected), u(t.markers),
-      u(broken_segments), escaped(first_broken).c_str(), u(peak_rss_kb(rss_max)), u(rss_first), u(rss_last),
-      latency.percentile_ms(0.5), latency.percentile_ms(0.99), latency.percentile_ms(0.999),
-      latency.percentile_ms(1.0), wall_s, wall_s > 0 ? static_cast<double>(t.captured) / wall_s : 0.0,
+      u(t.unwritten), u(t.gaps), u(t.gap_lines), u(t.write_gaps), u(t.disk_full_spells),
+      u(t.timeouts), u(t.corrupt), u(t.dqbuf), u(t.restarts), u(t.pps_lost), u(t.pps_missed),
+      u(t.nav_corrupt), u(t.nav_degraded), u(t.saturated), u(t.masked), u(t.lut_swaps),
+      u(t.lut_rejected), u(t.markers), u(broken_segments), escaped(first_broken).c_str(),
+      u(peak_rss_kb(rss_max)), u(rss_first), u(rss_last), latency.percentile_ms(0.5),
+      latency.percentile_ms(0.99), latency.percentile_ms(0.999), latency.percentile_ms(1.0), wall_s,
+      wall_s > 0 ? static_cast<double>(t.captured) / wall_s : 0.0,
       wall_s > 0 ? simulated_s / wall_s : 0.0);
   return buf;
 }

@@ -29,14 +29,14 @@ namespace brdf::fw {
 struct SoakConfig {
   std::string lut_path;
   std::string material = "0";
-  double hours = 2.0;             // simulated flight time
-  double segment_s = 600.0;       // simulated seconds per flight line
+  double hours = 2.0;        // simulated flight time
+  double segment_s = 600.0;  // simulated seconds per flight line
   std::uint32_t pixels = 384;
   double line_rate_hz = 100.0;
-  double fault_rate = 0.001;      // per frame (FaultRates::all)
+  double fault_rate = 0.001;  // per frame (FaultRates::all)
   std::uint64_t seed = 1;
-  bool threaded = false;         // one thread: latency is the per-line processing time
-  std::string envi_directory;     // empty: no ENVI files
+  bool threaded = false;       // one thread: latency is the per-line processing time
+  std::string envi_directory;  // empty: no ENVI files
   std::string products = "temperature,flags,glint_mask";
 };
 

@@ -57,18 +57,30 @@ int main(int argc, char** argv) {
       return 2;
     }
     const char* v = argv[++i];
-    if (a == "--lut") c.lut_path = v;
-    else if (a == "--material") c.material = v;
-    else if (a == "--hours") c.hours = number("--hours", v);
-    else if (a == "--duration-s") c.hours = number("--duration-s", v) / 3600.0;
-    else if (a == "--segment-s") c.segment_s = number("--segment-s", v);
-    else if (a == "--pixels") c.pixels = static_cast<std::uint32_t>(number("--pixels", v));
-    else if (a == "--line-rate-hz") c.line_rate_hz = number("--line-rate-hz", v);
-    else if (a == "--fault-rate") c.fault_rate = number("--fault-rate", v);
-    else if (a == "--seed") c.seed = static_cast<std::uint64_t>(number("--seed", v));
-    else if (a == "--threads") c.threaded = number("--threads", v) == 3;
-    else if (a == "--envi") c.envi_directory = v;
-    else if (a == "--products") c.products = v;
+    if (a == "--lut")
+      c.lut_path = v;
+    else if (a == "--material")
+      c.material = v;
+    else if (a == "--hours")
+      c.hours = number("--hours", v);
+    else if (a == "--duration-s")
+      c.hours = number("--duration-s", v) / 3600.0;
+    else if (a == "--segment-s")
+      c.segment_s = number("--segment-s", v);
+    else if (a == "--pixels")
+      c.pixels = static_cast<std::uint32_t>(number("--pixels", v));
+    else if (a == "--line-rate-hz")
+      c.line_rate_hz = number("--line-rate-hz", v);
+    else if (a == "--fault-rate")
+      c.fault_rate = number("--fault-rate", v);
+    else if (a == "--seed")
+      c.seed = static_cast<std::uint64_t>(number("--seed", v));
+    else if (a == "--threads")
+      c.threaded = number("--threads", v) == 3;
+    else if (a == "--envi")
+      c.envi_directory = v;
+    else if (a == "--products")
+      c.products = v;
     else {
       std::fprintf(stderr, "brdf-soak: unknown option %s (--help)\n", a.c_str());
       return 2;

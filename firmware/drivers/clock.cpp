@@ -22,8 +22,7 @@ void SystemClock::sleep_until(std::int64_t deadline_ns) {
   ts.tv_sec = static_cast<time_t>(deadline_ns / kNsPerSecond);
   ts.tv_nsec = static_cast<long>(deadline_ns % kNsPerSecond);
   // clock_nanosleep returns the error number (not -1/errno); EINTR resumes the same deadline.
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-  }
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {}
 }
 
 void FakeClock::set_realtime_pacing(bool on) {

@@ -39,7 +39,8 @@ class FakeClock final : public Clock {
  public:
   explicit FakeClock(std::int64_t start_monotonic_ns = 1000 * kNsPerSecond,
                      std::int64_t realtime_at_start_ns = 0)
-      : mono_(start_monotonic_ns), start_mono_(start_monotonic_ns),
+      : mono_(start_monotonic_ns),
+        start_mono_(start_monotonic_ns),
         realtime_at_start_(realtime_at_start_ns) {}
 
   std::int64_t monotonic_ns() const override { return mono_.load(std::memory_order_acquire); }
@@ -54,8 +55,7 @@ class FakeClock final : public Clock {
   void advance_to(std::int64_t monotonic_ns) {
     std::int64_t now = mono_.load(std::memory_order_relaxed);
     while (monotonic_ns > now &&
-           !mono_.compare_exchange_weak(now, monotonic_ns, std::memory_order_acq_rel)) {
-    }
+           !mono_.compare_exchange_weak(now, monotonic_ns, std::memory_order_acq_rel)) {}
   }
   void advance_by(std::int64_t delta_ns) { mono_.fetch_add(delta_ns, std::memory_order_acq_rel); }
 

@@ -14,7 +14,8 @@ namespace {
 constexpr int kItemsPerHeaderLine = 16;
 
 const char* kCsvColumns =
-    "kind,sequence,last,count,reasons,t_utc_s,time_quality,drift_ppm,since_pps_s,trigger,nav_quality,"
+    "kind,sequence,last,count,reasons,t_utc_s,time_quality,drift_ppm,since_pps_s,trigger,nav_"
+    "quality,"
     "lat_deg,lon_deg,height_m,roll_deg,pitch_deg,yaw_deg,sun_zenith_deg,sun_azimuth_deg,"
     "masked_pixels,lut_generation\n";
 
@@ -24,8 +25,10 @@ void put_list(std::FILE* f, const char* key, std::size_t n, F&& item) {
   std::fprintf(f, "%s = {", key);
   for (std::size_t i = 0; i < n; ++i) {
     if (i > 0) std::fputs(",", f);
-    if (i % kItemsPerHeaderLine == 0 && n > kItemsPerHeaderLine) std::fputs("\n ", f);
-    else if (i > 0) std::fputs(" ", f);
+    if (i % kItemsPerHeaderLine == 0 && n > kItemsPerHeaderLine)
+      std::fputs("\n ", f);
+    else if (i > 0)
+      std::fputs(" ", f);
     item(f, i);
   }
   std::fputs("}\n", f);
@@ -55,8 +58,8 @@ Status EnviSink::open(const SinkLayout& layout) {
   set_line_bytes_ = 0;
   for (const ProductSpec& spec : layout_.products) {
     if (spec.spectral && spec.bands != layout_.wavelength_um.size()) {
-      error_.set("envi sink: spectral product '%s' has %u bands, the sensor %zu",
-                 spec.name.c_str(), spec.bands, layout_.wavelength_um.size());
+      error_.set("envi sink: spectral product '%s' has %u bands, the sensor %zu", spec.name.c_str(),
+                 spec.bands, layout_.wavelength_um.size());
       return Status::kInvalid;
     }
     Product p;
@@ -126,11 +129,13 @@ Status EnviSink::close_set() {
   for (Product& p : products_) {
     if (p.fd >= 0 && ::close(p.fd) < 0 && result == Status::kOk) {
       const int err = errno;
-      error_.set("envi sink: close %s: %s (errno %d)", p.data_path.c_str(), std::strerror(err), err);
+      error_.set("envi sink: close %s: %s (errno %d)", p.data_path.c_str(), std::strerror(err),
+                 err);
       result = status_from_errno(err);
     }
     p.fd = -1;
-    if (const Status s = write_header(p, true); s != Status::kOk && result == Status::kOk) result = s;
+    if (const Status s = write_header(p, true); s != Status::kOk && result == Status::kOk)
+      result = s;
     info.headers.push_back(p.header_path);
     info.data.push_back(p.data_path);
   }
@@ -169,8 +174,9 @@ Status EnviSink::write_header(const Product& p, bool final_count) {
   std::fprintf(f, "product units = {%s}\n", p.spec.units.c_str());
   if (p.spec.spectral) {
     std::fprintf(f, "wavelength units = Micrometers\n");
-    put_list(f, "wavelength", layout_.wavelength_um.size(),
-             [&](std::FILE* o, std::size_t i) { std::fprintf(o, "%.6f", layout_.wavelength_um[i]); });
+    put_list(f, "wavelength", layout_.wavelength_um.size(), [&](std::FILE* o, std::size_t i) {
+      std::fprintf(o, "%.6f", layout_.wavelength_um[i]);
+    });
     put_list(f, "fwhm", layout_.fwhm_um.size(),
              [&](std::FILE* o, std::size_t i) { std::fprintf(o, "%.6f", layout_.fwhm_um[i]); });
     put_list(f, "band names", p.spec.bands, [&](std::FILE* o, std::size_t i) {
@@ -178,8 +184,10 @@ Status EnviSink::write_header(const Product& p, bool final_count) {
     });
   } else {
     put_list(f, "band names", p.spec.bands, [&](std::FILE* o, std::size_t i) {
-      if (i < p.spec.band_names.size()) std::fputs(p.spec.band_names[i].c_str(), o);
-      else std::fprintf(o, "%s %zu", p.spec.name.c_str(), i + 1);
+      if (i < p.spec.band_names.size())
+        std::fputs(p.spec.band_names[i].c_str(), o);
+      else
+        std::fprintf(o, "%s %zu", p.spec.name.c_str(), i + 1);
     });
   }
   for (const auto& [key, value] : layout_.header_fields)
@@ -242,8 +250,8 @@ void EnviSink::format_line_row(const LineRecord& r) {
       "line,%llu,,,,%.17g,%s,%.3f,%.3f,%d,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.9g,%.9g,%u,%u\n",
       static_cast<unsigned long long>(r.sequence), r.t_utc_s, time_quality_name(r.time_quality),
       static_cast<double>(r.drift_ppm), static_cast<double>(r.since_pps_s),
-      r.trigger_matched ? 1 : 0, nav_quality_name(r.nav_quality), r.lat_deg, r.lon_deg,
-      r.height_m, static_cast<double>(r.roll_deg), static_cast<double>(r.pitch_deg),
+      r.trigger_matched ? 1 : 0, nav_quality_name(r.nav_quality), r.lat_deg, r.lon_deg, r.height_m,
+      static_cast<double>(r.roll_deg), static_cast<double>(r.pitch_deg),
       static_cast<double>(r.yaw_deg), static_cast<double>(r.sun_zenith_deg),
       static_cast<double>(r.sun_azimuth_deg), r.masked_pixels, r.lut_generation);
   row_len_ = n < 0 ? 0 : std::min(static_cast<std::size_t>(n), sizeof row_ - 1);
@@ -259,8 +267,10 @@ void EnviSink::format_marker_row(const Marker& m) {
 
 Status EnviSink::write_marker(const Marker& marker) {
   if (!open_ || !set_open_) return Status::kStopped;
-  if (markers_.size() < markers_.capacity()) markers_.push_back(marker);
-  else ++markers_dropped_;  // still in the CSV; the header list is bounded
+  if (markers_.size() < markers_.capacity())
+    markers_.push_back(marker);
+  else
+    ++markers_dropped_;  // still in the CSV; the header list is bounded
   if (marker.kind == MarkerKind::kGap) set_gap_lines_ += marker.last - marker.first + 1;
   format_marker_row(marker);
   return write_csv_row(row_, row_len_);

@@ -34,8 +34,10 @@ bool FakeSink::full_now() {
 
 void FakeSink::cover(std::uint64_t first, std::uint64_t last, bool is_line) {
   if (first > covered_until_) {
-    if (holes_.size() < holes_.capacity()) holes_.push_back({covered_until_, first - 1});
-    else ++overflow_;
+    if (holes_.size() < holes_.capacity())
+      holes_.push_back({covered_until_, first - 1});
+    else
+      ++overflow_;
   } else if (first < covered_until_) {
     // A late record (a write gap recorded after the sink took writes again) fills holes.
     bool filled = false;
@@ -53,12 +55,16 @@ void FakeSink::cover(std::uint64_t first, std::uint64_t last, bool is_line) {
       if (first > lo && last < hi) {  // splits the hole
         const std::pair<std::uint64_t, std::uint64_t> upper{last + 1, hi};
         hi = first - 1;
-        if (holes_.size() < holes_.capacity()) holes_.insert(holes_.begin() + static_cast<std::ptrdiff_t>(i) + 1, upper);
-        else ++overflow_;
+        if (holes_.size() < holes_.capacity())
+          holes_.insert(holes_.begin() + static_cast<std::ptrdiff_t>(i) + 1, upper);
+        else
+          ++overflow_;
         break;
       }
-      if (first <= lo) lo = last + 1;
-      else hi = first - 1;
+      if (first <= lo)
+        lo = last + 1;
+      else
+        hi = first - 1;
       ++i;
     }
     if (is_line && !filled) ++duplicates_;
@@ -74,8 +80,8 @@ std::uint64_t FakeSink::hole_frames() const {
 
 std::string FakeSink::first_hole() const {
   if (holes_.empty()) return {};
-  return "frames " + std::to_string(holes_.front().first) + "-" + std::to_string(holes_.front().second) +
-         " are neither written nor inside a written gap";
+  return "frames " + std::to_string(holes_.front().first) + "-" +
+         std::to_string(holes_.front().second) + " are neither written nor inside a written gap";
 }
 
 Status FakeSink::open(const SinkLayout& layout) {
@@ -116,12 +122,15 @@ Status FakeSink::write_marker(const Marker& marker) {
   }
   ++markers_accepted_;
   if (marker.kind == MarkerKind::kGap) cover(marker.first, marker.last, false);
-  if (markers_.size() < markers_.capacity()) markers_.push_back(marker);
-  else ++overflow_;
+  if (markers_.size() < markers_.capacity())
+    markers_.push_back(marker);
+  else
+    ++overflow_;
   return Status::kOk;
 }
 
-void FakeSink::check_line(const LineRecord& r, std::span<const void* const> data, FakeSinkLine& out) {
+void FakeSink::check_line(const LineRecord& r, std::span<const void* const> data,
+                          FakeSinkLine& out) {
   out.sequence = r.sequence;
   out.time_quality = r.time_quality;
   out.nav_quality = r.nav_quality;
@@ -129,7 +138,9 @@ void FakeSink::check_line(const LineRecord& r, std::span<const void* const> data
   out.masked_pixels = r.masked_pixels;
   const std::uint32_t w = layout_.samples;
   const std::uint32_t bands = static_cast<std::uint32_t>(layout_.wavelength_um.size());
-  const auto* flags = flags_ >= 0 ? static_cast<const std::uint16_t*>(data[static_cast<std::size_t>(flags_)]) : nullptr;
+  const auto* flags =
+      flags_ >= 0 ? static_cast<const std::uint16_t*>(data[static_cast<std::size_t>(flags_)])
+                  : nullptr;
   const bool nav_stale = r.nav_quality == NavQuality::kStale || r.nav_quality == NavQuality::kNone;
   if (flags != nullptr && nav_stale)
     for (std::uint32_t x = 0; x < w; ++x)
@@ -161,8 +172,8 @@ void FakeSink::check_line(const LineRecord& r, std::span<const void* const> data
       if (masked_violations_++ == 0) {
         char text[256];
         std::snprintf(text, sizeof text, "frame %llu band %u pixel %u (%s%s): %s holds a number",
-                      static_cast<unsigned long long>(r.sequence), b, x, saturated ? "saturated" : "",
-                      bad ? " bad element" : "", what);
+                      static_cast<unsigned long long>(r.sequence), b, x,
+                      saturated ? "saturated" : "", bad ? " bad element" : "", what);
         first_violation_ = text;
       }
     }
@@ -174,8 +185,10 @@ Status FakeSink::write_line(const LineRecord& record, std::span<const void* cons
   if (record.nav_quality == NavQuality::kStale || record.nav_quality == NavQuality::kNone)
     ++offered_nav_degraded_;
   if (full_now()) {
-    if (failed_lines_.size() < failed_lines_.capacity()) failed_lines_.push_back(record.sequence);
-    else ++overflow_;
+    if (failed_lines_.size() < failed_lines_.capacity())
+      failed_lines_.push_back(record.sequence);
+    else
+      ++overflow_;
     error_.set("fake sink: line %llu: No space left on device (errno 28)",
                static_cast<unsigned long long>(record.sequence));
     return Status::kIoError;
@@ -191,8 +204,10 @@ Status FakeSink::write_line(const LineRecord& record, std::span<const void* cons
   cover(record.sequence, record.sequence, true);
   FakeSinkLine line;
   check_line(record, data, line);
-  if (lines_.size() < lines_.capacity()) lines_.push_back(line);
-  else ++overflow_;
+  if (lines_.size() < lines_.capacity())
+    lines_.push_back(line);
+  else
+    ++overflow_;
   return Status::kOk;
 }
 

@@ -37,8 +37,9 @@ Status FakeSyncLines::wait_event(std::chrono::nanoseconds timeout, SyncEvent& ev
     return status_from_errno(inject_errno_);
   }
   const std::int64_t t_trigger =
-      config_.trigger_enabled ? config_.first_trigger_ns + next_trigger_k_ * config_.trigger_period_ns
-                              : INT64_MAX;
+      config_.trigger_enabled
+          ? config_.first_trigger_ns + next_trigger_k_ * config_.trigger_period_ns
+          : INT64_MAX;
   const std::int64_t t_pps = config_.pps_enabled ? pps_time(next_pps_second_) : INT64_MAX;
   const bool pps_first = t_pps <= t_trigger;
   const std::int64_t t = pps_first ? t_pps : t_trigger;

@@ -302,8 +302,8 @@ int FakeV4l2Device::ioctl(int fd, unsigned long request, void* arg) {
         next_frame_ = 0;
       } else {
         // The sensor free-runs: frames that came while not streaming are gone.
-        const auto passed = static_cast<std::uint64_t>((now - stream_epoch_ns_) /
-                                                       config_.frame_period_ns);
+        const auto passed =
+            static_cast<std::uint64_t>((now - stream_epoch_ns_) / config_.frame_period_ns);
         next_frame_ = std::max(next_frame_, passed);
       }
       raw_sequence_ = config_.first_raw_sequence;
@@ -322,8 +322,7 @@ int FakeV4l2Device::ioctl(int fd, unsigned long request, void* arg) {
       done_fifo_.clear();
       return 0;
     }
-    default:
-      return fail(ENOTTY);
+    default: return fail(ENOTTY);
   }
 }
 

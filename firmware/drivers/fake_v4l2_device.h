@@ -49,13 +49,13 @@ struct ScriptedFault {
 struct FakeV4l2Config {
   std::uint32_t width = 384;
   std::uint32_t height = 103;
-  std::uint32_t fourcc = 0x20363159;  // V4L2_PIX_FMT_Y16
+  std::uint32_t fourcc = 0x20363159;    // V4L2_PIX_FMT_Y16
   std::uint32_t row_padding_bytes = 0;  // bytesperline = 2 * width + padding
   std::uint32_t max_buffers = 8;
   std::int64_t frame_period_ns = 10'000'000;
   std::uint64_t frame_limit = ~std::uint64_t{0};  // the sensor stops after this many frames
-  std::uint32_t first_raw_sequence = 0;  // the driver counter's value at STREAMON
-  std::uint32_t capabilities = 0x84000001;  // DEVICE_CAPS | STREAMING | VIDEO_CAPTURE
+  std::uint32_t first_raw_sequence = 0;           // the driver counter's value at STREAMON
+  std::uint32_t capabilities = 0x84000001;        // DEVICE_CAPS | STREAMING | VIDEO_CAPTURE
   bool monotonic_timestamps = true;
 };
 
@@ -66,8 +66,18 @@ using FrameGenerator =
 class FakeV4l2Device final : public V4l2Api {
  public:
   enum class Call : std::uint8_t {
-    kOpen, kQuerycap, kSFmt, kReqbufs, kQuerybuf, kMmap, kQbuf, kDqbuf, kStreamon, kStreamoff,
-    kPoll, kCount
+    kOpen,
+    kQuerycap,
+    kSFmt,
+    kReqbufs,
+    kQuerybuf,
+    kMmap,
+    kQbuf,
+    kDqbuf,
+    kStreamon,
+    kStreamoff,
+    kPoll,
+    kCount
   };
 
   FakeV4l2Device(Clock& clock, FakeV4l2Config config, FrameGenerator generator = {});
@@ -85,7 +95,7 @@ class FakeV4l2Device final : public V4l2Api {
   int poll(int fd, short events, int timeout_ms, short* revents) override;
 
   struct Stats {
-    std::uint64_t frames_elapsed = 0;   // sensor frames whose time has come
+    std::uint64_t frames_elapsed = 0;    // sensor frames whose time has come
     std::uint64_t frames_delivered = 0;  // filled into a buffer (good or flagged)
     std::uint64_t driver_drops = 0;      // no buffer queued when the frame came
     std::uint64_t scripted_lost = 0;     // lost by a scripted drop, stall or DQBUF error

@@ -58,26 +58,23 @@ Status GpiodSyncLines::open() {
     lines->pps = lines->chip.get_line(config_.pps_line);
     lines->pps.request({config_.consumer, edge(config_.pps_falling_edge), {}});
     lines->healthy = lines->chip.get_line(config_.healthy_line);
-    lines->healthy.request({config_.consumer, gpiod::line_request::DIRECTION_OUTPUT,
-                            config_.active_low_healthy ? gpiod::line_request::FLAG_ACTIVE_LOW
-                                                       : std::bitset<32>{}},
-                           0);
+    lines->healthy.request(
+        {config_.consumer, gpiod::line_request::DIRECTION_OUTPUT,
+         config_.active_low_healthy ? gpiod::line_request::FLAG_ACTIVE_LOW : std::bitset<32>{}},
+        0);
     lines->trigger_fd = lines->trigger.event_get_fd();
     lines->pps_fd = lines->pps.event_get_fd();
     lines_ = std::move(lines);
     timebase_ = 0;
     return Status::kOk;
-  } catch (...) {
-    return translate_current_exception("open");
-  }
+  } catch (...) { return translate_current_exception("open"); }
 }
 
 void GpiodSyncLines::close() noexcept {
   if (!lines_) return;
   try {
     lines_->healthy.set_value(0);  // not healthy once we stop driving it
-  } catch (...) {
-  }
+  } catch (...) {}
   // Closing the chip releases every request made through it.
   lines_.reset();
 }
@@ -88,7 +85,8 @@ Status GpiodSyncLines::wait_event(std::chrono::nanoseconds timeout, SyncEvent& e
     return Status::kStopped;
   }
   const std::int64_t deadline = clock_.monotonic_ns() + timeout.count();
-  pollfd fds[2] = {{lines_->trigger_fd, POLLIN | POLLPRI, 0}, {lines_->pps_fd, POLLIN | POLLPRI, 0}};
+  pollfd fds[2] = {{lines_->trigger_fd, POLLIN | POLLPRI, 0},
+                   {lines_->pps_fd, POLLIN | POLLPRI, 0}};
   for (;;) {
     const std::int64_t left = std::max<std::int64_t>(0, deadline - clock_.monotonic_ns());
     timespec ts{static_cast<time_t>(left / kNsPerSecond), static_cast<long>(left % kNsPerSecond)};
@@ -124,9 +122,7 @@ Status GpiodSyncLines::wait_event(std::chrono::nanoseconds timeout, SyncEvent& e
     if (timebase_ == 2) ts -= real - mono;
     event.timestamp_ns = ts;
     return Status::kOk;
-  } catch (...) {
-    return translate_current_exception("event_read");
-  }
+  } catch (...) { return translate_current_exception("event_read"); }
 }
 
 Status GpiodSyncLines::set_healthy(bool healthy) {
@@ -137,9 +133,7 @@ Status GpiodSyncLines::set_healthy(bool healthy) {
   try {
     lines_->healthy.set_value(healthy ? 1 : 0);
     return Status::kOk;
-  } catch (...) {
-    return translate_current_exception("set_value");
-  }
+  } catch (...) { return translate_current_exception("set_value"); }
 }
 
 }  // namespace brdf::fw

@@ -10,7 +10,8 @@ namespace {
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
   return s;
 }
 
@@ -21,8 +22,8 @@ struct FieldSpec {
 };
 
 constexpr FieldSpec kFields[7] = {
-    {"t_utc_s", 0.0, 1e11},       {"lat_deg", -90.0, 90.0},   {"lon_deg", -180.0, 180.0},
-    {"height_m", -1000.0, 1e5},   {"roll_deg", -180.0, 180.0}, {"pitch_deg", -90.0, 90.0},
+    {"t_utc_s", 0.0, 1e11},     {"lat_deg", -90.0, 90.0},    {"lon_deg", -180.0, 180.0},
+    {"height_m", -1000.0, 1e5}, {"roll_deg", -180.0, 180.0}, {"pitch_deg", -90.0, 90.0},
     {"yaw_deg", -360.0, 360.0},
 };
 
@@ -38,7 +39,8 @@ Status parse_nav_record(std::string_view line, NavRecord& out, ErrorText& why) {
     const std::size_t comma = rest.find(',');
     const std::string_view text = trim(rest.substr(0, comma));
     if (field == 7) {
-      why.set("nav record has more than 7 fields: '%.*s'", static_cast<int>(line.size()), line.data());
+      why.set("nav record has more than 7 fields: '%.*s'", static_cast<int>(line.size()),
+              line.data());
       return Status::kCorrupt;
     }
     const char* end = text.data() + text.size();
@@ -59,8 +61,10 @@ Status parse_nav_record(std::string_view line, NavRecord& out, ErrorText& why) {
     rest.remove_prefix(comma + 1);
   }
   if (field != 7) {
-    why.set("nav record has %zu fields, expected 7 (t_utc_s,lat_deg,lon_deg,height_m,roll_deg,"
-            "pitch_deg,yaw_deg)", field);
+    why.set(
+        "nav record has %zu fields, expected 7 (t_utc_s,lat_deg,lon_deg,height_m,roll_deg,"
+        "pitch_deg,yaw_deg)",
+        field);
     return Status::kCorrupt;
   }
   out = {v[0], v[1], v[2], v[3], v[4], v[5], v[6]};

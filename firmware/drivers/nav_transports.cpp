@@ -43,9 +43,7 @@ Status next_record(LineAssembler& lines, NavRecord& out, ErrorText& error, const
 int poll_in(int fd, std::chrono::milliseconds timeout) {
   pollfd p{fd, POLLIN, 0};
   int r = 0;
-  do {
-    r = ::poll(&p, 1, static_cast<int>(timeout.count()));
-  } while (r < 0 && errno == EINTR);
+  do { r = ::poll(&p, 1, static_cast<int>(timeout.count())); } while (r < 0 && errno == EINTR);
   if (r > 0 && !(p.revents & POLLIN)) return 0;  // POLLHUP on a pipe without a writer
   return r;
 }
@@ -70,9 +68,9 @@ Status StreamNavSource::open() {
     }
     owns_fd_ = true;
   }
-  struct stat st{};
-  is_fifo_ = ::fstat(fd_, &st) == 0 && (S_ISFIFO(st.st_mode) || S_ISCHR(st.st_mode) ||
-                                        S_ISSOCK(st.st_mode));
+  struct stat st {};
+  is_fifo_ = ::fstat(fd_, &st) == 0 &&
+             (S_ISFIFO(st.st_mode) || S_ISCHR(st.st_mode) || S_ISSOCK(st.st_mode));
   return Status::kOk;
 }
 
@@ -177,16 +175,15 @@ NavRecord FakeNavSource::truth(double t_utc_s) const {
   r.lon_deg = config_.lon_deg +
               east_m / (kEarthRadius_m * std::cos(config_.lat_deg / kDegPerRad)) * kDegPerRad;
   r.height_m = config_.height_m;
-  r.roll_deg = config_.roll_amplitude_deg *
-               std::sin(2.0 * std::numbers::pi * dt / config_.roll_period_s);
+  r.roll_deg =
+      config_.roll_amplitude_deg * std::sin(2.0 * std::numbers::pi * dt / config_.roll_period_s);
   r.pitch_deg = config_.pitch_deg;
   r.yaw_deg = std::remainder(config_.heading_deg + config_.crab_deg, 360.0);
   return r;
 }
 
 Status FakeNavSource::read(std::chrono::milliseconds /*timeout*/, NavRecord& out) {
-  const double now_utc_s =
-      static_cast<double>(clock_.true_utc_ns_at(clock_.monotonic_ns())) / 1e9;
+  const double now_utc_s = static_cast<double>(clock_.true_utc_ns_at(clock_.monotonic_ns())) / 1e9;
   for (;;) {
     const double t =
         config_.start_utc_s - config_.history_s + static_cast<double>(next_) / config_.rate_hz;

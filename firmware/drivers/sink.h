@@ -28,8 +28,8 @@ struct ProductSpec {
 };
 
 struct SinkLayout {
-  std::uint32_t samples = 0;           // spatial pixels per line
-  std::vector<double> wavelength_um;   // sensor bands (centre)
+  std::uint32_t samples = 0;          // spatial pixels per line
+  std::vector<double> wavelength_um;  // sensor bands (centre)
   std::vector<double> fwhm_um;
   std::vector<ProductSpec> products;
   std::vector<std::pair<std::string, std::string>> header_fields;  // extra "key = value" lines
@@ -51,13 +51,13 @@ enum class NavQuality : std::uint8_t {
 const char* nav_quality_name(NavQuality q);
 
 struct LineRecord {
-  std::uint64_t sequence = 0;   // frame sequence (re-based on the first frame)
+  std::uint64_t sequence = 0;  // frame sequence (re-based on the first frame)
   std::int64_t monotonic_ns = 0;
-  double t_utc_s = 0;           // exposure time, POSIX seconds (UTC)
+  double t_utc_s = 0;  // exposure time, POSIX seconds (UTC)
   TimeQuality time_quality = TimeQuality::kFreeRun;
-  float drift_ppm = 0;          // measured oscillator rate error
-  float since_pps_s = -1;       // local-clock seconds since the last PPS edge (-1: none)
-  bool trigger_matched = false; // exposure time taken from the frame-trigger edge
+  float drift_ppm = 0;           // measured oscillator rate error
+  float since_pps_s = -1;        // local-clock seconds since the last PPS edge (-1: none)
+  bool trigger_matched = false;  // exposure time taken from the frame-trigger edge
   NavQuality nav_quality = NavQuality::kNone;
   double lat_deg = 0, lon_deg = 0, height_m = 0;
   float roll_deg = 0, pitch_deg = 0, yaw_deg = 0;

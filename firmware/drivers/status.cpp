@@ -13,18 +13,34 @@ Status status_from_errno(int err) noexcept {
     case EWOULDBLOCK: return Status::kWouldBlock;
 #endif
     case EINTR: return Status::kInterrupted;
-    case EIO: case EPROTO: case ENOSPC: case EFBIG: case EBADMSG: case EOVERFLOW:
-      return Status::kIoError;
-    case ENODEV: case ENXIO: case ENOENT: case ESHUTDOWN: return Status::kNoDevice;
+    case EIO:
+    case EPROTO:
+    case ENOSPC:
+    case EFBIG:
+    case EBADMSG:
+    case EOVERFLOW: return Status::kIoError;
+    case ENODEV:
+    case ENXIO:
+    case ENOENT:
+    case ESHUTDOWN: return Status::kNoDevice;
     case EBUSY: return Status::kBusy;
-    case EINVAL: case EBADF: case EFAULT: case ERANGE: case EDOM: return Status::kInvalid;
+    case EINVAL:
+    case EBADF:
+    case EFAULT:
+    case ERANGE:
+    case EDOM: return Status::kInvalid;
     case ENOMEM: return Status::kNoMemory;
-    case EACCES: case EPERM: case EROFS: return Status::kPermission;
-    case ENOTTY: case ENOSYS: case EOPNOTSUPP: return Status::kUnsupported;
+    case EACCES:
+    case EPERM:
+    case EROFS: return Status::kPermission;
+    case ENOTTY:
+    case ENOSYS:
+    case EOPNOTSUPP: return Status::kUnsupported;
 #if ENOTSUP != EOPNOTSUPP
     case ENOTSUP: return Status::kUnsupported;
 #endif
-    case EPIPE: case ECONNRESET: return Status::kEndOfStream;
+    case EPIPE:
+    case ECONNRESET: return Status::kEndOfStream;
     default: return Status::kOther;
   }
 }

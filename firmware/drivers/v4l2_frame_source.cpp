@@ -48,8 +48,8 @@ Status V4l2FrameSource::start() {
     // ENOTTY here means the node is not a V4L2 device at all.
     return fail(status_from_errno(err), "VIDIOC_QUERYCAP", err);
   }
-  const std::uint32_t caps = (cap.capabilities & V4L2_CAP_DEVICE_CAPS) ? cap.device_caps
-                                                                       : cap.capabilities;
+  const std::uint32_t caps =
+      (cap.capabilities & V4L2_CAP_DEVICE_CAPS) ? cap.device_caps : cap.capabilities;
   if (!(caps & V4L2_CAP_VIDEO_CAPTURE) || !(caps & V4L2_CAP_STREAMING)) {
     release();
     return fail(Status::kUnsupported, "not a single-planar streaming capture device", 0);
@@ -298,13 +298,12 @@ Status V4l2FrameSource::dequeue(std::chrono::milliseconds timeout, Frame& frame)
     if (error_flag || bad_size) {
       const std::uint32_t index = buf.index;
       if (error_flag)
-        error_.set("%s: buffer %u, frame %llu: V4L2_BUF_FLAG_ERROR", config_.device.c_str(),
-                   index, static_cast<unsigned long long>(frame.sequence));
+        error_.set("%s: buffer %u, frame %llu: V4L2_BUF_FLAG_ERROR", config_.device.c_str(), index,
+                   static_cast<unsigned long long>(frame.sequence));
       else
         error_.set("%s: buffer %u, frame %llu: bytesused %u, image needs %u, buffer holds %zu",
-                   config_.device.c_str(), index,
-                   static_cast<unsigned long long>(frame.sequence), buf.bytesused, needed,
-                   buffers_[index].length());
+                   config_.device.c_str(), index, static_cast<unsigned long long>(frame.sequence),
+                   buf.bytesused, needed, buffers_[index].length());
       frame.buffer_index = -1;
       char saved[ErrorText::kCapacity];
       std::memcpy(saved, error_.c_str(), sizeof saved);

@@ -30,9 +30,9 @@ struct V4l2Config {
   std::string device = "/dev/video0";
   std::uint32_t width = 384;
   std::uint32_t height = 103;
-  std::uint32_t fourcc = 0x20363159;  // V4L2_PIX_FMT_Y16, 'Y16 '
-  std::uint32_t buffer_count = 8;     // requested from REQBUFS
-  std::uint32_t min_buffers = 3;      // fewer granted is refused (kNoMemory)
+  std::uint32_t fourcc = 0x20363159;          // V4L2_PIX_FMT_Y16, 'Y16 '
+  std::uint32_t buffer_count = 8;             // requested from REQBUFS
+  std::uint32_t min_buffers = 3;              // fewer granted is refused (kNoMemory)
   std::int64_t frame_period_ns = 10'000'000;  // nominal line period (100 lines/s)
   int max_eintr_retries = 16;
 };
@@ -100,7 +100,7 @@ class V4l2FrameSource final : public FrameSource {
   std::vector<bool> queued_;  // ownership: true while the kernel holds the buffer
   ErrorText error_;
 
-  bool have_sequence_ = false;   // a frame has been seen since the last start()
+  bool have_sequence_ = false;  // a frame has been seen since the last start()
   bool continue_after_restart_ = false;
   std::uint32_t last_raw_sequence_ = 0;
   std::uint64_t last_sequence_ = 0;

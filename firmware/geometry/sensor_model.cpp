@@ -30,9 +30,15 @@ std::array<double, 9> rotation_zyx_deg(double yaw_deg, double pitch_deg, double 
   const double cp = std::cos(pitch_deg * kDeg), sp = std::sin(pitch_deg * kDeg);
   const double cr = std::cos(roll_deg * kDeg), sr = std::sin(roll_deg * kDeg);
   // Rz(yaw) Ry(pitch) Rx(roll)
-  return {cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
-          sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
-          -sp,     cp * sr,                cp * cr};
+  return {cy * cp,
+          cy * sp * sr - sy * cr,
+          cy * sp * cr + sy * sr,
+          sy * cp,
+          sy * sp * sr + cy * cr,
+          sy * sp * cr - cy * sr,
+          -sp,
+          cp * sr,
+          cp * cr};
 }
 
 SensorModel::SensorModel(const SensorModelConfig& c) {

@@ -31,7 +31,7 @@ struct SensorModelConfig {
   double fov_deg = 40.0;  // full across-track field of view, (0, 170)
   double boresight_roll_deg = 0, boresight_pitch_deg = 0, boresight_yaw_deg = 0;
   bool flip_across_track = false;
-  double slope_deg = 0;   // terrain facet: 0 = flat
+  double slope_deg = 0;  // terrain facet: 0 = flat
   double aspect_deg = 0;
 };
 
@@ -55,7 +55,7 @@ class SensorModel {
   const Vec3d& normal_enu() const { return surface_z_; }
 
  private:
-  std::vector<Vec3d> look_sensor_;  // unit look directions in the sensor frame
+  std::vector<Vec3d> look_sensor_;   // unit look directions in the sensor frame
   std::array<double, 9> boresight_;  // R_bs, row-major
   Vec3d surface_x_{}, surface_y_{}, surface_z_{};
 };

@@ -33,7 +33,7 @@ namespace brdf::fw {
 
 struct SunAngles {
   double zenith_deg = 0;
-  double azimuth_deg = 0;          // eastward from north, [0, 360)
+  double azimuth_deg = 0;  // eastward from north, [0, 360)
   double earth_sun_distance_au = 1;
   // Unit vector towards the sun in local east-north-up coordinates.
   double east = 0, north = 0, up = 1;

@@ -11,12 +11,16 @@ namespace brdf::fw {
 
 Calibration::Calibration(std::uint32_t pixels, std::uint32_t bands, std::vector<float> gain,
                          std::vector<float> offset, std::vector<std::uint8_t> bad)
-    : pixels_(pixels), bands_(bands), gain_(std::move(gain)), offset_(std::move(offset)),
+    : pixels_(pixels),
+      bands_(bands),
+      gain_(std::move(gain)),
+      offset_(std::move(offset)),
       bad_(std::move(bad)) {
   const std::size_t n = std::size_t{pixels} * bands;
   if (pixels == 0 || bands == 0 || gain_.size() != n || offset_.size() != n || bad_.size() != n)
     throw std::invalid_argument("calibration: " + std::to_string(pixels) + " x " +
-                                std::to_string(bands) + " needs that many gains, offsets and flags");
+                                std::to_string(bands) +
+                                " needs that many gains, offsets and flags");
   // A non-finite coefficient can never give a radiance: mark the element bad.
   for (std::size_t i = 0; i < n; ++i)
     if (!std::isfinite(gain_[i]) || !std::isfinite(offset_[i])) bad_[i] = 1;

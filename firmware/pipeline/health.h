@@ -9,7 +9,7 @@
 namespace brdf::fw {
 
 struct Counters {
-  std::atomic<std::uint64_t> lines_captured{0};   // good frames taken from the source
+  std::atomic<std::uint64_t> lines_captured{0};  // good frames taken from the source
   std::atomic<std::uint64_t> lines_corrected{0};
   std::atomic<std::uint64_t> lines_written{0};    // lines the sink accepted
   std::atomic<std::uint64_t> gaps{0};             // gap markers (missing sequence ranges)
@@ -24,12 +24,12 @@ struct Counters {
   std::atomic<std::uint64_t> lines_not_pps_locked{0};
   std::atomic<std::uint64_t> gpio_errors{0};
   std::atomic<std::uint64_t> nav_records{0};
-  std::atomic<std::uint64_t> nav_corrupt{0};      // malformed records skipped
-  std::atomic<std::uint64_t> nav_rejected{0};     // records not after the previous one
+  std::atomic<std::uint64_t> nav_corrupt{0};         // malformed records skipped
+  std::atomic<std::uint64_t> nav_rejected{0};        // records not after the previous one
   std::atomic<std::uint64_t> lines_nav_degraded{0};  // stale or absent nav
   std::atomic<std::uint64_t> saturated_samples{0};
   std::atomic<std::uint64_t> bad_pixel_samples{0};
-  std::atomic<std::uint64_t> masked_pixels{0};    // pixels with a masking flag
+  std::atomic<std::uint64_t> masked_pixels{0};  // pixels with a masking flag
   std::atomic<std::uint64_t> glint_pixels{0};
   std::atomic<std::uint64_t> write_errors{0};
   std::atomic<std::uint64_t> markers_written{0};

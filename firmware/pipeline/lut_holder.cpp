@@ -80,8 +80,9 @@ bool LutHolder::load(const std::string& path, std::string& message) {
     } else {
       for (std::uint32_t b = 0; b < t.bands(); ++b) {
         if (!(std::abs(t.center_um[b] - req_.center_um[b]) <= req_.center_tolerance_um)) {
-          std::snprintf(why, sizeof why, "%s band %u is centred at %.6f um, the sensor's at %.6f um",
-                        path.c_str(), b, t.center_um[b], req_.center_um[b]);
+          std::snprintf(why, sizeof why,
+                        "%s band %u is centred at %.6f um, the sensor's at %.6f um", path.c_str(),
+                        b, t.center_um[b], req_.center_um[b]);
           break;
         }
       }
@@ -125,9 +126,11 @@ bool LutHolder::load(const std::string& path, std::string& message) {
   if (!first) swaps_.fetch_add(1, std::memory_order_relaxed);
   free_retired();
   char text[640];
-  std::snprintf(text, sizeof text, "table %s generation %u in use from the next line (%u bands, material '%s'%s%s)",
+  std::snprintf(text, sizeof text,
+                "table %s generation %u in use from the next line (%u bands, material '%s'%s%s)",
                 path.c_str(), published->generation, published->table.bands(),
-                published->material_name.c_str(), published->signed_by.empty() ? "" : ", signed by key ",
+                published->material_name.c_str(),
+                published->signed_by.empty() ? "" : ", signed by key ",
                 published->signed_by.c_str());
   message = text;
   return true;
@@ -146,8 +149,10 @@ double radiance_for_temperature(const rt::CorrectionTable& table, std::uint32_t 
   std::uint32_t lo = 0, hi = count - 1;
   while (hi - lo > 1) {
     const std::uint32_t mid = lo + (hi - lo) / 2;
-    if (static_cast<double>(v[mid]) <= target) lo = mid;
-    else hi = mid;
+    if (static_cast<double>(v[mid]) <= target)
+      lo = mid;
+    else
+      hi = mid;
   }
   const double t0 = v[lo], t1 = v[hi];
   const double l0 = rt::bt_node_radiance(bt, band, lo), l1 = rt::bt_node_radiance(bt, band, hi);

@@ -30,8 +30,8 @@ namespace brdf::fw {
 struct LoadedLut {
   rt::CorrectionTable table;
   std::unique_ptr<rt::Corrector> corrector;  // refers to `table`
-  std::uint32_t generation = 0;               // 1 for the first table, +1 per swap
-  std::uint32_t material = 0;                 // index of the configured material
+  std::uint32_t generation = 0;              // 1 for the first table, +1 per swap
+  std::uint32_t material = 0;                // index of the configured material
   std::string material_name;
   std::string path;
   std::uint32_t identity = 0;  // CRC-32 over the file's section checksums (header field)
@@ -39,10 +39,10 @@ struct LoadedLut {
 };
 
 struct LutRequirements {
-  std::uint32_t bands = 0;              // the sensor's band count (0: take the table's)
-  std::vector<double> center_um;        // expected band centres (empty: take the table's)
+  std::uint32_t bands = 0;        // the sensor's band count (0: take the table's)
+  std::vector<double> center_um;  // expected band centres (empty: take the table's)
   double center_tolerance_um = 1e-3;
-  std::string material = "0";           // material name, or its index in decimal
+  std::string material = "0";  // material name, or its index in decimal
 };
 
 class LutHolder {
@@ -50,7 +50,8 @@ class LutHolder {
   // trust_key set: only tables signed by this key are accepted (unsigned, altered or signed by
   // another key: refused, counted in rejected() and signature_refused()). Unset: no signature
   // is needed (a signature present is not checked).
-  explicit LutHolder(LutRequirements requirements, std::optional<lut::PublicKey> trust_key = std::nullopt);
+  explicit LutHolder(LutRequirements requirements,
+                     std::optional<lut::PublicKey> trust_key = std::nullopt);
   ~LutHolder();
   LutHolder(const LutHolder&) = delete;
   LutHolder& operator=(const LutHolder&) = delete;
@@ -70,7 +71,9 @@ class LutHolder {
   std::uint64_t swaps() const { return swaps_.load(std::memory_order_relaxed); }
   std::uint64_t rejected() const { return rejected_.load(std::memory_order_relaxed); }
   // The part of rejected() refused by the signature check (unsigned, wrong key, altered).
-  std::uint64_t signature_refused() const { return signature_refused_.load(std::memory_order_relaxed); }
+  std::uint64_t signature_refused() const {
+    return signature_refused_.load(std::memory_order_relaxed);
+  }
   // Control thread: from the next load() on, accept only tables signed by `key` (nullopt: any).
   void set_trust_key(std::optional<lut::PublicKey> key);
   bool requires_signature() const;

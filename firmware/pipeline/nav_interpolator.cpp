@@ -19,7 +19,9 @@ bool NavInterpolator::push(const NavRecord& r) {
 NavSample NavInterpolator::blend(const NavRecord& a, const NavRecord& b, double f, NavQuality q) {
   auto lerp = [f](double x, double y) { return x + f * (y - x); };
   // Angles that wrap: interpolate along the shorter arc.
-  auto arc = [f](double x, double y) { return std::remainder(x + f * std::remainder(y - x, 360.0), 360.0); };
+  auto arc = [f](double x, double y) {
+    return std::remainder(x + f * std::remainder(y - x, 360.0), 360.0);
+  };
   NavSample s;
   s.quality = q;
   s.lat_deg = lerp(a.lat_deg, b.lat_deg);
@@ -39,11 +41,12 @@ NavSample NavInterpolator::at(double t) const {
       const NavRecord& prev = get(size_ - 2);
       if (last.t_utc_s - prev.t_utc_s <= max_gap_s_) {
         const double f = (t - prev.t_utc_s) / (last.t_utc_s - prev.t_utc_s);
-        return blend(prev, last, f, t == last.t_utc_s ? NavQuality::kInterpolated
-                                                      : NavQuality::kExtrapolated);
+        return blend(prev, last, f,
+                     t == last.t_utc_s ? NavQuality::kInterpolated : NavQuality::kExtrapolated);
       }
     }
-    return blend(last, last, 0.0, t == last.t_utc_s ? NavQuality::kInterpolated : NavQuality::kStale);
+    return blend(last, last, 0.0,
+                 t == last.t_utc_s ? NavQuality::kInterpolated : NavQuality::kStale);
   }
   const NavRecord& first = get(0);
   if (t < first.t_utc_s) return blend(first, first, 0.0, NavQuality::kStale);
@@ -51,8 +54,10 @@ NavSample NavInterpolator::at(double t) const {
   std::size_t lo = 0, hi = size_ - 1;
   while (hi - lo > 1) {
     const std::size_t mid = lo + (hi - lo) / 2;
-    if (get(mid).t_utc_s <= t) lo = mid;
-    else hi = mid;
+    if (get(mid).t_utc_s <= t)
+      lo = mid;
+    else
+      hi = mid;
   }
   const NavRecord& a = get(lo);
   const NavRecord& b = get(hi);

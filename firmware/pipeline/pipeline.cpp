@@ -28,12 +28,14 @@ struct ProductInfo {
 
 constexpr ProductInfo kProducts[kProductCount] = {
     {"raw", "raw counts", "counts", EnviType::kU16},
-    {"radiance", "calibrated at-sensor radiance (correction input)", "W m-2 sr-1 um-1", EnviType::kF32},
+    {"radiance", "calibrated at-sensor radiance (correction input)", "W m-2 sr-1 um-1",
+     EnviType::kF32},
     {"emission", "surface-leaving emission", "W m-2 sr-1 um-1", EnviType::kF32},
     {"temperature", "surface temperature per band", "K", EnviType::kF32},
     {"glint", "solar glint fraction per band", "1", EnviType::kF32},
     {"glint_mask", "glint mask (1 = glint above the table threshold)", "1", EnviType::kU8},
-    {"lambertian_delta", "temperature of the Lambertian treatment minus BRDF-corrected", "K", EnviType::kF32},
+    {"lambertian_delta", "temperature of the Lambertian treatment minus BRDF-corrected", "K",
+     EnviType::kF32},
     {"flags", "pixel flags (see docs/firmware.md)", "bits", EnviType::kU16},
     {"geometry", "sun and view unit vectors in the surface frame", "1", EnviType::kF64},
 };
@@ -86,14 +88,19 @@ struct Pipeline::Queues {
 
 Pipeline::Pipeline(PipelineConfig config, PipelineDevices devices, const Calibration& calibration,
                    LutHolder& lut)
-    : config_(std::move(config)), dev_(devices), calibration_(calibration), lut_(lut),
-      sensor_(config_.sensor), time_(dev_.clock, config_.time),
+    : config_(std::move(config)),
+      dev_(devices),
+      calibration_(calibration),
+      lut_(lut),
+      sensor_(config_.sensor),
+      time_(dev_.clock, config_.time),
       nav_(config_.nav_max_extrapolation_s, config_.nav_max_gap_s) {
   width_ = calibration_.pixels();
   bands_ = calibration_.bands();
   if (sensor_.pixels() != width_)
-    throw std::invalid_argument("pipeline: the sensor model has " + std::to_string(sensor_.pixels()) +
-                                " pixels, the calibration " + std::to_string(width_));
+    throw std::invalid_argument("pipeline: the sensor model has " +
+                                std::to_string(sensor_.pixels()) + " pixels, the calibration " +
+                                std::to_string(width_));
   if (config_.slots < 2) config_.slots = 2;
   const std::size_t n = std::size_t{width_} * bands_;
   for (std::uint32_t i = 0; i < config_.slots; ++i) {
@@ -131,8 +138,10 @@ void Pipeline::log(const char* fmt, ...) {
   va_end(args);
   if (config_.log_stream != nullptr) std::fprintf(config_.log_stream, "brdf-sensor: %s\n", text);
   std::lock_guard<std::mutex> lock(control_mutex_);
-  if (log_.size() < kMaxLogLines) log_.emplace_back(text);
-  else if (log_.size() == kMaxLogLines) log_.emplace_back("(further messages only counted)");
+  if (log_.size() < kMaxLogLines)
+    log_.emplace_back(text);
+  else if (log_.size() == kMaxLogLines)
+    log_.emplace_back("(further messages only counted)");
 }
 
 std::vector<std::string> Pipeline::log_lines() const {
@@ -236,8 +245,7 @@ Pipeline::CaptureOutcome Pipeline::capture_one(Slot& slot) {
     return true;
   };
   switch (s) {
-    case Status::kOk:
-      break;
+    case Status::kOk: break;
     case Status::kTimeout:
       counters_.timeouts.fetch_add(1, std::memory_order_relaxed);
       pend(pending_, pending_count_, std::size(pending_), MarkerKind::kTimeout, last_good_sequence_,
@@ -262,8 +270,7 @@ Pipeline::CaptureOutcome Pipeline::capture_one(Slot& slot) {
         return CaptureOutcome::kFatal;
       return CaptureOutcome::kNothing;
     case Status::kInterrupted:
-    case Status::kWouldBlock:
-      return CaptureOutcome::kNothing;
+    case Status::kWouldBlock: return CaptureOutcome::kNothing;
     default:
       fatal_ = s;
       fatal_message_ = dev_.frames.last_error();
@@ -283,7 +290,8 @@ Pipeline::CaptureOutcome Pipeline::capture_one(Slot& slot) {
 
   // Copy out of the device buffer and give it back at once.
   for (std::uint32_t b = 0; b < bands_; ++b)
-    std::memcpy(slot.counts.data() + std::size_t{b} * width_, f.pixels + std::size_t{b} * f.stride_px,
+    std::memcpy(slot.counts.data() + std::size_t{b} * width_,
+                f.pixels + std::size_t{b} * f.stride_px,
                 std::size_t{width_} * sizeof(std::uint16_t));
   if (const Status r = dev_.frames.requeue(f); r != Status::kOk) {
     counters_.dqbuf_errors.fetch_add(1, std::memory_order_relaxed);
@@ -303,7 +311,8 @@ Pipeline::CaptureOutcome Pipeline::capture_one(Slot& slot) {
     const std::uint64_t missing = f.sequence - next_sequence_;
     std::uint32_t reasons = pending_reasons_;
     if (missing > explained_losses_) reasons |= kGapDriverDrop;
-    add_marker(slot, Marker{MarkerKind::kGap, next_sequence_, f.sequence - 1, missing, reasons, ts.t_utc_s});
+    add_marker(slot, Marker{MarkerKind::kGap, next_sequence_, f.sequence - 1, missing, reasons,
+                            ts.t_utc_s});
     counters_.gaps.fetch_add(1, std::memory_order_relaxed);
     counters_.gap_lines.fetch_add(missing, std::memory_order_relaxed);
   }
@@ -315,7 +324,8 @@ Pipeline::CaptureOutcome Pipeline::capture_one(Slot& slot) {
         time_quality_name(ts.quality));
   } else if (!pps_was_locked_ && locked && counters_.pps_lost.load() > 0) {
     const std::uint64_t missed = time_.pps_missed_seconds() - missed_seconds_seen_;
-    add_marker(slot, Marker{MarkerKind::kPpsRegained, f.sequence, f.sequence, missed, 0, ts.t_utc_s});
+    add_marker(slot,
+               Marker{MarkerKind::kPpsRegained, f.sequence, f.sequence, missed, 0, ts.t_utc_s});
     log("time: PPS lock regained at frame %llu after %llu missed seconds",
         static_cast<unsigned long long>(f.sequence), static_cast<unsigned long long>(missed));
   }
@@ -406,7 +416,8 @@ void Pipeline::correct(Slot& slot) {
   counters_.saturated_samples.fetch_add(stats.saturated_samples, std::memory_order_relaxed);
   counters_.bad_pixel_samples.fetch_add(stats.bad_samples, std::memory_order_relaxed);
 
-  const SunAngles sun = sun_angles(rec.t_utc_s, rec.lat_deg, rec.lon_deg, rec.height_m, config_.delta_t_s);
+  const SunAngles sun =
+      sun_angles(rec.t_utc_s, rec.lat_deg, rec.lon_deg, rec.height_m, config_.delta_t_s);
   rec.sun_zenith_deg = static_cast<float>(sun.zenith_deg);
   rec.sun_azimuth_deg = static_cast<float>(sun.azimuth_deg);
   const Vec3d wi = sensor_.to_surface({sun.east, sun.north, sun.up});
@@ -431,8 +442,10 @@ void Pipeline::correct(Slot& slot) {
       const rt::PixelGeometry g = rt::prepare_geometry(wi.data(), ws);
       const std::uint32_t f = corrector.correct_pixel(
           std::span<const float>(pixel_radiance_.data() + o, nb), g, material,
-          {std::span<float>(out_emission_.data() + o, nb), std::span<float>(out_temperature_.data() + o, nb),
-           std::span<float>(out_glint_.data() + o, nb), std::span<float>(out_delta_.data() + o, nb)});
+          {std::span<float>(out_emission_.data() + o, nb),
+           std::span<float>(out_temperature_.data() + o, nb),
+           std::span<float>(out_glint_.data() + o, nb),
+           std::span<float>(out_delta_.data() + o, nb)});
       const std::uint32_t all = slot.flags[x] | f;
       slot.flags[x] = all;
       slot.flags16[x] = static_cast<std::uint16_t>(all & 0xFFFFu);
@@ -490,8 +503,9 @@ void Pipeline::widen_write_gap(std::uint64_t first, std::uint64_t last) {
 // sink takes them.
 void Pipeline::flush_write_gap(double t_utc_s) {
   if (write_gap_open_) {
-    const Marker gap{MarkerKind::kGap, write_gap_first_, write_gap_last_,
-                     write_gap_last_ - write_gap_first_ + 1, kGapWriteError, t_utc_s};
+    const Marker gap{MarkerKind::kGap, write_gap_first_,
+                     write_gap_last_,  write_gap_last_ - write_gap_first_ + 1,
+                     kGapWriteError,   t_utc_s};
     if (!write_marker(gap)) return;
     write_gap_open_ = false;
     counters_.write_gaps.fetch_add(1, std::memory_order_relaxed);
@@ -508,15 +522,19 @@ void Pipeline::output(Slot& slot) {
     const Marker& m = slot.markers[i];
     // While earlier markers wait, later ones queue behind them (the CSV stays in order).
     if ((retry_count_ == 0 || m.kind == MarkerKind::kGap) && write_marker(m)) continue;
-    if (m.kind == MarkerKind::kGap) widen_write_gap(m.first, m.last);
-    else if (retry_count_ < std::size(retry_)) retry_[retry_count_++] = m;
-    else counters_.markers_lost.fetch_add(1, std::memory_order_relaxed);
+    if (m.kind == MarkerKind::kGap)
+      widen_write_gap(m.first, m.last);
+    else if (retry_count_ < std::size(retry_))
+      retry_[retry_count_++] = m;
+    else
+      counters_.markers_lost.fetch_add(1, std::memory_order_relaxed);
   }
   if (!slot.has_line) return;
   product_data_.clear();
-  const void* all[kProductCount] = {slot.counts.data(), slot.radiance.data(), slot.emission.data(),
-                                    slot.temperature.data(), slot.glint.data(), slot.glint_mask.data(),
-                                    slot.delta.data(), slot.flags16.data(), slot.geometry.data()};
+  const void* all[kProductCount] = {
+      slot.counts.data(),      slot.radiance.data(), slot.emission.data(),
+      slot.temperature.data(), slot.glint.data(),    slot.glint_mask.data(),
+      slot.delta.data(),       slot.flags16.data(),  slot.geometry.data()};
   for (std::uint32_t p = 0; p < kProductCount; ++p)
     if (config_.products & (1u << p)) product_data_.push_back(all[p]);
   const Status s = dev_.sink.write_line(slot.record, product_data_);
@@ -556,8 +574,10 @@ void Pipeline::capture_thread() {
     }
   }
   if (slot == nullptr) queues_->free.pop(slot, std::chrono::hours(1));
-  if (finish_capture(*slot)) queues_->work.push(slot, std::chrono::hours(1));
-  else queues_->free.push(slot, std::chrono::hours(1));
+  if (finish_capture(*slot))
+    queues_->work.push(slot, std::chrono::hours(1));
+  else
+    queues_->free.push(slot, std::chrono::hours(1));
   queues_->work.push(nullptr, std::chrono::hours(1));
   capture_done_.store(true, std::memory_order_release);
 }
@@ -613,10 +633,9 @@ void Pipeline::control_tick(std::int64_t& next_status_ns, LatencyHistogram::Snap
     const LatencyHistogram::Snapshot window = snap.since(last);
     last = snap;
     const std::int64_t cpu = process_cpu_ns();
-    const double cpu_percent = now > last_wall_ns
-                                   ? 100.0 * static_cast<double>(cpu - last_cpu_ns) /
-                                         static_cast<double>(now - last_wall_ns)
-                                   : 0.0;
+    const double cpu_percent = now > last_wall_ns ? 100.0 * static_cast<double>(cpu - last_cpu_ns) /
+                                                        static_cast<double>(now - last_wall_ns)
+                                                  : 0.0;
     last_cpu_ns = cpu;
     last_wall_ns = now;
     const std::string line =
@@ -685,9 +704,10 @@ PipelineResult Pipeline::run() {
   std::snprintf(v, sizeof v, "%.17g", config_.delta_t_s);
   layout.header_fields.emplace_back("ephemeris delta t s", v);
   layout.header_fields.emplace_back(
-      "sensor model", "{firmware/geometry/sensor_model.h: pinhole push-broom, pixel 0 at the left "
-                      "wing unless flipped, attitude z-y-x (yaw pitch roll) from NED to body x "
-                      "forward y right wing z down, boresight Rz Ry Rx, no lever arm}");
+      "sensor model",
+      "{firmware/geometry/sensor_model.h: pinhole push-broom, pixel 0 at the left "
+      "wing unless flipped, attitude z-y-x (yaw pitch roll) from NED to body x "
+      "forward y right wing z down, boresight Rz Ry Rx, no lever arm}");
   if (const Status s = dev_.sink.open(layout); s != Status::kOk) {
     result.status = s;
     result.message = dev_.sink.last_error();
@@ -701,7 +721,8 @@ PipelineResult Pipeline::run() {
   }
   log("capture: streaming %ux%u", width_, bands_);
 
-  std::int64_t next_status = steady_ns() + static_cast<std::int64_t>(config_.status_period.count()) * 1'000'000;
+  std::int64_t next_status =
+      steady_ns() + static_cast<std::int64_t>(config_.status_period.count()) * 1'000'000;
   LatencyHistogram::Snapshot last{};
   std::int64_t last_cpu = process_cpu_ns(), last_wall = steady_ns();
   if (config_.threaded) {
@@ -725,7 +746,8 @@ PipelineResult Pipeline::run() {
     bool healthy = false;
     for (;;) {
       control_tick(next_status, last, last_cpu, last_wall);
-      const bool want = consecutive_timeouts_ < config_.watchdog_timeouts && consecutive_errors_ == 0;
+      const bool want =
+          consecutive_timeouts_ < config_.watchdog_timeouts && consecutive_errors_ == 0;
       if (dev_.sync != nullptr && want != healthy) {
         dev_.sync->set_healthy(want);
         healthy = want;
@@ -756,7 +778,8 @@ PipelineResult Pipeline::run() {
 }
 
 std::size_t Pipeline::queue_high_water() const {
-  return std::max({queues_->free.high_water(), queues_->work.high_water(), queues_->out.high_water()});
+  return std::max(
+      {queues_->free.high_water(), queues_->work.high_water(), queues_->out.high_water()});
 }
 
 std::size_t Pipeline::queue_capacity() const { return queues_->work.capacity(); }
@@ -769,7 +792,8 @@ std::string Pipeline::status_json(double p50, double p99, double cpu_percent) co
                 "\"gaps\":%llu,\"gap_lines\":%llu,\"timeouts\":%llu,\"corrupt_buffers\":%llu,"
                 "\"dqbuf_errors\":%llu,\"stream_restarts\":%llu,\"pps_lost\":%llu,"
                 "\"lut_generation\":%u,\"lut_swaps\":%llu,\"lut_rejected\":%llu,"
-                "\"lut_signature_refused\":%llu,\"write_errors\":%llu,\"p50_latency_ms\":%.3f,\"p99_latency_ms\":%.3f,"
+                "\"lut_signature_refused\":%llu,\"write_errors\":%llu,\"p50_latency_ms\":%.3f,"
+                "\"p99_latency_ms\":%.3f,"
                 "\"cpu_percent\":%.1f}",
                 static_cast<unsigned long long>(c.lines_captured.load()),
                 static_cast<unsigned long long>(c.lines_written.load()),
@@ -802,7 +826,8 @@ std::string Pipeline::summary_json(const PipelineResult& result) const {
       "{\"status\":\"%s\",\"lines_captured\":%llu,\"lines_written\":%llu,\"gap_lines\":%llu,"
       "\"gaps\":%llu,\"timeouts\":%llu,\"corrupt_buffers\":%llu,\"dqbuf_errors\":%llu,"
       "\"stream_restarts\":%llu,\"sequence_errors\":%llu,\"lut_swaps\":%llu,"
-      "\"lut_rejected\":%llu,\"lut_signature_refused\":%llu,\"lut_generation\":%u,\"pps_lost\":%llu,"
+      "\"lut_rejected\":%llu,\"lut_signature_refused\":%llu,\"lut_generation\":%u,\"pps_lost\":%"
+      "llu,"
       "\"pps_missed_seconds\":%llu,\"lines_not_pps_locked\":%llu,\"gpio_errors\":%llu,"
       "\"nav_records\":%llu,\"nav_corrupt\":%llu,\"nav_rejected\":%llu,"
       "\"lines_nav_degraded\":%llu,\"saturated_samples\":%llu,\"bad_pixel_samples\":%llu,"
@@ -819,8 +844,7 @@ std::string Pipeline::summary_json(const PipelineResult& result) const {
       u(c.nav_corrupt), u(c.nav_rejected), u(c.lines_nav_degraded), u(c.saturated_samples),
       u(c.bad_pixel_samples), u(c.masked_pixels), u(c.glint_pixels), u(c.write_errors),
       u(c.markers_written), u(c.lines_unwritten), u(c.write_gaps), u(c.markers_lost),
-      snap.percentile_ms(0.5), snap.percentile_ms(0.99), lines_per_s,
-      result.elapsed_s);
+      snap.percentile_ms(0.5), snap.percentile_ms(0.99), lines_per_s, result.elapsed_s);
   return buf;
 }
 

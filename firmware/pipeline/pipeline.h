@@ -88,7 +88,7 @@ struct PipelineConfig {
   std::uint32_t products = kAllProducts;
   double nav_max_extrapolation_s = 0.1;
   double nav_max_gap_s = 1.0;
-  double delta_t_s = -1.0;            // TT - UT1 for the ephemeris (< 0: built-in)
+  double delta_t_s = -1.0;  // TT - UT1 for the ephemeris (< 0: built-in)
   TimeKeeperConfig time;
   SensorModelConfig sensor;
   std::FILE* status_stream = nullptr;  // one JSON status line per second (nullptr: none)
@@ -96,7 +96,7 @@ struct PipelineConfig {
   std::chrono::milliseconds status_period{1000};
   std::vector<std::pair<std::string, std::string>> header_fields;
   // Simulation and tests:
-  std::function<bool()> end_of_input;                 // capture stops when it returns true
+  std::function<bool()> end_of_input;                       // capture stops when it returns true
   std::function<void(std::uint64_t sequence)> before_line;  // correction thread, before a line
 };
 

@@ -16,8 +16,8 @@ void TimeKeeper::on_event(const SyncEvent& e) {
   }
   // Label the edge with the UTC second the system clock puts it nearest to.
   const std::int64_t real_at_edge = clock_.realtime_ns() - (clock_.monotonic_ns() - e.timestamp_ns);
-  const std::int64_t label =
-      (real_at_edge + kNsPerSecond / 2) / kNsPerSecond - (real_at_edge + kNsPerSecond / 2 < 0 ? 1 : 0);
+  const std::int64_t label = (real_at_edge + kNsPerSecond / 2) / kNsPerSecond -
+                             (real_at_edge + kNsPerSecond / 2 < 0 ? 1 : 0);
   if (have_pps_ && label <= pps_label_s_) {
     ++pps_glitches_;  // a second edge within the same second
     return;
@@ -26,7 +26,8 @@ void TimeKeeper::on_event(const SyncEvent& e) {
   if (have_pps_) {
     const std::int64_t seconds = label - pps_label_s_;
     if (seconds > 1) pps_missed_seconds_ += static_cast<std::uint64_t>(seconds - 1);
-    const double rate = static_cast<double>(e.timestamp_ns - pps_ns_) / static_cast<double>(seconds);
+    const double rate =
+        static_cast<double>(e.timestamp_ns - pps_ns_) / static_cast<double>(seconds);
     const double ppm = (rate - 1e9) / 1e3;
     if (std::abs(ppm) <= config_.max_rate_error_ppm) {
       rate_ns_per_s_ = rate;

@@ -59,8 +59,8 @@ class TimeKeeper {
   TimeKeeperConfig config_;
   bool have_pps_ = false;
   bool have_rate_ = false;
-  std::int64_t pps_ns_ = 0;        // monotonic time of the last accepted edge
-  std::int64_t pps_label_s_ = 0;   // the UTC second it marks
+  std::int64_t pps_ns_ = 0;       // monotonic time of the last accepted edge
+  std::int64_t pps_label_s_ = 0;  // the UTC second it marks
   double rate_ns_per_s_ = 1e9;
   std::uint64_t pps_edges_ = 0, pps_glitches_ = 0, pps_rate_rejects_ = 0, pps_missed_seconds_ = 0;
   std::uint64_t trigger_edges_ = 0;

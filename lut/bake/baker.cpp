@@ -47,10 +47,10 @@ void logline(const BakeOptions& o, const std::string& s) {
 
 // Per band sensitivities of the recovered temperature over the object range.
 struct Sensitivity {
-  std::vector<double> dLdT_min;   // min dL_band/dT (cold end)
-  std::vector<double> L_min;      // L_band(T_lo)
-  std::vector<double> S;          // max |L_band(T) - L_down| / dL/dT: dT per relative eps error
-  std::vector<double> cap;        // L_S above which every sample saturates
+  std::vector<double> dLdT_min;  // min dL_band/dT (cold end)
+  std::vector<double> L_min;     // L_band(T_lo)
+  std::vector<double> S;         // max |L_band(T) - L_down| / dL/dT: dT per relative eps error
+  std::vector<double> cap;       // L_S above which every sample saturates
 };
 
 Sensitivity sensitivities(const Reference& ref) {
@@ -72,7 +72,8 @@ Sensitivity sensitivities(const Reference& ref) {
 // ----------------------------------------------------------------------------------------------
 // Brightness tables
 
-std::string build_bt(const Reference& ref, const Scene& sc, const BakeOptions& o, rt::BrightnessTable* out) {
+std::string build_bt(const Reference& ref, const Scene& sc, const BakeOptions& o,
+                     rt::BrightnessTable* out) {
   const double target = kShareBt * o.share_scale * sc.budget_bt_K;
   std::uint32_t shift = o.force_bt_shift ? o.force_bt_shift : 17;
   for (;;) {
@@ -97,7 +98,8 @@ std::string build_bt(const Reference& ref, const Scene& sc, const BakeOptions& o
       for (std::uint32_t j = 0; j + 1 < count; ++j) {
         const double L0 = std::bit_cast<float>((first + j) << shift);
         const double L1 = std::bit_cast<float>((first + j + 1) << shift);
-        const double T0 = bt.values[bt.offset[b] + j] / 65536.0, T1 = bt.values[bt.offset[b] + j + 1] / 65536.0;
+        const double T0 = bt.values[bt.offset[b] + j] / 65536.0,
+                     T1 = bt.values[bt.offset[b] + j + 1] / 65536.0;
         const double Lm = 0.5 * (L0 + L1);
         if (Lm < static_cast<double>(lo) || Lm > static_cast<double>(hi)) continue;
         worst = std::max(worst, std::abs(0.5 * (T0 + T1) - ref.band_bt(b, Lm)));
@@ -105,8 +107,9 @@ std::string build_bt(const Reference& ref, const Scene& sc, const BakeOptions& o
     }
     if (worst <= target || shift <= 12 || o.force_bt_shift) {
       *out = bt;
-      return std::to_string(1u << (23 - shift)) + " segments per octave (worst interpolation error " +
-             num(worst) + " K, share " + num(target) + " K), " + std::to_string(bt.values.size()) + " nodes, " +
+      return std::to_string(1u << (23 - shift)) +
+             " segments per octave (worst interpolation error " + num(worst) + " K, share " +
+             num(target) + " K), " + std::to_string(bt.values.size()) + " nodes, " +
              std::to_string(bt.values.size() * 4 / 1024) + " KiB";
     }
     --shift;
@@ -124,8 +127,8 @@ struct EpsResult {
   std::vector<double> eps_min;  // per band, over theta_s
 };
 
-EpsResult build_eps(const Reference& ref, std::size_t m, const rt::CorrectionTable& t, const Sensitivity& sens,
-                    double share, const BakeOptions& o) {
+EpsResult build_eps(const Reference& ref, std::size_t m, const rt::CorrectionTable& t,
+                    const Sensitivity& sens, double share, const BakeOptions& o) {
   const std::size_t nb = ref.bands();
   const Scene& sc = ref.scene();
   const double target = share * sc.budget_bt_K;
@@ -134,8 +137,9 @@ EpsResult build_eps(const Reference& ref, std::size_t m, const rt::CorrectionTab
     const double rho = ref.rho_h(m, b, ts);
     const double e = 1.0 - rho;
     if (!(e > 0) || !(e <= 1))
-      throw InputError("material '" + sc.materials[m].name + "': rho_H = " + num(rho, 8) + " at theta_s = " +
-                       num(ts * kRadToDeg) + " deg, " + num(ref.band(b).band.center_um) +
+      throw InputError("material '" + sc.materials[m].name + "': rho_H = " + num(rho, 8) +
+                       " at theta_s = " + num(ts * kRadToDeg) + " deg, " +
+                       num(ref.band(b).band.center_um) +
                        " um gives a non-physical emissivity (the model's HDR leaves [0, 1) there)");
     return e;
   };
@@ -160,7 +164,8 @@ EpsResult build_eps(const Reference& ref, std::size_t m, const rt::CorrectionTab
     if (axis.n == 5 && const_err <= 0.5 * target) {
       r.kind = rt::EmissivityKind::kConstant;
       r.eps = ScaledColumns::encode(1, static_cast<std::uint32_t>(nb), mid);
-      r.why = "constant over theta_s (variation worth " + num(const_err) + " K <= " + num(0.5 * target) + " K)";
+      r.why = "constant over theta_s (variation worth " + num(const_err) +
+              " K <= " + num(0.5 * target) + " K)";
       return r;
     }
     // Check at the midpoints (the nodes of the refined axis).
@@ -183,11 +188,13 @@ EpsResult build_eps(const Reference& ref, std::size_t m, const rt::CorrectionTab
       r.axis = axis;
       ScaledColumns::EncodeReport rep;
       r.eps = ScaledColumns::encode(axis.n, static_cast<std::uint32_t>(nb), v, &rep);
-      r.why = "table over theta_s, " + std::to_string(axis.n) + " nodes (interpolation worth " + num(worst) +
-              " K, share " + num(target) + " K; constant would cost " + num(const_err) + " K)";
+      r.why = "table over theta_s, " + std::to_string(axis.n) + " nodes (interpolation worth " +
+              num(worst) + " K, share " + num(target) + " K; constant would cost " +
+              num(const_err) + " K)";
       return r;
     }
-    logline(o, "  emissivity: " + std::to_string(axis.n) + " theta_s nodes give " + num(worst) + " K, refining");
+    logline(o, "  emissivity: " + std::to_string(axis.n) + " theta_s nodes give " + num(worst) +
+                   " K, refining");
     axis = fine;
   }
 }
@@ -204,7 +211,8 @@ class SolarEvaluator {
   SolarEvaluator(const Reference& ref, std::size_t m) : ref_(ref), m_(m) {}
   // L_S per band at table coordinates (cached).
   const std::vector<double>& at(const Point& p) {
-    const auto key = std::make_tuple(std::llround(p.ti * 1e12), std::llround(p.p * 1e12), std::llround(p.q * 1e12));
+    const auto key = std::make_tuple(std::llround(p.ti * 1e12), std::llround(p.p * 1e12),
+                                     std::llround(p.q * 1e12));
     auto it = cache_.find(key);
     if (it != cache_.end()) return it->second;
     phys::Vec3 wi, ws;
@@ -247,8 +255,9 @@ Point point_of(double ti, double ts, double dphi) {
   return {ti, hx / hz, hy / hz};
 }
 
-SolarResult build_solar(const Reference& ref, std::size_t m, const rt::CorrectionTable& t, const Sensitivity& sens,
-                        const std::vector<double>& eps_min, double scale, const BakeOptions& o) {
+SolarResult build_solar(const Reference& ref, std::size_t m, const rt::CorrectionTable& t,
+                        const Sensitivity& sens, const std::vector<double>& eps_min, double scale,
+                        const BakeOptions& o) {
   const Scene& sc = ref.scene();
   const std::size_t nb = ref.bands();
   const phys::BrdfModel& model = *sc.materials[m].model;
@@ -257,7 +266,8 @@ SolarResult build_solar(const Reference& ref, std::size_t m, const rt::Correctio
   // Radiance error of L_S worth B in recovered temperature (and within the relative budget).
   std::vector<double> tol_rad(nb);
   for (std::size_t b = 0; b < nb; ++b)
-    tol_rad[b] = eps_min[b] * std::min(B * sens.dLdT_min[b], sc.budget_relative_radiance * sens.L_min[b]);
+    tol_rad[b] =
+        eps_min[b] * std::min(B * sens.dLdT_min[b], sc.budget_relative_radiance * sens.L_min[b]);
   SolarResult r;
 
   // Survey of the domain: a grid of views and incidences, plus the exact specular direction.
@@ -268,7 +278,8 @@ SolarResult build_solar(const Reference& ref, std::size_t m, const rt::Correctio
       const double ts = t.theta_s_lo + (t.theta_s_hi - t.theta_s_lo) * j / 8.0;
       for (int k = 0; k <= 12; ++k) survey.push_back(point_of(ti, ts, phys::kPi * k / 12.0));
     }
-    if (ti <= t.theta_s_hi && ti >= t.theta_s_lo) survey.push_back({ti, 0.0, 0.0});  // exact specular
+    if (ti <= t.theta_s_hi && ti >= t.theta_s_lo)
+      survey.push_back({ti, 0.0, 0.0});  // exact specular
   }
   double effect = 0;  // max L_S / tol_rad * B
   bool constant = model.lobe_width_rad(ref.band(0).band.center_um, 0.5) == 0.0;
@@ -286,15 +297,17 @@ SolarResult build_solar(const Reference& ref, std::size_t m, const rt::Correctio
   r.max_effect_K = effect;
   if (!o.force_table && effect <= kShareDrop * scale * B) {
     r.part.solar = rt::SolarKind::kNone;
-    r.why = "dropped: the whole solar term is worth at most " + num(effect) + " K over the domain (<= " +
-            num(kShareDrop * scale * B) + " K)";
+    r.why = "dropped: the whole solar term is worth at most " + num(effect) +
+            " K over the domain (<= " + num(kShareDrop * scale * B) + " K)";
     return r;
   }
   if (!o.force_table && constant) {
     r.part.solar = rt::SolarKind::kLambertian;
     r.part.lambertian = ScaledColumns::encode(1, static_cast<std::uint32_t>(nb), f0);
-    r.why = "angle-independent BRDF: L_S = c_b cos(theta_i), no angular table (solar term worth up to " +
-            num(effect) + " K)";
+    r.why =
+        "angle-independent BRDF: L_S = c_b cos(theta_i), no angular table (solar term worth up "
+        "to " +
+        num(effect) + " K)";
     return r;
   }
 
@@ -312,7 +325,8 @@ SolarResult build_solar(const Reference& ref, std::size_t m, const rt::Correctio
   };
   double w = 0;
   for (std::size_t b = 0; b < nb; ++b)
-    w = std::max(w, model.lobe_width_rad(ref.band(b).band.center_um, 0.5 * (t.theta_i_lo + t.theta_i_hi)));
+    w = std::max(
+        w, model.lobe_width_rad(ref.band(b).band.center_um, 0.5 * (t.theta_i_lo + t.theta_i_hi)));
   const rt::SlopeBox box = rt::slope_box(t.theta_i_lo, t.theta_i_hi, t.theta_s_hi);
   Axis ax0{t.theta_i_lo, t.theta_i_hi, (t.theta_i_hi - t.theta_i_lo) > 1.0 * kDegToRad ? 4u : 2u};
   Axis ax1{box.p_lo, box.p_hi, 17};
@@ -324,8 +338,8 @@ SolarResult build_solar(const Reference& ref, std::size_t m, const rt::Correctio
   }
   std::mt19937_64 rng(12345 + m);
   std::uniform_real_distribution<double> u01(0, 1);
-  std::vector<double> Y;  // node-major y values
-  std::vector<double> LS; // node-major L_S
+  std::vector<double> Y;   // node-major y values
+  std::vector<double> LS;  // node-major L_S
   auto nodes_of = [&](const Axis& a0, const Axis& a1, const Axis& a2) {
     const std::size_t n = std::size_t{a0.n} * a1.n * a2.n;
     Y.assign(n * nb, 0);
@@ -341,14 +355,17 @@ SolarResult build_solar(const Reference& ref, std::size_t m, const rt::Correctio
           }
         }
   };
-  auto interp = [&](const Axis& a0, const Axis& a1, const Axis& a2, const Point& p, std::vector<double>& out) {
-    const rt::Stencil s0 = rt::axis_stencil(a0, p.ti), s1 = rt::axis_stencil(a1, p.p), s2 = rt::axis_stencil(a2, p.q);
+  auto interp = [&](const Axis& a0, const Axis& a1, const Axis& a2, const Point& p,
+                    std::vector<double>& out) {
+    const rt::Stencil s0 = rt::axis_stencil(a0, p.ti), s1 = rt::axis_stencil(a1, p.p),
+                      s2 = rt::axis_stencil(a2, p.q);
     out.assign(nb, 0);
     for (std::uint32_t i = 0; i < s0.count; ++i)
       for (std::uint32_t j = 0; j < s1.count; ++j)
         for (std::uint32_t k = 0; k < s2.count; ++k) {
           const double wt = s0.w[i] * s1.w[j] * s2.w[k];
-          const std::size_t node = (std::size_t{s0.first + i} * a1.n + s1.first + j) * a2.n + s2.first + k;
+          const std::size_t node =
+              (std::size_t{s0.first + i} * a1.n + s1.first + j) * a2.n + s2.first + k;
           for (std::size_t b = 0; b < nb; ++b) out[b] += wt * Y[node * nb + b];
         }
   };
@@ -374,7 +391,9 @@ SolarResult build_solar(const Reference& ref, std::size_t m, const rt::Correctio
         for (int rep = 0; rep < 12; ++rep) {
           // Other-axis nodes: half uniform at random, half on the specular lobe (a and b within
           // a few lobe widths of the specular direction), where the tolerance is tightest.
-          const auto rnd = [&](const Axis& ax) { return static_cast<std::uint32_t>(u01(rng) * ax.n) % ax.n; };
+          const auto rnd = [&](const Axis& ax) {
+            return static_cast<std::uint32_t>(u01(rng) * ax.n) % ax.n;
+          };
           std::uint32_t idx[3] = {rnd(ax0), rnd(ax1), rnd(ax2)};
           if (rep % 2 == 0 && w > 0) {
             std::normal_distribution<double> gauss(0.0, 2.0 * std::tan(w));
@@ -389,7 +408,8 @@ SolarResult build_solar(const Reference& ref, std::size_t m, const rt::Correctio
           const auto& ex = ev.at(p);
           interp(ax0, ax1, ax2, p, yi);
           for (std::size_t b = 0; b < nb; ++b) {
-            const double err = std::abs(yi[b] - std::log2(ex[b] + floor)) / tol_y(ex[b], b, share_i, false);
+            const double err =
+                std::abs(yi[b] - std::log2(ex[b] + floor)) / tol_y(ex[b], b, share_i, false);
             e[d] = std::max(e[d], err);
           }
         }
@@ -398,10 +418,11 @@ SolarResult build_solar(const Reference& ref, std::size_t m, const rt::Correctio
     const double total = e[0] + e[1] + e[2];
     const std::uint64_t nodes = std::uint64_t{ax0.n} * ax1.n * ax2.n;
     logline(o, "  solar grid " + std::to_string(ax0.n) + " x " + std::to_string(ax1.n) + " x " +
-                   std::to_string(ax2.n) + ": interpolation error / share = " + num(e[0]) + " + " + num(e[1]) +
-                   " + " + num(e[2]));
+                   std::to_string(ax2.n) + ": interpolation error / share = " + num(e[0]) + " + " +
+                   num(e[1]) + " + " + num(e[2]));
     if (total <= 1.0) {
-      grid_note = "interpolation " + num(total * share_i * B) + " K of its " + num(share_i * B) + " K share";
+      grid_note = "interpolation " + num(total * share_i * B) + " K of its " + num(share_i * B) +
+                  " K share";
       break;
     }
     int worst_axis = static_cast<int>(std::max_element(e, e + 3) - e);
@@ -422,7 +443,8 @@ SolarResult build_solar(const Reference& ref, std::size_t m, const rt::Correctio
   for (std::size_t b = 0; b < nb; ++b) {
     for (std::size_t n = 0; n < N; ++n) offset[b] += Y[n * nb + b];
     offset[b] /= static_cast<double>(N);
-    for (std::size_t n = 0; n < N; ++n) M(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(b)) = Y[n * nb + b] - offset[b];
+    for (std::size_t n = 0; n < N; ++n)
+      M(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(b)) = Y[n * nb + b] - offset[b];
   }
   Eigen::BDCSVD<Eigen::MatrixXd> svd(M, Eigen::ComputeThinU | Eigen::ComputeThinV);
   const auto& U = svd.matrixU();
@@ -431,20 +453,23 @@ SolarResult build_solar(const Reference& ref, std::size_t m, const rt::Correctio
   Eigen::MatrixXd R = M;
   std::uint32_t rank = 0;
   double rank_err = 0;
-  const std::uint32_t max_rank = std::min<std::uint32_t>({o.max_rank, rt::kMaxRank, static_cast<std::uint32_t>(nb)});
+  const std::uint32_t max_rank =
+      std::min<std::uint32_t>({o.max_rank, rt::kMaxRank, static_cast<std::uint32_t>(nb)});
   for (std::uint32_t k = 1; k <= max_rank; ++k) {
     R -= S(k - 1) * U.col(k - 1) * V.col(k - 1).transpose();
     rank_err = 0;
     for (std::size_t n = 0; n < N; ++n)
       for (std::size_t b = 0; b < nb; ++b)
-        rank_err = std::max(rank_err, std::abs(R(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(b))) /
-                                          tol_y(LS[n * nb + b], b, share_r, true));
+        rank_err = std::max(
+            rank_err, std::abs(R(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(b))) /
+                          tol_y(LS[n * nb + b], b, share_r, true));
     rank = k;
     if (rank_err <= 1.0) break;
   }
   std::vector<double> basis(N * rank), weights(std::size_t{rank} * nb);
   for (std::size_t n = 0; n < N; ++n)
-    for (std::uint32_t k = 0; k < rank; ++k) basis[n * rank + k] = U(static_cast<Eigen::Index>(n), k) * S(k);
+    for (std::uint32_t k = 0; k < rank; ++k)
+      basis[n * rank + k] = U(static_cast<Eigen::Index>(n), k) * S(k);
   for (std::uint32_t k = 0; k < rank; ++k)
     for (std::size_t b = 0; b < nb; ++b) weights[k * nb + b] = V(static_cast<Eigen::Index>(b), k);
   r.part.solar = rt::SolarKind::kTable;
@@ -455,23 +480,28 @@ SolarResult build_solar(const Reference& ref, std::size_t m, const rt::Correctio
   r.part.weights = ScaledColumns::encode(rank, static_cast<std::uint32_t>(nb), weights);
   r.part.offset = ScaledColumns::encode(1, static_cast<std::uint32_t>(nb), offset);
   r.part.floor_radiance = floor;
-  r.why = "log2 table " + std::to_string(ax0.n) + " x " + std::to_string(ax1.n) + " x " + std::to_string(ax2.n) +
-          " (theta_i x p x q" + std::string(ax1.mapping == AxisMapping::kAsinh ? ", asinh c = " + num(c) : "") +
+  r.why = "log2 table " + std::to_string(ax0.n) + " x " + std::to_string(ax1.n) + " x " +
+          std::to_string(ax2.n) + " (theta_i x p x q" +
+          std::string(ax1.mapping == AxisMapping::kAsinh ? ", asinh c = " + num(c) : "") +
           "), rank " + std::to_string(rank) + " of " + std::to_string(nb) + " bands (truncation " +
-          num(rank_err * share_r * B) + " K of its " + num(share_r * B) + " K share), " + grid_note +
-          "; solar term worth up to " + num(effect) + " K; " + std::to_string(ev.evaluations()) + " BRDF evaluations";
+          num(rank_err * share_r * B) + " K of its " + num(share_r * B) + " K share), " +
+          grid_note + "; solar term worth up to " + num(effect) + " K; " +
+          std::to_string(ev.evaluations()) + " BRDF evaluations";
   return r;
 }
 
-std::uint64_t scaled_bytes(const ScaledColumns& s) { return 4ull * (s.raw.size() + s.frac_bits.size()); }
+std::uint64_t scaled_bytes(const ScaledColumns& s) {
+  return 4ull * (s.raw.size() + s.frac_bits.size());
+}
 
 }  // namespace
 
 std::uint64_t table_bytes(const rt::CorrectionTable& t) {
-  std::uint64_t n = scaled_bytes(t.atmosphere) + 4ull * (t.bt.values.size() + 3 * t.bt.first.size());
+  std::uint64_t n =
+      scaled_bytes(t.atmosphere) + 4ull * (t.bt.values.size() + 3 * t.bt.first.size());
   for (const auto& m : t.materials)
-    n += scaled_bytes(m.lambertian) + scaled_bytes(m.basis) + scaled_bytes(m.weights) + scaled_bytes(m.offset) +
-         scaled_bytes(m.eps);
+    n += scaled_bytes(m.lambertian) + scaled_bytes(m.basis) + scaled_bytes(m.weights) +
+         scaled_bytes(m.offset) + scaled_bytes(m.eps);
   return n;
 }
 
@@ -501,9 +531,10 @@ BakeResult bake(const Scene& sc, const BakeOptions& o, const Reference& ref) {
     atm.insert(atm.end(), {c.tau, c.path, c.down, c.sun, c.sat});
   }
   t.atmosphere = ScaledColumns::encode(static_cast<std::uint32_t>(nb), rt::kAtmosphereColumns, atm);
-  logline(o, "bake: " + std::to_string(nb) + " bands, " + std::to_string(sc.materials.size()) + " materials, theta_i " +
-                 num(t.theta_i_lo * kRadToDeg) + ".." + num(t.theta_i_hi * kRadToDeg) + " deg, theta_s " +
-                 num(t.theta_s_lo * kRadToDeg) + ".." + num(t.theta_s_hi * kRadToDeg) + " deg");
+  logline(o, "bake: " + std::to_string(nb) + " bands, " + std::to_string(sc.materials.size()) +
+                 " materials, theta_i " + num(t.theta_i_lo * kRadToDeg) + ".." +
+                 num(t.theta_i_hi * kRadToDeg) + " deg, theta_s " + num(t.theta_s_lo * kRadToDeg) +
+                 ".." + num(t.theta_s_hi * kRadToDeg) + " deg");
   res.bt_why = build_bt(ref, sc, o, &t.bt);
   logline(o, "  brightness tables: " + res.bt_why);
   const Sensitivity sens = sensitivities(ref);
@@ -521,15 +552,19 @@ BakeResult bake(const Scene& sc, const BakeOptions& o, const Reference& ref) {
       mt.emissivity = er.kind;
       mt.axis_theta_s = er.kind == rt::EmissivityKind::kTable ? er.axis : Axis{};
       mt.eps = er.eps;
-      if (t.materials.size() > m) t.materials[m] = mt;
-      else t.materials.push_back(mt);
+      if (t.materials.size() > m)
+        t.materials[m] = mt;
+      else
+        t.materials.push_back(mt);
       rt::CorrectionTable partial = t;
       partial.materials.resize(m + 1);
       rt::validate_table(partial, "bake");
       CheckOptions co = o.check;
       co.seed = o.check.seed + 17;
       const ErrorStats es = measure_material(ref, partial, m, co);
-      dec.solar = mt.solar == rt::SolarKind::kNone ? "dropped" : mt.solar == rt::SolarKind::kLambertian ? "lambertian" : "table";
+      dec.solar = mt.solar == rt::SolarKind::kNone         ? "dropped"
+                  : mt.solar == rt::SolarKind::kLambertian ? "lambertian"
+                                                           : "table";
       dec.solar_why = sr.why;
       dec.emissivity = er.kind == rt::EmissivityKind::kConstant ? "constant" : "table";
       dec.emissivity_why = er.why;
@@ -546,8 +581,9 @@ BakeResult bake(const Scene& sc, const BakeOptions& o, const Reference& ref) {
       logline(o, "  solar: " + sr.why);
       logline(o, "  emissivity: " + er.why);
       logline(o, "  measured: " + describe(es));
-      const bool ok = es.worst_bt_K <= sc.budget_bt_K && es.worst_rel_radiance <= sc.budget_relative_radiance &&
-                      es.n_refused == 0 && es.n_outside_flags == 0;
+      const bool ok = es.worst_bt_K <= sc.budget_bt_K &&
+                      es.worst_rel_radiance <= sc.budget_relative_radiance && es.n_refused == 0 &&
+                      es.n_outside_flags == 0;
       if (ok || round >= 3) break;
       logline(o, "  over budget: rebuilding with every share halved");
     }
@@ -562,38 +598,44 @@ BakeResult bake(const Scene& sc, const BakeOptions& o, const Reference& ref) {
   res.error = measure_table(ref, t, o.check, &per);
   for (std::size_t m = 0; m < per.size(); ++m) res.materials[m].error = per[m];
   res.meets_budget = res.error.worst_bt_K <= sc.budget_bt_K &&
-                     res.error.worst_rel_radiance <= sc.budget_relative_radiance && res.error.n_refused == 0 &&
-                     res.error.n_outside_flags == 0;
+                     res.error.worst_rel_radiance <= sc.budget_relative_radiance &&
+                     res.error.n_refused == 0 && res.error.n_outside_flags == 0;
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   std::ostringstream rep;
-  rep << "scene '" << sc.name << "': " << nb << " bands " << num(sc.bands.front().center_um, 4) << ".."
-      << num(sc.bands.back().center_um, 4) << " um, " << sc.materials.size() << " materials\n";
-  rep << "domain: sun zenith " << num(res.domain.sun_zenith_min_deg, 4) << ".." << num(res.domain.sun_zenith_max_deg, 4)
-      << " deg, view zenith <= " << num(res.domain.view_zenith_max_deg, 4) << " deg, facet tilt <= "
-      << num(sc.tilt_max_deg, 4) << " deg -> local theta_i " << num(t.theta_i_lo * kRadToDeg, 4) << ".."
-      << num(t.theta_i_hi * kRadToDeg, 4) << " deg, theta_s " << num(t.theta_s_lo * kRadToDeg, 4) << ".."
+  rep << "scene '" << sc.name << "': " << nb << " bands " << num(sc.bands.front().center_um, 4)
+      << ".." << num(sc.bands.back().center_um, 4) << " um, " << sc.materials.size()
+      << " materials\n";
+  rep << "domain: sun zenith " << num(res.domain.sun_zenith_min_deg, 4) << ".."
+      << num(res.domain.sun_zenith_max_deg, 4)
+      << " deg, view zenith <= " << num(res.domain.view_zenith_max_deg, 4)
+      << " deg, facet tilt <= " << num(sc.tilt_max_deg, 4) << " deg -> local theta_i "
+      << num(t.theta_i_lo * kRadToDeg, 4) << ".." << num(t.theta_i_hi * kRadToDeg, 4)
+      << " deg, theta_s " << num(t.theta_s_lo * kRadToDeg, 4) << ".."
       << num(t.theta_s_hi * kRadToDeg, 4) << " deg\n";
   for (const auto& n : res.domain.notes) rep << "  note: " << n << "\n";
-  rep << "budget: " << sc.budget_bt_K << " K worst-case recovered temperature, " << sc.budget_relative_radiance
-      << " relative emission radiance, over object temperatures " << sc.object_T_lo_K << ".." << sc.object_T_hi_K
-      << " K\n";
-  rep << "brightness tables (UQ16.16 K, " << sc.table_T_lo_K << ".." << sc.table_T_hi_K << " K): " << res.bt_why << "\n";
+  rep << "budget: " << sc.budget_bt_K << " K worst-case recovered temperature, "
+      << sc.budget_relative_radiance << " relative emission radiance, over object temperatures "
+      << sc.object_T_lo_K << ".." << sc.object_T_hi_K << " K\n";
+  rep << "brightness tables (UQ16.16 K, " << sc.table_T_lo_K << ".." << sc.table_T_hi_K
+      << " K): " << res.bt_why << "\n";
   for (const auto& d : res.materials) {
     rep << "material '" << d.name << "' (" << static_cast<double>(d.bytes) / 1024.0 << " KiB";
     if (d.rounds > 1) rep << ", " << d.rounds << " rounds";
-    rep << ")\n  solar term: " << d.solar_why << "\n  emissivity: " << d.emissivity_why << "\n  error: " << describe(d.error)
-        << "\n";
+    rep << ")\n  solar term: " << d.solar_why << "\n  emissivity: " << d.emissivity_why
+        << "\n  error: " << describe(d.error) << "\n";
   }
-  rep << "total table size " << static_cast<double>(table_bytes(t)) / 1024.0 << " KiB; bake " << num(res.seconds) << " s\n";
-  rep << "achieved: " << describe(res.error) << " (kernel path " << rt::kernel_path_name(rt::best_kernel_path())
-      << ")\n";
+  rep << "total table size " << static_cast<double>(table_bytes(t)) / 1024.0 << " KiB; bake "
+      << num(res.seconds) << " s\n";
+  rep << "achieved: " << describe(res.error) << " (kernel path "
+      << rt::kernel_path_name(rt::best_kernel_path()) << ")\n";
   rep << (res.meets_budget ? "budget met" : "BUDGET NOT MET") << "\n";
   res.report = rep.str();
   return res;
 }
 
-void write_lut(const BakeResult& r, const Scene& sc, const std::string& path, const std::string& tool_version) {
+void write_lut(const BakeResult& r, const Scene& sc, const std::string& path,
+               const std::string& tool_version) {
   lut::FileWriter w = rt::table_writer(r.table);
   std::ostringstream prov;
   const std::time_t now = std::time(nullptr);
@@ -613,7 +655,8 @@ void write_lut(const BakeResult& r, const Scene& sc, const std::string& path, co
   prov << "scene_crc32 = " << crc_text(sc.text) << "\n";
   for (std::size_t m = 0; m < sc.materials.size(); ++m) {
     prov << "material." << m << ".name = " << sc.materials[m].name << "\n";
-    prov << "material." << m << ".model_file = " << std::filesystem::absolute(sc.materials[m].model_path).string()
+    prov << "material." << m
+         << ".model_file = " << std::filesystem::absolute(sc.materials[m].model_path).string()
          << "\n";
     prov << "material." << m << ".model = " << sc.materials[m].model->info().name << "\n";
     prov << "material." << m << ".model_crc32 = " << crc_text(sc.materials[m].model_text) << "\n";
@@ -628,7 +671,8 @@ void write_lut(const BakeResult& r, const Scene& sc, const std::string& path, co
   prov << "meets_budget = " << (r.meets_budget ? "true" : "false") << "\n";
   w.add_text("PROV", prov.str());
   w.add_text("SCENE", sc.text);
-  for (std::size_t m = 0; m < sc.materials.size(); ++m) w.add_text("MODEL." + std::to_string(m), sc.materials[m].model_text);
+  for (std::size_t m = 0; m < sc.materials.size(); ++m)
+    w.add_text("MODEL." + std::to_string(m), sc.materials[m].model_text);
   w.add_text("REPORT", r.report);
   w.write(path);
 }

@@ -31,8 +31,8 @@ struct BakeOptions {
   std::string tool_version = "brdf 0.1.0";
   // Overrides for experiments (bench): 0 = let the search decide.
   std::uint32_t force_bt_shift = 0;
-  double share_scale = 1.0;                // multiplies every share (< 1: tighter tables)
-  bool force_table = false;                // never drop or simplify a solar term
+  double share_scale = 1.0;  // multiplies every share (< 1: tighter tables)
+  bool force_table = false;  // never drop or simplify a solar term
   // asinh-mapped p, q axes (nodes concentrated at the specular direction). Off by default: in
   // the log2 domain a Beckmann-like lobe is a paraboloid in the half-vector slopes (p, q),
   // which uniform cubic interpolation follows almost exactly; a mapping would bend it.

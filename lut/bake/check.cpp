@@ -13,7 +13,9 @@ namespace brdf::bake {
 using phys::kDegToRad;
 using phys::kRadToDeg;
 
-double ErrorStats::rms_bt_K() const { return n_samples ? std::sqrt(sum_sq_bt_K / static_cast<double>(n_samples)) : 0.0; }
+double ErrorStats::rms_bt_K() const {
+  return n_samples ? std::sqrt(sum_sq_bt_K / static_cast<double>(n_samples)) : 0.0;
+}
 
 void ErrorStats::merge(const ErrorStats& o) {
   if (o.worst_bt_K > worst_bt_K) worst = o.worst;
@@ -66,16 +68,19 @@ ErrorStats measure_material(const Reference& ref, const rt::CorrectionTable& tab
         const double ti = ts + sign * off_deg * kDegToRad;
         if (ti >= ti_lo && ti <= ti_hi) geoms.push_back({ti, phys::kPi});
       }
-      if (ts >= ti_lo && ts <= ti_hi && ts > 0) geoms.push_back({ts, phys::kPi - off_deg * kDegToRad / std::max(std::sin(ts), 0.05)});
+      if (ts >= ti_lo && ts <= ti_hi && ts > 0)
+        geoms.push_back({ts, phys::kPi - off_deg * kDegToRad / std::max(std::sin(ts), 0.05)});
     }
     for (const double ti : {ti_lo, ti_hi})
       for (const double dp : {0.0, 0.5 * phys::kPi, phys::kPi}) geoms.push_back({ti, dp});
     while (static_cast<int>(geoms.size()) < std::max(opt.geometries_per_theta_s, 1))
-      geoms.push_back({ti_lo + (ti_hi - ti_lo) * u01(rng),
-                       u01(rng) < 0.3 ? phys::kPi * (1 - 0.05 * u01(rng)) : phys::kTwoPi * u01(rng)});
+      geoms.push_back({ti_lo + (ti_hi - ti_lo) * u01(rng), u01(rng) < 0.3
+                                                               ? phys::kPi * (1 - 0.05 * u01(rng))
+                                                               : phys::kTwoPi * u01(rng)});
     for (const G& g : geoms) {
       const phys::Vec3 wi{std::sin(g.ti), 0.0, std::cos(g.ti)};
-      const phys::Vec3 ws{std::sin(ts) * std::cos(g.dphi), std::sin(ts) * std::sin(g.dphi), std::cos(ts)};
+      const phys::Vec3 ws{std::sin(ts) * std::cos(g.dphi), std::sin(ts) * std::sin(g.dphi),
+                          std::cos(ts)};
       const phys::ScatterGeometry sg = phys::make_scatter_geometry(wi, ws);
       const double wia[3] = {wi.x, wi.y, wi.z}, wsa[3] = {ws.x, ws.y, ws.z};
       const rt::PixelGeometry pg = rt::prepare_geometry(wia, wsa);
@@ -85,7 +90,8 @@ ErrorStats measure_material(const Reference& ref, const rt::CorrectionTable& tab
       while (static_cast<int>(temps.size()) < std::max(opt.temperatures, 1))
         temps.push_back(T_lo + (T_hi - T_lo) * u01(rng));
       for (const double T : temps) {
-        for (std::size_t b = 0; b < nb; ++b) lp[b] = static_cast<float>(ref.forward(b, ls[b], rho[b], T));
+        for (std::size_t b = 0; b < nb; ++b)
+          lp[b] = static_cast<float>(ref.forward(b, ls[b], rho[b], T));
         const std::uint32_t flags =
             corrector.correct_pixel(lp, pg, static_cast<std::uint32_t>(m), {e, t, gl, d});
         if (flags & rt::kFlagOutsideDomain) ++st.n_outside_flags;
@@ -104,15 +110,22 @@ ErrorStats measure_material(const Reference& ref, const rt::CorrectionTable& tab
           st.sum_sq_bt_K += err * err;
           if (err > st.worst_bt_K) {
             st.worst_bt_K = err;
-            st.worst = {m, b, g.ti * kRadToDeg, ts * kRadToDeg, g.dphi * kRadToDeg, T, r.temperature_K,
+            st.worst = {m,
+                        b,
+                        g.ti * kRadToDeg,
+                        ts * kRadToDeg,
+                        g.dphi * kRadToDeg,
+                        T,
+                        r.temperature_K,
                         static_cast<double>(t[b])};
           }
           st.worst_rel_radiance =
-              std::max(st.worst_rel_radiance, std::abs(static_cast<double>(e[b]) - r.emission) / std::abs(r.emission));
+              std::max(st.worst_rel_radiance,
+                       std::abs(static_cast<double>(e[b]) - r.emission) / std::abs(r.emission));
           st.worst_glint = std::max(st.worst_glint, std::abs(static_cast<double>(gl[b]) - r.glint));
           if (std::isfinite(d[b]) && std::isfinite(r.lambertian_delta_K))
-            st.worst_lambertian_K =
-                std::max(st.worst_lambertian_K, std::abs(static_cast<double>(d[b]) - r.lambertian_delta_K));
+            st.worst_lambertian_K = std::max(
+                st.worst_lambertian_K, std::abs(static_cast<double>(d[b]) - r.lambertian_delta_K));
         }
       }
     }
@@ -120,8 +133,8 @@ ErrorStats measure_material(const Reference& ref, const rt::CorrectionTable& tab
   return st;
 }
 
-ErrorStats measure_table(const Reference& ref, const rt::CorrectionTable& table, const CheckOptions& opt,
-                         std::vector<ErrorStats>* per_material) {
+ErrorStats measure_table(const Reference& ref, const rt::CorrectionTable& table,
+                         const CheckOptions& opt, std::vector<ErrorStats>* per_material) {
   ErrorStats all;
   for (std::size_t m = 0; m < table.materials.size(); ++m) {
     const ErrorStats e = measure_material(ref, table, m, opt);
@@ -135,13 +148,15 @@ std::string describe(const ErrorStats& e) {
   std::ostringstream os;
   os.precision(3);
   os << "worst " << e.worst_bt_K << " K, rms " << e.rms_bt_K() << " K, worst relative radiance "
-     << e.worst_rel_radiance << ", worst glint fraction " << e.worst_glint << ", worst Lambertian difference "
-     << e.worst_lambertian_K << " K over " << e.n_samples << " band samples";
+     << e.worst_rel_radiance << ", worst glint fraction " << e.worst_glint
+     << ", worst Lambertian difference " << e.worst_lambertian_K << " K over " << e.n_samples
+     << " band samples";
   if (e.n_saturated) os << " (" << e.n_saturated << " saturated, flagged)";
   if (e.worst_bt_K > 0)
-    os << "; worst at band " << e.worst.band << ", theta_i " << e.worst.theta_i_deg << " deg, theta_s "
-       << e.worst.theta_s_deg << " deg, dphi " << e.worst.dphi_deg << " deg, " << e.worst.T_K << " K (reference "
-       << e.worst.reference << " K, runtime " << e.worst.runtime << " K)";
+    os << "; worst at band " << e.worst.band << ", theta_i " << e.worst.theta_i_deg
+       << " deg, theta_s " << e.worst.theta_s_deg << " deg, dphi " << e.worst.dphi_deg << " deg, "
+       << e.worst.T_K << " K (reference " << e.worst.reference << " K, runtime " << e.worst.runtime
+       << " K)";
   if (e.n_refused) os << "; " << e.n_refused << " REFUSED";
   if (e.n_outside_flags) os << "; " << e.n_outside_flags << " in-domain pixels flagged outside";
   return os.str();

@@ -38,12 +38,12 @@ struct WorstSample {
 struct ErrorStats {
   double worst_bt_K = 0, sum_sq_bt_K = 0;
   double worst_rel_radiance = 0;
-  double worst_glint = 0;           // absolute error of the glint fraction
-  double worst_lambertian_K = 0;    // where both define it
-  long n_samples = 0;               // band samples compared
-  long n_saturated = 0;             // band samples at or above saturation (flagged by both)
-  long n_refused = 0;               // valid reference, runtime said "no value" (a failure)
-  long n_outside_flags = 0;         // in-domain samples the runtime flagged outside (a failure)
+  double worst_glint = 0;         // absolute error of the glint fraction
+  double worst_lambertian_K = 0;  // where both define it
+  long n_samples = 0;             // band samples compared
+  long n_saturated = 0;           // band samples at or above saturation (flagged by both)
+  long n_refused = 0;             // valid reference, runtime said "no value" (a failure)
+  long n_outside_flags = 0;       // in-domain samples the runtime flagged outside (a failure)
   WorstSample worst;
   double rms_bt_K() const;
   void merge(const ErrorStats& o);
@@ -54,7 +54,8 @@ ErrorStats measure_material(const Reference& ref, const rt::CorrectionTable& tab
                             const CheckOptions& options);
 // Every material.
 ErrorStats measure_table(const Reference& ref, const rt::CorrectionTable& table,
-                         const CheckOptions& options, std::vector<ErrorStats>* per_material = nullptr);
+                         const CheckOptions& options,
+                         std::vector<ErrorStats>* per_material = nullptr);
 
 std::string describe(const ErrorStats& e);
 

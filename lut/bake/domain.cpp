@@ -24,33 +24,40 @@ GeometryDomain derive_domain(const Scene& s) {
     const long n = std::min<long>(static_cast<long>((jd1 - jd0) / step) + 1, 20000);
     double zmin = 1e9, zmax = -1e9;
     for (long k = 0; k <= n; ++k) {
-      const double jd = k == n ? jd1 : jd0 + (jd1 - jd0) * static_cast<double>(k) / static_cast<double>(n);
-      const phys::SunPosition p = phys::sun_position_at_julian_day(
-          jd, s.sun.latitude_deg, s.sun.longitude_deg, s.sun.elevation_m, phys::RefractionAtmosphere{});
+      const double jd =
+          k == n ? jd1 : jd0 + (jd1 - jd0) * static_cast<double>(k) / static_cast<double>(n);
+      const phys::SunPosition p =
+          phys::sun_position_at_julian_day(jd, s.sun.latitude_deg, s.sun.longitude_deg,
+                                           s.sun.elevation_m, phys::RefractionAtmosphere{});
       zmin = std::min(zmin, p.apparent_zenith_deg);
       zmax = std::max(zmax, p.apparent_zenith_deg);
     }
     if (!(zmax < 90))
-      throw InputError(s.source + ": the sun is below the horizon during the time window (apparent zenith up to " +
-                       std::to_string(zmax) + " deg)");
+      throw InputError(
+          s.source +
+          ": the sun is below the horizon during the time window (apparent zenith up to " +
+          std::to_string(zmax) + " deg)");
     d.sun_zenith_min_deg = zmin;
     d.sun_zenith_max_deg = zmax;
     std::ostringstream os;
-    os << "sun zenith " << zmin << ".." << zmax << " deg from NREL SPA over " << s.sun.time_start << " .. "
-       << s.sun.time_end;
+    os << "sun zenith " << zmin << ".." << zmax << " deg from NREL SPA over " << s.sun.time_start
+       << " .. " << s.sun.time_end;
     d.notes.push_back(os.str());
   } else {
     d.sun_zenith_min_deg = s.sun.zenith_min_deg;
     d.sun_zenith_max_deg = s.sun.zenith_max_deg;
   }
   const double half = 0.5 * s.fov_deg + s.roll_max_deg;
-  if (!(half < 90)) throw InputError(s.source + ": [view] fov_deg/2 + roll_max_deg reaches the horizon");
-  d.view_zenith_max_deg = std::acos(std::cos(half * kDegToRad) * std::cos(s.pitch_max_deg * kDegToRad)) * kRadToDeg;
+  if (!(half < 90))
+    throw InputError(s.source + ": [view] fov_deg/2 + roll_max_deg reaches the horizon");
+  d.view_zenith_max_deg =
+      std::acos(std::cos(half * kDegToRad) * std::cos(s.pitch_max_deg * kDegToRad)) * kRadToDeg;
 
   double ti_lo = std::max(0.0, d.sun_zenith_min_deg - s.tilt_max_deg);
   double ti_hi = d.sun_zenith_max_deg + s.tilt_max_deg;
   if (ti_hi > 88.0) {
-    d.notes.push_back("sun within 2 deg of a facet horizon (theta_i > 88 deg) is outside the domain (flagged)");
+    d.notes.push_back(
+        "sun within 2 deg of a facet horizon (theta_i > 88 deg) is outside the domain (flagged)");
     ti_hi = 88.0;
   }
   if (ti_hi - ti_lo < 0.02) {
@@ -60,8 +67,9 @@ GeometryDomain derive_domain(const Scene& s) {
   }
   const double ts_hi = d.view_zenith_max_deg + s.tilt_max_deg;
   if (!(ts_hi < 89.0))
-    throw InputError(s.source + ": view zenith on a facet reaches " + std::to_string(ts_hi) +
-                     " deg (fov/2 + roll + tilt): the facet's horizon; reduce the field of view or tilt");
+    throw InputError(
+        s.source + ": view zenith on a facet reaches " + std::to_string(ts_hi) +
+        " deg (fov/2 + roll + tilt): the facet's horizon; reduce the field of view or tilt");
   d.theta_i_lo_rad = ti_lo * kDegToRad;
   d.theta_i_hi_rad = ti_hi * kDegToRad;
   d.theta_s_lo_rad = 0.0;

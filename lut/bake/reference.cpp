@@ -50,7 +50,8 @@ Reference::Reference(const Scene& s) : scene_(s) {
     c.down = s.downwelling.empty() ? phys::band_radiance(c.band, s.T_atm_K) : s.downwelling[b];
     c.sun = s.solar_irradiance.empty() ? omega * phys::band_radiance(c.band, s.sun.temperature_K)
                                        : s.solar_irradiance[b];
-    c.sat = s.saturation_radiance ? *s.saturation_radiance : phys::band_radiance(c.band, *s.saturation_K);
+    c.sat = s.saturation_radiance ? *s.saturation_radiance
+                                  : phys::band_radiance(c.band, *s.saturation_K);
     if (!(c.sat > c.path))
       throw phys::InputError(s.source + ": band " + std::to_string(b) +
                              ": saturation radiance is not above the path radiance");
@@ -58,7 +59,9 @@ Reference::Reference(const Scene& s) : scene_(s) {
   }
 }
 
-double Reference::band_radiance(std::size_t b, double T) const { return phys::band_radiance(bands_[b].band, T); }
+double Reference::band_radiance(std::size_t b, double T) const {
+  return phys::band_radiance(bands_[b].band, T);
+}
 double Reference::band_radiance_dT(std::size_t b, double T) const {
   return phys::band_radiance_dT(bands_[b].band, T);
 }
@@ -85,7 +88,8 @@ double Reference::rho_h(std::size_t m, std::size_t b, double theta_s) const {
   return r.value;
 }
 
-Reference::Inverse Reference::invert(std::size_t b, double lp, double ls, double rho, double cos_i) const {
+Reference::Inverse Reference::invert(std::size_t b, double lp, double ls, double rho,
+                                     double cos_i) const {
   const BandConstants& c = bands_[b];
   Inverse out;
   const double lq = (lp - c.path) / c.tau;
@@ -98,7 +102,8 @@ Reference::Inverse Reference::invert(std::size_t b, double lp, double ls, double
   out.glint = lp > 0 ? c.tau * ls / lp : 0.0;
   const double ls_lamb = cos_i > 0 ? c.sun * cos_i * rho / phys::kPi : 0.0;
   const double lb_lamb = lb + (ls - ls_lamb) / eps;
-  out.lambertian_delta_K = (lb_lamb > 0 && out.emission > 0) ? band_bt(b, lb_lamb) - out.temperature_K : nan;
+  out.lambertian_delta_K =
+      (lb_lamb > 0 && out.emission > 0) ? band_bt(b, lb_lamb) - out.temperature_K : nan;
   return out;
 }
 

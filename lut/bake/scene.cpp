@@ -55,7 +55,8 @@ class Reader {
     check_range(n, key, v, lo, hi, lo_open);
     return v;
   }
-  double number_or(const std::string& key, double fallback, double lo, double hi, bool lo_open = false) {
+  double number_or(const std::string& key, double fallback, double lo, double hi,
+                   bool lo_open = false) {
     return number(key, lo, hi, lo_open).value_or(fallback);
   }
   std::optional<std::string> string(const std::string& key) {
@@ -78,7 +79,8 @@ class Reader {
     }
     check_range(n, key, r.first, lo, hi, false);
     check_range(n, key, r.second, lo, hi, false);
-    if (r.first > r.second) throw InputError(at(n) + "'" + key + "': min " + fmt(r.first) + " > max " + fmt(r.second));
+    if (r.first > r.second)
+      throw InputError(at(n) + "'" + key + "': min " + fmt(r.first) + " > max " + fmt(r.second));
     return r;
   }
   // A number (repeated `count` times) or a list of exactly `count` numbers.
@@ -127,29 +129,33 @@ class Reader {
                    bool lo_open) const {
     const bool ok = (lo_open ? v > lo : v >= lo) && v <= hi;
     if (!ok)
-      throw InputError(at(n) + "'" + key + "' = " + fmt(v) + " is outside " + (lo_open ? "(" : "[") +
-                       fmt(lo) + ", " + fmt(hi) + "]");
+      throw InputError(at(n) + "'" + key + "' = " + fmt(v) + " is outside " +
+                       (lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) + "]");
   }
   const toml::table& t_;
   std::string source_, name_;
   std::set<std::string> used_;
 };
 
-const toml::table* subtable(const toml::table& root, const std::string& key, const std::string& source) {
+const toml::table* subtable(const toml::table& root, const std::string& key,
+                            const std::string& source) {
   const toml::node* n = root.get(key);
   if (n == nullptr) return nullptr;
   if (!n->is_table())
-    throw InputError(source + ":" + std::to_string(n->source().begin.line) + ": '" + key + "' must be a table");
+    throw InputError(source + ":" + std::to_string(n->source().begin.line) + ": '" + key +
+                     "' must be a table");
   return n->as_table();
 }
 
 }  // namespace
 
-std::vector<phys::SpectralBand> parse_envi_bands(const std::string& text, const std::string& source) {
+std::vector<phys::SpectralBand> parse_envi_bands(const std::string& text,
+                                                 const std::string& source) {
   // ENVI header: "key = value" lines, values in braces may span lines; keys case-insensitive.
   std::map<std::string, std::string> kv;
   std::size_t i = 0;
-  if (text.rfind("ENVI", 0) != 0) throw InputError(source + ": not an ENVI header (first line is not 'ENVI')");
+  if (text.rfind("ENVI", 0) != 0)
+    throw InputError(source + ": not an ENVI header (first line is not 'ENVI')");
   while (i < text.size()) {
     std::size_t eol = text.find('\n', i);
     if (eol == std::string::npos) eol = text.size();
@@ -172,7 +178,8 @@ std::vector<phys::SpectralBand> parse_envi_bands(const std::string& text, const 
     std::size_t next = eol + 1;
     if (!value.empty() && value[0] == '{' && value.find('}') == std::string::npos) {
       const std::size_t close = text.find('}', i + eq);
-      if (close == std::string::npos) throw InputError(source + ": unterminated '{' in '" + key + "'");
+      if (close == std::string::npos)
+        throw InputError(source + ": unterminated '{' in '" + key + "'");
       value = text.substr(text.find('{', i + eq), close - text.find('{', i + eq) + 1);
       next = text.find('\n', close);
       next = next == std::string::npos ? text.size() : next + 1;
@@ -202,7 +209,8 @@ std::vector<phys::SpectralBand> parse_envi_bands(const std::string& text, const 
   const auto wl = list("wavelength");
   auto fw = list("fwhm");
   if (wl.empty()) throw InputError(source + ": no 'wavelength' list");
-  if (fw.empty()) throw InputError(source + ": no 'fwhm' list (band widths are needed for band radiances)");
+  if (fw.empty())
+    throw InputError(source + ": no 'fwhm' list (band widths are needed for band radiances)");
   if (fw.size() != wl.size())
     throw InputError(source + ": " + std::to_string(wl.size()) + " wavelengths but " +
                      std::to_string(fw.size()) + " fwhm values");
@@ -210,9 +218,12 @@ std::vector<phys::SpectralBand> parse_envi_bands(const std::string& text, const 
   if (auto it = kv.find("wavelength units"); it != kv.end()) {
     std::string u = it->second;
     for (auto& c : u) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (u == "nanometers" || u == "nm") scale = 1e-3;
-    else if (u == "micrometers" || u == "microns" || u == "um") scale = 1.0;
-    else throw InputError(source + ": unsupported wavelength units '" + it->second + "'");
+    if (u == "nanometers" || u == "nm")
+      scale = 1e-3;
+    else if (u == "micrometers" || u == "microns" || u == "um")
+      scale = 1.0;
+    else
+      throw InputError(source + ": unsupported wavelength units '" + it->second + "'");
   }
   std::vector<phys::SpectralBand> bands;
   for (std::size_t b = 0; b < wl.size(); ++b) bands.push_back({wl[b] * scale, fw[b] * scale});
@@ -235,11 +246,13 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   try {
     root = toml::parse(text, source);
   } catch (const toml::parse_error& e) {
-    throw InputError(source + ":" + std::to_string(e.source().begin.line) + ": " + std::string(e.description()));
+    throw InputError(source + ":" + std::to_string(e.source().begin.line) + ": " +
+                     std::string(e.description()));
   }
   auto resolve = [&](const std::string& p) {
     const std::filesystem::path fp(p);
-    return fp.is_absolute() ? p : (std::filesystem::path(base_dir) / fp).lexically_normal().string();
+    return fp.is_absolute() ? p
+                            : (std::filesystem::path(base_dir) / fp).lexically_normal().string();
   };
   Scene s;
   s.source = source;
@@ -260,20 +273,24 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     const auto envi = r.string("envi_header");
     const int ways = (first || last || count ? 1 : 0) + (list ? 1 : 0) + (envi ? 1 : 0);
     if (ways != 1)
-      throw InputError(r.at(nullptr) + "give the bands one way: band_first_um/band_last_um/band_count, "
+      throw InputError(r.at(nullptr) +
+                       "give the bands one way: band_first_um/band_last_um/band_count, "
                        "bands = [[centre, fwhm], ...], or envi_header");
     if (first || last || count) {
       if (!first || !last || !count)
         throw InputError(r.at(nullptr) + "band_first_um, band_last_um and band_count go together");
       const int n = static_cast<int>(*count);
       if (n != *count) throw InputError(r.at(nullptr) + "band_count must be an integer");
-      if (n > 1 && !(*last > *first)) throw InputError(r.at(nullptr) + "band_last_um must exceed band_first_um");
+      if (n > 1 && !(*last > *first))
+        throw InputError(r.at(nullptr) + "band_last_um must exceed band_first_um");
       const double step = n > 1 ? (*last - *first) / (n - 1) : 0.0;
       const double w = fwhm.value_or(step);
       if (!(w > 0)) throw InputError(r.at(nullptr) + "fwhm_um is needed for a single band");
       for (int b = 0; b < n; ++b) s.bands.push_back({*first + step * b, w});
     } else if (list) {
-      if (fwhm) throw InputError(r.at(nullptr) + "fwhm_um goes with band_first_um/band_last_um, not with bands");
+      if (fwhm)
+        throw InputError(r.at(nullptr) +
+                         "fwhm_um goes with band_first_um/band_last_um, not with bands");
       for (const auto& e : *list) {
         const toml::array* pair = e.as_array();
         if (pair == nullptr || pair->size() != 2)
@@ -285,7 +302,8 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
       s.bands = read_envi_bands(resolve(*envi));
     }
     if (s.bands.empty() || s.bands.size() > 1024)
-      throw InputError(r.at(nullptr) + std::to_string(s.bands.size()) + " bands (1..1024 supported)");
+      throw InputError(r.at(nullptr) + std::to_string(s.bands.size()) +
+                       " bands (1..1024 supported)");
     for (const auto& b : s.bands) {
       try {
         phys::band_response(b, b.center_um);
@@ -319,10 +337,13 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     if (z) {
       s.sun.zenith_min_deg = z->first;
       s.sun.zenith_max_deg = z->second;
-      if (!(z->second < 90)) throw InputError(r.at(nullptr) + "the sun must be above the horizon (zenith < 90 deg)");
+      if (!(z->second < 90))
+        throw InputError(r.at(nullptr) + "the sun must be above the horizon (zenith < 90 deg)");
     } else {
       if (!t0 || !t1 || !lat || !lon)
-        throw InputError(r.at(nullptr) + "need zenith_deg, or time_start, time_end, latitude_deg and longitude_deg");
+        throw InputError(
+            r.at(nullptr) +
+            "need zenith_deg, or time_start, time_end, latitude_deg and longitude_deg");
       s.sun.from_time = true;
       s.sun.time_start = *t0;
       s.sun.time_end = *t1;
@@ -367,7 +388,8 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
       s.table_T_lo_K = t->first;
       s.table_T_hi_K = t->second;
     }
-    if (!(s.object_T_lo_K < s.object_T_hi_K)) throw InputError(r.at(nullptr) + "object_K must be a range [min, max] with min < max");
+    if (!(s.object_T_lo_K < s.object_T_hi_K))
+      throw InputError(r.at(nullptr) + "object_K must be a range [min, max] with min < max");
     if (s.table_T_lo_K > s.object_T_lo_K || s.table_T_hi_K < s.object_T_hi_K)
       throw InputError(r.at(nullptr) + "table_K must contain object_K");
     r.finish();
@@ -391,15 +413,18 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     const auto name = r.string("name");
     const auto model = r.string("model");
     if (!name || name->empty()) throw InputError(r.at(&e) + "missing 'name'");
-    if (!model) throw InputError(r.at(&e) + "material '" + *name + "': missing 'model' (a model file)");
+    if (!model)
+      throw InputError(r.at(&e) + "material '" + *name + "': missing 'model' (a model file)");
     r.finish();
     for (const auto& other : s.materials)
-      if (other.name == *name) throw InputError(r.at(&e) + "material '" + *name + "' appears twice");
+      if (other.name == *name)
+        throw InputError(r.at(&e) + "material '" + *name + "' appears twice");
     m.name = *name;
     m.model_path = resolve(*model);
     m.model_text = read_text(m.model_path, "model file");
     try {
-      m.model = std::shared_ptr<const phys::BrdfModel>(io::make_model(io::read_model_file(m.model_path), centres));
+      m.model = std::shared_ptr<const phys::BrdfModel>(
+          io::make_model(io::read_model_file(m.model_path), centres));
       for (const double c : centres) m.model->eval(phys::scatter_geometry_deg(30, 0, 20, 180), c);
     } catch (const InputError& ex) {
       throw InputError(source + ": material '" + m.name + "': " + ex.what());
@@ -407,7 +432,8 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     s.materials.push_back(std::move(m));
   }
   if (s.materials.size() > 255) throw InputError(source + ": more than 255 materials");
-  top.finish({"sensor", "sun", "view", "terrain", "atmosphere", "temperature", "budget", "material"});
+  top.finish(
+      {"sensor", "sun", "view", "terrain", "atmosphere", "temperature", "budget", "material"});
   return s;
 }
 

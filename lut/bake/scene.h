@@ -55,8 +55,8 @@ namespace brdf::bake {
 
 struct SceneMaterial {
   std::string name;
-  std::string model_path;   // resolved
-  std::string model_text;   // the file's text (provenance)
+  std::string model_path;  // resolved
+  std::string model_text;  // the file's text (provenance)
   std::shared_ptr<const phys::BrdfModel> model;
 };
 
@@ -78,8 +78,8 @@ struct Scene {
   double fov_deg = 0, roll_max_deg = 0, pitch_max_deg = 0;
   double tilt_max_deg = 0;
   double T_atm_K = 250;
-  std::vector<double> transmission, path_radiance;           // per band (filled in)
-  std::vector<double> downwelling, solar_irradiance;         // per band, empty = derived
+  std::vector<double> transmission, path_radiance;    // per band (filled in)
+  std::vector<double> downwelling, solar_irradiance;  // per band, empty = derived
   double object_T_lo_K = 260, object_T_hi_K = 340;
   double table_T_lo_K = 200, table_T_hi_K = 420;
   double budget_bt_K = 0.01, budget_relative_radiance = 1e-3, glint_threshold = 0.1;
@@ -93,6 +93,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
 // ENVI header: the `wavelength` and `fwhm` lists (units from `wavelength units`: micrometers,
 // nanometers). Throws phys::InputError naming the file.
 std::vector<phys::SpectralBand> read_envi_bands(const std::string& path);
-std::vector<phys::SpectralBand> parse_envi_bands(const std::string& text, const std::string& source);
+std::vector<phys::SpectralBand> parse_envi_bands(const std::string& text,
+                                                 const std::string& source);
 
 }  // namespace brdf::bake

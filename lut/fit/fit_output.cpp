@@ -61,7 +61,8 @@ io::ModelFile fitted_model_file(const FitResult& r) {
 std::string format_fit_toml(const FitResult& r, const std::string& nk_file_as_written,
                             const std::string& data_source) {
   std::ostringstream os;
-  os << "# Fitted by `brdf fit` (" << metric_name(r.metric) << " metric, eq 137); statistics in [fit].\n";
+  os << "# Fitted by `brdf fit` (" << metric_name(r.metric)
+     << " metric, eq 137); statistics in [fit].\n";
   os << io::format_model_toml(fitted_model_file(r), nk_file_as_written);
   os << "\n[fit]\n";
   os << "metric = " << quoted(metric_name(r.metric)) << "\n";
@@ -85,8 +86,10 @@ std::string format_fit_toml(const FitResult& r, const std::string& nk_file_as_wr
     for (const auto& c : r.coefficients)
       if (c.parameter == plan.name) cs.push_back(&c);
     for (const auto* c : cs) {
-      if (c->unconstrained) held.push_back(c->parameter + (plan.law == LawChoice::kShared ? "" : "." + c->name));
-      if (c->at_bound) at_bound.push_back(c->parameter + (plan.law == LawChoice::kShared ? "" : "." + c->name));
+      if (c->unconstrained)
+        held.push_back(c->parameter + (plan.law == LawChoice::kShared ? "" : "." + c->name));
+      if (c->at_bound)
+        at_bound.push_back(c->parameter + (plan.law == LawChoice::kShared ? "" : "." + c->name));
     }
     if (plan.law == LawChoice::kShared) {
       os << "sigma_" << plan.name << " = " << num(cs.front()->sigma) << "\n";
@@ -95,7 +98,8 @@ std::string format_fit_toml(const FitResult& r, const std::string& nk_file_as_wr
       for (size_t i = 0; i < cs.size(); ++i) os << (i ? ", " : "") << num(cs[i]->sigma);
       os << "]\n";
     } else {
-      for (const auto* c : cs) os << "sigma_" << plan.name << "_" << c->name << " = " << num(c->sigma) << "\n";
+      for (const auto* c : cs)
+        os << "sigma_" << plan.name << "_" << c->name << " = " << num(c->sigma) << "\n";
     }
   }
   os << "held = " << strings(held) << "\n";
@@ -129,11 +133,13 @@ std::string format_fit_report(const FitResult& r) {
   for (const auto& plan : r.problem.params) {
     for (const auto& c : r.coefficients) {
       if (c.parameter != plan.name) continue;
-      std::string note = c.fixed ? "fixed" : c.unconstrained ? "held (no effect on the model)"
-                                          : c.at_bound      ? "at a bound" : "";
+      std::string note = c.fixed           ? "fixed"
+                         : c.unconstrained ? "held (no effect on the model)"
+                         : c.at_bound      ? "at a bound"
+                                           : "";
       std::snprintf(line, sizeof line, "  %-12s %-16s %-11s %-14.8g %-12.4g %s\n",
-                    plan.name.c_str(), law_choice_name(plan.law), c.name.c_str(), c.value,
-                    c.sigma, note.c_str());
+                    plan.name.c_str(), law_choice_name(plan.law), c.name.c_str(), c.value, c.sigma,
+                    note.c_str());
       os << line;
     }
   }
@@ -151,9 +157,8 @@ std::string format_fit_report(const FitResult& r) {
                   "rms_rel", "max_rel", "bias", "R^2");
     os << line;
     for (const auto& s : g) {
-      std::snprintf(line, sizeof line, "  %-10.4g %6zu %10.4g %10.4g %10.4g %10.3g %10.5f\n",
-                    s.key, s.n, s.d, s.rms_relative, s.max_abs_relative, s.mean_metric_residual,
-                    s.r2);
+      std::snprintf(line, sizeof line, "  %-10.4g %6zu %10.4g %10.4g %10.4g %10.3g %10.5f\n", s.key,
+                    s.n, s.d, s.rms_relative, s.max_abs_relative, s.mean_metric_residual, s.r2);
       os << line;
     }
   };

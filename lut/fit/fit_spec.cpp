@@ -66,9 +66,7 @@ ParamSpec param_spec_from_table(const std::string& name, const toml::table& t,
       if (!node.is_string()) throw InputError(at + ": 'law' must be a string");
       try {
         ps.law = law_choice_from_name(**node.as_string());
-      } catch (const InputError& e) {
-        throw InputError(at + ": " + e.what());
-      }
+      } catch (const InputError& e) { throw InputError(at + ": " + e.what()); }
     } else if (coefficient_key(ps.value, key, node, at)) {
     } else if (key == "lambda0_um") {
       ps.lambda0_um = finite_number(node, at, key);
@@ -77,8 +75,8 @@ ParamSpec param_spec_from_table(const std::string& name, const toml::table& t,
     } else if (key == "outside") {
       if (!node.is_string() || (**node.as_string() != "error" && **node.as_string() != "hold"))
         throw InputError(at + ": 'outside' must be \"error\" or \"hold\"");
-      ps.outside = **node.as_string() == "hold" ? phys::TableOutside::kHold
-                                                : phys::TableOutside::kError;
+      ps.outside =
+          **node.as_string() == "hold" ? phys::TableOutside::kHold : phys::TableOutside::kError;
     } else if (key == "exponent" || key == "sigma_s_um" || key == "lc_um") {
       CoefficientSpec c;
       if (is_number(node)) {
@@ -91,12 +89,14 @@ ParamSpec param_spec_from_table(const std::string& name, const toml::table& t,
                              "' (allowed: start, value, min, max, fixed)");
         }
       } else {
-        throw InputError(at + ": '" + key + "' must be a number (its start) or a table "
+        throw InputError(at + ": '" + key +
+                         "' must be a number (its start) or a table "
                          "{start, value, min, max, fixed}");
       }
       ps.coefficients[key] = c;
     } else {
-      throw InputError(at + ": unknown key '" + key + "' (allowed: law, start, value, min, max, "
+      throw InputError(at + ": unknown key '" + key +
+                       "' (allowed: law, start, value, min, max, "
                        "fixed, lambda0_um, exponent, sigma_s_um, lc_um, scale, outside)");
     }
   }
@@ -105,15 +105,11 @@ ParamSpec param_spec_from_table(const std::string& name, const toml::table& t,
 
 LawChoice choice_of(phys::SpectralLawKind k) {
   switch (k) {
-    case phys::SpectralLawKind::kTable:
-      return LawChoice::kTable;
-    case phys::SpectralLawKind::kPower:
-      return LawChoice::kPower;
-    case phys::SpectralLawKind::kSigmaGRough:
-      return LawChoice::kSigmaGRough;
+    case phys::SpectralLawKind::kTable: return LawChoice::kTable;
+    case phys::SpectralLawKind::kPower: return LawChoice::kPower;
+    case phys::SpectralLawKind::kSigmaGRough: return LawChoice::kSigmaGRough;
     case phys::SpectralLawKind::kSigmaGPolished:
-    default:
-      return LawChoice::kSigmaGPolished;
+    default: return LawChoice::kSigmaGPolished;
   }
 }
 
@@ -123,10 +119,12 @@ void apply_coefficient(Coefficient& c, const CoefficientSpec& s, const std::stri
   if (s.start) c.start = *s.start;
   if (s.fixed) c.fixed = *s.fixed;
   if (c.lower > c.upper)
-    throw InputError(who + ": min " + std::to_string(c.lower) + " > max " + std::to_string(c.upper));
+    throw InputError(who + ": min " + std::to_string(c.lower) + " > max " +
+                     std::to_string(c.upper));
   if (s.start && (*s.start < c.lower || *s.start > c.upper))
     throw InputError(who + ": start " + io::format_toml_number(*s.start) + " is outside [" +
-                     io::format_toml_number(c.lower) + ", " + io::format_toml_number(c.upper) + "]");
+                     io::format_toml_number(c.lower) + ", " + io::format_toml_number(c.upper) +
+                     "]");
 }
 
 std::vector<std::string> split(const std::string& s, char sep) {
@@ -203,10 +201,9 @@ Overrides parse_overrides(const std::string& free_list, const std::string& fix_l
     const auto eq = item.find('='), colon = item.find(':');
     if (eq == std::string::npos || colon == std::string::npos || colon < eq)
       throw InputError("--bounds " + item + ": expected NAME=LO:HI");
-    o.bounds.push_back(
-        {item.substr(0, eq),
-         {parse_number(item.substr(eq + 1, colon - eq - 1), "--bounds " + item),
-          parse_number(item.substr(colon + 1), "--bounds " + item)}});
+    o.bounds.push_back({item.substr(0, eq),
+                        {parse_number(item.substr(eq + 1, colon - eq - 1), "--bounds " + item),
+                         parse_number(item.substr(colon + 1), "--bounds " + item)}});
   }
   for (const auto& item : split(law_list, ',')) {
     const auto eq = item.find('=');
@@ -305,30 +302,40 @@ FitProblem make_fit_problem(const FitSpec& spec, const std::vector<Measurement>&
     }
   }
   for (const auto& [name, ps] : spec.params) {
-    const std::string who = (ps.where.empty() ? spec.file.spec.source : ps.where) + ": [param." + name + "]";
+    const std::string who =
+        (ps.where.empty() ? spec.file.spec.source : ps.where) + ": [param." + name + "]";
     auto it = find(name);
     if (it == problem.params.end()) {
       const auto* entry = phys::find_model(spec.file.spec.model);
-      const bool known = entry && std::any_of(entry->info.params.begin(), entry->info.params.end(),
-                                              [&](const phys::ParamInfo& q) { return q.name == name; });
+      const bool known =
+          entry && std::any_of(entry->info.params.begin(), entry->info.params.end(),
+                               [&](const phys::ParamInfo& q) { return q.name == name; });
       if (!known)
-        throw InputError(who + ": model '" + spec.file.spec.model + "' has no parameter '" + name + "'");
-      throw InputError(who + ": '" + name + "' is held fixed by the spec (remove it there, or "
-                       "use --free " + name + ")");
+        throw InputError(who + ": model '" + spec.file.spec.model + "' has no parameter '" + name +
+                         "'");
+      throw InputError(who + ": '" + name +
+                       "' is held fixed by the spec (remove it there, or "
+                       "use --free " +
+                       name + ")");
     }
     if (std::any_of(spec.file.spectral.begin(), spec.file.spectral.end(),
                     [&](const phys::SpectralParameter& p) { return p.name == name; }))
-      throw InputError(who + ": '" + name + "' has a fixed [spectral." + name + "] law in the spec");
+      throw InputError(who + ": '" + name + "' has a fixed [spectral." + name +
+                       "] law in the spec");
     ParameterPlan& plan = *it;
     const LawChoice law = ps.law.value_or(LawChoice::kShared);
-    const bool value_law = law == LawChoice::kShared || law == LawChoice::kTable || law == LawChoice::kPower;
-    const bool has_value_keys = ps.value.start || ps.value.lower || ps.value.upper || ps.value.fixed;
+    const bool value_law =
+        law == LawChoice::kShared || law == LawChoice::kTable || law == LawChoice::kPower;
+    const bool has_value_keys =
+        ps.value.start || ps.value.lower || ps.value.upper || ps.value.fixed;
     if (!value_law && has_value_keys)
-      throw InputError(who + ": law '" + law_choice_name(law) + "' has no 'value'; give its "
+      throw InputError(who + ": law '" + law_choice_name(law) +
+                       "' has no 'value'; give its "
                        "coefficients (sigma_s_um, lc_um) instead of start/value/min/max/fixed");
     if (value_law) apply_coefficient(plan.coefficients.front(), ps.value, who);
     if (ps.lambda0_um) {
-      if (law != LawChoice::kPower) throw InputError(who + ": 'lambda0_um' is for law 'power' only");
+      if (law != LawChoice::kPower)
+        throw InputError(who + ": 'lambda0_um' is for law 'power' only");
       plan.lambda0_um = *ps.lambda0_um;
     }
     if (ps.scale) {
@@ -344,8 +351,8 @@ FitProblem make_fit_problem(const FitSpec& spec, const std::vector<Measurement>&
       auto cit = std::find_if(plan.coefficients.begin(), plan.coefficients.end(),
                               [&](const Coefficient& c) { return c.name == cname; });
       if (cit == plan.coefficients.end())
-        throw InputError(who + ": law '" + law_choice_name(law) + "' has no coefficient '" +
-                         cname + "'");
+        throw InputError(who + ": law '" + law_choice_name(law) + "' has no coefficient '" + cname +
+                         "'");
       apply_coefficient(*cit, cs, who + " " + cname);
     }
   }

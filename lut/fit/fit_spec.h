@@ -42,16 +42,16 @@ struct CoefficientSpec {
 
 struct ParamSpec {
   std::optional<LawChoice> law;
-  CoefficientSpec value;                               // the law's "value" coefficient(s)
-  std::map<std::string, CoefficientSpec> coefficients; // exponent, sigma_s_um, lc_um
+  CoefficientSpec value;                                // the law's "value" coefficient(s)
+  std::map<std::string, CoefficientSpec> coefficients;  // exponent, sigma_s_um, lc_um
   std::optional<double> lambda0_um, scale;
   std::optional<phys::TableOutside> outside;
-  std::string where;                                   // "FILE:LINE" for messages
+  std::string where;  // "FILE:LINE" for messages
 };
 
 struct FitSpec {
-  io::ModelFile file;                      // model, fixed parameters and laws, options, index
-  std::map<std::string, ParamSpec> params; // [param.NAME]
+  io::ModelFile file;                       // model, fixed parameters and laws, options, index
+  std::map<std::string, ParamSpec> params;  // [param.NAME]
 };
 
 // A spec that fits every parameter of the model from automatic starts.

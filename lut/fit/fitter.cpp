@@ -24,29 +24,21 @@ const char* metric_name(Metric m) { return m == Metric::kLinear ? "linear" : "lo
 
 const char* loss_name(RobustLoss l) {
   switch (l) {
-    case RobustLoss::kHuber:
-      return "huber";
-    case RobustLoss::kCauchy:
-      return "cauchy";
+    case RobustLoss::kHuber: return "huber";
+    case RobustLoss::kCauchy: return "cauchy";
     case RobustLoss::kNone:
-    default:
-      return "none";
+    default: return "none";
   }
 }
 
 const char* law_choice_name(LawChoice c) {
   switch (c) {
-    case LawChoice::kTable:
-      return "table";
-    case LawChoice::kPower:
-      return "power";
-    case LawChoice::kSigmaGRough:
-      return "sigma-g-rough";
-    case LawChoice::kSigmaGPolished:
-      return "sigma-g-polished";
+    case LawChoice::kTable: return "table";
+    case LawChoice::kPower: return "power";
+    case LawChoice::kSigmaGRough: return "sigma-g-rough";
+    case LawChoice::kSigmaGPolished: return "sigma-g-polished";
     case LawChoice::kShared:
-    default:
-      return "shared";
+    default: return "shared";
   }
 }
 
@@ -64,8 +56,8 @@ RobustLoss loss_from_name(const std::string& s) {
 }
 
 LawChoice law_choice_from_name(const std::string& s) {
-  for (auto c : {LawChoice::kShared, LawChoice::kTable, LawChoice::kPower,
-                 LawChoice::kSigmaGRough, LawChoice::kSigmaGPolished})
+  for (auto c : {LawChoice::kShared, LawChoice::kTable, LawChoice::kPower, LawChoice::kSigmaGRough,
+                 LawChoice::kSigmaGPolished})
     if (s == law_choice_name(c)) return c;
   throw InputError("law '" + s +
                    "' is not one of: shared, table, power, sigma-g-rough, sigma-g-polished");
@@ -180,8 +172,7 @@ class Evaluator {
       case RobustLoss::kCauchy:
         loss_ = std::make_unique<ceres::CauchyLoss>(options.loss_scale);
         break;
-      case RobustLoss::kNone:
-        break;
+      case RobustLoss::kNone: break;
     }
   }
 
@@ -265,7 +256,8 @@ class Evaluator {
     std::vector<double> f(data_.size());
     if (!model_values(x, f.data(), why)) return false;
     for (size_t k = 0; k < data_.size(); ++k) {
-      const double g = options_.metric == Metric::kLinear ? f[k] : std::log(std::max(f[k], kTinyBrdf));
+      const double g =
+          options_.metric == Metric::kLinear ? f[k] : std::log(std::max(f[k], kTinyBrdf));
       double rk = (g - target_[k]) / scale_[k];
       if (loss_) {
         // sign(r) sqrt(rho(r^2)): squares sum to the robust objective.
@@ -359,8 +351,10 @@ SolveOutcome solve_from(const Evaluator& e, std::vector<double> x, const FitOpti
   for (size_t j = 0; j < p; ++j) blocks.push_back(&x[j]);
   problem.AddResidualBlock(&cost, nullptr, blocks);
   for (size_t j = 0; j < p; ++j) {
-    if (std::isfinite(e.solver_lower(j))) problem.SetParameterLowerBound(&x[j], 0, e.solver_lower(j));
-    if (std::isfinite(e.solver_upper(j))) problem.SetParameterUpperBound(&x[j], 0, e.solver_upper(j));
+    if (std::isfinite(e.solver_lower(j)))
+      problem.SetParameterLowerBound(&x[j], 0, e.solver_lower(j));
+    if (std::isfinite(e.solver_upper(j)))
+      problem.SetParameterUpperBound(&x[j], 0, e.solver_upper(j));
   }
   ceres::Solver::Options so;
   so.minimizer_type = ceres::TRUST_REGION;
@@ -437,8 +431,8 @@ void set_law(ParameterPlan& p, LawChoice law, const std::vector<double>& wavelen
         // eq 147 inverted at the start: sigma_s = sigma_g l_c / sqrt(2), l_c held at 10 um.
         Coefficient lc = positive_coefficient("lc_um", 10.0, 0.0, 1e4);
         lc.fixed = true;
-        Coefficient ss = positive_coefficient("sigma_s_um", sigma_g * lc.start / std::sqrt(2.0),
-                                              0.0, 100.0);
+        Coefficient ss =
+            positive_coefficient("sigma_s_um", sigma_g * lc.start / std::sqrt(2.0), 0.0, 100.0);
         p.coefficients = {ss, lc};
       } else {
         // eq 153 inverted at the reference wavelength: l_c = lambda / (pi sqrt(2) sigma_g).
@@ -483,8 +477,8 @@ FitProblem plan_fit(const phys::ModelSpec& base, const std::vector<Measurement>&
     auto it = std::find_if(problem.params.begin(), problem.params.end(),
                            [&](const ParameterPlan& p) { return p.name == name; });
     if (it == problem.params.end())
-      throw InputError("law for '" + name + "': not a fitted parameter of model '" +
-                       base.model + "' (it is fixed by the spec, or unknown)");
+      throw InputError("law for '" + name + "': not a fitted parameter of model '" + base.model +
+                       "' (it is fixed by the spec, or unknown)");
     set_law(*it, law, wavelengths);
   }
   return problem;
@@ -514,7 +508,9 @@ ResidualStats residual_stats(const std::vector<Measurement>& data,
   s.n = idx.size();
   if (s.n == 0) return s;
   double sum_rel2 = 0, sum_res = 0, sum_res2 = 0, sum_g = 0;
-  auto g = [&](double x) { return metric == Metric::kLinear ? x : std::log(std::max(x, kTinyBrdf)); };
+  auto g = [&](double x) {
+    return metric == Metric::kLinear ? x : std::log(std::max(x, kTinyBrdf));
+  };
   for (size_t k : idx) {
     const double y = data[k].brdf_per_sr, f = model_brdf[k];
     // eq 157: relative difference with the measurement in the denominator.
@@ -533,7 +529,8 @@ ResidualStats residual_stats(const std::vector<Measurement>& data,
   s.rms_metric_residual = std::sqrt(sum_res2 / n);
   const double mean_g = sum_g / n;
   double ss_tot = 0;
-  for (size_t k : idx) ss_tot += (g(data[k].brdf_per_sr) - mean_g) * (g(data[k].brdf_per_sr) - mean_g);
+  for (size_t k : idx)
+    ss_tot += (g(data[k].brdf_per_sr) - mean_g) * (g(data[k].brdf_per_sr) - mean_g);
   s.r2 = ss_tot > 0 ? 1.0 - sum_res2 / ss_tot : std::numeric_limits<double>::quiet_NaN();
   return s;
 }
@@ -575,7 +572,8 @@ FitResult fit_model(const FitProblem& problem_in, const std::vector<Measurement>
     }
     for (const auto& [pi, ci] : hold) {
       problem.params[pi].coefficients[ci].fixed = true;
-      unconstrained.push_back(problem.params[pi].name + "/" + problem.params[pi].coefficients[ci].name);
+      unconstrained.push_back(problem.params[pi].name + "/" +
+                              problem.params[pi].coefficients[ci].name);
     }
   }
 
@@ -602,7 +600,8 @@ FitResult fit_model(const FitProblem& problem_in, const std::vector<Measurement>
       std::vector<size_t> perm(static_cast<size_t>(extra));
       std::iota(perm.begin(), perm.end(), size_t{0});
       for (size_t k = perm.size(); k > 1; --k) {  // Fisher-Yates
-        const size_t m = std::min(k - 1, static_cast<size_t>(rng.uniform() * static_cast<double>(k)));
+        const size_t m =
+            std::min(k - 1, static_cast<size_t>(rng.uniform() * static_cast<double>(k)));
         std::swap(perm[k - 1], perm[m]);
       }
       for (size_t s = 0; s < static_cast<size_t>(extra); ++s) {
@@ -647,7 +646,8 @@ FitResult fit_model(const FitProblem& problem_in, const std::vector<Measurement>
     for (size_t j = 0; j < p; ++j) {
       if (!e.jacobian_column(best.x.data(), r.data(), j, col.data()))
         std::fill(col.begin(), col.end(), 0.0);
-      for (size_t k = 0; k < n; ++k) J(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(j)) = col[k];
+      for (size_t k = 0; k < n; ++k)
+        J(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(j)) = col[k];
     }
   }
   std::vector<double> sigma_x(p, kInf);
@@ -660,7 +660,8 @@ FitResult fit_model(const FitProblem& problem_in, const std::vector<Measurement>
     const Eigen::VectorXd ev = es.eigenvalues();
     const Eigen::MatrixXd V = es.eigenvectors();
     const double emax = ev.cwiseAbs().maxCoeff();
-    Eigen::MatrixXd inv = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(p));
+    Eigen::MatrixXd inv =
+        Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(p));
     std::vector<bool> null_space(p, false);
     for (Eigen::Index i = 0; i < ev.size(); ++i) {
       if (emax > 0 && ev(i) > 1e-12 * emax) {
@@ -691,14 +692,16 @@ FitResult fit_model(const FitProblem& problem_in, const std::vector<Measurement>
       fc.value = plan.coefficients[ci].start;
       fc.fixed = problem_in.params[pi].coefficients[ci].fixed;  // same layout as `problem`
       const std::string tag = plan.name + "/" + fc.name;
-      fc.unconstrained = std::find(unconstrained.begin(), unconstrained.end(), tag) != unconstrained.end();
+      fc.unconstrained =
+          std::find(unconstrained.begin(), unconstrained.end(), tag) != unconstrained.end();
       fc.sigma = 0.0;
       for (size_t j = 0; j < p; ++j) {
         if (e.free()[j] != std::make_pair(pi, ci)) continue;
         fc.sigma = e.coefficient(j).log_space ? fc.value * sigma_x[j] : sigma_x[j];
         const double x = best.x[j];
         const double tol = 1e-8 * (1.0 + std::fabs(x));
-        fc.at_bound = std::fabs(x - e.solver_lower(j)) < tol || std::fabs(x - e.solver_upper(j)) < tol;
+        fc.at_bound =
+            std::fabs(x - e.solver_lower(j)) < tol || std::fabs(x - e.solver_upper(j)) < tol;
       }
       result.coefficients.push_back(fc);
     }

@@ -55,17 +55,17 @@ enum class Metric { kLinear, kLog };
 enum class RobustLoss { kNone, kHuber, kCauchy };
 enum class LawChoice { kShared, kTable, kPower, kSigmaGRough, kSigmaGPolished };
 
-const char* metric_name(Metric m);        // "linear", "log"
-const char* loss_name(RobustLoss l);      // "none", "huber", "cauchy"
-const char* law_choice_name(LawChoice c); // "shared", "table", "power", "sigma-g-rough", ...
-Metric metric_from_name(const std::string& s);           // InputError if unknown
+const char* metric_name(Metric m);              // "linear", "log"
+const char* loss_name(RobustLoss l);            // "none", "huber", "cauchy"
+const char* law_choice_name(LawChoice c);       // "shared", "table", "power", "sigma-g-rough", ...
+Metric metric_from_name(const std::string& s);  // InputError if unknown
 RobustLoss loss_from_name(const std::string& s);
 LawChoice law_choice_from_name(const std::string& s);
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 struct Coefficient {
-  std::string name;       // "value", "exponent", "sigma_s_um", "lc_um"
+  std::string name;  // "value", "exponent", "sigma_s_um", "lc_um"
   double start = 0;
   double lower = -kInf, upper = kInf;
   bool fixed = false;
@@ -87,11 +87,11 @@ struct ParameterPlan {
 struct FitOptions {
   Metric metric = Metric::kLog;
   RobustLoss loss = RobustLoss::kNone;
-  double loss_scale = 1.0;      // c, in residual units (sigmas when weighted)
-  bool use_sigma = true;        // weight by sigma_per_sr when the data have it
-  int starts = 8;               // multi-start count (>= 1)
+  double loss_scale = 1.0;  // c, in residual units (sigmas when weighted)
+  bool use_sigma = true;    // weight by sigma_per_sr when the data have it
+  int starts = 8;           // multi-start count (>= 1)
   std::uint64_t seed = 1;
-  int max_iterations = 200;     // per start
+  int max_iterations = 200;  // per start
   double function_tolerance = 1e-10;
 };
 
@@ -102,14 +102,14 @@ struct FitProblem {
 
 // Per-group residual statistics (a wavelength, an incident angle, or everything).
 struct ResidualStats {
-  double key = 0;            // wavelength_um or theta_i_deg (unused for the total)
+  double key = 0;  // wavelength_um or theta_i_deg (unused for the total)
   size_t n = 0;
-  double d = 0;              // eq 157: || (f_meas - f_fit) / f_meas ||_2 over the group
-  double rms_relative = 0;   // d / sqrt(n)
+  double d = 0;             // eq 157: || (f_meas - f_fit) / f_meas ||_2 over the group
+  double rms_relative = 0;  // d / sqrt(n)
   double max_abs_relative = 0;
   double mean_metric_residual = 0;  // bias of g(f_fit) - g(f_meas) (unweighted)
   double rms_metric_residual = 0;
-  double r2 = 0;             // 1 - SS_res / SS_tot of g() within the group (NaN if SS_tot = 0)
+  double r2 = 0;  // 1 - SS_res / SS_tot of g() within the group (NaN if SS_tot = 0)
 };
 
 struct FittedCoefficient {
@@ -121,21 +121,21 @@ struct FittedCoefficient {
 };
 
 struct FitResult {
-  FitProblem problem;                     // the plan with fitted values as starts
-  std::vector<phys::SpectralParameter> laws;   // for parameters that vary with wavelength
-  phys::ModelSpec spec;                   // base + shared parameters as constants
+  FitProblem problem;                         // the plan with fitted values as starts
+  std::vector<phys::SpectralParameter> laws;  // for parameters that vary with wavelength
+  phys::ModelSpec spec;                       // base + shared parameters as constants
   std::vector<FittedCoefficient> coefficients;
   ResidualStats total;
   std::vector<ResidualStats> by_wavelength, by_theta_i;
-  double cost = 0;                        // 1/2 sum of squared (robust, weighted) residuals
+  double cost = 0;  // 1/2 sum of squared (robust, weighted) residuals
   double chi2_reduced = std::numeric_limits<double>::quiet_NaN();  // sum((f-y)/sigma)^2/(N-P)
   size_t n_points = 0, n_free = 0;
   int best_start = 0;
-  std::vector<double> start_costs;        // final cost of every start (inf: failed)
-  int iterations = 0;                     // of the best start
-  std::string termination;                // Ceres' message for the best start
+  std::vector<double> start_costs;  // final cost of every start (inf: failed)
+  int iterations = 0;               // of the best start
+  std::string termination;          // Ceres' message for the best start
   bool converged = false;
-  std::vector<double> fitted_brdf;        // model at every data point
+  std::vector<double> fitted_brdf;  // model at every data point
   Metric metric = Metric::kLog;
   RobustLoss loss = RobustLoss::kNone;
   double loss_scale = 1.0;

@@ -26,7 +26,7 @@ struct Measurement {
   double theta_i_deg = 0, phi_i_deg = 0, theta_s_deg = 0, phi_s_deg = 0;
   double brdf_per_sr = 0;
   double sigma_per_sr = std::numeric_limits<double>::quiet_NaN();  // NaN: not given
-  int line = 0;  // source line (0: generated)
+  int line = 0;                                                    // source line (0: generated)
 };
 
 struct BadRow {
@@ -38,7 +38,7 @@ struct MeasurementSet {
   std::string source;
   std::vector<Measurement> rows;  // good rows, in file order
   std::vector<BadRow> bad;
-  bool has_sigma = false;         // the sigma_per_sr column exists (every good row has one)
+  bool has_sigma = false;  // the sigma_per_sr column exists (every good row has one)
 };
 
 // Reads the CSV ("-" = stdin). Structural problems (unreadable file, missing column, field

@@ -95,10 +95,11 @@ MerlBrdf read_merl_binary(const std::string& path) {
   const size_t n = 3 * b.channel_size();
   const size_t expected = 12 + 8 * n;
   if (bytes.size() != expected)
-    throw InputError(path + ": MERL file is " + std::to_string(bytes.size()) + " bytes; dimensions " +
-                     std::to_string(b.dims[0]) + " x " + std::to_string(b.dims[1]) + " x " +
-                     std::to_string(b.dims[2]) + " x 3 channels need " +
-                     std::to_string(expected) + (bytes.size() < expected ? " (truncated)" : ""));
+    throw InputError(path + ": MERL file is " + std::to_string(bytes.size()) +
+                     " bytes; dimensions " + std::to_string(b.dims[0]) + " x " +
+                     std::to_string(b.dims[1]) + " x " + std::to_string(b.dims[2]) +
+                     " x 3 channels need " + std::to_string(expected) +
+                     (bytes.size() < expected ? " (truncated)" : ""));
   b.stored.resize(n);
   for (size_t i = 0; i < n; ++i) b.stored[i] = read_le_f64(p + 12 + 8 * i);
   return b;
@@ -153,19 +154,19 @@ std::array<Vec3, 2> merl_bin_directions(const MerlIndex& bin, const std::array<i
 }
 
 size_t merl_offset(const MerlIndex& bin, const std::array<int, 3>& dims) {
-  return size_t(bin.phi_d) + size_t(dims[2]) * (size_t(bin.theta_d) + size_t(dims[1]) * size_t(bin.theta_h));
+  return size_t(bin.phi_d) +
+         size_t(dims[2]) * (size_t(bin.theta_d) + size_t(dims[1]) * size_t(bin.theta_h));
 }
 
 double merl_lookup(const MerlBrdf& b, int channel, Vec3 wi, Vec3 ws) {
-  const size_t i = merl_offset(merl_index(wi, ws, b.dims), b.dims) +
-                   size_t(channel) * b.channel_size();
+  const size_t i =
+      merl_offset(merl_index(wi, ws, b.dims), b.dims) + size_t(channel) * b.channel_size();
   const double v = b.stored[i];
   if (v < 0.0) return std::numeric_limits<double>::quiet_NaN();  // not measured
   return v * kMerlScale[static_cast<size_t>(channel)];
 }
 
-std::vector<Measurement> merl_in_plane_samples(const MerlBrdf& b, int channel,
-                                               double wavelength_um,
+std::vector<Measurement> merl_in_plane_samples(const MerlBrdf& b, int channel, double wavelength_um,
                                                const std::vector<double>& theta_i_deg,
                                                double theta_s_step_deg, double theta_s_max_deg) {
   std::vector<Measurement> out;

@@ -58,8 +58,9 @@ MerlIndex merl_index(phys::Vec3 wi, phys::Vec3 ws,
 // theta_d = (j + 0.5) / 90 * pi/2, phi_d = (k + 0.5) / 180 * pi, phi_h = 0 (so w_i is generally
 // not at phi = 0: isotropic data only depend on the relative azimuth). w_s may point below the
 // horizon for large theta_h + theta_d (such bins hold "not measured" in real files).
-std::array<phys::Vec3, 2> merl_bin_directions(
-    const MerlIndex& bin, const std::array<int, 3>& dims = {kMerlThetaH, kMerlThetaD, kMerlPhiD});
+std::array<phys::Vec3, 2> merl_bin_directions(const MerlIndex& bin,
+                                              const std::array<int, 3>& dims = {
+                                                  kMerlThetaH, kMerlThetaD, kMerlPhiD});
 // phi_d + dims[2] * (theta_d + dims[1] * theta_h): the offset within a channel.
 size_t merl_offset(const MerlIndex& bin,
                    const std::array<int, 3>& dims = {kMerlThetaH, kMerlThetaD, kMerlPhiD});

@@ -15,8 +15,8 @@ namespace brdf::fit {
 
 namespace {
 
-const cv::Scalar kWhite(255, 255, 255), kBlack(0, 0, 0), kGrid(225, 225, 225),
-    kData(180, 90, 20), kModel(40, 40, 210), kBar(220, 170, 120);
+const cv::Scalar kWhite(255, 255, 255), kBlack(0, 0, 0), kGrid(225, 225, 225), kData(180, 90, 20),
+    kModel(40, 40, 210), kBar(220, 170, 120);
 
 struct Point {
   double theta, f, sigma, fit;
@@ -47,16 +47,15 @@ std::vector<std::pair<double, double>> model_curve(const phys::BrdfModel& model,
     try {
       f = model.eval(phys::scatter_geometry_deg(theta_i, 0.0, std::fabs(t), t >= 0 ? 180.0 : 0.0),
                      wavelength_um);
-    } catch (const phys::InputError&) {
-      continue;
-    }
+    } catch (const phys::InputError&) { continue; }
     out.push_back({t, f});
   }
   return out;
 }
 
 void draw_panel(cv::Mat& img, cv::Rect box, int strip_h, double theta_i,
-                const std::vector<Point>& pts, const std::vector<std::pair<double, double>>& curve) {
+                const std::vector<Point>& pts,
+                const std::vector<std::pair<double, double>>& curve) {
   const int left = 62, right = 12, top = 26, bottom = 34;
   const cv::Rect plot(box.x + left, box.y + top, box.width - left - right,
                       box.height - top - bottom - strip_h);
@@ -72,7 +71,9 @@ void draw_panel(cv::Mat& img, cv::Rect box, int strip_h, double theta_i,
   int e_hi = static_cast<int>(std::ceil(std::log10(fmax)));
   int e_lo = static_cast<int>(std::floor(std::log10(std::max(fmin, fmax * 1e-10))));
   if (e_hi - e_lo < 2) e_lo = e_hi - 2;
-  auto X = [&](double t) { return plot.x + static_cast<int>(std::lround((t + 90.0) / 180.0 * plot.width)); };
+  auto X = [&](double t) {
+    return plot.x + static_cast<int>(std::lround((t + 90.0) / 180.0 * plot.width));
+  };
   auto Y = [&](double f) {
     const double l = std::log10(std::max(f, std::pow(10.0, e_lo)));
     return plot.y + plot.height -
@@ -85,13 +86,16 @@ void draw_panel(cv::Mat& img, cv::Rect box, int strip_h, double theta_i,
   const auto font = cv::FONT_HERSHEY_SIMPLEX;
   // Grid and axes.
   for (int e = e_lo; e <= e_hi; ++e) {
-    cv::line(img, {plot.x, Y(std::pow(10.0, e))}, {plot.x + plot.width, Y(std::pow(10.0, e))}, kGrid, 1);
-    cv::putText(img, decade_label(e), {box.x + 6, Y(std::pow(10.0, e)) + 4}, font, 0.38, kBlack, 1, cv::LINE_AA);
+    cv::line(img, {plot.x, Y(std::pow(10.0, e))}, {plot.x + plot.width, Y(std::pow(10.0, e))},
+             kGrid, 1);
+    cv::putText(img, decade_label(e), {box.x + 6, Y(std::pow(10.0, e)) + 4}, font, 0.38, kBlack, 1,
+                cv::LINE_AA);
   }
   for (int t = -90; t <= 90; t += 30) {
     cv::line(img, {X(t), plot.y}, {X(t), plot.y + plot.height}, kGrid, 1);
     cv::line(img, {X(t), strip.y}, {X(t), strip.y + strip.height}, kGrid, 1);
-    cv::putText(img, std::to_string(t), {X(t) - 10, strip.y + strip.height + 14}, font, 0.38, kBlack, 1, cv::LINE_AA);
+    cv::putText(img, std::to_string(t), {X(t) - 10, strip.y + strip.height + 14}, font, 0.38,
+                kBlack, 1, cv::LINE_AA);
   }
   cv::rectangle(img, plot, kBlack, 1);
   cv::rectangle(img, strip, kBlack, 1);
@@ -110,7 +114,8 @@ void draw_panel(cv::Mat& img, cv::Rect box, int strip_h, double theta_i,
     if (std::isfinite(p.sigma) && p.sigma > 0)
       cv::line(img, {X(p.theta), Y(p.f - p.sigma)}, {X(p.theta), Y(p.f + p.sigma)}, kBar, 1);
     cv::circle(img, {X(p.theta), Y(p.f)}, 2, kData, cv::FILLED, cv::LINE_AA);
-    if (p.f > 0) cv::circle(img, {X(p.theta), R((p.f - p.fit) / p.f)}, 2, kData, cv::FILLED, cv::LINE_AA);
+    if (p.f > 0)
+      cv::circle(img, {X(p.theta), R((p.f - p.fit) / p.f)}, 2, kData, cv::FILLED, cv::LINE_AA);
   }
 }
 
@@ -126,15 +131,15 @@ int plot_in_plane_fit(const std::vector<Measurement>& data, const phys::BrdfMode
     if (std::isnan(t)) continue;
     double fit = 0;
     try {
-      fit = model.eval(phys::scatter_geometry_deg(m.theta_i_deg, m.phi_i_deg, m.theta_s_deg, m.phi_s_deg),
-                       m.wavelength_um);
-    } catch (const phys::InputError&) {
-      fit = std::nan("");
-    }
+      fit = model.eval(
+          phys::scatter_geometry_deg(m.theta_i_deg, m.phi_i_deg, m.theta_s_deg, m.phi_s_deg),
+          m.wavelength_um);
+    } catch (const phys::InputError&) { fit = std::nan(""); }
     by_theta_i[m.theta_i_deg].push_back({t, m.brdf_per_sr, m.sigma_per_sr, fit});
   }
   if (by_theta_i.empty())
-    throw phys::InputError(path + ": no in-plane data at " + std::to_string(wavelength_um) + " um to plot");
+    throw phys::InputError(path + ": no in-plane data at " + std::to_string(wavelength_um) +
+                           " um to plot");
   const int panels = static_cast<int>(by_theta_i.size());
   const int cols = std::min(o.columns, panels), rows = (panels + cols - 1) / cols;
   const int header = 34;
@@ -145,12 +150,14 @@ int plot_in_plane_fit(const std::vector<Measurement>& data, const phys::BrdfMode
   cv::putText(img, "data", {lx + 8, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.45, kBlack, 1, cv::LINE_AA);
   cv::line(img, {lx + 60, 17}, {lx + 85, 17}, kModel, 2, cv::LINE_AA);
   cv::putText(img, "model", {lx + 90, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.45, kBlack, 1, cv::LINE_AA);
-  cv::putText(img, "(f-fit)/f", {lx + 150, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.4, kBlack, 1, cv::LINE_AA);
+  cv::putText(img, "(f-fit)/f", {lx + 150, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.4, kBlack, 1,
+              cv::LINE_AA);
   int k = 0;
   for (const auto& [theta_i, pts] : by_theta_i) {
     const cv::Rect box((k % cols) * o.panel_width_px, header + (k / cols) * o.panel_height_px,
                        o.panel_width_px, o.panel_height_px);
-    draw_panel(img, box, o.residual_height_px, theta_i, pts, model_curve(model, theta_i, wavelength_um));
+    draw_panel(img, box, o.residual_height_px, theta_i, pts,
+               model_curve(model, theta_i, wavelength_um));
     ++k;
   }
   bool ok = false;
@@ -165,8 +172,8 @@ int plot_in_plane_fit(const std::vector<Measurement>& data, const phys::BrdfMode
 
 std::vector<std::string> plot_fit_by_wavelength(const std::vector<Measurement>& data,
                                                 const phys::BrdfModel& model,
-                                                const std::string& prefix,
-                                                const std::string& title, const PlotOptions& o) {
+                                                const std::string& prefix, const std::string& title,
+                                                const PlotOptions& o) {
   std::vector<std::string> paths;
   for (double w : distinct_wavelengths(data)) {
     char name[64];

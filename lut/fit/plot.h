@@ -19,7 +19,7 @@ struct PlotOptions {
   int panel_width_px = 460;
   int panel_height_px = 330;
   int residual_height_px = 90;
-  int columns = 2;               // panels per row
+  int columns = 2;  // panels per row
 };
 
 // Writes one PNG for the data at `wavelength_um`. Throws phys::InputError when the file cannot
@@ -32,8 +32,7 @@ int plot_in_plane_fit(const std::vector<Measurement>& data, const phys::BrdfMode
 // '.' kept). Returns the paths written.
 std::vector<std::string> plot_fit_by_wavelength(const std::vector<Measurement>& data,
                                                 const phys::BrdfModel& model,
-                                                const std::string& prefix,
-                                                const std::string& title,
+                                                const std::string& prefix, const std::string& title,
                                                 const PlotOptions& options = {});
 
 }  // namespace brdf::fit

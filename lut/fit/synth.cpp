@@ -58,7 +58,8 @@ std::vector<Measurement> scan_geometry(const ScanPlan& plan) {
   for (double w : plan.wavelengths_um) {
     for (double ti : plan.theta_i_deg) {
       std::vector<double> ts;
-      const int n = static_cast<int>(std::floor(plan.theta_s_max_deg / plan.coarse_step_deg + 1e-9));
+      const int n =
+          static_cast<int>(std::floor(plan.theta_s_max_deg / plan.coarse_step_deg + 1e-9));
       for (int k = -n; k <= n; ++k) ts.push_back(k * plan.coarse_step_deg);
       for (double o : plan.near_specular_offsets_deg) {
         ts.push_back(ti + o);

@@ -32,17 +32,17 @@
 namespace brdf::fit {
 
 struct CasiUncertaintyModel {
-  double log_slope = 2.0;             // m: slope of the BRDF on a log plot
-  double distance_m = 0.50;           // R
-  double distance_error_m = 0.005;    // dR
-  double aperture_offset_m = 30e-6;   // dy
-  double nonlinearity = 0.02;         // NL
+  double log_slope = 2.0;                 // m: slope of the BRDF on a log plot
+  double distance_m = 0.50;               // R
+  double distance_error_m = 0.005;        // dR
+  double aperture_offset_m = 30e-6;       // dy
+  double nonlinearity = 0.02;             // NL
   double aperture_rel_error_near = 0.03;  // dr/r within near_specular_deg (300 um aperture)
   double aperture_rel_error_far = 0.02;   // dr/r beyond (larger apertures)
   double near_specular_deg = 0.38;
-  double theta_s_error_deg = 0.5;     // dtheta_s
-  double min_offset_deg = 0.011;      // smallest measured offset from specular
-  bool s_plus_p = true;               // sqrt(2) for f = f_s + f_p (eq 135)
+  double theta_s_error_deg = 0.5;  // dtheta_s
+  double min_offset_deg = 0.011;   // smallest measured offset from specular
+  bool s_plus_p = true;            // sqrt(2) for f = f_s + f_p (eq 135)
 };
 
 // eq 136 (+ (2 dR/R)^2, x sqrt 2): relative 1-sigma uncertainty of a CASI BRDF value at
@@ -53,10 +53,10 @@ double casi_relative_uncertainty(double theta_i_deg, double signed_theta_s_deg,
 struct ScanPlan {
   std::vector<double> wavelengths_um = {3.39, 8.0, 10.6};
   std::vector<double> theta_i_deg = {20, 30, 40, 50};
-  double theta_s_max_deg = 65.0;   // the seed's largest measured theta_s
+  double theta_s_max_deg = 65.0;  // the seed's largest measured theta_s
   double coarse_step_deg = 1.0;
   std::vector<double> near_specular_offsets_deg = {0.0, 0.011, 0.022, 0.05, 0.1, 0.2, 0.35,
-                                                   0.5, 0.75, 1.0, 1.5, 2.0, 3.0, 4.0};
+                                                   0.5, 0.75,  1.0,   1.5,  2.0, 3.0, 4.0};
   double occultation_half_width_deg = 3.0;
   bool noise = true;
   double noise_floor_per_sr = 1e-4;

@@ -97,7 +97,8 @@ class ByteReader {
   std::vector<T> get_array(std::size_t count, const char* what) {
     if (count > remaining() / sizeof(T)) fail(what, count * sizeof(T));
     std::vector<T> out(count);
-    for (std::size_t i = 0; i < count; ++i) out[i] = load_le<T>(bytes_.data() + pos_ + i * sizeof(T));
+    for (std::size_t i = 0; i < count; ++i)
+      out[i] = load_le<T>(bytes_.data() + pos_ + i * sizeof(T));
     pos_ += count * sizeof(T);
     return out;
   }

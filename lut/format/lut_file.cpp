@@ -86,8 +86,7 @@ void FileWriter::add(const std::string& tag, ElementType type, std::vector<std::
     if (s.tag == tag) throw FormatError("section '" + tag + "' added twice");
   if (bytes.size() % element_size(type) != 0)
     throw FormatError("section '" + tag + "': " + std::to_string(bytes.size()) +
-                      " bytes is not a multiple of the element size of " +
-                      element_type_name(type));
+                      " bytes is not a multiple of the element size of " + element_type_name(type));
   if (sections_.size() >= kMaxSections) throw FormatError("too many sections");
   sections_.push_back({tag, type, std::move(bytes)});
 }
@@ -115,7 +114,8 @@ std::vector<std::uint8_t> FileWriter::serialize() const {
     store_le(e + 24, offsets[i]);
     store_le(e + 32, static_cast<std::uint64_t>(s.bytes.size()));
     store_le(e + 40, crc32(s.bytes));
-    std::copy(s.bytes.begin(), s.bytes.end(), out.begin() + static_cast<std::ptrdiff_t>(offsets[i]));
+    std::copy(s.bytes.begin(), s.bytes.end(),
+              out.begin() + static_cast<std::ptrdiff_t>(offsets[i]));
   }
   std::copy(kMagic.begin(), kMagic.end(), out.begin());
   store_le(out.data() + 8, kFormatVersionMajor);
@@ -158,8 +158,9 @@ LutFile LutFile::read(const std::string& path) {
   const std::streamoff size = f.tellg();
   if (size < 0) throw FormatError(path + ": cannot determine the file size");
   if (static_cast<std::uint64_t>(size) > kMaxFileBytes)
-    throw FormatError(path + ": " + std::to_string(size) + " bytes is larger than any table (limit " +
-                      std::to_string(kMaxFileBytes) + ")");
+    throw FormatError(path + ": " + std::to_string(size) +
+                      " bytes is larger than any table (limit " + std::to_string(kMaxFileBytes) +
+                      ")");
   std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
   f.seekg(0);
   f.read(reinterpret_cast<char*>(bytes.data()), size);
@@ -169,7 +170,9 @@ LutFile LutFile::read(const std::string& path) {
 
 LutFile LutFile::parse(std::vector<std::uint8_t> bytes, std::string source) {
   const std::string& src = source;
-  auto fail = [&](const std::string& what) -> FormatError { return FormatError(src + ": " + what); };
+  auto fail = [&](const std::string& what) -> FormatError {
+    return FormatError(src + ": " + what);
+  };
   const std::span<const std::uint8_t> b(bytes);
 
   if (b.size() < kHeaderBytes)
@@ -184,9 +187,8 @@ LutFile LutFile::parse(std::vector<std::uint8_t> bytes, std::string source) {
     throw fail("header checksum mismatch (stored " + hex32(header_crc) + ", computed " +
                hex32(crc32(b.first(60))) + ")");
   if (major != kFormatVersionMajor)
-    throw fail("unsupported format version " + std::to_string(major) + "." +
-               std::to_string(minor) + " (this reader reads version " +
-               std::to_string(kFormatVersionMajor) + ".x)");
+    throw fail("unsupported format version " + std::to_string(major) + "." + std::to_string(minor) +
+               " (this reader reads version " + std::to_string(kFormatVersionMajor) + ".x)");
   if (load_le<std::uint32_t>(b.data() + 12) != kHeaderBytes) throw fail("unexpected header size");
   if (load_le<std::uint32_t>(b.data() + 32) != kByteOrderMark)
     throw fail("byte-order mark is not little-endian 0x04030201");
@@ -195,11 +197,10 @@ LutFile LutFile::parse(std::vector<std::uint8_t> bytes, std::string source) {
   if (!all_zero(b.subspan(40, 20))) throw fail("reserved header bytes are not zero");
   const auto file_bytes = load_le<std::uint64_t>(b.data() + 16);
   if (file_bytes != b.size())
-    throw fail(file_bytes > b.size()
-                   ? "truncated: header says " + std::to_string(file_bytes) + " bytes, file has " +
-                         std::to_string(b.size())
-                   : "trailing data: header says " + std::to_string(file_bytes) +
-                         " bytes, file has " + std::to_string(b.size()));
+    throw fail(file_bytes > b.size() ? "truncated: header says " + std::to_string(file_bytes) +
+                                           " bytes, file has " + std::to_string(b.size())
+                                     : "trailing data: header says " + std::to_string(file_bytes) +
+                                           " bytes, file has " + std::to_string(b.size()));
   const auto count = load_le<std::uint32_t>(b.data() + 24);
   if (count > kMaxSections)
     throw fail(std::to_string(count) + " sections is more than the limit of " +
@@ -263,7 +264,8 @@ LutFile LutFile::parse(std::vector<std::uint8_t> bytes, std::string source) {
 }
 
 bool LutFile::has(std::string_view tag) const {
-  return std::any_of(sections_.begin(), sections_.end(), [&](const auto& s) { return s.tag == tag; });
+  return std::any_of(sections_.begin(), sections_.end(),
+                     [&](const auto& s) { return s.tag == tag; });
 }
 
 const SectionInfo& LutFile::info(std::string_view tag) const {

@@ -52,8 +52,16 @@ inline constexpr std::uint64_t kMaxFileBytes = std::uint64_t{1} << 32;
 enum class ElementType : std::uint32_t {
   kBytes = 0,  // structured (read with ByteReader)
   kText = 1,   // UTF-8 text
-  kI8 = 2, kU8 = 3, kI16 = 4, kU16 = 5, kI32 = 6, kU32 = 7, kI64 = 8, kU64 = 9,
-  kF32 = 10, kF64 = 11,
+  kI8 = 2,
+  kU8 = 3,
+  kI16 = 4,
+  kU16 = 5,
+  kI32 = 6,
+  kU32 = 7,
+  kI64 = 8,
+  kU64 = 9,
+  kF32 = 10,
+  kF64 = 11,
 };
 inline constexpr std::uint32_t kElementTypeCount = 12;
 
@@ -62,15 +70,24 @@ const char* element_type_name(ElementType t);
 
 template <class T>
 constexpr ElementType element_type_of() {
-  if constexpr (std::is_same_v<T, std::int8_t>) return ElementType::kI8;
-  else if constexpr (std::is_same_v<T, std::uint8_t>) return ElementType::kU8;
-  else if constexpr (std::is_same_v<T, std::int16_t>) return ElementType::kI16;
-  else if constexpr (std::is_same_v<T, std::uint16_t>) return ElementType::kU16;
-  else if constexpr (std::is_same_v<T, std::int32_t>) return ElementType::kI32;
-  else if constexpr (std::is_same_v<T, std::uint32_t>) return ElementType::kU32;
-  else if constexpr (std::is_same_v<T, std::int64_t>) return ElementType::kI64;
-  else if constexpr (std::is_same_v<T, std::uint64_t>) return ElementType::kU64;
-  else if constexpr (std::is_same_v<T, float>) return ElementType::kF32;
+  if constexpr (std::is_same_v<T, std::int8_t>)
+    return ElementType::kI8;
+  else if constexpr (std::is_same_v<T, std::uint8_t>)
+    return ElementType::kU8;
+  else if constexpr (std::is_same_v<T, std::int16_t>)
+    return ElementType::kI16;
+  else if constexpr (std::is_same_v<T, std::uint16_t>)
+    return ElementType::kU16;
+  else if constexpr (std::is_same_v<T, std::int32_t>)
+    return ElementType::kI32;
+  else if constexpr (std::is_same_v<T, std::uint32_t>)
+    return ElementType::kU32;
+  else if constexpr (std::is_same_v<T, std::int64_t>)
+    return ElementType::kI64;
+  else if constexpr (std::is_same_v<T, std::uint64_t>)
+    return ElementType::kU64;
+  else if constexpr (std::is_same_v<T, float>)
+    return ElementType::kF32;
   else {
     static_assert(std::is_same_v<T, double>, "unsupported element type");
     return ElementType::kF64;
@@ -139,9 +156,8 @@ class LutFile {
   std::vector<T> array(std::string_view tag) const {
     const SectionInfo& s = info(tag);
     if (s.type != element_type_of<T>())
-      throw FormatError(source_ + ": section '" + s.tag + "' holds " +
-                        element_type_name(s.type) + ", expected " +
-                        element_type_name(element_type_of<T>()));
+      throw FormatError(source_ + ": section '" + s.tag + "' holds " + element_type_name(s.type) +
+                        ", expected " + element_type_name(element_type_of<T>()));
     ByteReader r(bytes(tag), s.tag);
     return r.get_array<T>(s.size / sizeof(T), "array");
   }

@@ -16,10 +16,11 @@ namespace brdf::lut {
 
 namespace {
 
-constexpr char kDomain[16] = {'B', 'R', 'D', 'F', '-', 'L', 'U', 'T', '-', 'S', 'I', 'G', 'N', 0, 0, 0};
+constexpr char kDomain[16] = {'B', 'R', 'D', 'F', '-', 'L', 'U', 'T',
+                              '-', 'S', 'I', 'G', 'N', 0,   0,   0};
 constexpr const char* kPublicHeader = "brdf-lut-public-key ed25519 ";
 constexpr const char* kSecretHeader = "brdf-lut-secret-key ed25519 ";
-constexpr std::size_t kSeedBytes = crypto_sign_SEEDBYTES;  // 32
+constexpr std::size_t kSeedBytes = crypto_sign_SEEDBYTES;   // 32
 constexpr std::size_t kSignatureBytes = crypto_sign_BYTES;  // 64
 constexpr std::size_t kMaxKeyFileBytes = 4096;
 
@@ -41,7 +42,8 @@ std::string hex(std::span<const std::uint8_t> b) {
   return s;
 }
 
-std::array<std::uint8_t, kKeyIdBytes> key_id_of(const std::array<std::uint8_t, PublicKey::kBytes>& pk) {
+std::array<std::uint8_t, kKeyIdBytes> key_id_of(
+    const std::array<std::uint8_t, PublicKey::kBytes>& pk) {
   std::uint8_t h[crypto_hash_sha512_BYTES];
   crypto_hash_sha512(h, pk.data(), pk.size());
   std::array<std::uint8_t, kKeyIdBytes> id{};
@@ -68,7 +70,8 @@ bool unbase64(const std::string& text, std::span<std::uint8_t> out) {
 
 // Splits a key file into its header line's key id and its base64 line. The file is exactly
 // two lines, each ending in '\n'.
-bool split_key_file(const std::string& text, const char* header, std::string& id_hex, std::string& b64) {
+bool split_key_file(const std::string& text, const char* header, std::string& id_hex,
+                    std::string& b64) {
   const std::size_t nl = text.find('\n');
   if (nl == std::string::npos || nl + 1 >= text.size() || text.back() != '\n') return false;
   const std::string first = text.substr(0, nl);
@@ -107,8 +110,8 @@ std::string read_small_file(int fd, const std::string& path) {
     if (text.size() > kMaxKeyFileBytes) {
       sodium_memzero(buf, sizeof buf);
       sodium_memzero(text.data(), text.size());
-      throw SignatureError(path + ": not a key file (larger than " + std::to_string(kMaxKeyFileBytes) +
-                           " bytes)");
+      throw SignatureError(path + ": not a key file (larger than " +
+                           std::to_string(kMaxKeyFileBytes) + " bytes)");
     }
   }
   sodium_memzero(buf, sizeof buf);
@@ -176,7 +179,8 @@ ParsedSign parse_sign(const LutFile& file) {
     if (algorithm != kSignAlgorithmEd25519ph)
       throw SignatureError(file.source() + ": section 'SIGN': unknown signature algorithm " +
                            std::to_string(algorithm) + " (this reader knows 1, Ed25519ph)");
-    if (reserved != 0) throw SignatureError(file.source() + ": section 'SIGN': reserved bytes are not zero");
+    if (reserved != 0)
+      throw SignatureError(file.source() + ": section 'SIGN': reserved bytes are not zero");
     const auto id = r.get_array<std::uint8_t>(kKeyIdBytes, "key id");
     const auto sig = r.get_array<std::uint8_t>(kSignatureBytes, "signature");
     r.expect_end();
@@ -192,7 +196,8 @@ ParsedSign parse_sign(const LutFile& file) {
 // ---------------------------------------------------------------------------------------------
 // Keys
 
-PublicKey::PublicKey(const std::array<std::uint8_t, kBytes>& bytes) : bytes_(bytes), id_(key_id_of(bytes)) {}
+PublicKey::PublicKey(const std::array<std::uint8_t, kBytes>& bytes)
+    : bytes_(bytes), id_(key_id_of(bytes)) {}
 
 std::string PublicKey::id_hex() const { return hex(id_); }
 
@@ -203,7 +208,8 @@ std::string PublicKey::file_text() const {
 PublicKey PublicKey::read(const std::string& path) {
   ensure_sodium();
   const OwnedFd file(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
-  if (file.fd < 0) throw SignatureError(path + ": cannot open the public key: " + std::strerror(errno));
+  if (file.fd < 0)
+    throw SignatureError(path + ": cannot open the public key: " + std::strerror(errno));
   const std::string text = read_small_file(file.fd, path);
   std::string id, b64;
   if (text.rfind(kSecretHeader, 0) == 0)
@@ -240,7 +246,8 @@ SecretKey SecretKey::generate() {
 SecretKey SecretKey::read(const std::string& path) {
   ensure_sodium();
   const OwnedFd file(::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW));
-  if (file.fd < 0) throw SignatureError(path + ": cannot open the secret key: " + std::strerror(errno));
+  if (file.fd < 0)
+    throw SignatureError(path + ": cannot open the secret key: " + std::strerror(errno));
   struct stat st {};
   if (::fstat(file.fd, &st) != 0 || !S_ISREG(st.st_mode)) {
     throw SignatureError(path + ": the secret key is not a regular file");
@@ -256,7 +263,8 @@ SecretKey SecretKey::read(const std::string& path) {
   const bool shaped = split_key_file(text, kSecretHeader, id, b64);
   auto* seed = static_cast<std::uint8_t*>(sodium_malloc(kSeedBytes));
   auto* sk = static_cast<std::uint8_t*>(sodium_malloc(crypto_sign_SECRETKEYBYTES));
-  const bool decoded = shaped && seed != nullptr && sk != nullptr && unbase64(b64, std::span(seed, kSeedBytes));
+  const bool decoded =
+      shaped && seed != nullptr && sk != nullptr && unbase64(b64, std::span(seed, kSeedBytes));
   std::array<std::uint8_t, PublicKey::kBytes> pk{};
   if (decoded) crypto_sign_seed_keypair(pk.data(), sk, seed);
   if (seed != nullptr) sodium_free(seed);
@@ -266,7 +274,8 @@ SecretKey SecretKey::read(const std::string& path) {
   if (!decoded) {
     if (sk != nullptr) sodium_free(sk);
     if (is_public)
-      throw SignatureError(path + ": is a public key file; --sign needs the secret key (KEYBASE.key)");
+      throw SignatureError(path +
+                           ": is a public key file; --sign needs the secret key (KEYBASE.key)");
     throw SignatureError(path + ": not a secret key file (expected a line '" + kSecretHeader +
                          "KEYID' and a line of base64 holding 32 bytes)");
   }
@@ -279,7 +288,8 @@ SecretKey SecretKey::read(const std::string& path) {
 
 std::string SecretKey::file_text() const {
   // The seed is the first half of libsodium's secret key.
-  return std::string(kSecretHeader) + public_.id_hex() + "\n" + base64(std::span(secret_, kSeedBytes)) + "\n";
+  return std::string(kSecretHeader) + public_.id_hex() + "\n" +
+         base64(std::span(secret_, kSeedBytes)) + "\n";
 }
 
 std::array<std::string, 2> write_key_files(const SecretKey& key, const std::string& keybase) {
@@ -287,7 +297,8 @@ std::array<std::string, 2> write_key_files(const SecretKey& key, const std::stri
   auto write_new = [](const std::string& path, const std::string& text, mode_t mode) {
     const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC | O_NOFOLLOW, mode);
     if (fd < 0) {
-      if (errno == EEXIST) throw SignatureError(path + ": exists; refusing to overwrite a key file");
+      if (errno == EEXIST)
+        throw SignatureError(path + ": exists; refusing to overwrite a key file");
       throw SignatureError(path + ": cannot create: " + std::strerror(errno));
     }
     // The umask may have removed bits; set exactly the intended mode.
@@ -296,8 +307,10 @@ std::array<std::string, 2> write_key_files(const SecretKey& key, const std::stri
     while (ok && done < text.size()) {
       const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
       if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) ok = false;
-      else done += static_cast<std::size_t>(n);
+      if (n <= 0)
+        ok = false;
+      else
+        done += static_cast<std::size_t>(n);
     }
     ok = ::fsync(fd) == 0 && ok;
     ok = ::close(fd) == 0 && ok;
@@ -309,7 +322,8 @@ std::array<std::string, 2> write_key_files(const SecretKey& key, const std::stri
   // Both are checked before either is written, so a failure never leaves half a pair.
   for (const std::string& p : {pub, sec}) {
     struct stat st {};
-    if (::lstat(p.c_str(), &st) == 0) throw SignatureError(p + ": exists; refusing to overwrite a key file");
+    if (::lstat(p.c_str(), &st) == 0)
+      throw SignatureError(p + ": exists; refusing to overwrite a key file");
   }
   std::string secret_text = key.file_text();
   try {
@@ -335,10 +349,12 @@ void sign(FileWriter& writer, const SecretKey& key) {
   ensure_sodium();
   const auto& secs = writer.sections();
   for (const auto& s : secs)
-    if (s.tag == kSignTag) throw SignatureError("the table is already signed (it has a SIGN section)");
+    if (s.tag == kSignTag)
+      throw SignatureError("the table is already signed (it has a SIGN section)");
   crypto_sign_state st;
   const auto& id = key.public_key().id();
-  begin_message(&st, kFormatVersionMajor, kFormatVersionMinor, id, static_cast<std::uint32_t>(secs.size()));
+  begin_message(&st, kFormatVersionMajor, kFormatVersionMinor, id,
+                static_cast<std::uint32_t>(secs.size()));
   for (const auto& s : secs) add_section(&st, s.tag, s.type, s.bytes);
   std::array<std::uint8_t, kSignatureBytes> sig{};
   crypto_sign_final_create(&st, sig.data(), nullptr, key.secret_);
@@ -376,19 +392,21 @@ void verify_signature(const LutFile& file, const PublicKey& trusted) {
   ensure_sodium();
   const ParsedSign p = parse_sign(file);
   if (!p.present)
-    throw SignatureError(file.source() + ": not signed (no SIGN section); a table signed by the trusted key " +
+    throw SignatureError(file.source() +
+                         ": not signed (no SIGN section); a table signed by the trusted key " +
                          trusted.id_hex() + " is required");
   if (p.key_id != trusted.id())
-    throw SignatureError(file.source() + ": signed by key " + hex(p.key_id) + ", not by the trusted key " +
-                         trusted.id_hex());
+    throw SignatureError(file.source() + ": signed by key " + hex(p.key_id) +
+                         ", not by the trusted key " + trusted.id_hex());
   const auto& secs = file.sections();
   crypto_sign_state st;
   begin_message(&st, file.version_major(), file.version_minor(), p.key_id,
                 static_cast<std::uint32_t>(secs.size() - 1));
-  for (std::size_t i = 0; i + 1 < secs.size(); ++i) add_section(&st, secs[i].tag, secs[i].type, file.bytes(secs[i].tag));
+  for (std::size_t i = 0; i + 1 < secs.size(); ++i)
+    add_section(&st, secs[i].tag, secs[i].type, file.bytes(secs[i].tag));
   if (crypto_sign_final_verify(&st, p.signature.data(), trusted.bytes().data()) != 0)
-    throw SignatureError(file.source() + ": signature does not verify against the trusted key " + trusted.id_hex() +
-                         " (the file was altered after signing)");
+    throw SignatureError(file.source() + ": signature does not verify against the trusted key " +
+                         trusted.id_hex() + " (the file was altered after signing)");
 }
 
 }  // namespace brdf::lut

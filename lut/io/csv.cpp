@@ -86,13 +86,15 @@ CsvTable parse_csv(const std::string& text, const std::string& source) {
     auto fields = split(s);
     if (t.columns.empty()) {
       for (const auto& f : fields)
-        if (f.empty()) throw InputError(source + ":" + std::to_string(lineno) + ": empty column name in header");
+        if (f.empty())
+          throw InputError(source + ":" + std::to_string(lineno) + ": empty column name in header");
       t.columns = std::move(fields);
       continue;
     }
     if (fields.size() != t.columns.size())
-      throw InputError(source + ":" + std::to_string(lineno) + ": " + std::to_string(fields.size()) +
-                       " fields, header has " + std::to_string(t.columns.size()));
+      throw InputError(source + ":" + std::to_string(lineno) + ": " +
+                       std::to_string(fields.size()) + " fields, header has " +
+                       std::to_string(t.columns.size()));
     t.rows.push_back(std::move(fields));
     t.line_numbers.push_back(lineno);
   }

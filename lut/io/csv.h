@@ -9,7 +9,7 @@
 namespace brdf::io {
 
 struct CsvTable {
-  std::string source;                          // file name ("-" for stdin)
+  std::string source;  // file name ("-" for stdin)
   std::vector<std::string> columns;
   std::vector<std::vector<std::string>> rows;  // raw text fields
   std::vector<int> line_numbers;               // 1-based source line of each row

@@ -30,37 +30,27 @@ double number_of(const toml::node& n) {
 }
 
 // One [spectral.NAME] table.
-phys::SpectralParameter spectral_parameter_from_table(const std::string& name,
-                                                      const toml::table& t,
+phys::SpectralParameter spectral_parameter_from_table(const std::string& name, const toml::table& t,
                                                       const std::string& where) {
   const std::string table_where = where + ": [spectral." + name + "]";
   const auto* law_node = t.get("law");
   if (law_node == nullptr)
-    throw InputError(table_where + ": missing key 'law' (table, power, sigma-g-rough, "
+    throw InputError(table_where +
+                     ": missing key 'law' (table, power, sigma-g-rough, "
                      "sigma-g-polished)");
   if (!law_node->is_string()) throw InputError(table_where + ": 'law' must be a string");
   phys::SpectralParameter p;
   p.name = name;
   try {
     p.law.kind = phys::spectral_law_from_name(**law_node->as_string());
-  } catch (const InputError& e) {
-    throw InputError(table_where + ": " + e.what());
-  }
+  } catch (const InputError& e) { throw InputError(table_where + ": " + e.what()); }
 
   std::vector<std::string> allowed;
   switch (p.law.kind) {
-    case phys::SpectralLawKind::kTable:
-      allowed = {"wavelength_um", "value", "outside"};
-      break;
-    case phys::SpectralLawKind::kPower:
-      allowed = {"value", "lambda0_um", "exponent"};
-      break;
-    case phys::SpectralLawKind::kSigmaGRough:
-      allowed = {"sigma_s_um", "lc_um", "scale"};
-      break;
-    case phys::SpectralLawKind::kSigmaGPolished:
-      allowed = {"lc_um", "scale"};
-      break;
+    case phys::SpectralLawKind::kTable: allowed = {"wavelength_um", "value", "outside"}; break;
+    case phys::SpectralLawKind::kPower: allowed = {"value", "lambda0_um", "exponent"}; break;
+    case phys::SpectralLawKind::kSigmaGRough: allowed = {"sigma_s_um", "lc_um", "scale"}; break;
+    case phys::SpectralLawKind::kSigmaGPolished: allowed = {"lc_um", "scale"}; break;
   }
   std::map<std::string, double> numbers;
   std::vector<double> nodes, values;
@@ -75,8 +65,7 @@ phys::SpectralParameter spectral_parameter_from_table(const std::string& name,
                        phys::spectral_law_name(p.law.kind) + "' (allowed: " + list + ")");
     }
     if (p.law.kind == phys::SpectralLawKind::kTable && key != "outside") {
-      if (!node.is_array())
-        throw InputError(at + "'" + key + "' must be an array of numbers");
+      if (!node.is_array()) throw InputError(at + "'" + key + "' must be an array of numbers");
       std::vector<double>& out = (key == "wavelength_um") ? nodes : values;
       for (const auto& e : *node.as_array()) {
         if (!is_number(e)) throw InputError(at + "'" + key + "' must be an array of numbers");
@@ -85,8 +74,7 @@ phys::SpectralParameter spectral_parameter_from_table(const std::string& name,
       continue;
     }
     if (key == "outside") {
-      if (!node.is_string() ||
-          (**node.as_string() != "error" && **node.as_string() != "hold"))
+      if (!node.is_string() || (**node.as_string() != "error" && **node.as_string() != "hold"))
         throw InputError(at + "'outside' must be \"error\" or \"hold\"");
       p.law.outside =
           **node.as_string() == "hold" ? phys::TableOutside::kHold : phys::TableOutside::kError;
@@ -125,7 +113,8 @@ phys::SpectralParameter spectral_parameter_from_table(const std::string& name,
       } else {
         p.law.scale = phys::default_sigma_g_scale(name);
         if (p.law.scale == 0.0)
-          throw InputError(table_where + ": missing key 'scale' (parameter = scale * sigma_g; "
+          throw InputError(table_where +
+                           ": missing key 'scale' (parameter = scale * sigma_g; "
                            "defaults exist only for m and sigma_g)");
       }
       break;
@@ -133,9 +122,7 @@ phys::SpectralParameter spectral_parameter_from_table(const std::string& name,
   }
   try {
     phys::validate_spectral_law(p.law, "parameter '" + name + "'");
-  } catch (const InputError& e) {
-    throw InputError(table_where + ": " + e.what());
-  }
+  } catch (const InputError& e) { throw InputError(table_where + ": " + e.what()); }
   return p;
 }
 
@@ -147,7 +134,8 @@ ModelFile model_file_from_table(const toml::table& t, const std::string& where,
   phys::ModelSpec& spec = file.spec;
   spec.source = where;
   const auto* model = t.get("model");
-  if (model == nullptr) throw InputError(where + ": missing key 'model' (e.g. model = \"lambertian\")");
+  if (model == nullptr)
+    throw InputError(where + ": missing key 'model' (e.g. model = \"lambertian\")");
   if (!model->is_string()) throw InputError(where + ": key 'model' must be a string");
   spec.model = **model->as_string();
 
@@ -161,14 +149,17 @@ ModelFile model_file_from_table(const toml::table& t, const std::string& where,
     if (key == "fit") {  // statistics written by `brdf fit`; informational only
       if (!node.is_table()) throw InputError(at + "'fit' must be a table");
       for (const auto& [k, v] : *node.as_table()) {
-        if (is_number(v)) file.fit_numbers[std::string(k.str())] = number_of(v);
-        else if (v.is_string()) file.fit_strings[std::string(k.str())] = **v.as_string();
+        if (is_number(v))
+          file.fit_numbers[std::string(k.str())] = number_of(v);
+        else if (v.is_string())
+          file.fit_strings[std::string(k.str())] = **v.as_string();
       }
       continue;
     }
     if (key == "spectral" && node.is_table()) {
       if (!allow_spectral)
-        throw InputError(at + "[spectral] laws are not supported here (constant parameters "
+        throw InputError(at +
+                         "[spectral] laws are not supported here (constant parameters "
                          "only); spectral model files are read by io::read_model_file");
       for (const auto& [name_node, law_node] : *node.as_table()) {
         const std::string name(name_node.str());
@@ -195,7 +186,8 @@ ModelFile model_file_from_table(const toml::table& t, const std::string& where,
     } else if (node.is_boolean()) {
       spec.flags[key] = **node.as_boolean();
     } else {
-      throw InputError(at + "key '" + key + "' has an unsupported type (numbers, strings, "
+      throw InputError(at + "key '" + key +
+                       "' has an unsupported type (numbers, strings, "
                        "booleans and nk_file only)");
     }
   }
@@ -205,9 +197,7 @@ ModelFile model_file_from_table(const toml::table& t, const std::string& where,
       (void)phys::resolve_spec(spec);
     else
       (void)phys::SpectralModel(spec, file.spectral);
-  } catch (const InputError& e) {
-    throw InputError(where + ": " + e.what());
-  }
+  } catch (const InputError& e) { throw InputError(where + ": " + e.what()); }
   return file;
 }
 
@@ -281,8 +271,7 @@ ModelFile parse_model_file(const std::string& text, const std::string& source,
                                /*allow_spectral=*/true, foreign_tables);
 }
 
-ModelFile read_model_file(const std::string& path,
-                          const std::vector<std::string>& foreign_tables) {
+ModelFile read_model_file(const std::string& path, const std::vector<std::string>& foreign_tables) {
   return parse_model_file(read_text_file(path), path, detail::directory_of(path), foreign_tables);
 }
 

@@ -53,11 +53,11 @@ namespace brdf::io {
 
 // Everything a model file says.
 struct ModelFile {
-  phys::ModelSpec spec;                           // constants, options, flags, index
-  std::vector<phys::SpectralParameter> spectral;  // [spectral.NAME] laws, in name order
-  std::string nk_file;                            // resolved nk_file path ("" = none)
-  std::map<std::string, double> fit_numbers;      // numeric scalars of [fit] (informational)
-  std::map<std::string, std::string> fit_strings; // string scalars of [fit] (e.g. metric)
+  phys::ModelSpec spec;                            // constants, options, flags, index
+  std::vector<phys::SpectralParameter> spectral;   // [spectral.NAME] laws, in name order
+  std::string nk_file;                             // resolved nk_file path ("" = none)
+  std::map<std::string, double> fit_numbers;       // numeric scalars of [fit] (informational)
+  std::map<std::string, std::string> fit_strings;  // string scalars of [fit] (e.g. metric)
 };
 
 // Reads and validates a model file with constant parameters. Throws phys::InputError

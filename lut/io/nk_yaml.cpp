@@ -73,12 +73,10 @@ NumberParse parse_number(const std::string& token, double& value) {
 double require_number(const std::string& token, const std::string& where) {
   double v = 0.0;
   switch (parse_number(token, v)) {
-    case NumberParse::kOk:
-      return v;
+    case NumberParse::kOk: return v;
     case NumberParse::kNotFinite:
       throw InputError(where + "'" + token + "' is not a finite number");
-    case NumberParse::kNotANumber:
-      break;
+    case NumberParse::kNotANumber: break;
   }
   throw InputError(where + "'" + token + "' is not a number");
 }
@@ -99,7 +97,8 @@ std::vector<std::string> list_tokens(const YAML::Node& node, const std::string& 
 }
 
 // Keys of a mapping, refusing a key given twice (yaml-cpp would silently keep one of them).
-std::map<std::string, YAML::Node> mapping_entries(const YAML::Node& map, const std::string& source) {
+std::map<std::string, YAML::Node> mapping_entries(const YAML::Node& map,
+                                                  const std::string& source) {
   std::map<std::string, YAML::Node> out;
   for (const auto& kv : map) {
     if (!kv.first.IsScalar()) continue;
@@ -131,8 +130,7 @@ int coefficients_used(int formula_type) {
       return 6;
     case 8:  // retro
       return 4;
-    default:
-      return 0;
+    default: return 0;
   }
 }
 
@@ -186,9 +184,8 @@ std::vector<phys::TabulatedColumn> parse_table(const BlockContext& ctx, const YA
     if (tokens.empty()) continue;  // blank line
 
     const std::string where =
-        (first_file_line > 0
-             ? ctx.source + ":" + std::to_string(first_file_line + data_line - 1)
-             : ctx.source) +
+        (first_file_line > 0 ? ctx.source + ":" + std::to_string(first_file_line + data_line - 1)
+                             : ctx.source) +
         ": DATA block " + std::to_string(ctx.block) + " (" + ctx.type + "), data line " +
         std::to_string(data_line) + ": ";
     if (tokens.size() != ncols)
@@ -292,7 +289,8 @@ std::string text_entry(const std::map<std::string, YAML::Node>& top, const std::
                        const std::string& source) {
   const YAML::Node* node = find_entry(top, key);
   if (!node || node->IsNull()) return "";
-  if (!node->IsScalar()) throw InputError(location(source, node->Mark()) + ": " + key + " is not text");
+  if (!node->IsScalar())
+    throw InputError(location(source, node->Mark()) + ": " + key + " is not text");
   return node->Scalar();
 }
 
@@ -317,14 +315,14 @@ NkFile parse_nk_yaml(const std::string& text, const std::string& source) {
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    const std::string where =
-        e.mark.is_null() ? source
-                         : source + ":" + std::to_string(e.mark.line + 1) + ":" +
-                               std::to_string(e.mark.column + 1);
+    const std::string where = e.mark.is_null() ? source
+                                               : source + ":" + std::to_string(e.mark.line + 1) +
+                                                     ":" + std::to_string(e.mark.column + 1);
     throw InputError(where + ": not valid YAML: " + e.msg);
   }
   if (!root.IsDefined() || root.IsNull())
-    throw InputError(source + ": empty file (expected a refractiveindex.info YAML file with a DATA list)");
+    throw InputError(source +
+                     ": empty file (expected a refractiveindex.info YAML file with a DATA list)");
   if (!root.IsMap())
     throw InputError(source + ": not a refractiveindex.info file (the top level is not a mapping)");
 
@@ -337,7 +335,8 @@ NkFile parse_nk_yaml(const std::string& text, const std::string& source) {
 
   const YAML::Node* data = find_entry(top, "DATA");
   if (!data) throw InputError(source + ": no DATA (the list of tabulated or formula n, k blocks)");
-  if (!data->IsSequence()) throw InputError(location(source, data->Mark()) + ": DATA is not a list");
+  if (!data->IsSequence())
+    throw InputError(location(source, data->Mark()) + ": DATA is not a list");
   if (data->size() == 0) throw InputError(location(source, data->Mark()) + ": DATA list is empty");
 
   Column n_column, k_column;
@@ -349,15 +348,16 @@ NkFile parse_nk_yaml(const std::string& text, const std::string& source) {
   for (const auto& entry : *data) {
     ++block;
     BlockContext ctx{source, block, "", entry.Mark()};
-    const std::string block_where = location(source, entry.Mark()) + ": DATA block " + std::to_string(block);
+    const std::string block_where =
+        location(source, entry.Mark()) + ": DATA block " + std::to_string(block);
     if (!entry.IsMap()) throw InputError(block_where + " is not a mapping with a type");
     const auto entries = mapping_entries(entry, source);
     const YAML::Node* type_node = find_entry(entries, "type");
     if (!type_node || !type_node->IsScalar()) throw InputError(block_where + " has no type");
     ctx.type = type_node->Scalar();
 
-    const bool gives_n = ctx.type == "tabulated nk" || ctx.type == "tabulated n" ||
-                         formula_number(ctx.type) != 0;
+    const bool gives_n =
+        ctx.type == "tabulated nk" || ctx.type == "tabulated n" || formula_number(ctx.type) != 0;
     const bool gives_k = ctx.type == "tabulated nk" || ctx.type == "tabulated k";
     if (!gives_n && !gives_k)
       throw InputError(location(source, type_node->Mark()) + ": DATA block " +
@@ -399,20 +399,24 @@ NkFile parse_nk_yaml(const std::string& text, const std::string& source) {
     throw InputError(source + ": no n data (DATA has only a " + k_column.type + " block)");
 
   if (k_column.block != 0 && k_column.block != n_block) {
-    const double n_lo = n_formula.type != 0 ? n_formula.min_wavelength_um : n_column.table.wavelength_um.front();
-    const double n_hi = n_formula.type != 0 ? n_formula.max_wavelength_um : n_column.table.wavelength_um.back();
-    const double k_lo = k_column.table.wavelength_um.front(), k_hi = k_column.table.wavelength_um.back();
+    const double n_lo =
+        n_formula.type != 0 ? n_formula.min_wavelength_um : n_column.table.wavelength_um.front();
+    const double n_hi =
+        n_formula.type != 0 ? n_formula.max_wavelength_um : n_column.table.wavelength_um.back();
+    const double k_lo = k_column.table.wavelength_um.front(),
+                 k_hi = k_column.table.wavelength_um.back();
     if (std::max(n_lo, k_lo) > std::min(n_hi, k_hi))
       throw InputError(source + ": n (DATA block " + std::to_string(n_block) + ", " +
-                       format_number(n_lo) + " to " + format_number(n_hi) + " um) and k (DATA block " +
-                       std::to_string(k_column.block) + ", " + format_number(k_lo) + " to " +
-                       format_number(k_hi) + " um) do not overlap in wavelength");
+                       format_number(n_lo) + " to " + format_number(n_hi) +
+                       " um) and k (DATA block " + std::to_string(k_column.block) + ", " +
+                       format_number(k_lo) + " to " + format_number(k_hi) +
+                       " um) do not overlap in wavelength");
   }
 
   out.n_type = n_type;
   out.has_k = k_column.block != 0;
-  out.index = phys::RefractiveIndex::from_data(source, std::move(n_column.table), std::move(n_formula),
-                                               std::move(k_column.table));
+  out.index = phys::RefractiveIndex::from_data(source, std::move(n_column.table),
+                                               std::move(n_formula), std::move(k_column.table));
   return out;
 }
 

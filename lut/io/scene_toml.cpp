@@ -31,7 +31,8 @@ const std::vector<NumberKey>& number_keys() {
        [](double v) { return v >= 0 && v <= 1; }, "in [0, 1]"},
       {"path_radiance", &phys::SceneConditions::path_radiance, [](double v) { return v >= 0; },
        ">= 0 W m^-2 sr^-1 um^-1"},
-      {"sun_radius_m", &phys::SceneConditions::sun_radius_m, [](double v) { return v > 0; }, "> 0 m"},
+      {"sun_radius_m", &phys::SceneConditions::sun_radius_m, [](double v) { return v > 0; },
+       "> 0 m"},
       {"sun_distance_m", &phys::SceneConditions::sun_distance_m, [](double v) { return v > 0; },
        "> 0 m"},
   };
@@ -59,7 +60,8 @@ SceneFile parse_scene_toml(const std::string& text, const std::string& source,
       if (node.is_string()) {
         s.material = read_model_toml(detail::resolve_relative(base_dir, **node.as_string()));
       } else if (node.is_table()) {
-        s.material = detail::model_spec_from_table(*node.as_table(), source + " [material]", base_dir);
+        s.material =
+            detail::model_spec_from_table(*node.as_table(), source + " [material]", base_dir);
       } else {
         throw InputError(at + "'material' must be a model file path or a [material] table");
       }
@@ -75,8 +77,8 @@ SceneFile parse_scene_toml(const std::string& text, const std::string& source,
     }
     if (!(node.is_integer() || node.is_floating_point()))
       throw InputError(at + "'" + key + "' must be a number");
-    const double v = node.is_integer() ? static_cast<double>(**node.as_integer())
-                                       : **node.as_floating_point();
+    const double v =
+        node.is_integer() ? static_cast<double>(**node.as_integer()) : **node.as_floating_point();
     if (std::isnan(v) || std::isinf(v) || !k->valid(v)) {
       std::ostringstream os;
       os << at << "'" << key << "' = " << v << " must be " << k->rule;

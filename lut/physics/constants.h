@@ -8,9 +8,9 @@ inline constexpr double kDegToRad = kPi / 180.0;
 inline constexpr double kRadToDeg = 180.0 / kPi;
 
 // SI 2019 defining constants (exact).
-inline constexpr double kPlanck_J_s = 6.62607015e-34;       // h
-inline constexpr double kSpeedOfLight_m_s = 299792458.0;    // c
-inline constexpr double kBoltzmann_J_K = 1.380649e-23;      // k
+inline constexpr double kPlanck_J_s = 6.62607015e-34;     // h
+inline constexpr double kSpeedOfLight_m_s = 299792458.0;  // c
+inline constexpr double kBoltzmann_J_K = 1.380649e-23;    // k
 
 // Mean solar radius (IAU 2015 nominal) and mean Earth-Sun distance (1 au, IAU 2012 exact).
 inline constexpr double kSunRadius_m = 6.957e8;

@@ -19,8 +19,14 @@ Vec3 direction_from_deg(double theta_deg, double phi_deg) {
   const double theta = theta_deg * kDegToRad;
   const double phi = phi_deg * kDegToRad;
   double ct = std::cos(theta), st = std::sin(theta);
-  if (theta_deg == 90.0) { ct = 0.0; st = 1.0; }
-  if (theta_deg == 0.0) { ct = 1.0; st = 0.0; }
+  if (theta_deg == 90.0) {
+    ct = 0.0;
+    st = 1.0;
+  }
+  if (theta_deg == 0.0) {
+    ct = 1.0;
+    st = 0.0;
+  }
   double cp = std::cos(phi), sp = std::sin(phi);
   const double pr = std::fmod(std::fabs(phi_deg), 90.0);
   if (pr == 0.0) {  // multiples of 90 deg: exact axis values

@@ -35,10 +35,10 @@ struct ScatterGeometry {
   // normal the relative azimuth is arbitrary; phi_i = 0 is then taken and, if w_s is the
   // normal too, phi_s = 180 deg (every quantity here is invariant to that choice).
   double cos_dphi = -1, sin_dphi = 0;
-  Vec3 h;                      // unnormalized half vector w_i + w_s
+  Vec3 h;  // unnormalized half vector w_i + w_s
   double theta_h_rad = 0, cos_theta_h = 1, sin_theta_h = 0;
-  double tan_theta_h = 0;      // +inf when h_z == 0 (both directions at the horizon)
-  double phi_h_rad = 0;        // azimuth of h (anisotropic distributions)
+  double tan_theta_h = 0;  // +inf when h_z == 0 (both directions at the horizon)
+  double phi_h_rad = 0;    // azimuth of h (anisotropic distributions)
   double theta_d_rad = 0, cos_theta_d = 1, sin_theta_d = 0;
   // eq 99: eta_r = |(delta alpha, delta beta)| = |h_xy|, the distance in direction-cosine
   // space between the scattered direction and the specular direction.

@@ -69,18 +69,17 @@ double hyper_cauchy_D(double cos_theta_h, double sin_theta_h, double s, double q
   // eq 45 (Hyper-Cauchy) rewritten with cos^4 (a + tan^2)^q = a^q cos^(4-2q) (cos^2 + sin^2/a)^q:
   //   D = (q - 1) / (pi a) * cos^(2q-4) * (cos^2 + sin^2/a)^(-q),
   // so the peak (q-1)/(2 pi s^2) is exact and no tan appears.
-  const double log_b = (c >= 0.5) ? std::log1p(sn * sn * (1.0 / a - 1.0))
-                                  : std::log(c * c + sn * sn / a);
-  const double log_d = std::log(q - 1.0) - std::log(kPi * a) -
-                       (4.0 - 2.0 * q) * log_cos(c, sn) - q * log_b;
+  const double log_b =
+      (c >= 0.5) ? std::log1p(sn * sn * (1.0 / a - 1.0)) : std::log(c * c + sn * sn / a);
+  const double log_d =
+      std::log(q - 1.0) - std::log(kPi * a) - (4.0 - 2.0 * q) * log_cos(c, sn) - q * log_b;
   return std::exp(log_d);
 }
 
 double modified_cauchy_D(double cos_theta_h, double sin_theta_h, double B, double s) {
   if (cos_theta_h <= 0.0) return 0.0;  // limit B cos / sin^2 -> 0
   // eq 46 (modified Cauchy), B / (cos (s^2 + tan^2)) = B cos / (s^2 cos^2 + sin^2)
-  return B * cos_theta_h /
-         (s * s * cos_theta_h * cos_theta_h + sin_theta_h * sin_theta_h);
+  return B * cos_theta_h / (s * s * cos_theta_h * cos_theta_h + sin_theta_h * sin_theta_h);
 }
 
 BistaticDistribution::BistaticDistribution(std::vector<double> theta_h_rad,
@@ -91,8 +90,7 @@ BistaticDistribution::BistaticDistribution(std::vector<double> theta_h_rad,
     throw InputError(who + "needs >= 2 nodes and as many rho_fs values as theta_h values");
   if (!(F0_ > 0.0 && F0_ <= 1.0))
     throw InputError(who + "F(0) = " + std::to_string(F0_) + " is outside (0, 1]");
-  if (std::fabs(theta_h_rad_.front()) > 1e-9 ||
-      std::fabs(theta_h_rad_.back() - kPi / 2) > 1e-9)
+  if (std::fabs(theta_h_rad_.front()) > 1e-9 || std::fabs(theta_h_rad_.back() - kPi / 2) > 1e-9)
     throw InputError(who + "theta_h must run from 0 to pi/2 rad (the bistatic scan)");
   for (std::size_t i = 0; i < theta_h_rad_.size(); ++i) {
     if (!std::isfinite(rho_fs_per_sr_[i]) || rho_fs_per_sr_[i] < 0.0)
@@ -120,8 +118,7 @@ double trowbridge_reitz_D_unnormalized(double cos_theta_h, double sin_theta_h, d
   return 1.0 / (c * c * cos_theta_h * cos_theta_h + sin_theta_h * sin_theta_h);
 }
 
-double trowbridge_reitz_squared_D_unnormalized(double cos_theta_h, double sin_theta_h,
-                                               double c) {
+double trowbridge_reitz_squared_D_unnormalized(double cos_theta_h, double sin_theta_h, double c) {
   const double e = trowbridge_reitz_D_unnormalized(cos_theta_h, sin_theta_h, c);
   return e * e;
 }
@@ -131,8 +128,8 @@ double trowbridge_reitz_D(double cos_theta_h, double sin_theta_h, double c) {
   return c * c / kPi * trowbridge_reitz_squared_D_unnormalized(cos_theta_h, sin_theta_h, c);
 }
 
-double beckmann_anisotropic_D(double cos_theta_h, double sin_theta_h, double phi_h_rad,
-                              double m_x, double m_y) {
+double beckmann_anisotropic_D(double cos_theta_h, double sin_theta_h, double phi_h_rad, double m_x,
+                              double m_y) {
   if (cos_theta_h <= 0.0) return 0.0;  // limit 0, as for eq 43
   const double cp = std::cos(phi_h_rad), sp = std::sin(phi_h_rad);
   const double t2 = tan_squared(cos_theta_h, sin_theta_h);
@@ -292,8 +289,7 @@ double torrance_sparrow_G(const ScatterGeometry& g) {
   return std::min(masking, shadowing);
 }
 
-double beard_maxwell_G(double theta_h_rad, double theta_d_rad, double omega_rad,
-                       double tau_rad) {
+double beard_maxwell_G(double theta_h_rad, double theta_d_rad, double omega_rad, double tau_rad) {
   const double r = omega_rad / (omega_rad + theta_h_rad);  // 1 / (1 + theta_h/Omega)
   // eq 57 (modified Beard-Maxwell), (1 + x e) / (1 + x) = r + (1 - r) e
   return r + (1.0 - r) * std::exp(-2.0 * theta_d_rad / tau_rad);

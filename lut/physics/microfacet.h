@@ -96,8 +96,8 @@ double trowbridge_reitz_D(double cos_theta_h, double sin_theta_h, double c);
 
 // eq 49, anisotropic Beckmann (Ward) with slopes m_x, m_y along phi_h = 0 and 90 deg.
 // Normalized; reduces to eq 43 for m_x = m_y.
-double beckmann_anisotropic_D(double cos_theta_h, double sin_theta_h, double phi_h_rad,
-                              double m_x, double m_y);
+double beckmann_anisotropic_D(double cos_theta_h, double sin_theta_h, double phi_h_rad, double m_x,
+                              double m_y);
 
 // eq 50, anisotropic cosine lobe (Ashikhmin-Shirley, exponents shifted by 1 as the seed
 // explains in eq 51). Normalized; reduces to eq 42 for k_x = k_y.

@@ -67,8 +67,8 @@ struct Composition {
   GeometryTerm geometry = GeometryTerm::kCookTorrance;
   VolumetricTerm volumetric = VolumetricTerm::kNone;
   Prefactor prefactor = Prefactor::kOne;
-  bool sigma = true;             // include eq 37
-  bool diffuse_over_pi = true;   // rho_d / pi (false: "+ rho_d" in 1/sr, eq 74)
+  bool sigma = true;            // include eq 37
+  bool diffuse_over_pi = true;  // rho_d / pi (false: "+ rho_d" in 1/sr, eq 74)
 };
 
 // Every parameter a composition may read; a model's table lists the ones it uses, the others
@@ -116,8 +116,7 @@ double clamp_width(double w) { return std::min(w, kPi / 2); }
 
 class CompositeMicrofacet final : public BrdfModel {
  public:
-  CompositeMicrofacet(const ModelInfo& info, Composition comp, PartParams p,
-                      RefractiveIndex index)
+  CompositeMicrofacet(const ModelInfo& info, Composition comp, PartParams p, RefractiveIndex index)
       : info_(info), comp_(comp), p_(p), index_(std::move(index)) {}
 
   double eval(const ScatterGeometry& g, double wavelength_um) const override {
@@ -141,8 +140,7 @@ class CompositeMicrofacet final : public BrdfModel {
       case Distribution::kBeckmannAnisotropic: return clamp_width(std::min(p_.m_x, p_.m_y));
       case Distribution::kCosineLobeAnisotropic:
         return clamp_width(cosine_lobe_width(std::max(p_.k_x, p_.k_y)));
-      case Distribution::kTorranceSparrow:
-        return p_.c > 0.0 ? clamp_width(1.0 / p_.c) : kPi / 2;
+      case Distribution::kTorranceSparrow: return p_.c > 0.0 ? clamp_width(1.0 / p_.c) : kPi / 2;
     }
     return kPi / 2;
   }
@@ -330,10 +328,10 @@ class SandfordRobertson final : public BrdfModel {
     double f = rho_v_ * sandford_robertson_V(ci, cs, b_, norm_);
     const double P = sandford_robertson_P(ci, cs, c_, b_, rho_v_, epsilon0_, norm_);
     if (P != 0.0) {
-      const double D = (norm_ == SandfordRobertsonNormalization::kEnergyConserving)
-                           ? trowbridge_reitz_squared_D_unnormalized(g.cos_theta_h,
-                                                                     g.sin_theta_h, c_)
-                           : trowbridge_reitz_D_unnormalized(g.cos_theta_h, g.sin_theta_h, c_);
+      const double D =
+          (norm_ == SandfordRobertsonNormalization::kEnergyConserving)
+              ? trowbridge_reitz_squared_D_unnormalized(g.cos_theta_h, g.sin_theta_h, c_)
+              : trowbridge_reitz_D_unnormalized(g.cos_theta_h, g.sin_theta_h, c_);
       // eq 73
       f += P * D;
     }
@@ -388,8 +386,7 @@ ParamInfo q_param(double def = 2.0) {
   return {"q", "1", def, 1.0, 1e3, true, false, "Hyper-Cauchy shape (q = 1.5 is Cauchy)"};
 }
 ParamInfo c_tr_param(double def = 0.2) {
-  return {"c", "1", def, kMinWidth, 1.0, false, true,
-          "Trowbridge-Reitz ellipticity (lobe width)"};
+  return {"c", "1", def, kMinWidth, 1.0, false, true, "Trowbridge-Reitz ellipticity (lobe width)"};
 }
 ParamInfo n_param() {
   return {"n", "1", 1.5, 0.0, 1e3, true, false, "real part n of the index n + i kappa"};
@@ -419,8 +416,7 @@ std::unique_ptr<BrdfModel> build_composite(const ResolvedSpec& r, Composition co
 }
 
 ModelEntry composite_entry(ModelInfo info, Composition comp) {
-  return {std::move(info),
-          [comp](const ResolvedSpec& r) { return build_composite(r, comp); }};
+  return {std::move(info), [comp](const ResolvedSpec& r) { return build_composite(r, comp); }};
 }
 
 // ---------------------------------------------------------------------------------------
@@ -575,14 +571,16 @@ std::vector<ModelEntry> lambertian_and_microfacet_entries() {
     i.name = "torrance-sparrow";
     i.equation = "eqs 69-71";
     i.summary = "Torrance-Sparrow, alternate form (eq 71) or original ratio form (eqs 69-70)";
-    i.params = {rho_s_param(1.0),
-                {"c", "1/rad", 10.0, 0.0, 1e6, false, false,
-                 "inverse lobe width of exp(-c^2 theta_h^2)"},
-                rho_d_param(),
-                {"B", "1/sr", 1.0, 0.0, 1e12, false, false,
-                 "BRDF in the mirror direction (form original)"},
-                n_param(), kappa_param()};
-    i.options = {{"form", {"alternate", "original"}, "alternate",
+    i.params = {
+        rho_s_param(1.0),
+        {"c", "1/rad", 10.0, 0.0, 1e6, false, false, "inverse lobe width of exp(-c^2 theta_h^2)"},
+        rho_d_param(),
+        {"B", "1/sr", 1.0, 0.0, 1e12, false, false, "BRDF in the mirror direction (form original)"},
+        n_param(),
+        kappa_param()};
+    i.options = {{"form",
+                  {"alternate", "original"},
+                  "alternate",
                   "alternate: eq 71, rho_s sigma G_T exp(-c^2 theta_h^2) F + rho_d/pi; "
                   "original: eqs 69-70 scaled by B"}};
     i.uses_index = true;
@@ -630,9 +628,9 @@ std::vector<ModelEntry> lambertian_and_microfacet_entries() {
     ModelInfo i;
     i.name = "cook-torrance-hyper-cauchy";
     i.equation = "eq 138";
-    i.summary = "Cook-Torrance with the Hyper-Cauchy distribution, rho_s D_h G_c sigma F + rho_d/pi";
-    i.params = {rho_s_param(1.0), s_hc_param(), q_param(), rho_d_param(), n_param(),
-                kappa_param()};
+    i.summary =
+        "Cook-Torrance with the Hyper-Cauchy distribution, rho_s D_h G_c sigma F + rho_d/pi";
+    i.params = {rho_s_param(1.0), s_hc_param(), q_param(), rho_d_param(), n_param(), kappa_param()};
     i.uses_index = true;
     i.notes = std::string(
                   "Eq 138 as printed: no factor 4 (rho_s absorbs constant factors). D_h eq 45 "
@@ -648,8 +646,7 @@ std::vector<ModelEntry> lambertian_and_microfacet_entries() {
     i.name = "wellems";
     i.equation = "Table 3.1 (eq 45)";
     i.summary = "Wellems, rho_s sigma D_h F G_T + rho_d/pi";
-    i.params = {rho_s_param(1.0), s_hc_param(), q_param(), rho_d_param(), n_param(),
-                kappa_param()};
+    i.params = {rho_s_param(1.0), s_hc_param(), q_param(), rho_d_param(), n_param(), kappa_param()};
     i.uses_index = true;
     i.notes = std::string(
                   "Table 3.1's composition: P = 1, Hyper-Cauchy D_h, Torrance-Sparrow G_T, "
@@ -668,17 +665,16 @@ std::vector<ModelEntry> lambertian_and_microfacet_entries() {
     i.name = "beard-maxwell";
     i.equation = "eq 74";
     i.summary = "modified Beard-Maxwell, rho_s sigma D_bm G_bm F + rho_v V_bm + rho_d";
-    i.params = {rho_s_param(1.0),
-                {"B", "1/sr", 0.1141, 0.0, 1e6, false, false,
-                 "modified Cauchy amplitude (eq 46)"},
-                slope_param("s", 0.2051, "modified Cauchy width (slope)"),
-                omega_param(),
-                tau_param(),
-                rho_v_param(),
-                {"rho_d", "1/sr", 0.0, 0.0, 1.0 / kPi, false, false,
-                 "diffuse term, added as is (eq 74)"},
-                n_param(),
-                kappa_param()};
+    i.params = {
+        rho_s_param(1.0),
+        {"B", "1/sr", 0.1141, 0.0, 1e6, false, false, "modified Cauchy amplitude (eq 46)"},
+        slope_param("s", 0.2051, "modified Cauchy width (slope)"),
+        omega_param(),
+        tau_param(),
+        rho_v_param(),
+        {"rho_d", "1/sr", 0.0, 0.0, 1.0 / kPi, false, false, "diffuse term, added as is (eq 74)"},
+        n_param(),
+        kappa_param()};
     i.uses_index = true;
     i.notes = std::string(
                   "Eq 74 as printed: '+ rho_d' with rho_d in 1/sr (NEF's parameterization; "
@@ -702,11 +698,11 @@ std::vector<ModelEntry> lambertian_and_microfacet_entries() {
     i.name = "sandford-robertson";
     i.equation = "eq 73";
     i.summary = "Sandford-Robertson, P_s D_e + rho_v V_s (Kirchhoff-normalized)";
-    i.params = {rho_v_param(0.1),
-                reflectance("epsilon0", 0.5, "emittance parameter epsilon_0"),
-                b_param(),
-                c_tr_param()};
-    i.options = {{"normalization", {"energy-conserving", "as-printed"}, "energy-conserving",
+    i.params = {rho_v_param(0.1), reflectance("epsilon0", 0.5, "emittance parameter epsilon_0"),
+                b_param(), c_tr_param()};
+    i.options = {{"normalization",
+                  {"energy-conserving", "as-printed"},
+                  "energy-conserving",
                   "energy-conserving: squared Trowbridge-Reitz D and 1/G_s with the "
                   "hemispherical mean of F_s = 1, so DHR = 1 - epsilon0 F_s(theta_i); "
                   "as-printed: eq 48 and eq 40 literally"}};
@@ -720,34 +716,34 @@ std::vector<ModelEntry> lambertian_and_microfacet_entries() {
         "(checked; it keeps the Kirchhoff bracket >= 0). c = 0 (a mirror) is excluded: "
         "c >= 1e-6. Not reciprocal (N_e and the bracket depend on theta_i). At theta_s = 90 deg "
         "the surface term, which carries 1/cos theta_s, is 0.";
-    out.push_back({i, [](const ResolvedSpec& r) -> std::unique_ptr<BrdfModel> {
-                     const auto norm = r.option("normalization") == "as-printed"
-                                           ? SandfordRobertsonNormalization::kAsPrinted
-                                           : SandfordRobertsonNormalization::kEnergyConserving;
-                     const double rho_v = r.param("rho_v"), eps0 = r.param("epsilon0");
-                     const double b = r.param("b");
-                     const double Gs = 1.0 / sandford_robertson_inv_Gs(b, norm);
-                     if (rho_v + eps0 > Gs) {
-                       throw InputError(
-                           "model 'sandford-robertson': parameters rho_v + epsilon0 = " +
-                           std::to_string(rho_v + eps0) + " exceed G_s(b = " +
-                           std::to_string(b) + ") = " + std::to_string(Gs) +
-                           " (required: 0 <= epsilon0 <= G_s and rho_v <= G_s - epsilon0, "
-                           "so that the surface term stays >= 0)");
-                     }
-                     return std::make_unique<SandfordRobertson>(*r.info, rho_v, eps0, b,
-                                                                r.param("c"), norm);
-                   }});
+    out.push_back(
+        {i, [](const ResolvedSpec& r) -> std::unique_ptr<BrdfModel> {
+           const auto norm = r.option("normalization") == "as-printed"
+                                 ? SandfordRobertsonNormalization::kAsPrinted
+                                 : SandfordRobertsonNormalization::kEnergyConserving;
+           const double rho_v = r.param("rho_v"), eps0 = r.param("epsilon0");
+           const double b = r.param("b");
+           const double Gs = 1.0 / sandford_robertson_inv_Gs(b, norm);
+           if (rho_v + eps0 > Gs) {
+             throw InputError("model 'sandford-robertson': parameters rho_v + epsilon0 = " +
+                              std::to_string(rho_v + eps0) +
+                              " exceed G_s(b = " + std::to_string(b) + ") = " + std::to_string(Gs) +
+                              " (required: 0 <= epsilon0 <= G_s and rho_v <= G_s - epsilon0, "
+                              "so that the surface term stays >= 0)");
+           }
+           return std::make_unique<SandfordRobertson>(*r.info, rho_v, eps0, b, r.param("c"), norm);
+         }});
   }
 
   {
     ModelInfo i;
     i.name = "cook-torrance-volumetric";
     i.equation = "eq 75";
-    i.summary = "Cook-Torrance with Beard-Maxwell volumetric term, "
-                "rho_s sigma D_b F G_c + 2 rho_v/(cos_i + cos_s) + rho_d/pi";
-    i.params = {rho_s_param(1.0), m_param(), rho_v_param(), rho_d_param(), n_param(),
-                kappa_param()};
+    i.summary =
+        "Cook-Torrance with Beard-Maxwell volumetric term, "
+        "rho_s sigma D_b F G_c + 2 rho_v/(cos_i + cos_s) + rho_d/pi";
+    i.params = {rho_s_param(1.0), m_param(), rho_v_param(),
+                rho_d_param(),    n_param(), kappa_param()};
     i.uses_index = true;
     i.notes = std::string("Eq 75 as printed (no factor 4).") + kHorizonNote + kIndexNote;
     Composition c;
@@ -782,23 +778,32 @@ std::vector<ModelEntry> lambertian_and_microfacet_entries() {
                 b_param(),
                 n_param(),
                 kappa_param()};
-    i.options = {
-        {"distribution",
-         {"beckmann", "gaussian", "cosine-lobe", "hyper-cauchy", "trowbridge-reitz",
-          "modified-cauchy", "beckmann-anisotropic", "cosine-lobe-anisotropic"},
-         "beckmann",
-         "D: eq 43 (m), 44 (sigma_g), 42 (k), 45 (s, q), squared eq 48 normalized (c), "
-         "46 unnormalized (B, s), 49 (m_x, m_y), 50 (k_x, k_y)"},
-        {"fresnel", {"exact", "schlick", "sandford-robertson", "none"}, "exact",
-         "F(theta_d): eqs 19-22 (n, kappa), 39 (R0), 40 energy-conserving (b), or 1"},
-        {"geometry", {"cook-torrance", "torrance-sparrow", "beard-maxwell", "none"},
-         "cook-torrance", "G: eq 56, eqs 52-55, eq 57 (omega, tau), or 1"},
-        {"volumetric", {"beard-maxwell", "sandford-robertson", "none"}, "beard-maxwell",
-         "V: eq 58, eq 59 energy-conserving (b), or none"},
-        {"prefactor", {"1", "4", "ward-duer", "ashikhmin-shirley"}, "1",
-         "P: 1, 4 (eq 72), cos^4 theta_h (eq 61), or eq 60 (k)"},
-        {"sigma", {"cross-section", "none"}, "cross-section",
-         "include sigma = 1/(4 cos_i cos_s) (eq 37) or not"}};
+    i.options = {{"distribution",
+                  {"beckmann", "gaussian", "cosine-lobe", "hyper-cauchy", "trowbridge-reitz",
+                   "modified-cauchy", "beckmann-anisotropic", "cosine-lobe-anisotropic"},
+                  "beckmann",
+                  "D: eq 43 (m), 44 (sigma_g), 42 (k), 45 (s, q), squared eq 48 normalized (c), "
+                  "46 unnormalized (B, s), 49 (m_x, m_y), 50 (k_x, k_y)"},
+                 {"fresnel",
+                  {"exact", "schlick", "sandford-robertson", "none"},
+                  "exact",
+                  "F(theta_d): eqs 19-22 (n, kappa), 39 (R0), 40 energy-conserving (b), or 1"},
+                 {"geometry",
+                  {"cook-torrance", "torrance-sparrow", "beard-maxwell", "none"},
+                  "cook-torrance",
+                  "G: eq 56, eqs 52-55, eq 57 (omega, tau), or 1"},
+                 {"volumetric",
+                  {"beard-maxwell", "sandford-robertson", "none"},
+                  "beard-maxwell",
+                  "V: eq 58, eq 59 energy-conserving (b), or none"},
+                 {"prefactor",
+                  {"1", "4", "ward-duer", "ashikhmin-shirley"},
+                  "1",
+                  "P: 1, 4 (eq 72), cos^4 theta_h (eq 61), or eq 60 (k)"},
+                 {"sigma",
+                  {"cross-section", "none"},
+                  "cross-section",
+                  "include sigma = 1/(4 cos_i cos_s) (eq 37) or not"}};
     i.uses_index = true;
     i.notes = std::string(
                   "The defaults reproduce eq 75 (cook-torrance-volumetric). Only the parameters "

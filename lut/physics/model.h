@@ -20,10 +20,10 @@
 namespace brdf::phys {
 
 struct ParamInfo {
-  std::string name;          // snake case, after the seed's symbol (rho_s, sigma_s_um, ...)
-  std::string units;         // "1", "1/sr", "um", "rad", ...
+  std::string name;   // snake case, after the seed's symbol (rho_s, sigma_s_um, ...)
+  std::string units;  // "1", "1/sr", "um", "rad", ...
   double default_value = 0;
-  double min_value = 0;      // allowed range [min, max]; exclusive ends flagged below
+  double min_value = 0;  // allowed range [min, max]; exclusive ends flagged below
   double max_value = 0;
   bool min_exclusive = false;
   bool max_exclusive = false;
@@ -38,16 +38,16 @@ struct OptionInfo {
 };
 
 struct ModelInfo {
-  std::string name;        // kebab case, as in `model = "cook-torrance"`
-  std::string equation;    // seed equation reference, e.g. "eq 72"
-  std::string summary;     // one line for --help
+  std::string name;      // kebab case, as in `model = "cook-torrance"`
+  std::string equation;  // seed equation reference, e.g. "eq 72"
+  std::string summary;   // one line for --help
   std::vector<ParamInfo> params;
-  std::vector<OptionInfo> options;       // string-valued keys
-  std::vector<OptionInfo> flags;         // boolean keys ("true"/"false"), e.g. renormalize
-  bool uses_index = false;               // takes n, kappa (or nk_file)
-  bool reciprocal = true;                // promises f(w_i, w_s) = f(w_s, w_i)
-  bool energy_conserving = false;        // promises DHR <= 1 for parameters in range
-  std::string notes;                     // conventions decided where the seed is ambiguous
+  std::vector<OptionInfo> options;  // string-valued keys
+  std::vector<OptionInfo> flags;    // boolean keys ("true"/"false"), e.g. renormalize
+  bool uses_index = false;          // takes n, kappa (or nk_file)
+  bool reciprocal = true;           // promises f(w_i, w_s) = f(w_s, w_i)
+  bool energy_conserving = false;   // promises DHR <= 1 for parameters in range
+  std::string notes;                // conventions decided where the seed is ambiguous
 };
 
 // What a model file (TOML) says, before validation.
@@ -99,8 +99,8 @@ struct ModelEntry {
 // Model families register here (defined in their own .cpp files).
 std::vector<ModelEntry> lambertian_and_microfacet_entries();  // lut/physics/microfacet_models.cpp
 std::vector<ModelEntry> wave_optics_entries();                // lut/physics/wave_optics_models.cpp
-std::vector<ModelEntry> polarimetric_model_entries();  // models introduced as pBRDFs (hyde);
-                                                       // lut/physics/polarimetric_models.cpp
+std::vector<ModelEntry> polarimetric_model_entries();         // models introduced as pBRDFs (hyde);
+                                                              // lut/physics/polarimetric_models.cpp
 
 // The whole catalogue, in --help order.
 const std::vector<ModelEntry>& model_catalogue();

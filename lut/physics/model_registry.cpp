@@ -78,16 +78,16 @@ ResolvedSpec resolve_spec(const ModelSpec& spec) {
     if (std::isnan(value)) throw InputError(who + ": parameter '" + name + "' is NaN");
     if (!in_range(*p, value))
       throw InputError(who + ": parameter '" + name + "' = " + format_number(value) +
-                       " is outside its range " + range_text(*p) + " (" + p->description +
-                       ", " + p->units + ")");
+                       " is outside its range " + range_text(*p) + " (" + p->description + ", " +
+                       p->units + ")");
   }
   for (const auto& p : info.params) {
     auto it = spec.params.find(p.name);
     r.params[p.name] = (it != spec.params.end()) ? it->second : p.default_value;
   }
 
-  auto resolve_strings = [&](const std::vector<OptionInfo>& table,
-                             const auto& given, auto& out, const char* kind) {
+  auto resolve_strings = [&](const std::vector<OptionInfo>& table, const auto& given, auto& out,
+                             const char* kind) {
     for (const auto& [name, value] : given) {
       const OptionInfo* o = nullptr;
       for (const auto& q : table)
@@ -102,8 +102,8 @@ ResolvedSpec resolve_spec(const ModelSpec& spec) {
         bool ok = false;
         for (const auto& c : o->choices) ok = ok || (c == value);
         if (!ok)
-          throw InputError(who + ": " + name + " = \"" + value + "\" is not one of: " +
-                           join_names(o->choices));
+          throw InputError(who + ": " + name + " = \"" + value +
+                           "\" is not one of: " + join_names(o->choices));
       }
     }
     for (const auto& o : table) {

@@ -120,8 +120,9 @@ void validate_band(const SpectralBand& band) {
     throw InputError(os.str());
   }
   if (!(band.center_um - kBandHalfWidthFwhm * band.fwhm_um > 0.0)) {
-    os << "spectral band: fwhm_um = " << band.fwhm_um << " is too wide for center_um = "
-       << band.center_um << " (the response, truncated at +-3 fwhm, would reach lambda <= 0)";
+    os << "spectral band: fwhm_um = " << band.fwhm_um
+       << " is too wide for center_um = " << band.center_um
+       << " (the response, truncated at +-3 fwhm, would reach lambda <= 0)";
     throw InputError(os.str());
   }
 }
@@ -145,8 +146,7 @@ double planck_radiance_dT(double wavelength_um, double temperature_K) {
   // Guard: dL/dT -> 0 as T -> 0 (every power of T is beaten by exp(-c2 / (lambda T))).
   if (temperature_K == 0.0) return 0.0;
   // Guard: T = +inf, the Rayleigh-Jeans slope c1 lambda / (c2 lambda^5).
-  if (std::isinf(temperature_K))
-    return planck_prefactor(wavelength_um) * wavelength_um / kC2_um_K;
+  if (std::isinf(temperature_K)) return planck_prefactor(wavelength_um) * wavelength_um / kC2_um_K;
   const double x = kC2_um_K / (wavelength_um * temperature_K);
   // d/dT of eq 23: L_B * (x / T) * e^x / (e^x - 1) = L_B * (x / T) / (1 - e^-x).
   return planck_from_exponent(wavelength_um, x) * (x / temperature_K) / (-std::expm1(-x));
@@ -200,9 +200,8 @@ double band_radiance_dT(const SpectralBand& band, double temperature_K) {
   const BandRule& rule = band_rule();
   double sum = 0.0;
   for (int k = 0; k < kBandNodes; ++k)
-    sum += rule.weight[k] * planck_radiance_dT(
-                                band.center_um + rule.offset_fwhm[k] * band.fwhm_um,
-                                temperature_K);
+    sum += rule.weight[k] *
+           planck_radiance_dT(band.center_um + rule.offset_fwhm[k] * band.fwhm_um, temperature_K);
   return sum;
 }
 
@@ -223,7 +222,10 @@ double band_brightness_temperature(const SpectralBand& band, double radiance_W_m
   for (int iter = 0; iter < 400; ++iter) {
     const double Lt = band_radiance(band, T);
     if (Lt == L) return T;
-    if (Lt < L) lo = T; else hi = T;
+    if (Lt < L)
+      lo = T;
+    else
+      hi = T;
     // Newton on ln L_band(T) - ln L: nearly linear in the Wien regime, where L_band spans
     // hundreds of orders of magnitude and Newton on L itself would crawl.
     const double dLdT = band_radiance_dT(band, T);
@@ -233,8 +235,7 @@ double band_brightness_temperature(const SpectralBand& band, double radiance_W_m
       // the bracket upwards while no upper bound is known yet.
       next = std::isinf(hi) ? 2.0 * std::fmax(T, 1.0) : 0.5 * (lo + hi);
     }
-    const bool done =
-        std::fabs(next - T) <= tol(T) || (std::isfinite(hi) && hi - lo <= tol(hi));
+    const bool done = std::fabs(next - T) <= tol(T) || (std::isfinite(hi) && hi - lo <= tol(hi));
     T = next;
     if (done) return T;
   }
@@ -246,8 +247,8 @@ double sun_solid_angle_sr(double sun_radius_m, double sun_distance_m) {
       !(sun_distance_m > 0.0) || sun_radius_m > sun_distance_m) {
     std::ostringstream os;
     os.precision(10);
-    os << "sun solid angle: need 0 <= sun_radius_m <= sun_distance_m, got radius "
-       << sun_radius_m << " m, distance " << sun_distance_m << " m";
+    os << "sun solid angle: need 0 <= sun_radius_m <= sun_distance_m, got radius " << sun_radius_m
+       << " m, distance " << sun_distance_m << " m";
     throw InputError(os.str());
   }
   const double s = sun_radius_m / sun_distance_m;  // sin a

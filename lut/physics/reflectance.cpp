@@ -84,7 +84,8 @@ Segment gk21_panel(F& f, double a, double b) {
   resasc *= ah;
   resabs *= ah;
   double err = std::fabs((resk - resg) * h);
-  if (resasc != 0.0 && err != 0.0) err = resasc * std::fmin(1.0, std::pow(200.0 * err / resasc, 1.5));
+  if (resasc != 0.0 && err != 0.0)
+    err = resasc * std::fmin(1.0, std::pow(200.0 * err / resasc, 1.5));
   if (resabs > std::numeric_limits<double>::min() / (50.0 * kEps))
     err = std::fmax(50.0 * kEps * resabs, err);
   return {a, b, resk * h, err + ah * inner_err};
@@ -140,12 +141,12 @@ Adaptive integrate_adaptive(F&& f, const std::vector<double>& breakpoints, doubl
 }
 
 void validate_direction(const char* what, double theta_rad, double phi_rad) {
-  if (std::isnan(theta_rad) || std::isnan(phi_rad) || !std::isfinite(phi_rad) ||
-      theta_rad < 0.0 || theta_rad > kPi / 2) {
+  if (std::isnan(theta_rad) || std::isnan(phi_rad) || !std::isfinite(phi_rad) || theta_rad < 0.0 ||
+      theta_rad > kPi / 2) {
     std::ostringstream os;
     os.precision(10);
-    os << "reflectance: " << what << " = " << theta_rad * kRadToDeg
-       << " deg (phi " << phi_rad * kRadToDeg << " deg) must be in [0, 90] deg";
+    os << "reflectance: " << what << " = " << theta_rad * kRadToDeg << " deg (phi "
+       << phi_rad * kRadToDeg << " deg) must be in [0, 90] deg";
     throw InputError(os.str());
   }
 }
@@ -170,8 +171,8 @@ ReflectanceResult hemisphere_integral(const BrdfFunction& f, double lobe_width_r
 
   const auto brdf = [&](Vec3 wo) {
     ++budget.used;
-    const ScatterGeometry g = fixed_is_incident ? make_scatter_geometry(wf, wo)
-                                                : make_scatter_geometry(wo, wf);
+    const ScatterGeometry g =
+        fixed_is_incident ? make_scatter_geometry(wf, wo) : make_scatter_geometry(wo, wf);
     return f(g);
   };
 

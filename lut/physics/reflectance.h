@@ -40,8 +40,8 @@
 namespace brdf::phys {
 
 struct ReflectanceOptions {
-  double rel_tol = 1e-9;              // requested relative error of the reflectance
-  double abs_tol = 1e-13;             // absolute floor (reflectance units, 1)
+  double rel_tol = 1e-9;   // requested relative error of the reflectance
+  double abs_tol = 1e-13;  // absolute floor (reflectance units, 1)
   // Refinement stops once this many BRDF evaluations are used (converged = false then). The
   // first pass over the initial panels always runs (about 20k evaluations for a 0.005 rad
   // lobe, 5k-10k for wide ones), and the last refinement step may overshoot the cap.

@@ -86,8 +86,7 @@ double evaluate_dispersion_formula(const DispersionFormula& f, double wl) {
       const double d = wl - C(5);
       return std::sqrt(C(1) + C(2) / (l2 - C(3)) + C(4) * d / (d * d + C(6)));
     }
-    default:
-      throw InputError("unsupported dispersion formula type " + std::to_string(f.type));
+    default: throw InputError("unsupported dispersion formula type " + std::to_string(f.type));
   }
 }
 

@@ -20,8 +20,8 @@ struct TabulatedColumn {
 };
 
 struct DispersionFormula {
-  int type = 0;                       // 1..9, refractiveindex.info numbering
-  std::vector<double> coefficients;   // C1, C2, ... (missing trailing ones count as 0)
+  int type = 0;                      // 1..9, refractiveindex.info numbering
+  std::vector<double> coefficients;  // C1, C2, ... (missing trailing ones count as 0)
   double min_wavelength_um = 0, max_wavelength_um = 0;
 };
 

@@ -38,8 +38,7 @@ void validate(const SceneConditions& c) {
 SceneRadiance scene_radiance_from_brdf(double brdf_per_sr, double cos_theta_i, double rho_H,
                                        double wavelength_um, const SceneConditions& c) {
   validate(c);
-  if (!finite_nonnegative(brdf_per_sr))
-    reject("f_r", brdf_per_sr, "must be finite and >= 0 1/sr");
+  if (!finite_nonnegative(brdf_per_sr)) reject("f_r", brdf_per_sr, "must be finite and >= 0 1/sr");
   if (!(rho_H >= 0.0 && rho_H <= 1.0))
     reject("rho_H", rho_H, "must be in [0, 1] (HDR of an opaque surface)");
   if (std::isnan(cos_theta_i)) reject("cos_theta_i", cos_theta_i, "is NaN");

@@ -22,11 +22,11 @@
 namespace brdf::phys {
 
 struct SceneConditions {
-  double T_sun_K = 5800.0;      // solar blackbody temperature (seed section 2.1)
-  double T_object_K = 300.0;    // object (graybody) temperature
-  double T_atm_K = 250.0;       // downwelling shell blackbody temperature
-  double transmission = 1.0;    // tau, surface -> sensor, in [0, 1]
-  double path_radiance = 0.0;   // L_path, W m^-2 sr^-1 um^-1, >= 0
+  double T_sun_K = 5800.0;     // solar blackbody temperature (seed section 2.1)
+  double T_object_K = 300.0;   // object (graybody) temperature
+  double T_atm_K = 250.0;      // downwelling shell blackbody temperature
+  double transmission = 1.0;   // tau, surface -> sensor, in [0, 1]
+  double path_radiance = 0.0;  // L_path, W m^-2 sr^-1 um^-1, >= 0
   double sun_radius_m = kSunRadius_m;
   double sun_distance_m = kSunDistance_m;
 };
@@ -59,9 +59,9 @@ SceneRadiance scene_radiance(const BrdfModel& model, const ScatterGeometry& geom
 // rho_H = rho_d) at lambda = 8 um and theta_i = 45 deg, for rho_d = 0.1, 0.5, 0.9.
 struct Table21Column {
   double rho_d = 0.0;
-  double sun_fraction = 0.0;    // L_S / L_P
-  double emit_fraction = 0.0;   // L_e / L_P
-  double down_fraction = 0.0;   // L_d / L_P
+  double sun_fraction = 0.0;   // L_S / L_P
+  double emit_fraction = 0.0;  // L_e / L_P
+  double down_fraction = 0.0;  // L_d / L_P
 };
 std::vector<Table21Column> table_2_1(const SceneConditions& conditions = {},
                                      double wavelength_um = 8.0, double theta_i_deg = 45.0);

@@ -38,8 +38,8 @@ double eq92_scaled_brdf(double brdf_at_lambda0, double dhr_at_lambda, double dhr
 }
 
 double eq93_interpolated_brdf(double wavelength_um, double lambda_k_um, double brdf_k,
-                              double dhr_ref_k, double lambda_j_um, double brdf_j,
-                              double dhr_ref_j, double dhr_ref_target) {
+                              double dhr_ref_k, double lambda_j_um, double brdf_j, double dhr_ref_j,
+                              double dhr_ref_target) {
   const double span = lambda_j_um - lambda_k_um;
   const double w_k = (lambda_j_um - wavelength_um) / span;
   const double w_j = (wavelength_um - lambda_k_um) / span;
@@ -56,8 +56,7 @@ SpectralInterpolator::SpectralInterpolator(BrdfAtWavelength known_brdf, DhrSpect
       wavelengths_(std::move(known_wavelengths_um)),
       target_dhr_(std::move(target_dhr)),
       reference_(reference) {
-  if (wavelengths_.empty())
-    throw InputError("spectral interpolation: no known wavelengths");
+  if (wavelengths_.empty()) throw InputError("spectral interpolation: no known wavelengths");
   for (std::size_t k = 0; k < wavelengths_.size(); ++k) {
     check_wavelength(wavelengths_[k]);
     if (k > 0 && !(wavelengths_[k] > wavelengths_[k - 1])) {
@@ -84,12 +83,11 @@ SpectralInterpolator SpectralInterpolator::from_model(const BrdfModel& model,
                                                       Eq93Reference reference,
                                                       ReflectanceOptions options) {
   const BrdfModel* m = &model;
-  return SpectralInterpolator(
-      [m](const ScatterGeometry& g, double l) { return m->eval(g, l); },
-      [m, options](double theta, double phi, double l) {
-        return dhr(*m, theta, phi, l, options).value;
-      },
-      std::move(known_wavelengths_um), std::move(target_dhr), reference);
+  return SpectralInterpolator([m](const ScatterGeometry& g, double l) { return m->eval(g, l); },
+                              [m, options](double theta, double phi, double l) {
+                                return dhr(*m, theta, phi, l, options).value;
+                              },
+                              std::move(known_wavelengths_um), std::move(target_dhr), reference);
 }
 
 double SpectralInterpolator::eq92(const ScatterGeometry& g, double wavelength_um) const {
@@ -112,8 +110,8 @@ double SpectralInterpolator::eq93(const ScatterGeometry& g, double wavelength_um
   if (wavelength_um < wavelengths_.front() || wavelength_um > wavelengths_.back()) {
     std::ostringstream os;
     os << "spectral interpolation: eq 93 interpolates; " << wavelength_um
-       << " um is outside the known range [" << wavelengths_.front() << ", "
-       << wavelengths_.back() << "] um (use eq 92 there)";
+       << " um is outside the known range [" << wavelengths_.front() << ", " << wavelengths_.back()
+       << "] um (use eq 92 there)";
     throw InputError(os.str());
   }
   // Bracketing pair lambda_k <= lambda <= lambda_j (the last interval includes its end).

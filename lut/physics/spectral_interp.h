@@ -36,8 +36,8 @@ double eq92_scaled_brdf(double brdf_at_lambda0, double dhr_at_lambda, double dhr
 // eq 93 on values (lambda_k < lambda_j; lambda outside [lambda_k, lambda_j] extrapolates).
 // A zero reference DHR makes its term 0, for the same reason as in eq92_scaled_brdf.
 double eq93_interpolated_brdf(double wavelength_um, double lambda_k_um, double brdf_k,
-                              double dhr_ref_k, double lambda_j_um, double brdf_j,
-                              double dhr_ref_j, double dhr_ref_target);
+                              double dhr_ref_k, double lambda_j_um, double brdf_j, double dhr_ref_j,
+                              double dhr_ref_target);
 
 enum class ReferenceIncidence { fixed, variable };
 

@@ -20,14 +20,11 @@ std::string number_text(double v) {
 
 size_t expected_coefficients(const SpectralLaw& law) {
   switch (law.kind) {
-    case SpectralLawKind::kTable:
-      return law.nodes_um.size();
+    case SpectralLawKind::kTable: return law.nodes_um.size();
     case SpectralLawKind::kPower:
-    case SpectralLawKind::kSigmaGRough:
-      return 2;
+    case SpectralLawKind::kSigmaGRough: return 2;
     case SpectralLawKind::kSigmaGPolished:
-    default:
-      return 1;
+    default: return 1;
   }
 }
 
@@ -35,15 +32,11 @@ size_t expected_coefficients(const SpectralLaw& law) {
 
 const char* spectral_law_name(SpectralLawKind kind) {
   switch (kind) {
-    case SpectralLawKind::kTable:
-      return "table";
-    case SpectralLawKind::kPower:
-      return "power";
-    case SpectralLawKind::kSigmaGRough:
-      return "sigma-g-rough";
+    case SpectralLawKind::kTable: return "table";
+    case SpectralLawKind::kPower: return "power";
+    case SpectralLawKind::kSigmaGRough: return "sigma-g-rough";
     case SpectralLawKind::kSigmaGPolished:
-    default:
-      return "sigma-g-polished";
+    default: return "sigma-g-polished";
   }
 }
 
@@ -57,15 +50,11 @@ SpectralLawKind spectral_law_from_name(const std::string& name) {
 
 std::vector<std::string> spectral_law_coefficient_names(const SpectralLaw& law) {
   switch (law.kind) {
-    case SpectralLawKind::kTable:
-      return std::vector<std::string>(law.nodes_um.size(), "value");
-    case SpectralLawKind::kPower:
-      return {"value", "exponent"};
-    case SpectralLawKind::kSigmaGRough:
-      return {"sigma_s_um", "lc_um"};
+    case SpectralLawKind::kTable: return std::vector<std::string>(law.nodes_um.size(), "value");
+    case SpectralLawKind::kPower: return {"value", "exponent"};
+    case SpectralLawKind::kSigmaGRough: return {"sigma_s_um", "lc_um"};
     case SpectralLawKind::kSigmaGPolished:
-    default:
-      return {"lc_um"};
+    default: return {"lc_um"};
   }
 }
 
@@ -76,8 +65,8 @@ void validate_spectral_law(const SpectralLaw& law, const std::string& who) {
     for (size_t k = 0; k < law.nodes_um.size(); ++k) {
       const double w = law.nodes_um[k];
       if (!(w > 0.0) || std::isinf(w))
-        throw InputError(where + ": wavelength_um[" + std::to_string(k) + "] = " +
-                         number_text(w) + " must be a positive finite wavelength");
+        throw InputError(where + ": wavelength_um[" + std::to_string(k) + "] = " + number_text(w) +
+                         " must be a positive finite wavelength");
       if (k > 0 && !(w > law.nodes_um[k - 1]))
         throw InputError(where + ": wavelength_um must be strictly increasing (" +
                          number_text(law.nodes_um[k - 1]) + " then " + number_text(w) + ")");
@@ -91,15 +80,15 @@ void validate_spectral_law(const SpectralLaw& law, const std::string& who) {
     if (!std::isfinite(law.coefficients[k]))
       throw InputError(where + ": " + names[k] + " = " + number_text(law.coefficients[k]) +
                        " is not finite");
-  if (law.kind == SpectralLawKind::kPower && (!(law.lambda0_um > 0.0) || std::isinf(law.lambda0_um)))
+  if (law.kind == SpectralLawKind::kPower &&
+      (!(law.lambda0_um > 0.0) || std::isinf(law.lambda0_um)))
     throw InputError(where + ": lambda0_um = " + number_text(law.lambda0_um) +
                      " must be a positive wavelength");
   if (law.kind == SpectralLawKind::kSigmaGRough || law.kind == SpectralLawKind::kSigmaGPolished) {
     if (!(law.scale > 0.0) || std::isinf(law.scale))
       throw InputError(where + ": scale = " + number_text(law.scale) + " must be positive");
     const double lc = law.coefficients.back();
-    if (!(lc > 0.0))
-      throw InputError(where + ": lc_um = " + number_text(lc) + " must be positive");
+    if (!(lc > 0.0)) throw InputError(where + ": lc_um = " + number_text(lc) + " must be positive");
     if (law.kind == SpectralLawKind::kSigmaGRough && law.coefficients[0] < 0.0)
       throw InputError(where + ": sigma_s_um = " + number_text(law.coefficients[0]) +
                        " must be >= 0");
@@ -133,8 +122,8 @@ double default_sigma_g_scale(const std::string& param_name) {
 
 double SpectralLaw::at(double wavelength_um) const {
   if (!(wavelength_um > 0.0))
-    throw InputError("spectral law '" + std::string(spectral_law_name(kind)) +
-                     "': wavelength " + number_text(wavelength_um) + " um is not positive");
+    throw InputError("spectral law '" + std::string(spectral_law_name(kind)) + "': wavelength " +
+                     number_text(wavelength_um) + " um is not positive");
   switch (kind) {
     case SpectralLawKind::kTable:
       if (outside == TableOutside::kError &&

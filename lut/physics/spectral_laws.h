@@ -72,8 +72,7 @@ std::vector<std::string> spectral_law_coefficient_names(const SpectralLaw& law);
 void validate_spectral_law(const SpectralLaw& law, const std::string& who);
 
 // Power law p0 (lambda / lambda0)^a.
-double power_law(double value_at_lambda0, double wavelength_um, double lambda0_um,
-                 double exponent);
+double power_law(double value_at_lambda0, double wavelength_um, double lambda0_um, double exponent);
 
 // Piecewise-linear interpolation through (nodes_um[k], values[k]); nodes strictly increasing.
 // Outside the nodes: the end value (callers decide whether that is allowed). One node: constant.

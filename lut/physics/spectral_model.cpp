@@ -45,8 +45,8 @@ SpectralModel::SpectralModel(ModelSpec base, std::vector<SpectralParameter> laws
     if (!known) {
       std::string names;
       for (const auto& q : info_->params) names += (names.empty() ? "" : ", ") + q.name;
-      throw InputError(who + ": spectral law for unknown parameter '" + p.name + "' (allowed: " +
-                       (names.empty() ? std::string("none") : names) + ")");
+      throw InputError(who + ": spectral law for unknown parameter '" + p.name +
+                       "' (allowed: " + (names.empty() ? std::string("none") : names) + ")");
     }
     if (!seen.insert(p.name).second)
       throw InputError(who + ": parameter '" + p.name + "' has two spectral laws");
@@ -65,9 +65,11 @@ SpectralModel::SpectralModel(ModelSpec base, std::vector<SpectralParameter> laws
     max_wavelength_um_ = std::min(max_wavelength_um_, base_.index->max_wavelength_um());
   }
   if (min_wavelength_um_ > max_wavelength_um_)
-    throw InputError(who + ": the spectral laws and the refractive index have no wavelength in "
-                     "common ([" + number_text(min_wavelength_um_) + ", " +
-                     number_text(max_wavelength_um_) + "] um)");
+    throw InputError(who +
+                     ": the spectral laws and the refractive index have no wavelength in "
+                     "common ([" +
+                     number_text(min_wavelength_um_) + ", " + number_text(max_wavelength_um_) +
+                     "] um)");
 
   // Validate once at a reference wavelength so that a bad option or flag fails here, not at
   // the first eval().

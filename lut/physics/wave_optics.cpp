@@ -64,8 +64,7 @@ constexpr std::array<double, 16> kStirlingErrorSmall = {
 // Stirling-series remainder of log(n!), absolute error < 1e-17 for every integer n >= 1.
 double stirling_error(double n) {
   if (n <= 15.0) return kStirlingErrorSmall[static_cast<std::size_t>(n)];
-  constexpr double S0 = 1.0 / 12, S1 = 1.0 / 360, S2 = 1.0 / 1260, S3 = 1.0 / 1680,
-                   S4 = 1.0 / 1188;
+  constexpr double S0 = 1.0 / 12, S1 = 1.0 / 360, S2 = 1.0 / 1260, S3 = 1.0 / 1680, S4 = 1.0 / 1188;
   const double nn = n * n;
   if (n > 500) return (S0 - S1 / nn) / n;
   if (n > 80) return (S0 - (S1 - S2 / nn) / nn) / n;
@@ -458,9 +457,7 @@ double mbk_renormalization_K(MbkForm form, const MbkSurface& s, double wavelengt
   const double g0 = mbk_specular_roughness_g(s.sigma_s_um, wavelength_um, cos_i);
   std::vector<LobeComponent> lobe;
   switch (form) {
-    case MbkForm::kPolished:
-      lobe.push_back({1.0, inv_two_var_1});
-      break;
+    case MbkForm::kPolished: lobe.push_back({1.0, inv_two_var_1}); break;
     case MbkForm::kVeryRough: {
       // s^2 = g0 s_1^2 = 8 sigma_s^2 cos_i^2 / l_c^2.
       // Guard: a zero-width lobe (g0 = 0 at theta_i = 90 deg): a point mass on the rim has half
@@ -539,9 +536,8 @@ double mbk_microfacet_brdf(const MbkSurface& s, double wavelength_um, cd index, 
                      4.0 * std::log(g.cos_theta_h) + log_series);
 }
 
-double mbk_polished_microfacet_brdf(const MbkSurface& s, double wavelength_um, cd index,
-                                    double K, const ScatterGeometry& g,
-                                    double geometric_attenuation) {
+double mbk_polished_microfacet_brdf(const MbkSurface& s, double wavelength_um, cd index, double K,
+                                    const ScatterGeometry& g, double geometric_attenuation) {
   const double ci = g.cos_theta_i, cs = g.cos_theta_s;
   // Guard: as mbk_microfacet_brdf.
   if (ci <= 0.0 || cs <= 0.0) return 0.0;
@@ -569,8 +565,8 @@ double mbk_very_rough_microfacet_brdf(const MbkSurface& s, cd index, double K,
   if (!(pre > 0.0)) return 0.0;
   const double u = s.lc_um / (2.0 * s.sigma_s_um) * g.tan_theta_h;
   // eq 158 / 2
-  return clamped_exp(std::log(pre) - std::log(ci) - std::log(cs) -
-                     4.0 * std::log(g.cos_theta_h) - u * u);
+  return clamped_exp(std::log(pre) - std::log(ci) - std::log(cs) - 4.0 * std::log(g.cos_theta_h) -
+                     u * u);
 }
 
 double cook_torrance_q_brdf(double rho_s, double m, cd index, const ScatterGeometry& g) {
@@ -593,10 +589,8 @@ double mbk_lobe_width_rad(MbkForm form, const MbkSurface& s, double wavelength_u
   // The arguments below are widths in tan(theta_h); atan maps them to radians (at most pi/2,
   // reached at grazing incidence where sum -> 0).
   switch (form) {
-    case MbkForm::kVeryRough:
-      return std::atan(sigma_g_very_rough(s.sigma_s_um, s.lc_um));
-    case MbkForm::kPolished:
-      return std::atan(sigma_g_polished(wavelength_um, s.lc_um) / sum);
+    case MbkForm::kVeryRough: return std::atan(sigma_g_very_rough(s.sigma_s_um, s.lc_um));
+    case MbkForm::kPolished: return std::atan(sigma_g_polished(wavelength_um, s.lc_um) / sum);
     case MbkForm::kSeries:
     default: {
       const double g0 = mbk_specular_roughness_g(s.sigma_s_um, wavelength_um, cos_i);

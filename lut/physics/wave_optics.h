@@ -38,9 +38,9 @@ namespace brdf::phys {
 // Polarization factor (eqs 100-104, Stover)
 
 struct PolarizationFactor {
-  double ss = 0, sp = 0, ps = 0, pp = 0;  // eqs 100-103
-  double s() const { return ss + sp; }    // s-polarized incidence
-  double p() const { return ps + pp; }    // p-polarized incidence
+  double ss = 0, sp = 0, ps = 0, pp = 0;              // eqs 100-103
+  double s() const { return ss + sp; }                // s-polarized incidence
+  double p() const { return ps + pp; }                // p-polarized incidence
   double total() const { return ss + sp + ps + pp; }  // eq 104
 };
 
@@ -103,7 +103,7 @@ double sigma_g_polished(double wavelength_um, double lc_um);
 // The MBK series (eq 113)
 
 struct MbkSeriesSum {
-  double log_value = 0;  // log of exp(-g) sum_{m>=1} g^m / (m! m) exp(-a/m); -inf when g = 0
+  double log_value = 0;     // log of exp(-g) sum_{m>=1} g^m / (m! m) exp(-a/m); -inf when g = 0
   std::int64_t m_peak = 0;  // index of the largest term
   std::int64_t terms = 0;   // number of terms summed
 };
@@ -222,14 +222,13 @@ double mbk_microfacet_brdf(const MbkSurface& s, double wavelength_um, std::compl
 // eq 159 / 2: f_p = (2 pi)^3 F G (c_i + c_s)^4 sigma_s^2 l_c^2 / (8 c_i c_s cos^4 th lambda^4)
 //   exp(-(pi l_c / lambda)^2 tan^2(th) (c_i + c_s)^2).  (K = 1 in the printed form; K is applied.)
 double mbk_polished_microfacet_brdf(const MbkSurface& s, double wavelength_um,
-                                    std::complex<double> index, double K,
-                                    const ScatterGeometry& g, double geometric_attenuation = 1.0);
+                                    std::complex<double> index, double K, const ScatterGeometry& g,
+                                    double geometric_attenuation = 1.0);
 
 // eq 158 / 2: f_vr = K F G / (8 c_i c_s) (l_c^2 / (2 pi sigma_s^2 cos^4 th))
 //   exp(-(l_c / 2 sigma_s)^2 tan^2 th).
 double mbk_very_rough_microfacet_brdf(const MbkSurface& s, std::complex<double> index, double K,
-                                      const ScatterGeometry& g,
-                                      double geometric_attenuation = 1.0);
+                                      const ScatterGeometry& g, double geometric_attenuation = 1.0);
 
 // eq 156 (as printed): f = rho_s Q D_b(th) cos^4(th) / (2 (c_i + c_s)^2), D_b of eq 43 with rms
 // slope m, so D_b cos^4 = exp(-tan^2(th)/m^2) / (pi m^2). No cross-section factor: finite at

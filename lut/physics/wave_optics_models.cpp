@@ -22,20 +22,20 @@ class MbkModel final : public BrdfModel {
  public:
   MbkModel(const ModelInfo& info, MbkForm form, MbkSurface surface, RefractiveIndex index,
            bool renormalize)
-      : info_(info), form_(form), surface_(surface), index_(std::move(index)),
+      : info_(info),
+        form_(form),
+        surface_(surface),
+        index_(std::move(index)),
         renormalize_(renormalize) {}
 
   double eval(const ScatterGeometry& g, double wavelength_um) const override {
     const std::complex<double> n = index_.at(wavelength_um);
     const double K = renormalize_ ? renormalization(wavelength_um, g) : 1.0;
     switch (form_) {
-      case MbkForm::kPolished:
-        return mbk_polished_brdf(surface_, wavelength_um, n, K, g);
-      case MbkForm::kVeryRough:
-        return mbk_very_rough_brdf(surface_, n, K, g);
+      case MbkForm::kPolished: return mbk_polished_brdf(surface_, wavelength_um, n, K, g);
+      case MbkForm::kVeryRough: return mbk_very_rough_brdf(surface_, n, K, g);
       case MbkForm::kSeries:
-      default:
-        return mbk_brdf(surface_, wavelength_um, n, K, g);
+      default: return mbk_brdf(surface_, wavelength_um, n, K, g);
     }
   }
 
@@ -120,7 +120,9 @@ const char* kRenormalizationNote =
     "l_c = 40 um, 8 um, n = 4 + 10i, theta_i = 75 deg); no energy-conservation promise is made. ";
 
 OptionInfo renormalize_flag() {
-  return {"renormalize", {"true", "false"}, "true",
+  return {"renormalize",
+          {"true", "false"},
+          "true",
           "apply the energy renormalization K of eq 114 (false: K = 1)"};
 }
 
@@ -138,9 +140,9 @@ ModelEntry mbk_entry(const std::string& name, MbkForm form, ModelInfo info) {
   info.reciprocal = false;  // K(theta_i); reciprocal with renormalize = false
   info.flags = {renormalize_flag()};
   return {info, [form](const ResolvedSpec& r) -> std::unique_ptr<BrdfModel> {
-            return std::make_unique<MbkModel>(
-                *r.info, form, MbkSurface{r.param("sigma_s_um"), r.param("lc_um")}, r.index,
-                r.flag("renormalize"));
+            return std::make_unique<MbkModel>(*r.info, form,
+                                              MbkSurface{r.param("sigma_s_um"), r.param("lc_um")},
+                                              r.index, r.flag("renormalize"));
           }};
 }
 

@@ -33,7 +33,8 @@ Axis get_axis(ByteReader& r) {
   a.hi = r.get<double>("axis hi");
   a.n = r.get<std::uint32_t>("axis n");
   const auto map = r.get<std::uint32_t>("axis mapping");
-  if (map > 1) throw FormatError("section '" + r.section() + "': unknown axis mapping " + std::to_string(map));
+  if (map > 1)
+    throw FormatError("section '" + r.section() + "': unknown axis mapping " + std::to_string(map));
   a.mapping = static_cast<AxisMapping>(map);
   a.scale = r.get<double>("axis scale");
   return a;
@@ -140,7 +141,8 @@ CorrectionTable load_table(const lut::LutFile& f) {
   const auto n_bands = meta.get<std::uint32_t>("band count");
   const auto n_mat = meta.get<std::uint32_t>("material count");
   if (n_bands == 0 || n_bands > kMaxBands)
-    fail(f.source(), "band count " + std::to_string(n_bands) + " outside 1.." + std::to_string(kMaxBands));
+    fail(f.source(),
+         "band count " + std::to_string(n_bands) + " outside 1.." + std::to_string(kMaxBands));
   if (n_mat == 0 || n_mat > kMaxMaterials)
     fail(f.source(), "material count " + std::to_string(n_mat) + " outside 1.." +
                          std::to_string(kMaxMaterials));
@@ -177,8 +179,11 @@ CorrectionTable load_table(const lut::LutFile& f) {
     mt.name = h.get_string("material name");
     const auto solar = h.get<std::uint32_t>("solar kind");
     const auto emis = h.get<std::uint32_t>("emissivity kind");
-    if (solar > 2) fail(f.source(), mat_tag(m, "") + ": unknown solar representation " + std::to_string(solar));
-    if (emis > 1) fail(f.source(), mat_tag(m, "") + ": unknown emissivity representation " + std::to_string(emis));
+    if (solar > 2)
+      fail(f.source(), mat_tag(m, "") + ": unknown solar representation " + std::to_string(solar));
+    if (emis > 1)
+      fail(f.source(),
+           mat_tag(m, "") + ": unknown emissivity representation " + std::to_string(emis));
     mt.solar = static_cast<SolarKind>(solar);
     mt.emissivity = static_cast<EmissivityKind>(emis);
     mt.axis_theta_i = get_axis(h);
@@ -200,7 +205,9 @@ CorrectionTable load_table(const lut::LutFile& f) {
   return t;
 }
 
-CorrectionTable load_table_file(const std::string& path) { return load_table(lut::LutFile::read(path)); }
+CorrectionTable load_table_file(const std::string& path) {
+  return load_table(lut::LutFile::read(path));
+}
 
 void validate_table(const CorrectionTable& t, const std::string& src) {
   const std::uint32_t nb = t.bands();
@@ -211,11 +218,13 @@ void validate_table(const CorrectionTable& t, const std::string& src) {
         !std::isfinite(t.fwhm_um[b]))
       fail(src, "band " + std::to_string(b) + ": invalid centre or fwhm");
   auto angle_ok = [](double lo, double hi) {
-    return std::isfinite(lo) && std::isfinite(hi) && lo >= 0 && lo <= hi && hi <= 1.5707963267948966;
+    return std::isfinite(lo) && std::isfinite(hi) && lo >= 0 && lo <= hi &&
+           hi <= 1.5707963267948966;
   };
   if (!angle_ok(t.theta_i_lo, t.theta_i_hi)) fail(src, "invalid theta_i domain");
   if (!angle_ok(t.theta_s_lo, t.theta_s_hi)) fail(src, "invalid theta_s domain");
-  if (!(t.glint_threshold > 0 && t.glint_threshold <= 1)) fail(src, "glint threshold outside (0, 1]");
+  if (!(t.glint_threshold > 0 && t.glint_threshold <= 1))
+    fail(src, "glint threshold outside (0, 1]");
 
   check_scaled(t.atmosphere, nb, kAtmosphereColumns, src, "atmosphere table");
   for (std::uint32_t b = 0; b < nb; ++b) {
@@ -231,7 +240,8 @@ void validate_table(const CorrectionTable& t, const std::string& src) {
   }
 
   const BrightnessTable& bt = t.bt;
-  if (bt.segment_shift < 8 || bt.segment_shift > 23) fail(src, "brightness table segment shift out of range");
+  if (bt.segment_shift < 8 || bt.segment_shift > 23)
+    fail(src, "brightness table segment shift out of range");
   if (bt.first.size() != nb || bt.count.size() != nb || bt.offset.size() != nb)
     fail(src, "brightness table index size mismatch");
   for (std::uint32_t b = 0; b < nb; ++b) {
@@ -241,7 +251,8 @@ void validate_table(const CorrectionTable& t, const std::string& src) {
     // Nodes must be positive finite float32 radiances: first << shift >= smallest normal,
     // (first + count - 1) << shift below the infinity bit pattern.
     const std::uint64_t lo_bits = std::uint64_t{bt.first[b]} << bt.segment_shift;
-    const std::uint64_t hi_bits = (std::uint64_t{bt.first[b]} + bt.count[b] - 1) << bt.segment_shift;
+    const std::uint64_t hi_bits = (std::uint64_t{bt.first[b]} + bt.count[b] - 1)
+                                  << bt.segment_shift;
     if (lo_bits < 0x00800000u || hi_bits >= 0x7F800000u)
       fail(src, "brightness table of band " + std::to_string(b) + " has non-normal node radiances");
     for (std::uint32_t j = 1; j < bt.count[b]; ++j)
@@ -250,7 +261,8 @@ void validate_table(const CorrectionTable& t, const std::string& src) {
                       std::to_string(j));
   }
 
-  if (t.materials.empty() || t.materials.size() > kMaxMaterials) fail(src, "material count out of range");
+  if (t.materials.empty() || t.materials.size() > kMaxMaterials)
+    fail(src, "material count out of range");
   for (std::size_t m = 0; m < t.materials.size(); ++m) {
     const MaterialTable& mt = t.materials[m];
     const std::string who = "material " + std::to_string(m) + " ('" + mt.name + "')";
@@ -272,14 +284,13 @@ void validate_table(const CorrectionTable& t, const std::string& src) {
           mt.axis_p.lo > box.p_lo + tol || mt.axis_p.hi < box.p_hi - tol || mt.axis_q.lo > tol ||
           mt.axis_q.lo < -tol || mt.axis_q.hi < box.q_hi - tol)
         fail(src, who + ": solar table does not cover the geometry domain");
-      const std::uint64_t nodes =
-          std::uint64_t{mt.axis_theta_i.n} * mt.axis_p.n * mt.axis_q.n;
+      const std::uint64_t nodes = std::uint64_t{mt.axis_theta_i.n} * mt.axis_p.n * mt.axis_q.n;
       if (mt.basis.cols == 0 || mt.basis.cols > kMaxRank) fail(src, who + ": rank out of range");
       // Compared in 64 bits: the node count of three 32-bit axis sizes can exceed 2^32, and a
       // truncated count could match a small basis the kernel would then index past its end.
       if (nodes != mt.basis.rows)
-        fail(src, who + " basis has " + std::to_string(mt.basis.rows) + " rows, the solar axes need " +
-                      std::to_string(nodes));
+        fail(src, who + " basis has " + std::to_string(mt.basis.rows) +
+                      " rows, the solar axes need " + std::to_string(nodes));
       check_scaled(mt.basis, mt.basis.rows, mt.basis.cols, src, who + " basis");
       check_scaled(mt.weights, mt.basis.cols, nb, src, who + " weights");
       check_scaled(mt.offset, 1, nb, src, who + " offsets");

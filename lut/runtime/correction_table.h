@@ -39,11 +39,11 @@ inline constexpr std::uint32_t kMaxRank = 16;
 
 // Columns of the per-band atmosphere/sensor table (rows = bands).
 enum AtmosphereColumn : std::uint32_t {
-  kColTransmission = 0,   // tau_b (1)
-  kColPathRadiance = 1,   // L_path,b (W m^-2 sr^-1 um^-1)
-  kColDownwelling = 2,    // L_down,b: hemispherical-mean downwelling radiance
+  kColTransmission = 0,     // tau_b (1)
+  kColPathRadiance = 1,     // L_path,b (W m^-2 sr^-1 um^-1)
+  kColDownwelling = 2,      // L_down,b: hemispherical-mean downwelling radiance
   kColSolarIrradiance = 3,  // E_sun,b = Omega_sun L_B,b(T_sun) (W m^-2 um^-1), normal incidence
-  kColSaturation = 4,     // L_sat,b: at-sensor radiance at or above which a sample is saturated
+  kColSaturation = 4,       // L_sat,b: at-sensor radiance at or above which a sample is saturated
   kAtmosphereColumns = 5,
 };
 
@@ -71,14 +71,14 @@ struct MaterialTable {
   // c_k = tricubic interpolation of basis(node, k) over the three axes, node index
   // (i * n_p + j) * n_q + k. L_S,b = 2^y_b - floor_radiance (>= 0 after the clamp at 0).
   Axis axis_theta_i, axis_p, axis_q;
-  ScaledColumns basis;    // nodes x rank
-  ScaledColumns weights;  // rank x bands
-  ScaledColumns offset;   // 1 x bands (log2 units)
+  ScaledColumns basis;        // nodes x rank
+  ScaledColumns weights;      // rank x bands
+  ScaledColumns offset;       // 1 x bands (log2 units)
   double floor_radiance = 0;  // W m^-2 sr^-1 um^-1, > 0 for kTable
   // Emissivity.
   EmissivityKind emissivity = EmissivityKind::kConstant;
-  Axis axis_theta_s;      // kTable only
-  ScaledColumns eps;      // (1 or n_theta_s) x bands, values in (0, 1]
+  Axis axis_theta_s;  // kTable only
+  ScaledColumns eps;  // (1 or n_theta_s) x bands, values in (0, 1]
 };
 
 // Per-band radiance -> brightness temperature: band b has count_b nodes at the float32 radiances

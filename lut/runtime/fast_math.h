@@ -24,7 +24,8 @@ inline double exp2_clamp(double y) {
 // and the remaining path is not if-converted (FP ops may trap), so the loop would not vectorize.
 // The constants of exp2_clamped, which the vector versions in kernel_x86_v3.cpp and
 // kernel_x86_v4.cpp evaluate in the same order (so that every path gives the same 2^y).
-inline constexpr double kExp2Shifter = 6755399441055744.0;  // 1.5 * 2^52: adding it rounds to an integer
+inline constexpr double kExp2Shifter =
+    6755399441055744.0;  // 1.5 * 2^52: adding it rounds to an integer
 inline constexpr double kLn2 = 0.69314718055994530942;
 // e^x = sum_{k<=7} x^k / k!, Horner order: p = kExp2Taylor[0], then p = p x + kExp2Taylor[i].
 inline constexpr double kExp2Taylor[8] = {1.0 / 5040.0, 1.0 / 720.0, 1.0 / 120.0, 1.0 / 24.0,
@@ -73,7 +74,8 @@ inline double exp2_approx(double y) { return exp2_clamped(exp2_clamp(y)); }
   // Selections, not branches (the octants of successive pixels do not follow a pattern).
   const bool swap = ay > ax;  // the angle is above pi/4: atan2 = pi/2 - atan(ax / ay)
   const double num = swap ? ax : ay, den = swap ? ay : ax;
-  if (!(den > 0)) [[unlikely]] return std::signbit(c) ? kPiHi : 0.0;  // s = c = 0
+  if (!(den > 0)) [[unlikely]]
+    return std::signbit(c) ? kPiHi : 0.0;  // s = c = 0
   const bool big = num > kTanPi8 * den;
   const double t = (big ? num - den : num) / (big ? num + den : den);
   const double z = t * t;
@@ -81,9 +83,10 @@ inline double exp2_approx(double y) { return exp2_clamped(exp2_clamp(y)); }
   // critical path, and Estrin's dependent chain is 5 operations long where Horner's is 10 (4-8 %
   // of the kernel's time on three_materials); the rounding stays far below an ulp of the result,
   // since z P(z) <= 0.06 of t.
-  constexpr double k[11] = {-0.3333333333333333,  0.1999999999999552,  -0.14285714284666542, 0.11111111015256361,
-                            -0.09090904578123903, 0.07692183190826087, -0.06664511447381948, 0.0585814891280221,
-                            -0.0508544973794026,  0.03923165829558719, -0.01917688711906226};
+  constexpr double k[11] = {-0.3333333333333333,  0.1999999999999552,   -0.14285714284666542,
+                            0.11111111015256361,  -0.09090904578123903, 0.07692183190826087,
+                            -0.06664511447381948, 0.0585814891280221,   -0.0508544973794026,
+                            0.03923165829558719,  -0.01917688711906226};
   const double z2 = z * z, z4 = z2 * z2, z8 = z4 * z4;
   const double r0 = (k[0] + k[1] * z) + (k[2] + k[3] * z) * z2;
   const double r1 = (k[4] + k[5] * z) + (k[6] + k[7] * z) * z2;

@@ -84,7 +84,8 @@ constexpr Raw saturating_round_shift(std::int64_t wide, int shift, NarrowStatus*
     const int left = -shift;
     const std::int64_t limit = left >= 63 ? 0 : (std::numeric_limits<std::int64_t>::max() >> left);
     if (wide > limit || wide < -limit) {
-      q = wide > 0 ? std::numeric_limits<std::int64_t>::max() : std::numeric_limits<std::int64_t>::min();
+      q = wide > 0 ? std::numeric_limits<std::int64_t>::max()
+                   : std::numeric_limits<std::int64_t>::min();
     } else {
       q = wide * (std::int64_t{1} << left);
     }
@@ -101,9 +102,9 @@ constexpr Raw saturating_round_shift(std::int64_t wide, int shift, NarrowStatus*
     }
   }
   constexpr auto lo = static_cast<std::int64_t>(std::numeric_limits<Raw>::min());
-  constexpr std::int64_t hi =
-      (std::is_same_v<Raw, std::uint64_t>) ? std::numeric_limits<std::int64_t>::max()
-                                           : static_cast<std::int64_t>(std::numeric_limits<Raw>::max());
+  constexpr std::int64_t hi = (std::is_same_v<Raw, std::uint64_t>)
+                                  ? std::numeric_limits<std::int64_t>::max()
+                                  : static_cast<std::int64_t>(std::numeric_limits<Raw>::max());
   if (q < lo) {
     q = lo;
     s = NarrowStatus::kSaturated;
@@ -125,8 +126,12 @@ class Fixed {
   using raw_type = typename detail::StorageFor<M + N, Signed>::type;
 
   static constexpr double lsb() { return 1.0 / static_cast<double>(std::uint64_t{1} << N); }
-  static constexpr double min_value() { return static_cast<double>(std::numeric_limits<raw_type>::min()) * lsb(); }
-  static constexpr double max_value() { return static_cast<double>(std::numeric_limits<raw_type>::max()) * lsb(); }
+  static constexpr double min_value() {
+    return static_cast<double>(std::numeric_limits<raw_type>::min()) * lsb();
+  }
+  static constexpr double max_value() {
+    return static_cast<double>(std::numeric_limits<raw_type>::max()) * lsb();
+  }
 
   constexpr Fixed() = default;
   static constexpr Fixed from_raw(raw_type r) {
@@ -139,7 +144,8 @@ class Fixed {
     return from_raw(saturating_round<raw_type>(std::ldexp(x, N), status));
   }
   // The narrow from a wide integer accumulator with `wide_frac_bits` >= N fractional bits.
-  static constexpr Fixed from_wide(std::int64_t wide, int wide_frac_bits, NarrowStatus* status = nullptr) {
+  static constexpr Fixed from_wide(std::int64_t wide, int wide_frac_bits,
+                                   NarrowStatus* status = nullptr) {
     return from_raw(saturating_round_shift<raw_type>(wide, wide_frac_bits - N, status));
   }
 

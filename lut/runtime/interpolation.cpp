@@ -51,12 +51,8 @@ Stencil axis_stencil(const AxisFrame& frame, double x) {
   s.first = static_cast<std::uint32_t>(first);
   const double u = t - static_cast<double>(first);  // position within the stencil, in nodes
   switch (s.count) {
-    case 2:
-      s.w = {1.0 - u, u, 0.0, 0.0};
-      break;
-    case 3:
-      s.w = {0.5 * (u - 1.0) * (u - 2.0), -u * (u - 2.0), 0.5 * u * (u - 1.0), 0.0};
-      break;
+    case 2: s.w = {1.0 - u, u, 0.0, 0.0}; break;
+    case 3: s.w = {0.5 * (u - 1.0) * (u - 2.0), -u * (u - 2.0), 0.5 * u * (u - 1.0), 0.0}; break;
     default: {
       // Multiplications by 1/6 and 1/2, not divisions (two divisions per stencil were a third of
       // its time): within an ulp of the quotients, and at a node (u integer) every product but

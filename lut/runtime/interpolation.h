@@ -41,7 +41,7 @@ struct Stencil {
   std::uint32_t first = 0;  // index of the first node used
   std::uint32_t count = 0;  // 2, 3 or 4
   std::array<double, 4> w{};
-  bool outside = false;     // coordinate was outside the axis (beyond tolerance)
+  bool outside = false;  // coordinate was outside the axis (beyond tolerance)
 };
 
 // Lagrange weights for x on `axis` (see policy above). NaN is "outside" (at lo).

@@ -112,7 +112,8 @@ PixelGeometry prepare_geometry(const double wi_in[3], const double ws_in[3]) {
 }
 
 PixelGeometry geometry_from_angles_deg(double theta_i_deg, double theta_s_deg, double dphi_deg) {
-  const double ti = theta_i_deg * kDegToRad, ts = theta_s_deg * kDegToRad, dp = dphi_deg * kDegToRad;
+  const double ti = theta_i_deg * kDegToRad, ts = theta_s_deg * kDegToRad,
+               dp = dphi_deg * kDegToRad;
   const double wi[3] = {std::sin(ti), 0.0, std::cos(ti)};
   const double ws[3] = {std::sin(ts) * std::cos(dp), std::sin(ts) * std::sin(dp), std::cos(ts)};
   return prepare_geometry(wi, ws);
@@ -154,7 +155,8 @@ const char* kernel_path_name(KernelPath p) {
 // least-squares coefficients on the columns V_k (orthonormal from the factorization, up to
 // their quantization, which floor_slack absorbs: it is measured with these very coefficients).
 // A zero floor (log2 = -inf) or any non-finite value leaves floor_slack = +inf: no pixel passes.
-void Corrector::set_floor_pattern(double floor_radiance, std::uint32_t nb, std::uint32_t np, Expanded* x) {
+void Corrector::set_floor_pattern(double floor_radiance, std::uint32_t nb, std::uint32_t np,
+                                  Expanded* x) {
   const std::uint32_t rank = x->rank;
   const double log2_floor = std::log2(floor_radiance);
   x->floor_c.assign(rank, 0.0);
@@ -172,21 +174,25 @@ void Corrector::set_floor_pattern(double floor_radiance, std::uint32_t nb, std::
   double slack = -HUGE_VAL;
   for (std::uint32_t b = 0; b < nb; ++b) {
     double y = x->offset[b];
-    for (std::uint32_t k = 0; k < rank; ++k) y += x->floor_c[k] * x->weight[std::size_t{k} * np + b];
+    for (std::uint32_t k = 0; k < rank; ++k)
+      y += x->floor_c[k] * x->weight[std::size_t{k} * np + b];
     slack = std::max(slack, y - log2_floor);
   }
   x->floor_slack = std::isfinite(slack) ? slack : HUGE_VAL;
 }
 
 Corrector::Corrector(const CorrectionTable& table, KernelPath path)
-    : table_(table), bands_(table.bands()), padded_((table.bands() + kBlock - 1) / kBlock * kBlock),
+    : table_(table),
+      bands_(table.bands()),
+      padded_((table.bands() + kBlock - 1) / kBlock * kBlock),
       path_kind_(path) {
   static_assert(kBlock == detail::kBlock, "the kernel and its paths pad bands alike");
   if (path != KernelPath::kPortable && path != KernelPath::kX86V3 && path != KernelPath::kX86V4)
     throw std::invalid_argument("Corrector: unknown kernel path");
   if (!kernel_path_available(path))
-    throw std::invalid_argument(std::string("Corrector: this CPU (or this build) does not run the ") +
-                                kernel_path_name(path) + " kernel");
+    throw std::invalid_argument(
+        std::string("Corrector: this CPU (or this build) does not run the ") +
+        kernel_path_name(path) + " kernel");
   const ScaledColumns& a = table.atmosphere;
   const std::uint32_t nb = bands_, np = padded_;
   // Padding lanes: a harmless band (tau 1, no path, no sun, never saturated); never output.
@@ -224,7 +230,8 @@ Corrector::Corrector(const CorrectionTable& table, KernelPath path)
       x.offset.assign(np, 0.0);
       for (std::uint32_t b = 0; b < nb; ++b) {
         x.offset[b] = mt.offset.value(0, b);
-        for (std::uint32_t k = 0; k < rank; ++k) x.weight[std::size_t{k} * np + b] = mt.weights.value(k, b);
+        for (std::uint32_t k = 0; k < rank; ++k)
+          x.weight[std::size_t{k} * np + b] = mt.weights.value(k, b);
       }
       set_floor_pattern(mt.floor_radiance, nb, np, &x);
       // Bound of |y_b| over every interpolated geometry: the tricubic weights' absolute sum is at
@@ -232,25 +239,30 @@ Corrector::Corrector(const CorrectionTable& table, KernelPath path)
       // |c_k| <= 8 max_node |basis_k|. Within 1000 for every band: exp2_approx's clamp cannot act.
       std::vector<double> cmax(rank, 0.0);
       for (std::size_t i = 0; i < mt.basis.raw.size(); ++i)
-        cmax[i % rank] = std::max(cmax[i % rank], std::abs(static_cast<double>(mt.basis.raw[i])) * x.basis_scale[i % rank]);
+        cmax[i % rank] = std::max(cmax[i % rank], std::abs(static_cast<double>(mt.basis.raw[i])) *
+                                                      x.basis_scale[i % rank]);
       for (std::uint32_t b = 0; b < nb; ++b) {
         double y = std::abs(x.offset[b]);
-        for (std::uint32_t k = 0; k < rank; ++k) y += 8.0 * cmax[k] * std::abs(x.weight[std::size_t{k} * np + b]);
+        for (std::uint32_t k = 0; k < rank; ++k)
+          y += 8.0 * cmax[k] * std::abs(x.weight[std::size_t{k} * np + b]);
         if (!(y <= 1000.0)) x.needs_exp2_clamp = true;
       }
     }
     if (mt.solar == SolarKind::kLambertian) {
       x.lambertian.assign(np, 0.0f);
-      for (std::uint32_t b = 0; b < nb; ++b) x.lambertian[b] = static_cast<float>(mt.lambertian.value(0, b));
+      for (std::uint32_t b = 0; b < nb; ++b)
+        x.lambertian[b] = static_cast<float>(mt.lambertian.value(0, b));
     }
     if (mt.emissivity == EmissivityKind::kTable) {
       x.eps.assign(std::size_t{mt.eps.rows} * np, 1.0f);
       for (std::uint32_t r = 0; r < mt.eps.rows; ++r)
-        for (std::uint32_t b = 0; b < nb; ++b) x.eps[std::size_t{r} * np + b] = static_cast<float>(mt.eps.value(r, b));
+        for (std::uint32_t b = 0; b < nb; ++b)
+          x.eps[std::size_t{r} * np + b] = static_cast<float>(mt.eps.value(r, b));
       x.theta_s = AxisFrame(mt.axis_theta_s);
     } else {
       x.eps_constant.assign(np, 1.0f);
-      for (std::uint32_t b = 0; b < nb; ++b) x.eps_constant[b] = static_cast<float>(mt.eps.value(0, b));
+      for (std::uint32_t b = 0; b < nb; ++b)
+        x.eps_constant[b] = static_cast<float>(mt.eps.value(0, b));
     }
     mat_.push_back(std::move(x));
   }
@@ -319,8 +331,9 @@ namespace {
 // T0 + frac (T1 - T0) gives T0 at the segment start and T1 at its end exactly: node values
 // come back as the float of the stored value; in between, <= 3e-5 K from the exact
 // interpolant.
-inline float bt_interpolate(const float* nodes_K, std::uint32_t first, std::uint32_t last, std::uint32_t offset,
-                            std::uint32_t shift, float frac_scale, float radiance, bool* outside) {
+inline float bt_interpolate(const float* nodes_K, std::uint32_t first, std::uint32_t last,
+                            std::uint32_t offset, std::uint32_t shift, float frac_scale,
+                            float radiance, bool* outside) {
   const std::uint32_t bits = std::bit_cast<std::uint32_t>(radiance);
   const std::uint32_t j = (bits >> shift) - first;
   const std::uint32_t rem = bits & ((1u << shift) - 1u);
@@ -343,7 +356,8 @@ inline float bt_interpolate(const float* nodes_K, std::uint32_t first, std::uint
 // a conversion on one branch only would not be if-converted). Its own function with restrict
 // pointers: in the middle of the solar block the compiler cannot see that the narrowing store
 // does not alias the accumulators, and leaves the loop scalar.
-[[gnu::always_inline]] inline void solar_from_log2(const double* __restrict y, double floor, float* __restrict ls) {
+[[gnu::always_inline]] inline void solar_from_log2(const double* __restrict y, double floor,
+                                                   float* __restrict ls) {
   for (std::uint32_t j = 0; j < 8; ++j) {
     const float v = static_cast<float>(exp2_clamped(y[j]) - floor);
     ls[j] = v > 0.0f ? v : 0.0f;
@@ -353,14 +367,17 @@ inline float bt_interpolate(const float* nodes_K, std::uint32_t first, std::uint
 // One block of w0 r0 + w1 r1 + w2 r2 + w3 r3 (float32). Restrict pointers, for the
 // same reason as solar_from_log2.
 [[gnu::always_inline]] inline void lagrange4(const float* __restrict r0, const float* __restrict r1,
-                                             const float* __restrict r2, const float* __restrict r3, float w0,
-                                             float w1, float w2, float w3, float* __restrict out) {
-  for (std::uint32_t j = 0; j < 8; ++j) out[j] = ((w0 * r0[j] + w1 * r1[j]) + w2 * r2[j]) + w3 * r3[j];
+                                             const float* __restrict r2, const float* __restrict r3,
+                                             float w0, float w1, float w2, float w3,
+                                             float* __restrict out) {
+  for (std::uint32_t j = 0; j < 8; ++j)
+    out[j] = ((w0 * r0[j] + w1 * r1[j]) + w2 * r2[j]) + w3 * r3[j];
 }
 
 template <std::uint32_t RP>
-inline void interpolate_coefficients(const std::int32_t* basis, const Stencil& s0, const Stencil& s1,
-                                     const Stencil& s2, std::uint32_t n1, std::uint32_t n2, double* c_out) {
+inline void interpolate_coefficients(const std::int32_t* basis, const Stencil& s0,
+                                     const Stencil& s1, const Stencil& s2, std::uint32_t n1,
+                                     std::uint32_t n2, double* c_out) {
   // Per (theta_i, p) node pair: its q-rows summed with the q weights, then times the pair's
   // weight w_a w_b into one accumulator per parity of the pair: no partial sums through memory
   // (a store-forwarding stall when the compiler stores them at one vector width and reloads them
@@ -369,12 +386,14 @@ inline void interpolate_coefficients(const std::int32_t* basis, const Stencil& s
   std::uint32_t turn = 0;
   for (std::uint32_t a = 0; a < s0.count; ++a) {
     for (std::uint32_t bb = 0; bb < s1.count; ++bb, turn ^= 1u) {
-      const std::int32_t* rows = basis + ((std::size_t{s0.first + a} * n1 + (s1.first + bb)) * n2 + s2.first) * RP;
+      const std::int32_t* rows =
+          basis + ((std::size_t{s0.first + a} * n1 + (s1.first + bb)) * n2 + s2.first) * RP;
       const double wab = s0.w[a] * s1.w[bb];
       double t[RP] = {};
       for (std::uint32_t d = 0; d < s2.count; ++d) {
         const double w = s2.w[d];
-        for (std::uint32_t k = 0; k < RP; ++k) t[k] += w * static_cast<double>(rows[std::size_t{d} * RP + k]);
+        for (std::uint32_t k = 0; k < RP; ++k)
+          t[k] += w * static_cast<double>(rows[std::size_t{d} * RP + k]);
       }
       for (std::uint32_t k = 0; k < RP; ++k) c[turn][k] += wab * t[k];
     }
@@ -386,16 +405,18 @@ inline void interpolate_coefficients(const std::int32_t* basis, const Stencil& s
 
 float Corrector::brightness_temperature(std::uint32_t band, float radiance, bool* outside) const {
   bool out = true;
-  const float t = band < bands_ ? bt_interpolate(bt_nodes_K_.data(), bt_first_[band], bt_last_[band],
-                                                 bt_offset_[band], bt_shift_, bt_frac_scale_, radiance, &out)
-                                : kNaN;
+  const float t = band < bands_
+                      ? bt_interpolate(bt_nodes_K_.data(), bt_first_[band], bt_last_[band],
+                                       bt_offset_[band], bt_shift_, bt_frac_scale_, radiance, &out)
+                      : kNaN;
   if (outside != nullptr) *outside = out;
   return t;
 }
 
 namespace detail {
 
-void solar_table_portable(const SolarArgs& x, const Stencil& s0, const Stencil& s1, const Stencil& s2, float* ls) {
+void solar_table_portable(const SolarArgs& x, const Stencil& s0, const Stencil& s1,
+                          const Stencil& s2, float* ls) {
   alignas(32) std::array<double, kMaxRank> c{};
   switch (x.rank_padded) {  // the rank fixed at compile time: the sums stay in registers
     case 4: interpolate_coefficients<4>(x.basis, s0, s1, s2, x.n1, x.n2, c.data()); break;
@@ -432,7 +453,8 @@ void solar_table_portable(const SolarArgs& x, const Stencil& s0, const Stencil& 
 
 void emissivity_table_portable(const Lagrange4Rows& s, std::uint32_t np, float* eps) {
   for (std::uint32_t b0 = 0; b0 < np; b0 += kBlock)
-    lagrange4(s.row[0] + b0, s.row[1] + b0, s.row[2] + b0, s.row[3] + b0, s.w[0], s.w[1], s.w[2], s.w[3], eps + b0);
+    lagrange4(s.row[0] + b0, s.row[1] + b0, s.row[2] + b0, s.row[3] + b0, s.w[0], s.w[1], s.w[2],
+              s.w[3], eps + b0);
 }
 
 }  // namespace detail
@@ -455,10 +477,13 @@ void Corrector::solar_block(const PixelGeometry& g, std::uint32_t material, floa
   const Stencil s0 = axis_stencil(x.theta_i, g.theta_i_rad);
   const Stencil s1 = axis_stencil(x.p, g.p());
   const Stencil s2 = axis_stencil(x.q, g.q());
-  const detail::SolarArgs args{x.basis.data(), x.rank,        x.rank_padded,       mt.axis_p.n,
-                               mt.axis_q.n,    np,            x.basis_scale.data(), x.weight.data(),
-                               x.offset.data(), mt.floor_radiance, x.needs_exp2_clamp,
-                               x.floor_c.data(), x.weight_max.data(), x.floor_slack};
+  const detail::SolarArgs args{x.basis.data(),       x.rank,
+                               x.rank_padded,        mt.axis_p.n,
+                               mt.axis_q.n,          np,
+                               x.basis_scale.data(), x.weight.data(),
+                               x.offset.data(),      mt.floor_radiance,
+                               x.needs_exp2_clamp,   x.floor_c.data(),
+                               x.weight_max.data(),  x.floor_slack};
 #if defined(BRDF_KERNEL_HAS_X86_V3)
   if (path_kind_ == KernelPath::kX86V4) return detail::solar_table_x86_v4(args, s0, s1, s2, ls);
   if (path_kind_ == KernelPath::kX86V3) return detail::solar_table_x86_v3(args, s0, s1, s2, ls);
@@ -476,22 +501,27 @@ void Corrector::emissivity_block(const PixelGeometry& g, std::uint32_t material,
     std::memcpy(eps, x.eps_constant.data(), std::size_t{np} * sizeof(float));
     return;
   }
-  const detail::Lagrange4Rows s = detail::lagrange4_rows(x.eps.data(), np, axis_stencil(x.theta_s, g.theta_s_rad));
+  const detail::Lagrange4Rows s =
+      detail::lagrange4_rows(x.eps.data(), np, axis_stencil(x.theta_s, g.theta_s_rad));
 #if defined(BRDF_KERNEL_HAS_X86_V3)
   if (path_kind_ != KernelPath::kPortable) return detail::emissivity_table_x86_v3(s, np, eps);
 #endif
   detail::emissivity_table_portable(s, np, eps);
 }
 
-void Corrector::solar_radiance(const PixelGeometry& g, std::uint32_t material, std::span<float> out) const {
-  if (material >= table_.materials.size()) throw std::out_of_range("Corrector::solar_radiance: material");
+void Corrector::solar_radiance(const PixelGeometry& g, std::uint32_t material,
+                               std::span<float> out) const {
+  if (material >= table_.materials.size())
+    throw std::out_of_range("Corrector::solar_radiance: material");
   alignas(64) std::array<float, kMaxBands> ls;
   solar_block(g, material, ls.data());
   for (std::uint32_t b = 0; b < bands_ && b < out.size(); ++b) out[b] = ls[b];
 }
 
-void Corrector::emissivity(const PixelGeometry& g, std::uint32_t material, std::span<float> out) const {
-  if (material >= table_.materials.size()) throw std::out_of_range("Corrector::emissivity: material");
+void Corrector::emissivity(const PixelGeometry& g, std::uint32_t material,
+                           std::span<float> out) const {
+  if (material >= table_.materials.size())
+    throw std::out_of_range("Corrector::emissivity: material");
   alignas(64) std::array<float, kMaxBands> eps;
   emissivity_block(g, material, eps.data());
   for (std::uint32_t b = 0; b < bands_ && b < out.size(); ++b) out[b] = eps[b];
@@ -507,17 +537,20 @@ namespace {
 // invalid band contributes no glint (its fraction is not known) and gets NaN outputs.
 // Radiances lp[0 .. kBlock); outputs to the first `live` values of oe, ot, og, od (through
 // scratch, so that the block's stores cannot alias its inputs). Returns the live lanes' flags.
-[[gnu::always_inline]] inline std::uint32_t invert_block(const InversionArgs& a, std::uint32_t b0, std::uint32_t live,
-                                                         const float* lp, float* oe, float* ot, float* og,
+[[gnu::always_inline]] inline std::uint32_t invert_block(const InversionArgs& a, std::uint32_t b0,
+                                                         std::uint32_t live, const float* lp,
+                                                         float* oe, float* ot, float* og,
                                                          float* od) {
   constexpr float kInf = std::numeric_limits<float>::infinity();
   // Per-band arrays through local restrict-free pointers: the stores below go to scratch, so
   // nothing the loop reads can change under it.
-  const float *path = a.path, *inv_tau = a.inv_tau, *tau = a.tau, *down = a.down, *sun = a.sun, *sat = a.sat;
+  const float *path = a.path, *inv_tau = a.inv_tau, *tau = a.tau, *down = a.down, *sun = a.sun,
+              *sat = a.sat;
   const float *ls = a.ls, *eps = a.eps, *nodes = a.bt_nodes_K;
   const std::uint32_t *bt_first = a.bt_first, *bt_last = a.bt_last, *bt_offset = a.bt_offset;
   const std::uint32_t bt_shift = a.bt_shift;
-  const float bt_frac_scale = a.bt_frac_scale, lamb_scale = a.lamb_scale, glint_threshold = a.glint_threshold;
+  const float bt_frac_scale = a.bt_frac_scale, lamb_scale = a.lamb_scale,
+              glint_threshold = a.glint_threshold;
   alignas(32) float e_out[kBlock], t_out_k[kBlock], g_out[kBlock], d_out[kBlock];
   alignas(32) std::uint32_t lane_flags[kBlock];
   for (std::uint32_t j = 0; j < kBlock; ++j) {
@@ -543,10 +576,10 @@ namespace {
     const bool valid = finite & !saturated;
     const bool physical = (le > 0.0f) & (e > 0.0f);
     bool t_outside = true, l_outside = true;
-    const float t_raw =
-        bt_interpolate(nodes, bt_first[b], bt_last[b], bt_offset[b], bt_shift, bt_frac_scale, lb, &t_outside);
-    const float tl =
-        bt_interpolate(nodes, bt_first[b], bt_last[b], bt_offset[b], bt_shift, bt_frac_scale, lbl, &l_outside);
+    const float t_raw = bt_interpolate(nodes, bt_first[b], bt_last[b], bt_offset[b], bt_shift,
+                                       bt_frac_scale, lb, &t_outside);
+    const float tl = bt_interpolate(nodes, bt_first[b], bt_last[b], bt_offset[b], bt_shift,
+                                    bt_frac_scale, lbl, &l_outside);
     const float t = physical ? t_raw : kNaN;
     const bool live_lane = j < live;
     const bool glint = g_frac > glint_threshold;
@@ -583,8 +616,8 @@ std::uint32_t invert_bands_portable(const InversionArgs& a, const float* rad, st
   // Whole blocks read the radiances in place; the last partial block reads them padded with 0.
   const std::uint32_t whole = nb / kBlock * kBlock;
   for (std::uint32_t b0 = 0; b0 < whole; b0 += kBlock)
-    flags |= invert_block(a, b0, kBlock, rad + b0, out.emission + b0, out.temperature_K + b0, out.glint + b0,
-                          out.lambertian_delta_K + b0);
+    flags |= invert_block(a, b0, kBlock, rad + b0, out.emission + b0, out.temperature_K + b0,
+                          out.glint + b0, out.lambertian_delta_K + b0);
   if (whole < nb) {
     alignas(32) float lp[kBlock] = {};
     for (std::uint32_t j = 0; j < nb - whole; ++j) lp[j] = rad[whole + j];
@@ -610,7 +643,8 @@ std::uint32_t Corrector::correct_pixel(std::span<const float> rad, const PixelGe
   }
   std::uint32_t flags = 0;
   const double tol = kAxisTolerance;
-  const double si = table_.theta_i_hi - table_.theta_i_lo, ss = table_.theta_s_hi - table_.theta_s_lo;
+  const double si = table_.theta_i_hi - table_.theta_i_lo,
+               ss = table_.theta_s_hi - table_.theta_s_lo;
   if (g.sun_below_horizon) {
     flags |= kFlagSunBelowHorizon;
   } else if (!(g.theta_i_rad >= table_.theta_i_lo - tol * si - 1e-12 &&
@@ -628,18 +662,31 @@ std::uint32_t Corrector::correct_pixel(std::span<const float> rad, const PixelGe
   emissivity_block(g, material, eps.data());
 
   const float cos_i = g.sun_below_horizon ? 0.0f : static_cast<float>(g.cos_theta_i);
-  const detail::InversionArgs args{path_.data(),     inv_tau_.data(),   tau_.data(),
-                                   down_.data(),     sun_.data(),       sat_.data(),
-                                   ls.data(),        eps.data(),        bt_first_.data(),
-                                   bt_last_.data(),  bt_offset_.data(), bt_nodes_K_.data(),
-                                   blocks_.data(),   bt_pairs_K_.data(),
-                                   bt_shift_,        bt_frac_scale_,    static_cast<float>(kInvPi) * cos_i,
+  const detail::InversionArgs args{path_.data(),
+                                   inv_tau_.data(),
+                                   tau_.data(),
+                                   down_.data(),
+                                   sun_.data(),
+                                   sat_.data(),
+                                   ls.data(),
+                                   eps.data(),
+                                   bt_first_.data(),
+                                   bt_last_.data(),
+                                   bt_offset_.data(),
+                                   bt_nodes_K_.data(),
+                                   blocks_.data(),
+                                   bt_pairs_K_.data(),
+                                   bt_shift_,
+                                   bt_frac_scale_,
+                                   static_cast<float>(kInvPi) * cos_i,
                                    static_cast<float>(table_.glint_threshold)};
-  const detail::InversionOutputs outs{out.emission.data(), out.temperature_K.data(), out.glint.data(),
-                                      out.lambertian_delta_K.data()};
+  const detail::InversionOutputs outs{out.emission.data(), out.temperature_K.data(),
+                                      out.glint.data(), out.lambertian_delta_K.data()};
 #if defined(BRDF_KERNEL_HAS_X86_V3)
-  if (path_kind_ == KernelPath::kX86V4) return flags | detail::invert_bands_x86_v4(args, rad.data(), nb, outs);
-  if (path_kind_ == KernelPath::kX86V3) return flags | detail::invert_bands_x86_v3(args, rad.data(), nb, outs);
+  if (path_kind_ == KernelPath::kX86V4)
+    return flags | detail::invert_bands_x86_v4(args, rad.data(), nb, outs);
+  if (path_kind_ == KernelPath::kX86V3)
+    return flags | detail::invert_bands_x86_v3(args, rad.data(), nb, outs);
 #endif
   flags |= detail::invert_bands_portable(args, rad.data(), nb, outs);
   return flags;

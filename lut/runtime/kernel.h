@@ -129,7 +129,8 @@ class Corrector {
     std::vector<double> floor_c, weight_max;
     double floor_slack = HUGE_VAL;
   };
-  static void set_floor_pattern(double floor_radiance, std::uint32_t bands, std::uint32_t padded, Expanded* x);
+  static void set_floor_pattern(double floor_radiance, std::uint32_t bands, std::uint32_t padded,
+                                Expanded* x);
   void solar_block(const PixelGeometry& g, std::uint32_t material, float* ls) const;
   void emissivity_block(const PixelGeometry& g, std::uint32_t material, float* eps) const;
 

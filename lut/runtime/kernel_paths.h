@@ -56,7 +56,7 @@ struct InversionOutputs {
 // as the kernel expands it: L_S,b = 2^(offset_b + sum_k c_k V_k(b)) - floor, where c_k is the
 // tricubic interpolation of the basis at (theta_i, p, q).
 struct SolarArgs {
-  const std::int32_t* basis;  // nodes x rank_padded (zero columns beyond rank)
+  const std::int32_t* basis;                // nodes x rank_padded (zero columns beyond rank)
   std::uint32_t rank, rank_padded, n1, n2;  // n1, n2: nodes of the p and q axes
   std::uint32_t padded_bands;
   const double* basis_scale;  // per padded column: 2^-n of the basis raw values
@@ -83,11 +83,13 @@ struct SolarArgs {
 // of y_b in double. One test per pixel, rank multiply-adds.
 inline bool solar_below_floor(const SolarArgs& a, const double* c) {
   double bound = a.floor_slack;
-  for (std::uint32_t k = 0; k < a.rank; ++k) bound += std::abs(c[k] - a.floor_c[k]) * a.weight_max[k];
+  for (std::uint32_t k = 0; k < a.rank; ++k)
+    bound += std::abs(c[k] - a.floor_c[k]) * a.weight_max[k];
   return bound <= 1.0 - 1e-9;  // false for NaN
 }
 // L_S for all padded bands into ls, from the three axis stencils.
-void solar_table_portable(const SolarArgs& a, const Stencil& s0, const Stencil& s1, const Stencil& s2, float* ls);
+void solar_table_portable(const SolarArgs& a, const Stencil& s0, const Stencil& s1,
+                          const Stencil& s2, float* ls);
 // A 4-point Lagrange stencil over a table of rows (nodes x padded bands), as both versions of
 // the emissivity read it: the four rows and their float32 weights. An axis of 2 or 3 nodes
 // leaves slots unused: they repeat the first row (always readable), and axis_stencil already
@@ -96,7 +98,8 @@ struct Lagrange4Rows {
   const float* row[4];
   float w[4];
 };
-inline Lagrange4Rows lagrange4_rows(const float* rows, std::uint32_t padded_bands, const Stencil& s) {
+inline Lagrange4Rows lagrange4_rows(const float* rows, std::uint32_t padded_bands,
+                                    const Stencil& s) {
   Lagrange4Rows r{};
   for (std::uint32_t d = 0; d < 4; ++d) {
     r.row[d] = rows + std::size_t{d < s.count ? s.first + d : s.first} * padded_bands;
@@ -111,26 +114,28 @@ void emissivity_table_portable(const Lagrange4Rows& s, std::uint32_t padded_band
 
 // Bands 0 .. bands-1 of one pixel: radiances in, outputs written for those bands only (the
 // outputs may not overlap the inputs). Returns the pixel's flags (PixelFlag bits).
-std::uint32_t invert_bands_portable(const InversionArgs& a, const float* radiance, std::uint32_t bands,
-                                    const InversionOutputs& out);
+std::uint32_t invert_bands_portable(const InversionArgs& a, const float* radiance,
+                                    std::uint32_t bands, const InversionOutputs& out);
 #if defined(__x86_64__) && defined(__GNUC__)
 #define BRDF_KERNEL_HAS_X86_V3 1
-std::uint32_t invert_bands_x86_v3(const InversionArgs& a, const float* radiance, std::uint32_t bands,
-                                  const InversionOutputs& out);
-void solar_table_x86_v3(const SolarArgs& a, const Stencil& s0, const Stencil& s1, const Stencil& s2, float* ls);
+std::uint32_t invert_bands_x86_v3(const InversionArgs& a, const float* radiance,
+                                  std::uint32_t bands, const InversionOutputs& out);
+void solar_table_x86_v3(const SolarArgs& a, const Stencil& s0, const Stencil& s1, const Stencil& s2,
+                        float* ls);
 // The tricubic coefficients c_k (k < rank_padded) of solar_table_x86_v3, which the x86-64-v4
 // version shares (its per-band part is the one that gains from 8 doubles a vector).
-void solar_coefficients_x86_v3(const SolarArgs& a, const Stencil& s0, const Stencil& s1, const Stencil& s2,
-                               double* c);
+void solar_coefficients_x86_v3(const SolarArgs& a, const Stencil& s0, const Stencil& s1,
+                               const Stencil& s2, double* c);
 void emissivity_table_x86_v3(const Lagrange4Rows& s, std::uint32_t padded_bands, float* eps);
 // True when this CPU runs AVX2 + FMA (and the OS saves the YMM state).
 bool cpu_runs_x86_v3();
 // x86-64-v4 (kernel_x86_v4.cpp): the inversion 16 bands a vector and the solar exponent 8
 // doubles a vector, bit-identical to the v3 functions; the coefficients and the emissivity are
 // the v3 ones.
-std::uint32_t invert_bands_x86_v4(const InversionArgs& a, const float* radiance, std::uint32_t bands,
-                                  const InversionOutputs& out);
-void solar_table_x86_v4(const SolarArgs& a, const Stencil& s0, const Stencil& s1, const Stencil& s2, float* ls);
+std::uint32_t invert_bands_x86_v4(const InversionArgs& a, const float* radiance,
+                                  std::uint32_t bands, const InversionOutputs& out);
+void solar_table_x86_v4(const SolarArgs& a, const Stencil& s0, const Stencil& s1, const Stencil& s2,
+                        float* ls);
 // True when this CPU runs AVX-512 F, BW, DQ and VL besides AVX2 + FMA (and the OS saves the
 // ZMM state).
 bool cpu_runs_x86_v4();

@@ -45,15 +45,21 @@ BRDF_V3 __m256i to_gather_order(__m256i lanes) {
   return _mm256_permutevar8x32_epi32(lanes, _mm256_setr_epi32(0, 1, 4, 5, 2, 3, 6, 7));
 }
 
-BRDF_V3 BtPosition8 bt_position8(const BandBlock& c, __m128i shift, __m256i rem_mask, __m256 frac_scale,
-                                 __m256 radiance) {
-  const __m256i pos = _mm256_sub_epi32(_mm256_castps_si256(radiance), _mm256_load_si256(reinterpret_cast<const __m256i*>(c.first_pos)));
+BRDF_V3 BtPosition8 bt_position8(const BandBlock& c, __m128i shift, __m256i rem_mask,
+                                 __m256 frac_scale, __m256 radiance) {
+  const __m256i pos =
+      _mm256_sub_epi32(_mm256_castps_si256(radiance),
+                       _mm256_load_si256(reinterpret_cast<const __m256i*>(c.first_pos)));
   const __m256i last_pos = _mm256_load_si256(reinterpret_cast<const __m256i*>(c.last_pos));
-  const __m256i in = _mm256_cmpeq_epi32(_mm256_min_epu32(pos, last_pos), pos);  // pos <= last_pos, unsigned
+  const __m256i in =
+      _mm256_cmpeq_epi32(_mm256_min_epu32(pos, last_pos), pos);  // pos <= last_pos, unsigned
   const __m256i j = _mm256_srl_epi32(pos, shift);
-  const __m256i j0 = _mm256_min_epu32(j, _mm256_load_si256(reinterpret_cast<const __m256i*>(c.last)));
-  const __m256 frac = _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_and_si256(pos, rem_mask)), frac_scale);
-  const __m256i idx = _mm256_add_epi32(_mm256_load_si256(reinterpret_cast<const __m256i*>(c.offset)), j0);
+  const __m256i j0 =
+      _mm256_min_epu32(j, _mm256_load_si256(reinterpret_cast<const __m256i*>(c.last)));
+  const __m256 frac =
+      _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_and_si256(pos, rem_mask)), frac_scale);
+  const __m256i idx =
+      _mm256_add_epi32(_mm256_load_si256(reinterpret_cast<const __m256i*>(c.offset)), j0);
   return {in, to_gather_order(idx), frac};
 }
 
@@ -74,17 +80,19 @@ BRDF_V3 BtPairs8 gather_pairs8(const long long* pairs, const BtPosition8& p) {
 // the value is selected away). A half with no such lane is not gathered: the Lambertian lookup
 // often lands in the emission lookup's segment, or outside the table (a metal's Lambertian
 // solar term is far larger than its BRDF's off the specular direction).
-BRDF_V3 BtPairs8 regather_pairs8(const long long* pairs, const BtPosition8& p, const BtPosition8& known,
-                                 BtPairs8 known_pairs) {
+BRDF_V3 BtPairs8 regather_pairs8(const long long* pairs, const BtPosition8& p,
+                                 const BtPosition8& known, BtPairs8 known_pairs) {
   // In gather order: the lanes inside, compared by pair index.
-  const __m256i need = _mm256_andnot_si256(_mm256_cmpeq_epi32(p.order, known.order), to_gather_order(p.inside));
+  const __m256i need =
+      _mm256_andnot_si256(_mm256_cmpeq_epi32(p.order, known.order), to_gather_order(p.inside));
   const __m128i need_a = _mm256_castsi256_si128(need), need_b = _mm256_extracti128_si256(need, 1);
   if (!_mm_testz_si128(need_a, need_a))
-    known_pairs.a = _mm256_mask_i32gather_epi64(known_pairs.a, pairs, _mm256_castsi256_si128(p.order),
-                                                _mm256_cvtepi32_epi64(need_a), 8);
+    known_pairs.a = _mm256_mask_i32gather_epi64(
+        known_pairs.a, pairs, _mm256_castsi256_si128(p.order), _mm256_cvtepi32_epi64(need_a), 8);
   if (!_mm_testz_si128(need_b, need_b))
-    known_pairs.b = _mm256_mask_i32gather_epi64(known_pairs.b, pairs, _mm256_extracti128_si256(p.order, 1),
-                                                _mm256_cvtepi32_epi64(need_b), 8);
+    known_pairs.b =
+        _mm256_mask_i32gather_epi64(known_pairs.b, pairs, _mm256_extracti128_si256(p.order, 1),
+                                    _mm256_cvtepi32_epi64(need_b), 8);
   return known_pairs;
 }
 
@@ -113,8 +121,9 @@ struct PixelConstants {
 // One block of 8 bands: outputs into *e_out .. *d_out, the lanes' flag bits (PixelFlag, live
 // lanes only) OR-ed into *flags. The float32 formulas and their order are invert_block's
 // (kernel.cpp), a * b + c contracted into one FMA.
-BRDF_V3 void invert_block8(const BandBlock& c, const PixelConstants& k, const float* ls_b, const float* eps_b, __m256 l,
-                           __m256 live, __m256i* flags, __m256* e_out, __m256* t_out, __m256* g_out, __m256* d_out) {
+BRDF_V3 void invert_block8(const BandBlock& c, const PixelConstants& k, const float* ls_b,
+                           const float* eps_b, __m256 l, __m256 live, __m256i* flags, __m256* e_out,
+                           __m256* t_out, __m256* g_out, __m256* d_out) {
   const __m256 nan = _mm256_set1_ps(__builtin_nanf(""));
   const __m256 zero = _mm256_setzero_ps();
   const __m256 one = _mm256_set1_ps(1.0f);
@@ -122,7 +131,8 @@ BRDF_V3 void invert_block8(const BandBlock& c, const PixelConstants& k, const fl
   const __m256 ls = _mm256_load_ps(ls_b);
   const __m256 inv_e = _mm256_div_ps(one, e);
   const __m256 rho = _mm256_sub_ps(one, e);
-  const __m256 lq = _mm256_mul_ps(_mm256_sub_ps(l, _mm256_load_ps(c.path)), _mm256_load_ps(c.inv_tau));
+  const __m256 lq =
+      _mm256_mul_ps(_mm256_sub_ps(l, _mm256_load_ps(c.path)), _mm256_load_ps(c.inv_tau));
   // eq 3 inverted: L_e = L_p' - L_S - rho_H L_down
   const __m256 le = _mm256_fnmadd_ps(rho, _mm256_load_ps(c.down), _mm256_sub_ps(lq, ls));
   const __m256 lb = _mm256_mul_ps(le, inv_e);
@@ -133,11 +143,14 @@ BRDF_V3 void invert_block8(const BandBlock& c, const PixelConstants& k, const fl
   const __m256 quotient = _mm256_div_ps(_mm256_mul_ps(_mm256_load_ps(c.tau), ls), l);
   const __m256 g_frac = _mm256_and_ps(quotient, _mm256_cmp_ps(l, zero, _CMP_GT_OQ));
   // Ordered comparisons: false for NaN.
-  const __m256 finite = _mm256_and_ps(_mm256_cmp_ps(l, zero, _CMP_GE_OQ),
-                                      _mm256_cmp_ps(l, _mm256_set1_ps(__builtin_inff()), _CMP_LT_OQ));
-  const __m256 saturated = _mm256_and_ps(finite, _mm256_cmp_ps(l, _mm256_load_ps(c.sat), _CMP_GE_OQ));
+  const __m256 finite =
+      _mm256_and_ps(_mm256_cmp_ps(l, zero, _CMP_GE_OQ),
+                    _mm256_cmp_ps(l, _mm256_set1_ps(__builtin_inff()), _CMP_LT_OQ));
+  const __m256 saturated =
+      _mm256_and_ps(finite, _mm256_cmp_ps(l, _mm256_load_ps(c.sat), _CMP_GE_OQ));
   const __m256 valid = _mm256_andnot_ps(saturated, finite);
-  const __m256 physical = _mm256_and_ps(_mm256_cmp_ps(le, zero, _CMP_GT_OQ), _mm256_cmp_ps(e, zero, _CMP_GT_OQ));
+  const __m256 physical =
+      _mm256_and_ps(_mm256_cmp_ps(le, zero, _CMP_GT_OQ), _mm256_cmp_ps(e, zero, _CMP_GT_OQ));
   const BtPosition8 pt = bt_position8(c, k.shift, k.rem_mask, k.frac_scale, lb);
   const BtPosition8 pl = bt_position8(c, k.shift, k.rem_mask, k.frac_scale, lbl);
   const BtPairs8 gt = gather_pairs8(k.pairs, pt);
@@ -152,10 +165,10 @@ BRDF_V3 void invert_block8(const BandBlock& c, const PixelConstants& k, const fl
                                      bit(_mm256_andnot_ps(finite, live), kFlagInvalidInput));
   const __m256i f1 = _mm256_or_si256(bit(_mm256_and_ps(live_valid, glint), kFlagGlint),
                                      bit(_mm256_andnot_ps(physical, live_valid), kFlagNonPhysical));
-  const __m256i f2 =
-      _mm256_or_si256(bit(_mm256_andnot_ps(_mm256_castsi256_ps(t_inside), _mm256_and_ps(live_valid, physical)),
-                          kFlagTemperatureRange),
-                      bit(_mm256_andnot_ps(_mm256_castsi256_ps(l_inside), live_valid), kFlagLambertianRange));
+  const __m256i f2 = _mm256_or_si256(
+      bit(_mm256_andnot_ps(_mm256_castsi256_ps(t_inside), _mm256_and_ps(live_valid, physical)),
+          kFlagTemperatureRange),
+      bit(_mm256_andnot_ps(_mm256_castsi256_ps(l_inside), live_valid), kFlagLambertianRange));
   *flags = _mm256_or_si256(*flags, _mm256_or_si256(f0, _mm256_or_si256(f1, f2)));
   *e_out = _mm256_blendv_ps(nan, le, valid);
   *t_out = _mm256_blendv_ps(nan, t, valid);
@@ -192,17 +205,19 @@ struct QRows {
 // Node pair (theta_i node a, p node bb): its 4 q-rows summed with the q weights (two FMA
 // chains), then times the pair's weight w_a w_b into acc (solar_table_portable's order).
 template <std::uint32_t V>
-BRDF_V3 void add_pair(const SolarArgs& x, const Stencil& s0, const Stencil& s1, std::uint32_t q_first, const QRows& q,
-                      std::uint32_t a, std::uint32_t bb, __m256d* acc) {
+BRDF_V3 void add_pair(const SolarArgs& x, const Stencil& s0, const Stencil& s1,
+                      std::uint32_t q_first, const QRows& q, std::uint32_t a, std::uint32_t bb,
+                      __m256d* acc) {
   constexpr std::uint32_t RP = 4 * V;
-  const std::int32_t* rows = x.basis + ((std::size_t{s0.first + a} * x.n1 + (s1.first + bb)) * x.n2 + q_first) * RP;
+  const std::int32_t* rows =
+      x.basis + ((std::size_t{s0.first + a} * x.n1 + (s1.first + bb)) * x.n2 + q_first) * RP;
   const __m256d wab = _mm256_set1_pd(s0.w[a] * s1.w[bb]);
 #pragma GCC unroll 4
   for (std::uint32_t v = 0; v < V; ++v) {
-    const __m256d t01 =
-        _mm256_fmadd_pd(q.w1, load_int4_pd(rows + q.d1 + 4 * v), _mm256_mul_pd(q.w0, load_int4_pd(rows + 4 * v)));
-    const __m256d t23 =
-        _mm256_fmadd_pd(q.w3, load_int4_pd(rows + q.d3 + 4 * v), _mm256_mul_pd(q.w2, load_int4_pd(rows + q.d2 + 4 * v)));
+    const __m256d t01 = _mm256_fmadd_pd(q.w1, load_int4_pd(rows + q.d1 + 4 * v),
+                                        _mm256_mul_pd(q.w0, load_int4_pd(rows + 4 * v)));
+    const __m256d t23 = _mm256_fmadd_pd(q.w3, load_int4_pd(rows + q.d3 + 4 * v),
+                                        _mm256_mul_pd(q.w2, load_int4_pd(rows + q.d2 + 4 * v)));
     acc[v] = _mm256_fmadd_pd(wab, _mm256_add_pd(t01, t23), acc[v]);
   }
 }
@@ -213,12 +228,12 @@ BRDF_V3 void add_pair(const SolarArgs& x, const Stencil& s0, const Stencil& s1, 
 // named, never indexed by a run-time value: an indexed array would live in memory, and every
 // pair would wait for the store of the one before it.
 template <std::uint32_t V>
-BRDF_V3 void solar_coefficients(const SolarArgs& x, const Stencil& s0, const Stencil& s1, const Stencil& s2,
-                                __m256d* c) {
+BRDF_V3 void solar_coefficients(const SolarArgs& x, const Stencil& s0, const Stencil& s1,
+                                const Stencil& s2, __m256d* c) {
   constexpr std::uint32_t RP = 4 * V;
   // Unused q slots (an axis of 2 or 3 nodes): the first row, with the weight 0 axis_stencil
   // gives them.
-  const QRows q{s2.count > 1 ? RP : 0,      s2.count > 2 ? 2 * RP : 0, s2.count > 3 ? 3 * RP : 0,
+  const QRows q{s2.count > 1 ? RP : 0,   s2.count > 2 ? 2 * RP : 0, s2.count > 3 ? 3 * RP : 0,
                 _mm256_set1_pd(s2.w[0]), _mm256_set1_pd(s2.w[1]),   _mm256_set1_pd(s2.w[2]),
                 _mm256_set1_pd(s2.w[3])};
   __m256d even[V], odd[V];
@@ -239,8 +254,10 @@ BRDF_V3 void solar_coefficients(const SolarArgs& x, const Stencil& s0, const Ste
 
 }  // namespace
 
-__attribute__((target("avx2,fma"))) void solar_coefficients_x86_v3(const SolarArgs& x, const Stencil& s0,
-                                                                     const Stencil& s1, const Stencil& s2, double* c) {
+__attribute__((target("avx2,fma"))) void solar_coefficients_x86_v3(const SolarArgs& x,
+                                                                   const Stencil& s0,
+                                                                   const Stencil& s1,
+                                                                   const Stencil& s2, double* c) {
   __m256d cv[4];
   const std::uint32_t v = x.rank_padded / 4;
   switch (v) {  // the rank fixed at compile time: the sums stay in registers
@@ -252,12 +269,14 @@ __attribute__((target("avx2,fma"))) void solar_coefficients_x86_v3(const SolarAr
   for (std::uint32_t k = 0; k < v && k < 4; ++k) _mm256_storeu_pd(c + 4 * k, cv[k]);
 }
 
-__attribute__((target("avx2,fma"))) void solar_table_x86_v3(const SolarArgs& x, const Stencil& s0, const Stencil& s1,
-                                                              const Stencil& s2, float* ls) {
+__attribute__((target("avx2,fma"))) void solar_table_x86_v3(const SolarArgs& x, const Stencil& s0,
+                                                            const Stencil& s1, const Stencil& s2,
+                                                            float* ls) {
   alignas(32) double c[kMaxRank];  // rank_padded <= kMaxRank
   solar_coefficients_x86_v3(x, s0, s1, s2, c);
   if (solar_below_floor(x, c)) {  // kernel_paths.h: every band's L_S is below the floor
-    for (std::uint32_t b0 = 0; b0 < x.padded_bands; b0 += kBlock) _mm256_storeu_ps(ls + b0, _mm256_setzero_ps());
+    for (std::uint32_t b0 = 0; b0 < x.padded_bands; b0 += kBlock)
+      _mm256_storeu_ps(ls + b0, _mm256_setzero_ps());
     return;
   }
   // Per band: y_b = offset_b + sum_k c_k V_k(b) in double, then L_S = 2^y - floor clamped at 0
@@ -283,10 +302,10 @@ __attribute__((target("avx2,fma"))) void solar_table_x86_v3(const SolarArgs& x, 
   }
 }
 
-__attribute__((target("avx2,fma"))) void emissivity_table_x86_v3(const Lagrange4Rows& s, std::uint32_t np,
-                                                                   float* eps) {
-  const __m256 w0 = _mm256_set1_ps(s.w[0]), w1 = _mm256_set1_ps(s.w[1]), w2 = _mm256_set1_ps(s.w[2]),
-               w3 = _mm256_set1_ps(s.w[3]);
+__attribute__((target("avx2,fma"))) void emissivity_table_x86_v3(const Lagrange4Rows& s,
+                                                                 std::uint32_t np, float* eps) {
+  const __m256 w0 = _mm256_set1_ps(s.w[0]), w1 = _mm256_set1_ps(s.w[1]),
+               w2 = _mm256_set1_ps(s.w[2]), w3 = _mm256_set1_ps(s.w[3]);
   for (std::uint32_t b = 0; b < np; b += kBlock) {
     __m256 t = _mm256_mul_ps(w0, _mm256_loadu_ps(s.row[0] + b));
     t = _mm256_fmadd_ps(w1, _mm256_loadu_ps(s.row[1] + b), t);
@@ -296,9 +315,10 @@ __attribute__((target("avx2,fma"))) void emissivity_table_x86_v3(const Lagrange4
   }
 }
 
-__attribute__((target("avx2,fma"))) std::uint32_t invert_bands_x86_v3(const InversionArgs& a, const float* radiance,
-                                                                       std::uint32_t bands,
-                                                                       const InversionOutputs& out) {
+__attribute__((target("avx2,fma"))) std::uint32_t invert_bands_x86_v3(const InversionArgs& a,
+                                                                      const float* radiance,
+                                                                      std::uint32_t bands,
+                                                                      const InversionOutputs& out) {
   const BandBlock* const blocks = a.blocks;
   const float* const ls = a.ls;
   const float* const eps = a.eps;
@@ -318,7 +338,8 @@ __attribute__((target("avx2,fma"))) std::uint32_t invert_bands_x86_v3(const Inve
   const std::uint32_t whole = bands / kBlock;
   for (std::uint32_t i = 0; i < whole; ++i) {
     const std::uint32_t b0 = i * kBlock;
-    invert_block8(blocks[i], k, ls + b0, eps + b0, _mm256_loadu_ps(radiance + b0), all, &flags, &e, &t, &g, &d);
+    invert_block8(blocks[i], k, ls + b0, eps + b0, _mm256_loadu_ps(radiance + b0), all, &flags, &e,
+                  &t, &g, &d);
     _mm256_storeu_ps(oe + b0, e);
     _mm256_storeu_ps(ot + b0, t);
     _mm256_storeu_ps(og + b0, g);
@@ -329,7 +350,8 @@ __attribute__((target("avx2,fma"))) std::uint32_t invert_bands_x86_v3(const Inve
     // written under the mask of the live lanes.
     const std::uint32_t b0 = whole * kBlock;
     const int live_n = static_cast<int>(bands - b0);
-    const __m256i live = _mm256_cmpgt_epi32(_mm256_set1_epi32(live_n), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+    const __m256i live =
+        _mm256_cmpgt_epi32(_mm256_set1_epi32(live_n), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
     invert_block8(blocks[whole], k, ls + b0, eps + b0, _mm256_maskload_ps(radiance + b0, live),
                   _mm256_castsi256_ps(live), &flags, &e, &t, &g, &d);
     _mm256_maskstore_ps(oe + b0, live, e);

@@ -30,13 +30,15 @@ namespace brdf::rt::detail {
 
 bool cpu_runs_x86_v4() {
   __builtin_cpu_init();
-  return cpu_runs_x86_v3() && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
-         __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl");
+  return cpu_runs_x86_v3() && __builtin_cpu_supports("avx512f") &&
+         __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq") &&
+         __builtin_cpu_supports("avx512vl");
 }
 
 namespace {
 
-#define BRDF_V4 __attribute__((target("avx512f,avx512bw,avx512dq,avx512vl,avx2,fma"), always_inline)) inline
+#define BRDF_V4 \
+  __attribute__((target("avx512f,avx512bw,avx512dq,avx512vl,avx2,fma"), always_inline)) inline
 #define BRDF_V4_FN __attribute__((target("avx512f,avx512bw,avx512dq,avx512vl,avx2,fma")))
 
 // Per-pixel values of the inversion, in registers.
@@ -85,7 +87,8 @@ BRDF_V4 BtPosition16 bt_position16(const Bands16& c, const PixelConstants16& k, 
   const __mmask16 in = _mm512_cmple_epu32_mask(pos, c.last_pos);
   const __m512i j = _mm512_srl_epi32(pos, k.shift);
   const __m512i j0 = _mm512_min_epu32(j, c.last);
-  const __m512 frac = _mm512_mul_ps(_mm512_cvtepi32_ps(_mm512_and_si512(pos, k.rem_mask)), k.frac_scale);
+  const __m512 frac =
+      _mm512_mul_ps(_mm512_cvtepi32_ps(_mm512_and_si512(pos, k.rem_mask)), k.frac_scale);
   return {in, _mm512_add_epi32(c.offset, j0), frac};
 }
 
@@ -99,14 +102,16 @@ BRDF_V4 BtPairs16 gather_pairs16(const PixelConstants16& k, const BtPosition16& 
           _mm512_i32gather_epi64(_mm512_extracti64x4_epi64(p.idx, 1), k.pairs, 8)};
 }
 
-BRDF_V4 BtPairs16 regather_pairs16(const PixelConstants16& k, const BtPosition16& p, const BtPosition16& known,
-                                   BtPairs16 known_pairs) {
+BRDF_V4 BtPairs16 regather_pairs16(const PixelConstants16& k, const BtPosition16& p,
+                                   const BtPosition16& known, BtPairs16 known_pairs) {
   const __mmask16 need = _mm512_mask_cmpneq_epi32_mask(p.inside, p.idx, known.idx);
   const auto need_lo = static_cast<__mmask8>(need), need_hi = static_cast<__mmask8>(need >> 8);
   if (need_lo)
-    known_pairs.lo = _mm512_mask_i32gather_epi64(known_pairs.lo, need_lo, _mm512_castsi512_si256(p.idx), k.pairs, 8);
+    known_pairs.lo = _mm512_mask_i32gather_epi64(known_pairs.lo, need_lo,
+                                                 _mm512_castsi512_si256(p.idx), k.pairs, 8);
   if (need_hi)
-    known_pairs.hi = _mm512_mask_i32gather_epi64(known_pairs.hi, need_hi, _mm512_extracti64x4_epi64(p.idx, 1), k.pairs, 8);
+    known_pairs.hi = _mm512_mask_i32gather_epi64(known_pairs.hi, need_hi,
+                                                 _mm512_extracti64x4_epi64(p.idx, 1), k.pairs, 8);
   return known_pairs;
 }
 
@@ -127,9 +132,9 @@ BRDF_V4 __m512i or_bit(__m512i flags, __mmask16 m, std::uint32_t flag) {
 
 // invert_block8 (kernel_x86_v3.cpp) on 16 lanes: the same operations in the same order, the
 // selections as mask blends. `live`: the lanes that are bands of the pixel.
-BRDF_V4 void invert_block16(const Bands16& c, const PixelConstants16& k, const float* ls_b, const float* eps_b,
-                            __m512 l, __mmask16 live, __m512i* flags, __m512* e_out, __m512* t_out, __m512* g_out,
-                            __m512* d_out) {
+BRDF_V4 void invert_block16(const Bands16& c, const PixelConstants16& k, const float* ls_b,
+                            const float* eps_b, __m512 l, __mmask16 live, __m512i* flags,
+                            __m512* e_out, __m512* t_out, __m512* g_out, __m512* d_out) {
   const __m512 nan = _mm512_set1_ps(__builtin_nanf(""));
   const __m512 zero = _mm512_setzero_ps();
   const __m512 one = _mm512_set1_ps(1.0f);
@@ -152,7 +157,8 @@ BRDF_V4 void invert_block16(const Bands16& c, const PixelConstants16& k, const f
                            _mm512_cmp_ps_mask(l, _mm512_set1_ps(__builtin_inff()), _CMP_LT_OQ);
   const __mmask16 saturated = finite & _mm512_cmp_ps_mask(l, c.sat, _CMP_GE_OQ);
   const __mmask16 valid = static_cast<__mmask16>(finite & ~saturated);
-  const __mmask16 physical = _mm512_cmp_ps_mask(le, zero, _CMP_GT_OQ) & _mm512_cmp_ps_mask(e, zero, _CMP_GT_OQ);
+  const __mmask16 physical =
+      _mm512_cmp_ps_mask(le, zero, _CMP_GT_OQ) & _mm512_cmp_ps_mask(e, zero, _CMP_GT_OQ);
   const BtPosition16 pt = bt_position16(c, k, lb), pl = bt_position16(c, k, lbl);
   const BtPairs16 gt = gather_pairs16(k, pt);
   const __m512 t_raw = bt_interpolate16(gt, pt);
@@ -191,12 +197,13 @@ BRDF_V4 __m512d exp2_minus_floor8(__m512d y, __m512d floor) {
 
 }  // namespace
 
-BRDF_V4_FN void solar_table_x86_v4(const SolarArgs& x, const Stencil& s0, const Stencil& s1, const Stencil& s2,
-                                   float* ls) {
+BRDF_V4_FN void solar_table_x86_v4(const SolarArgs& x, const Stencil& s0, const Stencil& s1,
+                                   const Stencil& s2, float* ls) {
   alignas(64) double c[kMaxRank];  // rank_padded <= kMaxRank
   solar_coefficients_x86_v3(x, s0, s1, s2, c);
   if (solar_below_floor(x, c)) {  // kernel_paths.h: every band's L_S is below the floor
-    for (std::uint32_t b0 = 0; b0 < x.padded_bands; b0 += kBlock) _mm256_storeu_ps(ls + b0, _mm256_setzero_ps());
+    for (std::uint32_t b0 = 0; b0 < x.padded_bands; b0 += kBlock)
+      _mm256_storeu_ps(ls + b0, _mm256_setzero_ps());
     return;
   }
   // Per band (8 a vector: the padded band count is a multiple of 8): y_b = offset_b +
@@ -207,15 +214,16 @@ BRDF_V4_FN void solar_table_x86_v4(const SolarArgs& x, const Stencil& s0, const 
   for (std::uint32_t b0 = 0; b0 < np; b0 += kBlock) {
     __m512d y = _mm512_loadu_pd(x.offset + b0);
     for (std::uint32_t k = 0; k < rank; ++k)
-      y = _mm512_fmadd_pd(_mm512_set1_pd(c[k]), _mm512_loadu_pd(x.weight + std::size_t{k} * np + b0), y);
+      y = _mm512_fmadd_pd(_mm512_set1_pd(c[k]),
+                          _mm512_loadu_pd(x.weight + std::size_t{k} * np + b0), y);
     if (x.needs_exp2_clamp) y = _mm512_min_pd(hi, _mm512_max_pd(lo, y));
     const __m256 f = _mm512_cvtpd_ps(exp2_minus_floor8(y, floor));
     _mm256_storeu_ps(ls + b0, _mm256_max_ps(f, _mm256_setzero_ps()));
   }
 }
 
-BRDF_V4_FN std::uint32_t invert_bands_x86_v4(const InversionArgs& a, const float* radiance, std::uint32_t bands,
-                                             const InversionOutputs& out) {
+BRDF_V4_FN std::uint32_t invert_bands_x86_v4(const InversionArgs& a, const float* radiance,
+                                             std::uint32_t bands, const InversionOutputs& out) {
   const PixelConstants16 k{reinterpret_cast<const long long*>(a.bt_pairs_K),
                            _mm_cvtsi32_si128(static_cast<int>(a.bt_shift)),
                            _mm512_set1_epi32(static_cast<int>((1u << a.bt_shift) - 1u)),
@@ -227,8 +235,8 @@ BRDF_V4_FN std::uint32_t invert_bands_x86_v4(const InversionArgs& a, const float
   std::uint32_t b0 = 0;
   for (; b0 + 16 <= bands; b0 += 16) {
     const __mmask16 all = 0xFFFF;
-    invert_block16(load_bands16(a, b0, all), k, a.ls + b0, a.eps + b0, _mm512_loadu_ps(radiance + b0), all, &flags,
-                   &e, &t, &g, &d);
+    invert_block16(load_bands16(a, b0, all), k, a.ls + b0, a.eps + b0,
+                   _mm512_loadu_ps(radiance + b0), all, &flags, &e, &t, &g, &d);
     _mm512_storeu_ps(out.emission + b0, e);
     _mm512_storeu_ps(out.temperature_K + b0, t);
     _mm512_storeu_ps(out.glint + b0, g);
@@ -238,8 +246,8 @@ BRDF_V4_FN std::uint32_t invert_bands_x86_v4(const InversionArgs& a, const float
     // The last partial block: everything read and written under the mask of the live lanes
     // (nothing beyond the spans); the other lanes compute on zeros and add no flag.
     const auto live = static_cast<__mmask16>((1u << (bands - b0)) - 1u);
-    invert_block16(load_bands16(a, b0, live), k, a.ls + b0, a.eps + b0, _mm512_maskz_loadu_ps(live, radiance + b0),
-                   live, &flags, &e, &t, &g, &d);
+    invert_block16(load_bands16(a, b0, live), k, a.ls + b0, a.eps + b0,
+                   _mm512_maskz_loadu_ps(live, radiance + b0), live, &flags, &e, &t, &g, &d);
     _mm512_mask_storeu_ps(out.emission + b0, live, e);
     _mm512_mask_storeu_ps(out.temperature_K + b0, live, t);
     _mm512_mask_storeu_ps(out.glint + b0, live, g);

@@ -69,7 +69,8 @@ std::vector<std::int32_t> ScaledColumns::serialize() const {
   return w;
 }
 
-ScaledColumns ScaledColumns::parse(const std::vector<std::int32_t>& words, const std::string& what) {
+ScaledColumns ScaledColumns::parse(const std::vector<std::int32_t>& words,
+                                   const std::string& what) {
   if (words.size() < 2) throw lut::FormatError(what + ": scaled table shorter than its header");
   if (words[0] < 0 || words[1] < 0) throw lut::FormatError(what + ": negative table dimensions");
   ScaledColumns out;
@@ -77,9 +78,9 @@ ScaledColumns ScaledColumns::parse(const std::vector<std::int32_t>& words, const
   out.cols = static_cast<std::uint32_t>(words[1]);
   const std::uint64_t need = 2 + std::uint64_t{out.cols} + std::uint64_t{out.rows} * out.cols;
   if (need != words.size())
-    throw lut::FormatError(what + ": " + std::to_string(out.rows) + " x " + std::to_string(out.cols) +
-                           " table needs " + std::to_string(need) + " words, section has " +
-                           std::to_string(words.size()));
+    throw lut::FormatError(what + ": " + std::to_string(out.rows) + " x " +
+                           std::to_string(out.cols) + " table needs " + std::to_string(need) +
+                           " words, section has " + std::to_string(words.size()));
   out.frac_bits.assign(words.begin() + 2, words.begin() + 2 + out.cols);
   for (const int n : out.frac_bits)
     if (n < kMinFracBits || n > kMaxFracBits)

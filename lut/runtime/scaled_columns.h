@@ -25,7 +25,7 @@ struct ScaledColumns {
   static constexpr int kMaxFracBits = 120;
 
   std::uint32_t rows = 0, cols = 0;
-  std::vector<std::int32_t> raw;   // rows * cols, row-major
+  std::vector<std::int32_t> raw;        // rows * cols, row-major
   std::vector<std::int32_t> frac_bits;  // n_c per column
 
   double value(std::uint32_t r, std::uint32_t c) const;
@@ -33,8 +33,8 @@ struct ScaledColumns {
   double scale(std::uint32_t c) const;
 
   struct EncodeReport {
-    double max_abs_error = 0;      // max |decoded - value| over all elements
-    bool saturated = false;        // some column exceeded the kMinFracBits range
+    double max_abs_error = 0;  // max |decoded - value| over all elements
+    bool saturated = false;    // some column exceeded the kMinFracBits range
   };
   // `values` is rows*cols, row-major. NaN or infinite values are refused (std::invalid_argument:
   // a programmer error of the baker).

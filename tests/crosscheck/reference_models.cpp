@@ -306,7 +306,8 @@ Real mbk_K_series(Real g0, Real a, Real sin_i) {
 Real sandford_robertson_Ne(Real c, Real cos_i) {
   const Real c2 = c * c, u = 1 - c2;
   // eq 63
-  return 2 * c2 / (u * cos_i + (2 * c2 + u * u * cos_i * cos_i) / std::sqrt(u * u * cos_i * cos_i + 4 * c2));
+  return 2 * c2 /
+         (u * cos_i + (2 * c2 + u * u * cos_i * cos_i) / std::sqrt(u * u * cos_i * cos_i + 4 * c2));
 }
 
 Real sandford_robertson_inv_Gs(Real b, bool energy_conserving) {
@@ -345,7 +346,7 @@ Real groove_G(Real psi, Real theta) {
   const Real den = (one_minus + one_plus) / 2;           // = cos^2 h - cos(2h) sin^2 theta
   // den = 0 only for h = 0 with theta = 90 deg (exact specular on the horizon)
   if (!(den > 0)) return 0;
-  const Real root = std::sqrt(one_minus * one_plus);     // sqrt(1 - A^2) den
+  const Real root = std::sqrt(one_minus * one_plus);  // sqrt(1 - A^2) den
   return (one_minus + root) / (den + root);
 }
 
@@ -498,7 +499,9 @@ namespace {
 
 // Distributions, from tan^2(theta_h) and cos^4(theta_h) (eqs 42-50).
 // eq 42
-Real D_cosine(Real k, Real tan2_h) { return (k + 2) / (2 * kPiL) * std::exp(-k / 2 * std::log1p(tan2_h)); }
+Real D_cosine(Real k, Real tan2_h) {
+  return (k + 2) / (2 * kPiL) * std::exp(-k / 2 * std::log1p(tan2_h));
+}
 // eq 43
 Real D_beckmann(Real m, Real tan2_h, Real cos4_h) {
   return std::exp(-tan2_h / (m * m)) / (kPiL * m * m * cos4_h);
@@ -514,7 +517,9 @@ Real D_hyper_cauchy(Real s, Real q, Real tan2_h, Real cos4_h) {
   return (q - 1) / (kPiL * cos4_h * two_s2) * std::exp(-q * std::log1p(tan2_h / two_s2));
 }
 // eq 46 (unnormalized)
-Real D_modified_cauchy(Real B, Real s, Real tan2_h, Real cos_h) { return B / (cos_h * (s * s + tan2_h)); }
+Real D_modified_cauchy(Real B, Real s, Real tan2_h, Real cos_h) {
+  return B / (cos_h * (s * s + tan2_h));
+}
 // eq 48 squared and normalized by eq 41: int 2 pi cos sin / (c^2 cos^2 + sin^2)^2 = pi / c^2
 Real D_trowbridge_reitz(Real c, Real tan2_h, Real cos4_h) {
   return c * c / (kPiL * cos4_h * sq(c * c + tan2_h));
@@ -581,7 +586,8 @@ Real RefModel::microfacet(Real wavelength_um, const RefGeometry& g) const {
     return p("B") * (rho_s * GT / cs * dist * F_exact_d() + ci) / (rho_s * F_i / ci + ci);
   }
   if (m == "cook-torrance")  // eq 72
-    return 4 * p("rho_s") * sigma * D_beckmann(p("m"), tan2, cos4) * F_exact_d() * cook_torrance_G(g) +
+    return 4 * p("rho_s") * sigma * D_beckmann(p("m"), tan2, cos4) * F_exact_d() *
+               cook_torrance_G(g) +
            p("rho_d") / kPiL;
   if (m == "cook-torrance-hyper-cauchy")  // eq 138
     return p("rho_s") * D_hyper_cauchy(p("s"), p("q"), tan2, cos4) * cook_torrance_G(g) * sigma *
@@ -620,12 +626,18 @@ Real RefModel::microfacet(Real wavelength_um, const RefGeometry& g) const {
     // eq 38: rho_s P sigma D F G + rho_v V + rho_d / pi
     const std::string& dist = o("distribution");
     Real D = 0;
-    if (dist == "beckmann") D = D_beckmann(p("m"), tan2, cos4);
-    else if (dist == "gaussian") D = D_gaussian(p("sigma_g"), tan2, cos4);
-    else if (dist == "cosine-lobe") D = D_cosine(p("k"), tan2);
-    else if (dist == "hyper-cauchy") D = D_hyper_cauchy(p("s"), p("q"), tan2, cos4);
-    else if (dist == "trowbridge-reitz") D = D_trowbridge_reitz(p("c"), tan2, cos4);
-    else if (dist == "modified-cauchy") D = D_modified_cauchy(p("B"), p("s"), tan2, cosh);
+    if (dist == "beckmann")
+      D = D_beckmann(p("m"), tan2, cos4);
+    else if (dist == "gaussian")
+      D = D_gaussian(p("sigma_g"), tan2, cos4);
+    else if (dist == "cosine-lobe")
+      D = D_cosine(p("k"), tan2);
+    else if (dist == "hyper-cauchy")
+      D = D_hyper_cauchy(p("s"), p("q"), tan2, cos4);
+    else if (dist == "trowbridge-reitz")
+      D = D_trowbridge_reitz(p("c"), tan2, cos4);
+    else if (dist == "modified-cauchy")
+      D = D_modified_cauchy(p("B"), p("s"), tan2, cosh);
     else if (dist == "beckmann-anisotropic") {
       // eq 49 with tan^2 cos^2 phi_h = h_X^2 / h_z^2, tan^2 sin^2 phi_h = h_Y^2 / h_z^2
       const Real mx = p("m_x"), my = p("m_y");
@@ -643,33 +655,44 @@ Real RefModel::microfacet(Real wavelength_um, const RefGeometry& g) const {
     const Real inv_Gs_ec = spec_.num.count("b") ? sandford_robertson_inv_Gs(p("b"), true) : 0;
     const std::string& fres = o("fresnel");
     Real F = 1;
-    if (fres == "exact") F = F_exact_d();
+    if (fres == "exact")
+      F = F_exact_d();
     else if (fres == "schlick")  // eq 39, 1 - cos = sin^2 / (1 + cos)
       F = p("R0") + (1 - p("R0")) * std::pow(sin2_d / (1 + cos_d), 5);
-    else if (fres == "sandford-robertson") F = F_sandford(p("b"), inv_Gs_ec, cos_d, sin2_d);
-    else if (fres != "none") throw std::runtime_error("unknown fresnel " + fres);
+    else if (fres == "sandford-robertson")
+      F = F_sandford(p("b"), inv_Gs_ec, cos_d, sin2_d);
+    else if (fres != "none")
+      throw std::runtime_error("unknown fresnel " + fres);
     const std::string& geo = o("geometry");
     Real G = 1;
-    if (geo == "cook-torrance") G = cook_torrance_G(g);
-    else if (geo == "torrance-sparrow") G = torrance_sparrow_G(g);
+    if (geo == "cook-torrance")
+      G = cook_torrance_G(g);
+    else if (geo == "torrance-sparrow")
+      G = torrance_sparrow_G(g);
     else if (geo == "beard-maxwell")
       G = G_beard_maxwell(g.theta_h_rad(), g.theta_d_rad(), p("omega"), p("tau"));
-    else if (geo != "none") throw std::runtime_error("unknown geometry " + geo);
+    else if (geo != "none")
+      throw std::runtime_error("unknown geometry " + geo);
     const std::string& pre = o("prefactor");
     Real P = 1;
-    if (pre == "4") P = 4;
-    else if (pre == "ward-duer") P = cos4;  // eq 61
-    else if (pre == "ashikhmin-shirley")     // eq 60
+    if (pre == "4")
+      P = 4;
+    else if (pre == "ward-duer")
+      P = cos4;                           // eq 61
+    else if (pre == "ashikhmin-shirley")  // eq 60
       P = (p("k") + 1) / (4 * (p("k") + 2)) / (cos_d * std::max(ci, cs));
-    else if (pre != "1") throw std::runtime_error("unknown prefactor " + pre);
+    else if (pre != "1")
+      throw std::runtime_error("unknown prefactor " + pre);
     const Real sig = o("sigma") == "cross-section" ? sigma : 1;
     const std::string& vol = o("volumetric");
     Real V = 0;
-    if (vol == "beard-maxwell") V = 2 / (ci + cs);  // eq 58
-    else if (vol == "sandford-robertson")           // eq 59
+    if (vol == "beard-maxwell")
+      V = 2 / (ci + cs);                   // eq 58
+    else if (vol == "sandford-robertson")  // eq 59
       V = F_sandford(p("b"), inv_Gs_ec, ci, g.sin_i * g.sin_i) *
           F_sandford(p("b"), inv_Gs_ec, cs, g.sin_s * g.sin_s) / kPiL;
-    else if (vol != "none") throw std::runtime_error("unknown volumetric " + vol);
+    else if (vol != "none")
+      throw std::runtime_error("unknown volumetric " + vol);
     return p("rho_s") * P * sig * D * F * G + p("rho_v") * V + p("rho_d") / kPiL;
   }
   throw std::runtime_error("no reference for model " + m);

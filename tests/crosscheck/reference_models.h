@@ -43,10 +43,10 @@ Real cos_deg(Real angle_deg);
 // |h_xy| = eta_r (eq 99): the seed's eqs 33-35 without their acos.
 struct RefGeometry {
   Real cos_i = 1, sin_i = 0, cos_s = 1, sin_s = 0;
-  Real cos_phi = 1, sin_phi = 0;  // relative azimuth phi = phi_s - phi_i
+  Real cos_phi = 1, sin_phi = 0;      // relative azimuth phi = phi_s - phi_i
   Real cos_phi_i = 1, sin_phi_i = 0;  // absolute azimuth of w_i (anisotropic distributions)
-  Real hx = 0, hy = 0, hz = 2;    // w_i + w_s
-  Real dx = 0, dy = 0, dz = 0;    // w_i - w_s
+  Real hx = 0, hy = 0, hz = 2;        // w_i + w_s
+  Real dx = 0, dy = 0, dz = 0;        // w_i - w_s
 
   static RefGeometry from_degrees(Real theta_i_deg, Real phi_i_deg, Real theta_s_deg,
                                   Real phi_s_deg);
@@ -54,8 +54,8 @@ struct RefGeometry {
   // frame (phi_i = 0); used by the DHR quadrature. Requires w_s.z > 0.
   static RefGeometry from_half_vector(Real theta_i_rad, Real theta_h_rad, Real phi_h_rad);
 
-  Real eta_r2() const { return hx * hx + hy * hy; }        // eq 99: eta_r^2 = |h_xy|^2
-  Real tan2_h() const { return eta_r2() / (hz * hz); }     // eq 146
+  Real eta_r2() const { return hx * hx + hy * hy; }     // eq 99: eta_r^2 = |h_xy|^2
+  Real tan2_h() const { return eta_r2() / (hz * hz); }  // eq 146
   Real cos2_h() const { return hz * hz / (hz * hz + eta_r2()); }
   Real cos_h() const;
   Real theta_h_rad() const;
@@ -121,16 +121,16 @@ Real torrance_sparrow_G(const RefGeometry& g);
 // double): starting from the panels given by `breaks` (ascending), the panel whose estimate
 // and sum of halves differ most is bisected until the summed differences are below
 // max(abs_tol, rel_tol |integral|, 256 ulp of the integral of |f|), or 4000 panels.
-Real integrate(const std::function<Real(Real)>& f, const std::vector<Real>& breaks,
-               Real rel_tol, Real abs_tol = 0);
+Real integrate(const std::function<Real(Real)>& f, const std::vector<Real>& breaks, Real rel_tol,
+               Real abs_tol = 0);
 
 // A model file, as the tests write it.
 struct RefSpec {
   std::string model;
-  std::map<std::string, Real> num;          // numeric parameters (all given explicitly)
-  std::map<std::string, std::string> opt;   // string options (form, distribution, ...)
-  std::map<std::string, bool> flag;         // renormalize
-  std::string nk_file;                      // tabulated-nk YAML path, or empty
+  std::map<std::string, Real> num;         // numeric parameters (all given explicitly)
+  std::map<std::string, std::string> opt;  // string options (form, distribution, ...)
+  std::map<std::string, bool> flag;        // renormalize
+  std::string nk_file;                     // tabulated-nk YAML path, or empty
 };
 
 class RefModel {
@@ -154,7 +154,7 @@ class RefModel {
   Real renormalization_K(Real wavelength_um, const RefGeometry& g) const;
 
   RefSpec spec_;
-  std::vector<NkTable> nk_;  // 0 or 1 entries
+  std::vector<NkTable> nk_;                                // 0 or 1 entries
   mutable std::map<std::pair<Real, Real>, Real> k_cache_;  // (lambda, theta_i) -> K
 };
 

@@ -43,7 +43,7 @@ using brdf::testing::ToolResult;
 constexpr double kRelTol = 1e-9;
 constexpr double kFloor = 1e-300;  // 1/sr; below it both must be below it
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
-const std::string kNi = std::string(BRDF_SHARED_DIR) + "/data/nk/Ni-Ordal.yml";
+const std::string kNi = std::string(BRDF_DATA_DIR) + "/nk/Ni-Ordal.yml";
 
 struct Row {
   double wl = 10, ti = 0, pi = 0, ts = 0, ps = 0;
@@ -52,8 +52,8 @@ struct Row {
 struct Case {
   std::string label;
   RefSpec spec;
-  double lobe_rad = 0.1;   // angular half-width of the specular lobe in the scattered direction
-  int random_rows = 40;    // rows with all of lambda, theta_i, theta_s, phi_s random
+  double lobe_rad = 0.1;     // angular half-width of the specular lobe in the scattered direction
+  int random_rows = 40;      // rows with all of lambda, theta_i, theta_s, phi_s random
   bool random_phi_i = true;  // half of the random rows also get a random phi_i
   int min_compared = 50;     // rows that must be above the floor (0: the model is identically 0)
   // MBK with K: K (eq 114) costs a series of quadratures per (lambda, theta_i); the random
@@ -114,8 +114,8 @@ std::vector<Row> geometry_rows(const Case& c) {
       add(t, 0, 0, ps);
     }
   for (double t : {0.0, 10.0, 45.0, 75.0, 89.9, 89.999}) {
-    add(t, 0, t, 180);  // exact specular
-    add(t, 0, t, 0);    // exact backscatter
+    add(t, 0, t, 180);                              // exact specular
+    add(t, 0, t, 0);                                // exact backscatter
     add(t, 0, t + d7 < 90 ? t + d7 : t - d7, 180);  // 1e-7 rad from specular, in plane
     if (t > d7) add(t, 0, t - d7, 180);
     add(t, 0, t + d7 < 90 ? t + d7 : t - d7, 0);  // 1e-7 rad from backscatter
@@ -239,7 +239,11 @@ Real conditioning(const RefModel& model, const Row& r, Real f) {
     for (Real sign : {-1.0L, 1.0L}) {
       Real a[4] = {r.ti, r.pi, r.ts, r.ps};
       a[x] *= 1 + sign * two_u;
-      if (a[0] >= 90 || a[2] >= 90 || a[x] == static_cast<Real>(x == 0 ? r.ti : x == 1 ? r.pi : x == 2 ? r.ts : r.ps))
+      if (a[0] >= 90 || a[2] >= 90 ||
+          a[x] == static_cast<Real>(x == 0   ? r.ti
+                                    : x == 1 ? r.pi
+                                    : x == 2 ? r.ts
+                                             : r.ps))
         continue;
       const Real fp = model.eval(r.wl, RefGeometry::from_degrees(a[0], a[1], a[2], a[3]), g0);
       worst = std::max(worst, std::fabs(fp - f));
@@ -250,10 +254,10 @@ Real conditioning(const RefModel& model, const Row& r, Real f) {
 }
 
 struct CaseResult {
-  double worst = 0;       // worst relative error
-  double worst_well = 0;  // worst among rows with c_row < 1e-10
-  double worst_ratio = 0; // worst relative error / (1e-9 + c_row)
-  double worst_c = 0;     // largest c_row
+  double worst = 0;        // worst relative error
+  double worst_well = 0;   // worst among rows with c_row < 1e-10
+  double worst_ratio = 0;  // worst relative error / (1e-9 + c_row)
+  double worst_c = 0;      // largest c_row
 };
 
 // Runs `brdf eval` once for the case's whole geometry table and compares every row.
@@ -311,10 +315,11 @@ CaseResult check_case(const Case& c) {
       failures += b;
     }
   }
-  std::printf("[xcheck] %-58s %3d rows, %3d below 1e-300, worst rel %.2e (%s), well-conditioned "
-              "%.2e, max c_row %.2e, worst rel/allowed %.3f\n",
-              c.label.c_str(), compared, underflow, res.worst, worst_at.c_str(), res.worst_well,
-              res.worst_c, res.worst_ratio);
+  std::printf(
+      "[xcheck] %-58s %3d rows, %3d below 1e-300, worst rel %.2e (%s), well-conditioned "
+      "%.2e, max c_row %.2e, worst rel/allowed %.3f\n",
+      c.label.c_str(), compared, underflow, res.worst, worst_at.c_str(), res.worst_well,
+      res.worst_c, res.worst_ratio);
   EXPECT_EQ(n_fail, 0) << c.label << ": " << n_fail << " row(s) above 1e-9 + c_row" << failures;
   EXPECT_GE(compared, c.min_compared) << c.label;
   EXPECT_EQ(horizon, 2);
@@ -331,10 +336,11 @@ void check_all(const std::vector<Case>& cases) {
     family.worst_ratio = std::max(family.worst_ratio, r.worst_ratio);
     family.worst_c = std::max(family.worst_c, r.worst_c);
   }
-  std::printf("[xcheck family] %-26s worst rel %.2e, well-conditioned rows %.2e, max c_row %.2e, "
-              "worst rel/(1e-9 + c_row) %.3f\n",
-              ::testing::UnitTest::GetInstance()->current_test_info()->name(), family.worst,
-              family.worst_well, family.worst_c, family.worst_ratio);
+  std::printf(
+      "[xcheck family] %-26s worst rel %.2e, well-conditioned rows %.2e, max c_row %.2e, "
+      "worst rel/(1e-9 + c_row) %.3f\n",
+      ::testing::UnitTest::GetInstance()->current_test_info()->name(), family.worst,
+      family.worst_well, family.worst_c, family.worst_ratio);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -345,206 +351,329 @@ TEST(CrossCheckEval, Lambertian) {
 }
 
 TEST(CrossCheckEval, Phong) {
-  check_all({{"phong k=50 rho_d=0.1", spec("phong", {{"rho_s", 0.5}, {"k", 50}, {"rho_d", 0.1}}), 0.2},
-             {"phong k=1e5", spec("phong", {{"rho_s", 0.9}, {"k", 1e5}, {"rho_d", 0}}), 0.005},
-             {"phong k=0.5 (non-integer, clamped base)",
-              spec("phong", {{"rho_s", 0.3}, {"k", 0.5}, {"rho_d", 0.2}}), 1.0}});
+  check_all(
+      {{"phong k=50 rho_d=0.1", spec("phong", {{"rho_s", 0.5}, {"k", 50}, {"rho_d", 0.1}}), 0.2},
+       {"phong k=1e5", spec("phong", {{"rho_s", 0.9}, {"k", 1e5}, {"rho_d", 0}}), 0.005},
+       {"phong k=0.5 (non-integer, clamped base)",
+        spec("phong", {{"rho_s", 0.3}, {"k", 0.5}, {"rho_d", 0.2}}), 1.0}});
 }
 
 TEST(CrossCheckEval, BlinnPhong) {
-  check_all({{"blinn-phong k=50", spec("blinn-phong", {{"rho_s", 0.1}, {"k", 50}, {"rho_d", 0.3}}), 0.3},
-             {"blinn-phong k=1e5", spec("blinn-phong", {{"rho_s", 0.2}, {"k", 1e5}, {"rho_d", 0}}), 0.01},
-             {"blinn-phong k=1e8", spec("blinn-phong", {{"rho_s", 1}, {"k", 1e8}, {"rho_d", 0}}), 3e-4}});
+  check_all(
+      {{"blinn-phong k=50", spec("blinn-phong", {{"rho_s", 0.1}, {"k", 50}, {"rho_d", 0.3}}), 0.3},
+       {"blinn-phong k=1e5", spec("blinn-phong", {{"rho_s", 0.2}, {"k", 1e5}, {"rho_d", 0}}), 0.01},
+       {"blinn-phong k=1e8", spec("blinn-phong", {{"rho_s", 1}, {"k", 1e8}, {"rho_d", 0}}), 3e-4}});
 }
 
 TEST(CrossCheckEval, AshikhminShirley) {
-  check_all({{"ashikhmin-shirley k=100 n=1.5",
-              spec("ashikhmin-shirley", {{"rho_s", 1}, {"k", 100}, {"rho_d", 0}, {"n", 1.5}, {"kappa", 0}}), 0.2},
-             {"ashikhmin-shirley k=1e5 n=4+10i rho_d=0.2",
-              spec("ashikhmin-shirley", {{"rho_s", 0.8}, {"k", 1e5}, {"rho_d", 0.2}, {"n", 4}, {"kappa", 10}}), 0.01},
-             {"ashikhmin-shirley k=5 nk=Ni-Ordal",
-              spec("ashikhmin-shirley", {{"rho_s", 0.6}, {"k", 5}, {"rho_d", 0.05}}, {}, {}, kNi), 1.0}});
+  check_all(
+      {{"ashikhmin-shirley k=100 n=1.5",
+        spec("ashikhmin-shirley",
+             {{"rho_s", 1}, {"k", 100}, {"rho_d", 0}, {"n", 1.5}, {"kappa", 0}}),
+        0.2},
+       {"ashikhmin-shirley k=1e5 n=4+10i rho_d=0.2",
+        spec("ashikhmin-shirley",
+             {{"rho_s", 0.8}, {"k", 1e5}, {"rho_d", 0.2}, {"n", 4}, {"kappa", 10}}),
+        0.01},
+       {"ashikhmin-shirley k=5 nk=Ni-Ordal",
+        spec("ashikhmin-shirley", {{"rho_s", 0.6}, {"k", 5}, {"rho_d", 0.05}}, {}, {}, kNi), 1.0}});
 }
 
 TEST(CrossCheckEval, Priest) {
-  check_all({{"priest sigma_g=0.07 n=1.5", spec("priest", {{"rho_s", 1}, {"sigma_g", 0.07}, {"n", 1.5}, {"kappa", 0}}), 0.2},
-             {"priest sigma_g=0.001 n=0.25+3i",
-              spec("priest", {{"rho_s", 0.7}, {"sigma_g", 0.001}, {"n", 0.25}, {"kappa", 3}}), 0.003},
-             {"priest sigma_g=0.7 nk=Ni-Ordal", spec("priest", {{"rho_s", 0.5}, {"sigma_g", 0.7}}, {}, {}, kNi), 1.0}});
+  check_all(
+      {{"priest sigma_g=0.07 n=1.5",
+        spec("priest", {{"rho_s", 1}, {"sigma_g", 0.07}, {"n", 1.5}, {"kappa", 0}}), 0.2},
+       {"priest sigma_g=0.001 n=0.25+3i",
+        spec("priest", {{"rho_s", 0.7}, {"sigma_g", 0.001}, {"n", 0.25}, {"kappa", 3}}), 0.003},
+       {"priest sigma_g=0.7 nk=Ni-Ordal",
+        spec("priest", {{"rho_s", 0.5}, {"sigma_g", 0.7}}, {}, {}, kNi), 1.0}});
 }
 
 TEST(CrossCheckEval, WardDuer) {
-  check_all({{"ward-duer m=0.1", spec("ward-duer", {{"rho_s", 1}, {"m", 0.1}, {"rho_d", 0.1}}), 0.2},
-             {"ward-duer m=0.001", spec("ward-duer", {{"rho_s", 0.5}, {"m", 0.001}, {"rho_d", 0}}), 0.002},
-             {"ward-duer m=1", spec("ward-duer", {{"rho_s", 0.3}, {"m", 1}, {"rho_d", 0.2}}), 1.0}});
+  check_all(
+      {{"ward-duer m=0.1", spec("ward-duer", {{"rho_s", 1}, {"m", 0.1}, {"rho_d", 0.1}}), 0.2},
+       {"ward-duer m=0.001", spec("ward-duer", {{"rho_s", 0.5}, {"m", 0.001}, {"rho_d", 0}}),
+        0.002},
+       {"ward-duer m=1", spec("ward-duer", {{"rho_s", 0.3}, {"m", 1}, {"rho_d", 0.2}}), 1.0}});
 }
 
 TEST(CrossCheckEval, TorranceSparrowAlternate) {
   const std::map<std::string, std::string> alt{{"form", "alternate"}};
-  check_all({{"torrance-sparrow alternate c=10 n=1.5",
-              spec("torrance-sparrow", {{"rho_s", 1}, {"c", 10}, {"rho_d", 0.1}, {"n", 1.5}, {"kappa", 0}}, alt), 0.2},
-             {"torrance-sparrow alternate c=1000 n=4+10i",
-              spec("torrance-sparrow", {{"rho_s", 0.8}, {"c", 1000}, {"rho_d", 0}, {"n", 4}, {"kappa", 10}}, alt), 0.002},
-             {"torrance-sparrow alternate c=1 nk=Ni-Ordal",
-              spec("torrance-sparrow", {{"rho_s", 0.5}, {"c", 1}, {"rho_d", 0.05}}, alt, {}, kNi), 1.0}});
+  check_all(
+      {{"torrance-sparrow alternate c=10 n=1.5",
+        spec("torrance-sparrow",
+             {{"rho_s", 1}, {"c", 10}, {"rho_d", 0.1}, {"n", 1.5}, {"kappa", 0}}, alt),
+        0.2},
+       {"torrance-sparrow alternate c=1000 n=4+10i",
+        spec("torrance-sparrow",
+             {{"rho_s", 0.8}, {"c", 1000}, {"rho_d", 0}, {"n", 4}, {"kappa", 10}}, alt),
+        0.002},
+       {"torrance-sparrow alternate c=1 nk=Ni-Ordal",
+        spec("torrance-sparrow", {{"rho_s", 0.5}, {"c", 1}, {"rho_d", 0.05}}, alt, {}, kNi), 1.0}});
 }
 
 TEST(CrossCheckEval, TorranceSparrowOriginal) {
   const std::map<std::string, std::string> orig{{"form", "original"}};
   check_all({{"torrance-sparrow original c=10 B=2 n=1.5",
-              spec("torrance-sparrow", {{"rho_s", 1}, {"c", 10}, {"B", 2}, {"n", 1.5}, {"kappa", 0}}, orig), 0.2},
+              spec("torrance-sparrow",
+                   {{"rho_s", 1}, {"c", 10}, {"B", 2}, {"n", 1.5}, {"kappa", 0}}, orig),
+              0.2},
              {"torrance-sparrow original c=100 B=50 n=0.25+3i",
-              spec("torrance-sparrow", {{"rho_s", 0.4}, {"c", 100}, {"B", 50}, {"n", 0.25}, {"kappa", 3}}, orig), 0.02}});
+              spec("torrance-sparrow",
+                   {{"rho_s", 0.4}, {"c", 100}, {"B", 50}, {"n", 0.25}, {"kappa", 3}}, orig),
+              0.02}});
 }
 
 TEST(CrossCheckEval, CookTorrance) {
-  check_all({{"cook-torrance m=0.1 n=1.5", spec("cook-torrance", {{"rho_s", 0.25}, {"m", 0.1}, {"rho_d", 0}, {"n", 1.5}, {"kappa", 0}}), 0.2},
-             {"cook-torrance m=0.001 n=4+10i",
-              spec("cook-torrance", {{"rho_s", 0.25}, {"m", 0.001}, {"rho_d", 0}, {"n", 4}, {"kappa", 10}}), 0.002},
-             {"cook-torrance m=1 n=0.25+3i rho_d=0.3",
-              spec("cook-torrance", {{"rho_s", 0.2}, {"m", 1}, {"rho_d", 0.3}, {"n", 0.25}, {"kappa", 3}}), 1.0},
-             {"cook-torrance m=0.01 n=1.4 (kappa=0)",
-              spec("cook-torrance", {{"rho_s", 0.25}, {"m", 0.01}, {"rho_d", 0.01}, {"n", 1.4}, {"kappa", 0}}), 0.02},
-             {"cook-torrance m=0.3 nk=Ni-Ordal", spec("cook-torrance", {{"rho_s", 0.25}, {"m", 0.3}, {"rho_d", 0}}, {}, {}, kNi), 0.6}});
+  check_all(
+      {{"cook-torrance m=0.1 n=1.5",
+        spec("cook-torrance",
+             {{"rho_s", 0.25}, {"m", 0.1}, {"rho_d", 0}, {"n", 1.5}, {"kappa", 0}}),
+        0.2},
+       {"cook-torrance m=0.001 n=4+10i",
+        spec("cook-torrance",
+             {{"rho_s", 0.25}, {"m", 0.001}, {"rho_d", 0}, {"n", 4}, {"kappa", 10}}),
+        0.002},
+       {"cook-torrance m=1 n=0.25+3i rho_d=0.3",
+        spec("cook-torrance",
+             {{"rho_s", 0.2}, {"m", 1}, {"rho_d", 0.3}, {"n", 0.25}, {"kappa", 3}}),
+        1.0},
+       {"cook-torrance m=0.01 n=1.4 (kappa=0)",
+        spec("cook-torrance",
+             {{"rho_s", 0.25}, {"m", 0.01}, {"rho_d", 0.01}, {"n", 1.4}, {"kappa", 0}}),
+        0.02},
+       {"cook-torrance m=0.3 nk=Ni-Ordal",
+        spec("cook-torrance", {{"rho_s", 0.25}, {"m", 0.3}, {"rho_d", 0}}, {}, {}, kNi), 0.6}});
 }
 
 TEST(CrossCheckEval, CookTorranceHyperCauchy) {
-  check_all({{"cook-torrance-hyper-cauchy s=0.1 q=2 n=1.5",
-              spec("cook-torrance-hyper-cauchy", {{"rho_s", 1}, {"s", 0.1}, {"q", 2}, {"rho_d", 0}, {"n", 1.5}, {"kappa", 0}}), 0.3},
-             {"cook-torrance-hyper-cauchy s=0.1 q=1.001 n=4+10i",
-              spec("cook-torrance-hyper-cauchy", {{"rho_s", 1}, {"s", 0.1}, {"q", 1.001}, {"rho_d", 0.1}, {"n", 4}, {"kappa", 10}}), 0.3},
-             {"cook-torrance-hyper-cauchy s=0.001 q=3 n=0.25+3i",
-              spec("cook-torrance-hyper-cauchy", {{"rho_s", 0.5}, {"s", 0.001}, {"q", 3}, {"rho_d", 0}, {"n", 0.25}, {"kappa", 3}}), 0.003},
-             {"cook-torrance-hyper-cauchy s=0.5 q=1.5 nk=Ni-Ordal",
-              spec("cook-torrance-hyper-cauchy", {{"rho_s", 1}, {"s", 0.5}, {"q", 1.5}, {"rho_d", 0}}, {}, {}, kNi), 1.0}});
+  check_all(
+      {{"cook-torrance-hyper-cauchy s=0.1 q=2 n=1.5",
+        spec("cook-torrance-hyper-cauchy",
+             {{"rho_s", 1}, {"s", 0.1}, {"q", 2}, {"rho_d", 0}, {"n", 1.5}, {"kappa", 0}}),
+        0.3},
+       {"cook-torrance-hyper-cauchy s=0.1 q=1.001 n=4+10i",
+        spec("cook-torrance-hyper-cauchy",
+             {{"rho_s", 1}, {"s", 0.1}, {"q", 1.001}, {"rho_d", 0.1}, {"n", 4}, {"kappa", 10}}),
+        0.3},
+       {"cook-torrance-hyper-cauchy s=0.001 q=3 n=0.25+3i",
+        spec("cook-torrance-hyper-cauchy",
+             {{"rho_s", 0.5}, {"s", 0.001}, {"q", 3}, {"rho_d", 0}, {"n", 0.25}, {"kappa", 3}}),
+        0.003},
+       {"cook-torrance-hyper-cauchy s=0.5 q=1.5 nk=Ni-Ordal",
+        spec("cook-torrance-hyper-cauchy", {{"rho_s", 1}, {"s", 0.5}, {"q", 1.5}, {"rho_d", 0}}, {},
+             {}, kNi),
+        1.0}});
 }
 
 TEST(CrossCheckEval, Wellems) {
-  check_all({{"wellems s=0.1 q=2 n=1.5",
-              spec("wellems", {{"rho_s", 1}, {"s", 0.1}, {"q", 2}, {"rho_d", 0.1}, {"n", 1.5}, {"kappa", 0}}), 0.3},
-             {"wellems s=0.02 q=1.0001 n=4+10i",
-              spec("wellems", {{"rho_s", 1}, {"s", 0.02}, {"q", 1.0001}, {"rho_d", 0}, {"n", 4}, {"kappa", 10}}), 0.05},
-             {"wellems s=1 q=5 nk=Ni-Ordal", spec("wellems", {{"rho_s", 0.5}, {"s", 1}, {"q", 5}, {"rho_d", 0}}, {}, {}, kNi), 1.0}});
+  check_all(
+      {{"wellems s=0.1 q=2 n=1.5",
+        spec("wellems",
+             {{"rho_s", 1}, {"s", 0.1}, {"q", 2}, {"rho_d", 0.1}, {"n", 1.5}, {"kappa", 0}}),
+        0.3},
+       {"wellems s=0.02 q=1.0001 n=4+10i",
+        spec("wellems",
+             {{"rho_s", 1}, {"s", 0.02}, {"q", 1.0001}, {"rho_d", 0}, {"n", 4}, {"kappa", 10}}),
+        0.05},
+       {"wellems s=1 q=5 nk=Ni-Ordal",
+        spec("wellems", {{"rho_s", 0.5}, {"s", 1}, {"q", 5}, {"rho_d", 0}}, {}, {}, kNi), 1.0}});
 }
 
 TEST(CrossCheckEval, BeardMaxwell) {
   check_all({{"beard-maxwell Table 3.2 B,s n=1.5",
-              spec("beard-maxwell", {{"rho_s", 1}, {"B", 0.1141}, {"s", 0.2051}, {"omega", 0.5}, {"tau", 0.5},
-                                     {"rho_v", 0}, {"rho_d", 0}, {"n", 1.5}, {"kappa", 0}}), 0.4},
+              spec("beard-maxwell", {{"rho_s", 1},
+                                     {"B", 0.1141},
+                                     {"s", 0.2051},
+                                     {"omega", 0.5},
+                                     {"tau", 0.5},
+                                     {"rho_v", 0},
+                                     {"rho_d", 0},
+                                     {"n", 1.5},
+                                     {"kappa", 0}}),
+              0.4},
              {"beard-maxwell rho_v=0.3 rho_d=0.1 Omega=0.1 tau=2 n=0.25+3i",
-              spec("beard-maxwell", {{"rho_s", 0.8}, {"B", 3}, {"s", 0.01}, {"omega", 0.1}, {"tau", 2},
-                                     {"rho_v", 0.3}, {"rho_d", 0.1}, {"n", 0.25}, {"kappa", 3}}), 0.02},
+              spec("beard-maxwell", {{"rho_s", 0.8},
+                                     {"B", 3},
+                                     {"s", 0.01},
+                                     {"omega", 0.1},
+                                     {"tau", 2},
+                                     {"rho_v", 0.3},
+                                     {"rho_d", 0.1},
+                                     {"n", 0.25},
+                                     {"kappa", 3}}),
+              0.02},
              {"beard-maxwell s=1 nk=Ni-Ordal",
-              spec("beard-maxwell", {{"rho_s", 1}, {"B", 0.5}, {"s", 1}, {"omega", 2}, {"tau", 0.1},
-                                     {"rho_v", 0.05}, {"rho_d", 0.01}}, {}, {}, kNi), 1.0}});
+              spec("beard-maxwell",
+                   {{"rho_s", 1},
+                    {"B", 0.5},
+                    {"s", 1},
+                    {"omega", 2},
+                    {"tau", 0.1},
+                    {"rho_v", 0.05},
+                    {"rho_d", 0.01}},
+                   {}, {}, kNi),
+              1.0}});
 }
 
 TEST(CrossCheckEval, SandfordRobertson) {
   const std::map<std::string, std::string> ec{{"normalization", "energy-conserving"}};
   const std::map<std::string, std::string> ap{{"normalization", "as-printed"}};
-  check_all({{"sandford-robertson energy-conserving defaults",
-              spec("sandford-robertson", {{"rho_v", 0.1}, {"epsilon0", 0.5}, {"b", 0.5}, {"c", 0.2}}, ec), 0.4},
-             {"sandford-robertson as-printed defaults",
-              spec("sandford-robertson", {{"rho_v", 0.1}, {"epsilon0", 0.5}, {"b", 0.5}, {"c", 0.2}}, ap), 0.4},
-             {"sandford-robertson energy-conserving c=0.01 b=0.9",
-              spec("sandford-robertson", {{"rho_v", 0.1}, {"epsilon0", 0.4}, {"b", 0.9}, {"c", 0.01}}, ec), 0.02},
-             {"sandford-robertson as-printed c=0.999 b=0",
-              spec("sandford-robertson", {{"rho_v", 0.3}, {"epsilon0", 0.2}, {"b", 0}, {"c", 0.999}}, ap), 1.0},
-             {"sandford-robertson energy-conserving c=1e-3 b=0.2",
-              spec("sandford-robertson", {{"rho_v", 0}, {"epsilon0", 0.6}, {"b", 0.2}, {"c", 1e-3}}, ec), 0.002}});
+  check_all(
+      {{"sandford-robertson energy-conserving defaults",
+        spec("sandford-robertson", {{"rho_v", 0.1}, {"epsilon0", 0.5}, {"b", 0.5}, {"c", 0.2}}, ec),
+        0.4},
+       {"sandford-robertson as-printed defaults",
+        spec("sandford-robertson", {{"rho_v", 0.1}, {"epsilon0", 0.5}, {"b", 0.5}, {"c", 0.2}}, ap),
+        0.4},
+       {"sandford-robertson energy-conserving c=0.01 b=0.9",
+        spec("sandford-robertson", {{"rho_v", 0.1}, {"epsilon0", 0.4}, {"b", 0.9}, {"c", 0.01}},
+             ec),
+        0.02},
+       {"sandford-robertson as-printed c=0.999 b=0",
+        spec("sandford-robertson", {{"rho_v", 0.3}, {"epsilon0", 0.2}, {"b", 0}, {"c", 0.999}}, ap),
+        1.0},
+       {"sandford-robertson energy-conserving c=1e-3 b=0.2",
+        spec("sandford-robertson", {{"rho_v", 0}, {"epsilon0", 0.6}, {"b", 0.2}, {"c", 1e-3}}, ec),
+        0.002}});
 }
 
 TEST(CrossCheckEval, CookTorranceVolumetric) {
-  check_all({{"cook-torrance-volumetric m=0.1 rho_v=0.2 rho_d=0.1 n=1.5",
-              spec("cook-torrance-volumetric", {{"rho_s", 1}, {"m", 0.1}, {"rho_v", 0.2}, {"rho_d", 0.1}, {"n", 1.5}, {"kappa", 0}}), 0.2},
-             {"cook-torrance-volumetric m=0.001 n=4+10i",
-              spec("cook-torrance-volumetric", {{"rho_s", 1}, {"m", 0.001}, {"rho_v", 0.05}, {"rho_d", 0}, {"n", 4}, {"kappa", 10}}), 0.002}});
+  check_all(
+      {{"cook-torrance-volumetric m=0.1 rho_v=0.2 rho_d=0.1 n=1.5",
+        spec("cook-torrance-volumetric",
+             {{"rho_s", 1}, {"m", 0.1}, {"rho_v", 0.2}, {"rho_d", 0.1}, {"n", 1.5}, {"kappa", 0}}),
+        0.2},
+       {"cook-torrance-volumetric m=0.001 n=4+10i",
+        spec("cook-torrance-volumetric",
+             {{"rho_s", 1}, {"m", 0.001}, {"rho_v", 0.05}, {"rho_d", 0}, {"n", 4}, {"kappa", 10}}),
+        0.002}});
 }
 
 TEST(CrossCheckEval, MicrofacetCompositions) {
   const std::map<std::string, Real> all{
-      {"rho_s", 0.7}, {"rho_v", 0.1}, {"rho_d", 0.05}, {"m", 0.05}, {"sigma_g", 0.03}, {"k", 1e4},
-      {"s", 0.08}, {"q", 1.3}, {"c", 0.05}, {"B", 0.2}, {"m_x", 0.05}, {"m_y", 0.3}, {"k_x", 10},
-      {"k_y", 1e4}, {"omega", 0.3}, {"tau", 0.7}, {"R0", 0.04}, {"b", 0.4}, {"n", 4}, {"kappa", 10}};
-  auto comp = [&](std::string d, std::string f, std::string g, std::string v, std::string p, std::string s) {
+      {"rho_s", 0.7}, {"rho_v", 0.1}, {"rho_d", 0.05}, {"m", 0.05},  {"sigma_g", 0.03},
+      {"k", 1e4},     {"s", 0.08},    {"q", 1.3},      {"c", 0.05},  {"B", 0.2},
+      {"m_x", 0.05},  {"m_y", 0.3},   {"k_x", 10},     {"k_y", 1e4}, {"omega", 0.3},
+      {"tau", 0.7},   {"R0", 0.04},   {"b", 0.4},      {"n", 4},     {"kappa", 10}};
+  auto comp = [&](std::string d, std::string f, std::string g, std::string v, std::string p,
+                  std::string s) {
     return spec("microfacet", all,
-                {{"distribution", d}, {"fresnel", f}, {"geometry", g}, {"volumetric", v}, {"prefactor", p}, {"sigma", s}});
+                {{"distribution", d},
+                 {"fresnel", f},
+                 {"geometry", g},
+                 {"volumetric", v},
+                 {"prefactor", p},
+                 {"sigma", s}});
   };
-  check_all({{"microfacet eq 75 defaults (beckmann exact cook-torrance bm)",
-              comp("beckmann", "exact", "cook-torrance", "beard-maxwell", "1", "cross-section"), 0.1},
-             {"microfacet gaussian schlick torrance-sparrow sr-V ward-duer",
-              comp("gaussian", "schlick", "torrance-sparrow", "sandford-robertson", "ward-duer", "cross-section"), 0.05},
-             {"microfacet cosine-lobe sr-F beard-maxwell-G ashikhmin-shirley",
-              comp("cosine-lobe", "sandford-robertson", "beard-maxwell", "none", "ashikhmin-shirley", "none"), 0.02},
-             {"microfacet hyper-cauchy none none P=4 no sigma",
-              comp("hyper-cauchy", "none", "none", "none", "4", "none"), 0.15},
-             {"microfacet trowbridge-reitz exact cook-torrance",
-              comp("trowbridge-reitz", "exact", "cook-torrance", "none", "1", "cross-section"), 0.1},
-             {"microfacet modified-cauchy exact beard-maxwell bm-V",
-              comp("modified-cauchy", "exact", "beard-maxwell", "beard-maxwell", "1", "cross-section"), 0.15},
-             {"microfacet beckmann-anisotropic exact cook-torrance",
-              comp("beckmann-anisotropic", "exact", "cook-torrance", "none", "1", "cross-section"), 0.1},
-             {"microfacet cosine-lobe-anisotropic schlick none",
-              comp("cosine-lobe-anisotropic", "schlick", "none", "none", "1", "cross-section"), 0.02}});
+  check_all(
+      {{"microfacet eq 75 defaults (beckmann exact cook-torrance bm)",
+        comp("beckmann", "exact", "cook-torrance", "beard-maxwell", "1", "cross-section"), 0.1},
+       {"microfacet gaussian schlick torrance-sparrow sr-V ward-duer",
+        comp("gaussian", "schlick", "torrance-sparrow", "sandford-robertson", "ward-duer",
+             "cross-section"),
+        0.05},
+       {"microfacet cosine-lobe sr-F beard-maxwell-G ashikhmin-shirley",
+        comp("cosine-lobe", "sandford-robertson", "beard-maxwell", "none", "ashikhmin-shirley",
+             "none"),
+        0.02},
+       {"microfacet hyper-cauchy none none P=4 no sigma",
+        comp("hyper-cauchy", "none", "none", "none", "4", "none"), 0.15},
+       {"microfacet trowbridge-reitz exact cook-torrance",
+        comp("trowbridge-reitz", "exact", "cook-torrance", "none", "1", "cross-section"), 0.1},
+       {"microfacet modified-cauchy exact beard-maxwell bm-V",
+        comp("modified-cauchy", "exact", "beard-maxwell", "beard-maxwell", "1", "cross-section"),
+        0.15},
+       {"microfacet beckmann-anisotropic exact cook-torrance",
+        comp("beckmann-anisotropic", "exact", "cook-torrance", "none", "1", "cross-section"), 0.1},
+       {"microfacet cosine-lobe-anisotropic schlick none",
+        comp("cosine-lobe-anisotropic", "schlick", "none", "none", "1", "cross-section"), 0.02}});
 }
 
 TEST(CrossCheckEval, CookTorranceQ) {
-  check_all({{"cook-torrance-q m=0.3 n=4.0605+12.497i",
-              spec("cook-torrance-q", {{"rho_s", 1}, {"m", 0.3}, {"n", 4.0605}, {"kappa", 12.497}}), 0.6},
-             {"cook-torrance-q m=0.001 n=0.25+3i", spec("cook-torrance-q", {{"rho_s", 2}, {"m", 0.001}, {"n", 0.25}, {"kappa", 3}}), 0.002},
-             {"cook-torrance-q m=1 n=1.4 (kappa=0)", spec("cook-torrance-q", {{"rho_s", 1}, {"m", 1}, {"n", 1.4}, {"kappa", 0}}), 1.0},
-             {"cook-torrance-q m=0.05 nk=Ni-Ordal", spec("cook-torrance-q", {{"rho_s", 1}, {"m", 0.05}}, {}, {}, kNi), 0.1}});
+  check_all(
+      {{"cook-torrance-q m=0.3 n=4.0605+12.497i",
+        spec("cook-torrance-q", {{"rho_s", 1}, {"m", 0.3}, {"n", 4.0605}, {"kappa", 12.497}}), 0.6},
+       {"cook-torrance-q m=0.001 n=0.25+3i",
+        spec("cook-torrance-q", {{"rho_s", 2}, {"m", 0.001}, {"n", 0.25}, {"kappa", 3}}), 0.002},
+       {"cook-torrance-q m=1 n=1.4 (kappa=0)",
+        spec("cook-torrance-q", {{"rho_s", 1}, {"m", 1}, {"n", 1.4}, {"kappa", 0}}), 1.0},
+       {"cook-torrance-q m=0.05 nk=Ni-Ordal",
+        spec("cook-torrance-q", {{"rho_s", 1}, {"m", 0.05}}, {}, {}, kNi), 0.1}});
 }
 
 TEST(CrossCheckEval, Mbk) {
   const std::map<std::string, bool> on{{"renormalize", true}}, off{{"renormalize", false}};
-  check_all({{"mbk sigma_s=1 lc=20 n=4.0605+12.497i K",
-              spec("mbk", {{"sigma_s_um", 1}, {"lc_um", 20}, {"n", 4.0605}, {"kappa", 12.497}}, {}, on), 0.2},
-             {"mbk sigma_s=1 lc=20 n=4.0605+12.497i K=1",
-              spec("mbk", {{"sigma_s_um", 1}, {"lc_um", 20}, {"n", 4.0605}, {"kappa", 12.497}}, {}, off), 0.2},
-             {"mbk g~1e-4 sigma_s=0.008 lc=10 n=1.4 K",
-              spec("mbk", {{"sigma_s_um", 0.008}, {"lc_um", 10}, {"n", 1.4}, {"kappa", 0}}, {}, on), 0.3},
-             {"mbk g~2000 sigma_s=11 lc=100 n=4+10i K",
-              spec("mbk", {{"sigma_s_um", 11}, {"lc_um", 100}, {"n", 4}, {"kappa", 10}}, {}, on), 0.2},
-             {"mbk sigma_s=0.3 lc=300 n=0.25+3i K=1",
-              spec("mbk", {{"sigma_s_um", 0.3}, {"lc_um", 300}, {"n", 0.25}, {"kappa", 3}}, {}, off), 0.01},
-             {"mbk sigma_s=2 lc=40 nk=Ni-Ordal K",
-              spec("mbk", {{"sigma_s_um", 2}, {"lc_um", 40}}, {}, on, kNi), 0.1},
-             {"mbk sigma_s=0 (f = 0)", spec("mbk", {{"sigma_s_um", 0}, {"lc_um", 20}, {"n", 4}, {"kappa", 10}}, {}, on), 0.1, 10,
-              true, 0}});
+  check_all(
+      {{"mbk sigma_s=1 lc=20 n=4.0605+12.497i K",
+        spec("mbk", {{"sigma_s_um", 1}, {"lc_um", 20}, {"n", 4.0605}, {"kappa", 12.497}}, {}, on),
+        0.2},
+       {"mbk sigma_s=1 lc=20 n=4.0605+12.497i K=1",
+        spec("mbk", {{"sigma_s_um", 1}, {"lc_um", 20}, {"n", 4.0605}, {"kappa", 12.497}}, {}, off),
+        0.2},
+       {"mbk g~1e-4 sigma_s=0.008 lc=10 n=1.4 K",
+        spec("mbk", {{"sigma_s_um", 0.008}, {"lc_um", 10}, {"n", 1.4}, {"kappa", 0}}, {}, on), 0.3},
+       {"mbk g~2000 sigma_s=11 lc=100 n=4+10i K",
+        spec("mbk", {{"sigma_s_um", 11}, {"lc_um", 100}, {"n", 4}, {"kappa", 10}}, {}, on), 0.2},
+       {"mbk sigma_s=0.3 lc=300 n=0.25+3i K=1",
+        spec("mbk", {{"sigma_s_um", 0.3}, {"lc_um", 300}, {"n", 0.25}, {"kappa", 3}}, {}, off),
+        0.01},
+       {"mbk sigma_s=2 lc=40 nk=Ni-Ordal K",
+        spec("mbk", {{"sigma_s_um", 2}, {"lc_um", 40}}, {}, on, kNi), 0.1},
+       {"mbk sigma_s=0 (f = 0)",
+        spec("mbk", {{"sigma_s_um", 0}, {"lc_um", 20}, {"n", 4}, {"kappa", 10}}, {}, on), 0.1, 10,
+        true, 0}});
 }
 
 TEST(CrossCheckEval, MbkPolished) {
   const std::map<std::string, bool> on{{"renormalize", true}}, off{{"renormalize", false}};
-  check_all({{"mbk-polished sigma_s=0.071 lc=10 n=4.0605+12.497i K",
-              spec("mbk-polished", {{"sigma_s_um", 0.071}, {"lc_um", 10}, {"n", 4.0605}, {"kappa", 12.497}}, {}, on), 0.3},
-             {"mbk-polished sigma_s=0.071 lc=10 K=1",
-              spec("mbk-polished", {{"sigma_s_um", 0.071}, {"lc_um", 10}, {"n", 4.0605}, {"kappa", 12.497}}, {}, off), 0.3},
-             {"mbk-polished lc=1000 n=0.25+3i K (narrow)",
-              spec("mbk-polished", {{"sigma_s_um", 0.01}, {"lc_um", 1000}, {"n", 0.25}, {"kappa", 3}}, {}, on), 0.003},
-             {"mbk-polished lc=2 n=1.4 K (wide)",
-              spec("mbk-polished", {{"sigma_s_um", 0.05}, {"lc_um", 2}, {"n", 1.4}, {"kappa", 0}}, {}, on), 1.0},
-             {"mbk-polished nk=Ni-Ordal K", spec("mbk-polished", {{"sigma_s_um", 0.02}, {"lc_um", 30}}, {}, on, kNi), 0.1}});
+  check_all(
+      {{"mbk-polished sigma_s=0.071 lc=10 n=4.0605+12.497i K",
+        spec("mbk-polished",
+             {{"sigma_s_um", 0.071}, {"lc_um", 10}, {"n", 4.0605}, {"kappa", 12.497}}, {}, on),
+        0.3},
+       {"mbk-polished sigma_s=0.071 lc=10 K=1",
+        spec("mbk-polished",
+             {{"sigma_s_um", 0.071}, {"lc_um", 10}, {"n", 4.0605}, {"kappa", 12.497}}, {}, off),
+        0.3},
+       {"mbk-polished lc=1000 n=0.25+3i K (narrow)",
+        spec("mbk-polished", {{"sigma_s_um", 0.01}, {"lc_um", 1000}, {"n", 0.25}, {"kappa", 3}}, {},
+             on),
+        0.003},
+       {"mbk-polished lc=2 n=1.4 K (wide)",
+        spec("mbk-polished", {{"sigma_s_um", 0.05}, {"lc_um", 2}, {"n", 1.4}, {"kappa", 0}}, {},
+             on),
+        1.0},
+       {"mbk-polished nk=Ni-Ordal K",
+        spec("mbk-polished", {{"sigma_s_um", 0.02}, {"lc_um", 30}}, {}, on, kNi), 0.1}});
 }
 
 TEST(CrossCheckEval, MbkRough) {
   const std::map<std::string, bool> on{{"renormalize", true}}, off{{"renormalize", false}};
-  check_all({{"mbk-rough sigma_s=25 lc=250 n=4.0605+12.497i K",
-              spec("mbk-rough", {{"sigma_s_um", 25}, {"lc_um", 250}, {"n", 4.0605}, {"kappa", 12.497}}, {}, on), 0.3},
-             {"mbk-rough sigma_s=25 lc=250 K=1",
-              spec("mbk-rough", {{"sigma_s_um", 25}, {"lc_um", 250}, {"n", 4.0605}, {"kappa", 12.497}}, {}, off), 0.3},
-             {"mbk-rough sigma_s=1 lc=1000 n=4+10i K (narrow)",
-              spec("mbk-rough", {{"sigma_s_um", 1}, {"lc_um", 1000}, {"n", 4}, {"kappa", 10}}, {}, on), 0.003},
-             {"mbk-rough sigma_s=20 lc=10 n=1.4 K (wide)",
-              spec("mbk-rough", {{"sigma_s_um", 20}, {"lc_um", 10}, {"n", 1.4}, {"kappa", 0}}, {}, on), 1.0}});
+  check_all(
+      {{"mbk-rough sigma_s=25 lc=250 n=4.0605+12.497i K",
+        spec("mbk-rough", {{"sigma_s_um", 25}, {"lc_um", 250}, {"n", 4.0605}, {"kappa", 12.497}},
+             {}, on),
+        0.3},
+       {"mbk-rough sigma_s=25 lc=250 K=1",
+        spec("mbk-rough", {{"sigma_s_um", 25}, {"lc_um", 250}, {"n", 4.0605}, {"kappa", 12.497}},
+             {}, off),
+        0.3},
+       {"mbk-rough sigma_s=1 lc=1000 n=4+10i K (narrow)",
+        spec("mbk-rough", {{"sigma_s_um", 1}, {"lc_um", 1000}, {"n", 4}, {"kappa", 10}}, {}, on),
+        0.003},
+       {"mbk-rough sigma_s=20 lc=10 n=1.4 K (wide)",
+        spec("mbk-rough", {{"sigma_s_um", 20}, {"lc_um", 10}, {"n", 1.4}, {"kappa", 0}}, {}, on),
+        1.0}});
 }
 
 // ---------------------------------------------------------------------------------------
 // brdf dhr against the reference's own quadrature of eq 28
 // ---------------------------------------------------------------------------------------
 
-void check_dhr(const std::string& label, const RefSpec& sp, double lobe_rad, std::vector<double> theta_i,
-               double wavelength_um, double tol, double closed_form_tol = 0) {
+void check_dhr(const std::string& label, const RefSpec& sp, double lobe_rad,
+               std::vector<double> theta_i, double wavelength_um, double tol,
+               double closed_form_tol = 0) {
   if (!in_catalogue(sp.model)) {
     ADD_FAILURE() << label << ": model not in brdf eval --help";
     return;
@@ -574,7 +703,8 @@ void check_dhr(const std::string& label, const RefSpec& sp, double lobe_rad, std
       const Real b = sp.num.at("b"), ci = cos_deg(rows[k].ti), si = sin_deg(rows[k].ti);
       const Real Fs = ci * ci / (ci * ci + b * b * si * si) * sandford_robertson_inv_Gs(b, true);
       const Real expect = 1 - sp.num.at("epsilon0") * Fs;
-      EXPECT_NEAR(static_cast<double>(ref), static_cast<double>(expect), closed_form_tol * static_cast<double>(expect))
+      EXPECT_NEAR(static_cast<double>(ref), static_cast<double>(expect),
+                  closed_form_tol * static_cast<double>(expect))
           << label << " theta_i " << rows[k].ti;
     }
   }
@@ -584,12 +714,14 @@ void check_dhr(const std::string& label, const RefSpec& sp, double lobe_rad, std
 constexpr double kDhrTol = 1e-8;
 
 TEST(CrossCheckDhr, CookTorrance) {
-  check_dhr("cook-torrance m=0.1 n=1.5",
-            spec("cook-torrance", {{"rho_s", 0.25}, {"m", 0.1}, {"rho_d", 0}, {"n", 1.5}, {"kappa", 0}}), 0.1,
-            {0, 60, 80}, 10, kDhrTol);
+  check_dhr(
+      "cook-torrance m=0.1 n=1.5",
+      spec("cook-torrance", {{"rho_s", 0.25}, {"m", 0.1}, {"rho_d", 0}, {"n", 1.5}, {"kappa", 0}}),
+      0.1, {0, 60, 80}, 10, kDhrTol);
   check_dhr("cook-torrance m=0.005 n=4+10i (peak ~1e5 1/sr)",
-            spec("cook-torrance", {{"rho_s", 0.25}, {"m", 0.005}, {"rho_d", 0.1}, {"n", 4}, {"kappa", 10}}), 0.005,
-            {0, 85}, 10, kDhrTol);
+            spec("cook-torrance",
+                 {{"rho_s", 0.25}, {"m", 0.005}, {"rho_d", 0.1}, {"n", 4}, {"kappa", 10}}),
+            0.005, {0, 85}, 10, kDhrTol);
 }
 
 TEST(CrossCheckDhr, SandfordRobertsonAndBeardMaxwell) {
@@ -598,17 +730,26 @@ TEST(CrossCheckDhr, SandfordRobertsonAndBeardMaxwell) {
                  {{"normalization", "energy-conserving"}}),
             0.05, {0, 80}, 10, kDhrTol, 1e-9);
   check_dhr("beard-maxwell rho_v=0.2 rho_d=0.05 n=0.25+3i",
-            spec("beard-maxwell", {{"rho_s", 1}, {"B", 0.1141}, {"s", 0.2051}, {"omega", 0.5}, {"tau", 0.5},
-                                   {"rho_v", 0.2}, {"rho_d", 0.05}, {"n", 0.25}, {"kappa", 3}}),
+            spec("beard-maxwell", {{"rho_s", 1},
+                                   {"B", 0.1141},
+                                   {"s", 0.2051},
+                                   {"omega", 0.5},
+                                   {"tau", 0.5},
+                                   {"rho_v", 0.2},
+                                   {"rho_d", 0.05},
+                                   {"n", 0.25},
+                                   {"kappa", 3}}),
             0.2, {0, 75}, 10, kDhrTol);
 }
 
 TEST(CrossCheckDhr, WaveOptics) {
   check_dhr("mbk sigma_s=1 lc=20 n=4.0605+12.497i K",
-            spec("mbk", {{"sigma_s_um", 1}, {"lc_um", 20}, {"n", 4.0605}, {"kappa", 12.497}}, {}, {{"renormalize", true}}),
+            spec("mbk", {{"sigma_s_um", 1}, {"lc_um", 20}, {"n", 4.0605}, {"kappa", 12.497}}, {},
+                 {{"renormalize", true}}),
             0.2, {0, 60}, 10, kDhrTol);
-  check_dhr("cook-torrance-q m=0.3 n=4+10i", spec("cook-torrance-q", {{"rho_s", 1}, {"m", 0.3}, {"n", 4}, {"kappa", 10}}),
-            0.3, {0, 50}, 8, kDhrTol);
+  check_dhr("cook-torrance-q m=0.3 n=4+10i",
+            spec("cook-torrance-q", {{"rho_s", 1}, {"m", 0.3}, {"n", 4}, {"kappa", 10}}), 0.3,
+            {0, 50}, 8, kDhrTol);
 }
 
 }  // namespace

@@ -55,7 +55,8 @@ TEST(ReferenceSelfCheck, GaussianFractionMatchesPolarRings) {
 
 TEST(ReferenceSelfCheck, MbkSeriesAgainstDirectSumAndEiAsymptotics) {
   // direct forward sum of every term (same term formula, no mode search or truncation), 1e-16 rel.
-  for (auto [g, c] : {std::pair<Real, Real>{1e-4L, 0.0L}, {0.5L, 2.0L}, {5.0L, 1e4L}, {30.0L, 3.0L}}) {
+  for (auto [g, c] :
+       {std::pair<Real, Real>{1e-4L, 0.0L}, {0.5L, 2.0L}, {5.0L, 1e4L}, {30.0L, 3.0L}}) {
     Real direct = 0, term_log = 0;
     for (int m = 1; m < 40000; ++m) {
       term_log = m * std::log(g) - std::lgamma(Real(m) + 1) - std::log(Real(m)) - c / m - g;
@@ -95,7 +96,9 @@ TEST(ReferenceSelfCheck, QEqualsTwoFAtExactSpecular) {
       EXPECT_LT(rel(polarization_factor_Q(n, g), 2 * F), 1e-17L) << n << " " << t;
     }
   // normal incidence |(n - 1)/(n + 1)|^2, and F_p = 0 at Brewster for kappa = 0
-  EXPECT_LT(rel(fresnel_unpolarized(Complex(4, 10), 1, 0), std::norm((Complex(4, 10) - Real(1)) / (Complex(4, 10) + Real(1)))), 1e-18L);
+  EXPECT_LT(rel(fresnel_unpolarized(Complex(4, 10), 1, 0),
+                std::norm((Complex(4, 10) - Real(1)) / (Complex(4, 10) + Real(1)))),
+            1e-18L);
   const Real tb = std::atan(1.5L);
   const Real Fb = fresnel_unpolarized(Complex(1.5L, 0), std::cos(tb), std::sin(tb) * std::sin(tb));
   const Real rs = (std::cos(tb) - std::sqrt(2.25L - std::sin(tb) * std::sin(tb))) /
@@ -146,8 +149,11 @@ TEST(ReferenceSelfCheck, SandfordRobertsonEnergyConservingNormalization) {
   // rho_v = epsilon0 = 0: DHR = N_e int D_e / (4 pi) d omega_s = 1 exactly when eq 63 normalizes
   // the squared distribution (documented); as printed (eq 48 unsquared) it falls short.
   for (Real c : {0.05L, 0.5L}) {
-    RefSpec s{"sandford-robertson", {{"rho_v", 0}, {"epsilon0", 0}, {"b", 0.5L}, {"c", c}},
-              {{"normalization", "energy-conserving"}}, {}, ""};
+    RefSpec s{"sandford-robertson",
+              {{"rho_v", 0}, {"epsilon0", 0}, {"b", 0.5L}, {"c", c}},
+              {{"normalization", "energy-conserving"}},
+              {},
+              ""};
     const RefModel ec(s);
     s.opt["normalization"] = "as-printed";
     const RefModel ap(s);

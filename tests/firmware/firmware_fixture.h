@@ -72,15 +72,15 @@ inline rt::CorrectionTable make_table(std::uint32_t bands) {
   for (std::uint32_t b = 0; b < bands; ++b) {
     std::uint32_t first = 0, count = 0;
     rt::bt_node_range(static_cast<float>(planck_ld(t.center_um[b], 150)),
-                      static_cast<float>(planck_ld(t.center_um[b], 450)), t.bt.segment_shift, &first,
-                      &count);
+                      static_cast<float>(planck_ld(t.center_um[b], 450)), t.bt.segment_shift,
+                      &first, &count);
     t.bt.first.push_back(first);
     t.bt.count.push_back(count);
     t.bt.offset.push_back(static_cast<std::uint32_t>(t.bt.values.size()));
     for (std::uint32_t j = 0; j < count; ++j) {
       const double L = rt::bt_node_radiance(t.bt, b, j);
-      t.bt.values.push_back(
-          static_cast<std::uint32_t>(std::llround(brightness_temperature_ld(t.center_um[b], L) * 65536.0)));
+      t.bt.values.push_back(static_cast<std::uint32_t>(
+          std::llround(brightness_temperature_ld(t.center_um[b], L) * 65536.0)));
     }
   }
   rt::MaterialTable paint;
@@ -95,8 +95,10 @@ inline rt::CorrectionTable make_table(std::uint32_t bands) {
   metal.solar = rt::SolarKind::kTable;
   // Solar-table axes: the half vector's slopes (p, q) = (h_x, |h_y|) / h_z over the domain.
   metal.axis_theta_i = {t.theta_i_lo, t.theta_i_hi, 13};
-  metal.axis_p = {std::tan((t.theta_i_lo - t.theta_s_hi) / 2), std::tan((t.theta_i_hi + t.theta_s_hi) / 2), 61};
-  metal.axis_q = {0, std::sin(t.theta_s_hi) / (std::cos(t.theta_i_hi) + std::cos(t.theta_s_hi)), 21};
+  metal.axis_p = {std::tan((t.theta_i_lo - t.theta_s_hi) / 2),
+                  std::tan((t.theta_i_hi + t.theta_s_hi) / 2), 61};
+  metal.axis_q = {0, std::sin(t.theta_s_hi) / (std::cos(t.theta_i_hi) + std::cos(t.theta_s_hi)),
+                  21};
   std::vector<double> basis;
   for (std::uint32_t i = 0; i < 13; ++i)
     for (std::uint32_t j = 0; j < 61; ++j)
@@ -112,7 +114,8 @@ inline rt::CorrectionTable make_table(std::uint32_t bands) {
   metal.axis_theta_s = {0, t.theta_s_hi, 9};
   std::vector<double> me;
   for (std::uint32_t j = 0; j < 9; ++j)
-    for (std::uint32_t b = 0; b < bands; ++b) me.push_back(0.05 + 0.05 * metal.axis_theta_s.node(j));
+    for (std::uint32_t b = 0; b < bands; ++b)
+      me.push_back(0.05 + 0.05 * metal.axis_theta_s.node(j));
   metal.eps = rt::ScaledColumns::encode(9, bands, me);
   t.materials.push_back(metal);
   return t;
@@ -137,7 +140,8 @@ class TempDir {
 };
 
 // Writes the table and returns its path.
-inline std::string write_table(const TempDir& dir, std::uint32_t bands, const std::string& name = "scene.lut") {
+inline std::string write_table(const TempDir& dir, std::uint32_t bands,
+                               const std::string& name = "scene.lut") {
   const std::string path = dir.file(name);
   rt::table_writer(make_table(bands)).write(path);
   return path;
@@ -170,7 +174,8 @@ inline std::map<std::string, std::string> read_envi_header(const std::string& pa
     std::string collapsed;
     for (const char c : value) {
       if (c == '\n') continue;
-      if (c == ' ' && (collapsed.empty() || collapsed.back() == ' ' || collapsed.back() == ',')) continue;
+      if (c == ' ' && (collapsed.empty() || collapsed.back() == ' ' || collapsed.back() == ','))
+        continue;
       collapsed += c;
     }
     out[key] = collapsed;

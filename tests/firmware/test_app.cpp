@@ -69,12 +69,11 @@ TEST(Options, ErrorsNameTheOptionAndTheLine) {
       parse(o, std::move(args));
       o.integer("width", 1, 8192);
       o.text("calibration");
-    } catch (const UsageError& e) {
-      return std::string(e.what());
-    }
+    } catch (const UsageError& e) { return std::string(e.what()); }
     return std::string();
   };
-  EXPECT_THAT(message({"--config", dir.file("bad.conf")}), HasSubstr("bad.conf:2: unknown option 'widht'"));
+  EXPECT_THAT(message({"--config", dir.file("bad.conf")}),
+              HasSubstr("bad.conf:2: unknown option 'widht'"));
   EXPECT_THAT(message({"--frobnicate", "1"}), HasSubstr("unknown option 'frobnicate'"));
   EXPECT_THAT(message({"--width"}), HasSubstr("--width needs a value"));
   EXPECT_THAT(message({"--width", "wide"}), HasSubstr("--width: 'wide' is not an integer"));
@@ -87,7 +86,8 @@ TEST(Options, ErrorsNameTheOptionAndTheLine) {
 TEST(App, HelpDocumentsEveryOptionAndTheModes) {
   const AppRun r = run({"--help"});
   EXPECT_EQ(r.status, 0);
-  for (const OptionSpec& o : Options::specs()) EXPECT_THAT(r.out, HasSubstr(std::string("--") + o.name));
+  for (const OptionSpec& o : Options::specs())
+    EXPECT_THAT(r.out, HasSubstr(std::string("--") + o.name));
   for (const char* s : {"--simulate N_LINES", "--fault-rate R", "config", "SIGTERM", "SIGHUP",
                         "lines_written", "gap_lines", "p99_latency_ms", "t_utc_s,lat_deg"})
     EXPECT_THAT(r.out, HasSubstr(s));
@@ -102,18 +102,21 @@ TEST(App, SimulatePrintsOneJsonObjectWithTheCounters) {
   const std::string lut = write_table(dir, 6);
   TempDir out;
   const AppRun r = run({"--simulate", "80", "--lut", lut, "--out", out.path(), "--sim-pixels", "40",
-                     "--fault-rate", "0.05", "--seed", "5", "--material", "paint"});
+                        "--fault-rate", "0.05", "--seed", "5", "--material", "paint"});
   ASSERT_EQ(r.status, 0) << r.err;
   // One line, one object, every key the issue asks for.
   ASSERT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1);
   EXPECT_EQ(r.out.front(), '{');
-  for (const char* key : {"lines_captured", "lines_written", "gap_lines", "gaps", "timeouts",
-                          "corrupt_buffers", "lut_swaps", "p50_latency_ms", "p99_latency_ms", "lines_per_s"})
-    EXPECT_TRUE(std::regex_search(r.out, std::regex(std::string("\"") + key + "\":[0-9.]+[,}]"))) << key;
+  for (const char* key :
+       {"lines_captured", "lines_written", "gap_lines", "gaps", "timeouts", "corrupt_buffers",
+        "lut_swaps", "p50_latency_ms", "p99_latency_ms", "lines_per_s"})
+    EXPECT_TRUE(std::regex_search(r.out, std::regex(std::string("\"") + key + "\":[0-9.]+[,}]")))
+        << key;
   EXPECT_THAT(r.out, HasSubstr("\"lut_swaps\":1,"));
   EXPECT_TRUE(std::filesystem::exists(out.file("sim_0000_temperature.hdr")));
   EXPECT_FALSE(std::filesystem::exists(out.file(".offered-corrupt.lut")));
-  const AppRun missing = run({"--simulate", "10", "--lut", dir.file("none.lut"), "--out", out.path()});
+  const AppRun missing =
+      run({"--simulate", "10", "--lut", dir.file("none.lut"), "--out", out.path()});
   EXPECT_EQ(missing.status, 1);
   EXPECT_THAT(missing.out, HasSubstr("\"status\":\"invalid\""));
 }
@@ -125,9 +128,9 @@ TEST(App, TheBoardPathReportsAMissingDeviceAndExitsOne) {
   Calibration(w, nb, std::vector<float>(w * nb, 1e-3f), std::vector<float>(w * nb, 0.0f),
               std::vector<std::uint8_t>(w * nb, 0))
       .write(dir.file("board.cal"));
-  const std::vector<std::string> common = {"--lut", lut, "--calibration", dir.file("board.cal"),
-                                           "--width", "16", "--height", "6", "--out", dir.path(),
-                                           "--status-period-ms", "0"};
+  const std::vector<std::string> common = {
+      "--lut", lut,     "--calibration", dir.file("board.cal"), "--width", "16", "--height",
+      "6",     "--out", dir.path(),      "--status-period-ms",  "0"};
   // The real V4L2 code against the real kernel: open(2) fails with ENOENT.
   std::vector<std::string> args = common;
   args.insert(args.end(), {"--video", dir.file("no-such-video"), "--gpio", "off"});
@@ -153,8 +156,9 @@ TEST(Layering, TheFirmwareIncludesOnlyTheRuntimeTheFormatAndItself) {
   // DESIGN.md section 9 / STYLE.md item 14: firmware/ links lut/format and lut/runtime only.
   const std::filesystem::path root = std::filesystem::path(BRDF_SOURCE_DIR) / "firmware";
   const std::regex include("#include\\s*[<\"]([^>\"]+)[>\"]");
-  const std::regex allowed("^(firmware/|lut/format/|lut/runtime/|gpiod\\.hpp$|linux/|sys/|"
-                           "arpa/|netinet/|[a-z_]+\\.h$|[a-z_]+$)");
+  const std::regex allowed(
+      "^(firmware/|lut/format/|lut/runtime/|gpiod\\.hpp$|linux/|sys/|"
+      "arpa/|netinet/|[a-z_]+\\.h$|[a-z_]+$)");
   int files = 0;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
     if (!entry.is_regular_file()) continue;

@@ -60,7 +60,7 @@ TEST(Calibration, MasksSaturatedCountsAndBadElements) {
   c.apply(counts, rad, flags, stats);
   EXPECT_EQ(rad[0], 6.0f);
   EXPECT_EQ(rad[1], std::numeric_limits<float>::max());  // saturated: at/above every L_sat
-  EXPECT_TRUE(std::isnan(rad[2]));                         // bad element
+  EXPECT_TRUE(std::isnan(rad[2]));                       // bad element
   EXPECT_EQ(rad[3], 11.0f);
   EXPECT_EQ(rad[7], std::numeric_limits<float>::max());
   EXPECT_EQ(flags[0], 0u);
@@ -87,7 +87,8 @@ TEST(Calibration, FileRoundTripAndRefusal) {
   EXPECT_TRUE(r.bad(0, 1));
   std::vector<char> bytes = read_raw<char>(dir.file("c.cal"));
   bytes[bytes.size() - 3] ^= 0x10;
-  std::ofstream(dir.file("bad.cal"), std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  std::ofstream(dir.file("bad.cal"), std::ios::binary)
+      .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   EXPECT_THROW(Calibration::read(dir.file("bad.cal")), lut::FormatError);
 }
 
@@ -106,7 +107,8 @@ TEST(LutSupport, RadianceForTemperatureInvertsTheKernelsBrightnessTable) {
       const float back = lut.corrector->brightness_temperature(b, static_cast<float>(l));
       EXPECT_NEAR(back, t, 1e-4) << b << " " << t;
       // and Planck itself (the table's nodes are eq. 5 at the band centre): 0.01 K
-      EXPECT_NEAR(l, planck_ld(lut.table.center_um[b], t), planck_ld(lut.table.center_um[b], t) * 2e-4);
+      EXPECT_NEAR(l, planck_ld(lut.table.center_um[b], t),
+                  planck_ld(lut.table.center_um[b], t) * 2e-4);
     }
   }
   EXPECT_TRUE(std::isnan(radiance_for_temperature(lut.table, 0, 100.0)));
@@ -261,7 +263,8 @@ TEST(EnviSink, RotatesBySizeAndByTimeAndRefusesBadLayouts) {
   SinkLayout l = layout(3, 2);
   l.products[0].bands = 5;
   EXPECT_EQ(bad.open(l), Status::kInvalid);
-  EXPECT_THAT(bad.last_error(), HasSubstr("spectral product 'temperature' has 5 bands, the sensor 2"));
+  EXPECT_THAT(bad.last_error(),
+              HasSubstr("spectral product 'temperature' has 5 bands, the sensor 2"));
   EXPECT_EQ(bad.write_line(LineRecord{}, data), Status::kStopped);
 }
 

@@ -57,8 +57,8 @@ struct RunOutcome {
 };
 
 // One flight under the schedule of `seed`; asserts every invariant, naming the seed.
-RunOutcome run_seed(const std::string& lut, const FaultRates& rates, std::uint64_t seed, bool threaded,
-                    std::uint64_t lines = 600) {
+RunOutcome run_seed(const std::string& lut, const FaultRates& rates, std::uint64_t seed,
+                    bool threaded, std::uint64_t lines = 600) {
   TempDir out;
   PipelineConfig pc;
   pc.threaded = threaded;
@@ -74,9 +74,11 @@ RunOutcome run_seed(const std::string& lut, const FaultRates& rates, std::uint64
   if (!o.ok && std::getenv("BRDF_FAULT_DEBUG")) {
     std::printf("%s\n", f.flight().pipeline()->summary_json(f.result()).c_str());
     for (const Marker& m : f.sink().markers())
-      std::printf("%s %s-%s n=%s reasons=%u\n", marker_kind_name(m.kind), std::to_string(m.first).c_str(),
-                  std::to_string(m.last).c_str(), std::to_string(m.count).c_str(), m.reasons);
-    for (const std::string& l : f.flight().pipeline()->log_lines()) std::printf("log: %s\n", l.c_str());
+      std::printf("%s %s-%s n=%s reasons=%u\n", marker_kind_name(m.kind),
+                  std::to_string(m.first).c_str(), std::to_string(m.last).c_str(),
+                  std::to_string(m.count).c_str(), m.reasons);
+    for (const std::string& l : f.flight().pipeline()->log_lines())
+      std::printf("log: %s\n", l.c_str());
   }
   o.schedule = f.schedule();
   const Counters& c = f.flight().pipeline()->counters();
@@ -120,7 +122,8 @@ TEST_F(FaultInjection, PpsOutagesAreHoldoverWithEveryMissedSecondCounted) {
   FaultRates r;
   r.pps_outage = 0.5;
   std::uint64_t outages = 0;
-  for (const std::uint64_t s : seeds(1, 5)) outages += run_seed(lut_, r, s, false, 2500).schedule.plan.pps_outages.size();
+  for (const std::uint64_t s : seeds(1, 5))
+    outages += run_seed(lut_, r, s, false, 2500).schedule.plan.pps_outages.size();
   EXPECT_GT(outages, 6u);
 }
 
@@ -221,7 +224,8 @@ TEST_F(FaultInjection, NoHeapGrowthFromRunToRun) {
   std::string trace;
   for (std::size_t v : in_use) trace += std::to_string(v) + " ";
   for (int k = kWarmUp + 1; k < kRuns; ++k)
-    EXPECT_LE(in_use[k], in_use[kWarmUp] + kSlackBytes) << "run " << k << "; heap in use per run: " << trace;
+    EXPECT_LE(in_use[k], in_use[kWarmUp] + kSlackBytes)
+        << "run " << k << "; heap in use per run: " << trace;
 }
 
 }  // namespace

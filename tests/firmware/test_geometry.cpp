@@ -59,7 +59,8 @@ TEST(SolarEphemeris, TheSubsolarPointHasTheSunAtTheZenith) {
   const double jde = t / 86400.0 + 2440587.5 + delta_t_seconds(2024.2) / 86400.0;
   const double dec = sun_equatorial(jde).declination_deg;
   double best = 90;
-  for (double lon = -10; lon <= 10; lon += 0.01) best = std::min(best, sun_angles(t, dec, lon, 0.0).zenith_deg);
+  for (double lon = -10; lon <= 10; lon += 0.01)
+    best = std::min(best, sun_angles(t, dec, lon, 0.0).zenith_deg);
   EXPECT_LT(best, 0.01);
 }
 

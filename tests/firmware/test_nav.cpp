@@ -25,7 +25,8 @@ using namespace brdf::fw::fwtest;
 TEST(NavRecord, ParsesTheDocumentedFormat) {
   NavRecord r;
   ErrorText why;
-  ASSERT_EQ(parse_nav_record("1718964000.020,34.5,-117.25,1500.0,0.50,-1.20,90.00", r, why), Status::kOk);
+  ASSERT_EQ(parse_nav_record("1718964000.020,34.5,-117.25,1500.0,0.50,-1.20,90.00", r, why),
+            Status::kOk);
   EXPECT_DOUBLE_EQ(r.t_utc_s, 1718964000.020);
   EXPECT_DOUBLE_EQ(r.lat_deg, 34.5);
   EXPECT_DOUBLE_EQ(r.lon_deg, -117.25);
@@ -64,7 +65,8 @@ TEST(NavRecord, RefusesMalformedRecordsWithTheReason) {
 }
 
 TEST(NavRecord, FormatRoundTripsAtItsStatedPrecision) {
-  const NavRecord in{1718998200.123456, 34.12345678, -117.98765432, 1523.125, 1.23456, -0.5, 271.25};
+  const NavRecord in{1718998200.123456, 34.12345678, -117.98765432, 1523.125,
+                     1.23456,           -0.5,        271.25};
   char buf[256];
   const std::size_t n = format_nav_record(in, buf, sizeof buf);
   ASSERT_GT(n, 0u);

@@ -65,7 +65,8 @@ std::vector<std::string> csv_rows(const Outputs& o, const std::string& kind) {
 
 std::vector<std::uint64_t> sequences(const Outputs& o) {
   std::vector<std::uint64_t> v;
-  for (const double d : header_numbers(o.header.at("frame sequence"))) v.push_back(static_cast<std::uint64_t>(d));
+  for (const double d : header_numbers(o.header.at("frame sequence")))
+    v.push_back(static_cast<std::uint64_t>(d));
   return v;
 }
 
@@ -112,7 +113,8 @@ TEST(Pipeline, NormalFlightLineRecoversTheSceneAndWritesEveryLine) {
   // Line time: the trigger edge of frame k, exactly (1 us: the header's 6 decimals).
   const std::vector<double> t = header_numbers(o.header.at("line time utc"));
   ASSERT_EQ(t.size(), 60u);
-  for (std::uint64_t k = 0; k < 60; ++k) EXPECT_NEAR(t[k], flight.scene().frame_utc_s(k), 1e-6) << k;
+  for (std::uint64_t k = 0; k < 60; ++k)
+    EXPECT_NEAR(t[k], flight.scene().frame_utc_s(k), 1e-6) << k;
   EXPECT_EQ(csv_rows(o, "line").size(), 60u);
   EXPECT_THAT(csv_rows(o, "line")[0], HasSubstr(",pps_locked,"));
 
@@ -130,7 +132,8 @@ TEST(Pipeline, NormalFlightLineRecoversTheSceneAndWritesEveryLine) {
           continue;
         }
         ASSERT_TRUE(std::isfinite(v)) << k << " " << b << " " << x;
-        worst = std::max(worst, std::abs(static_cast<double>(v) - flight.scene().surface_temperature(k, x)));
+        worst = std::max(
+            worst, std::abs(static_cast<double>(v) - flight.scene().surface_temperature(k, x)));
       }
     }
     EXPECT_NE(o.flags[k * kPixels + 17] & kFwBadPixel, 0);
@@ -242,7 +245,8 @@ TEST(Pipeline, ThreeEioInARowRestartTheStream) {
   TempDir out;
   SimulatedFlight flight(small_flight(60), lut, out.path(), "paint");
   ASSERT_TRUE(flight.ok());
-  for (std::uint64_t k = 20; k < 23; ++k) flight.device().script({k, FrameFault::kDqbufError, 1, EIO});
+  for (std::uint64_t k = 20; k < 23; ++k)
+    flight.device().script({k, FrameFault::kDqbufError, 1, EIO});
   ASSERT_EQ(flight.run(inline_config()).status, Status::kOk);
   const Counters& c = flight.pipeline()->counters();
   EXPECT_EQ(c.dqbuf_errors.load(), 3u);
@@ -362,8 +366,7 @@ TEST(Pipeline, TableSwapDuringStreamingTakesEffectBetweenLines) {
   EXPECT_EQ(flight.pipeline()->counters().lines_written.load(), 60u);
   const Outputs o = read_outputs(out);
   const std::vector<std::string> lines = csv_rows(o, "line");
-  for (std::size_t k = 0; k < 60; ++k)
-    EXPECT_THAT(lines[k], EndsWith(k < 30 ? ",1" : ",2")) << k;
+  for (std::size_t k = 0; k < 60; ++k) EXPECT_THAT(lines[k], EndsWith(k < 30 ? ",1" : ",2")) << k;
   EXPECT_THAT(csv_rows(o, "lut_swap")[0], StartsWith("lut_swap,30,30,2,"));
 }
 
@@ -374,7 +377,8 @@ TEST(Pipeline, ACorruptTableIsRefusedAndTheOldOneStaysInUse) {
   std::vector<char> bytes = read_raw<char>(lut);
   bytes[bytes.size() / 2] ^= 0x01;
   const std::string bad = dir.file("corrupt.lut");
-  std::ofstream(bad, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  std::ofstream(bad, std::ios::binary)
+      .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   TempDir out;
   SimulatedFlight flight(small_flight(60), lut, out.path(), "paint");
   ASSERT_TRUE(flight.ok());
@@ -501,7 +505,9 @@ TEST(Pipeline, GlintOnThePolishedMetalIsFlaggedWhereTheSpecularDirectionIs) {
       if (x == 17) continue;
       for (std::uint32_t b = 0; b < kBands; ++b) {
         const float v = o.temperature[(k * kBands + b) * kPixels + x];
-        if (std::isfinite(v)) worst = std::max(worst, std::abs(static_cast<double>(v) - flight.scene().surface_temperature(k, x)));
+        if (std::isfinite(v))
+          worst = std::max(
+              worst, std::abs(static_cast<double>(v) - flight.scene().surface_temperature(k, x)));
       }
     }
   }
@@ -535,11 +541,15 @@ TEST(Pipeline, TheSameLineThroughTheKernelDirectlyGivesTheSameBits) {
         wi[j] = geometry[(k * 6 + static_cast<std::uint64_t>(j)) * kPixels + x];
         ws[j] = geometry[(k * 6 + 3 + static_cast<std::uint64_t>(j)) * kPixels + x];
       }
-      table.corrector->correct_pixel(rad, rt::prepare_geometry(wi, ws), table.material, {e, t, g, d});
+      table.corrector->correct_pixel(rad, rt::prepare_geometry(wi, ws), table.material,
+                                     {e, t, g, d});
       for (std::uint32_t b = 0; b < kBands; ++b) {
         const float v = temperature[(k * kBands + b) * kPixels + x];
-        if (std::isnan(t[b])) EXPECT_TRUE(std::isnan(v));
-        else EXPECT_EQ(std::bit_cast<std::uint32_t>(v), std::bit_cast<std::uint32_t>(t[b])) << k << " " << x << " " << b;
+        if (std::isnan(t[b]))
+          EXPECT_TRUE(std::isnan(v));
+        else
+          EXPECT_EQ(std::bit_cast<std::uint32_t>(v), std::bit_cast<std::uint32_t>(t[b]))
+              << k << " " << x << " " << b;
       }
     }
   }
@@ -560,20 +570,27 @@ TEST(Simulate, FaultRateRunAccountsForEveryFrame) {
   const FaultPlan& plan = r.plan;
   ASSERT_GT(plan.frame_faults.size(), 10u);
   // Every frame is written or inside a gap marker; nothing else.
-  EXPECT_THAT(r.json, HasSubstr("\"lines_written\":" + std::to_string(1000 - plan.lost_frames) + ","));
+  EXPECT_THAT(r.json,
+              HasSubstr("\"lines_written\":" + std::to_string(1000 - plan.lost_frames) + ","));
   EXPECT_THAT(r.json, HasSubstr("\"gap_lines\":" + std::to_string(plan.lost_frames) + ","));
   EXPECT_THAT(r.json, HasSubstr("\"gaps\":" + std::to_string(plan.expected_gaps) + ","));
   EXPECT_THAT(r.json, HasSubstr("\"timeouts\":" + std::to_string(plan.expected_timeouts) + ","));
-  EXPECT_THAT(r.json, HasSubstr("\"corrupt_buffers\":" + std::to_string(plan.expected_corrupt) + ","));
-  EXPECT_THAT(r.json, HasSubstr("\"dqbuf_errors\":" + std::to_string(plan.expected_dqbuf_errors) + ","));
+  EXPECT_THAT(r.json,
+              HasSubstr("\"corrupt_buffers\":" + std::to_string(plan.expected_corrupt) + ","));
+  EXPECT_THAT(r.json,
+              HasSubstr("\"dqbuf_errors\":" + std::to_string(plan.expected_dqbuf_errors) + ","));
   EXPECT_THAT(r.json, HasSubstr("\"lut_swaps\":1,"));
   EXPECT_THAT(r.json, HasSubstr("\"lut_rejected\":1,"));
-  EXPECT_THAT(r.json, HasSubstr("\"lut_signature_refused\":0,"));  // corrupt, not a signature refusal
+  EXPECT_THAT(r.json,
+              HasSubstr("\"lut_signature_refused\":0,"));  // corrupt, not a signature refusal
   EXPECT_THAT(r.json, HasSubstr("\"pps_lost\":1,"));
-  EXPECT_THAT(r.json, HasSubstr("\"nav_corrupt\":" + std::to_string(plan.corrupt_nav_records.size()) + ","));
+  EXPECT_THAT(
+      r.json,
+      HasSubstr("\"nav_corrupt\":" + std::to_string(plan.corrupt_nav_records.size()) + ","));
   EXPECT_THAT(r.json, HasSubstr("\"saturated_samples\":" +
                                 std::to_string(plan.saturated_frames.size() * 3 * kBands) + ","));
-  for (const char* key : {"\"lines_captured\":", "\"p50_latency_ms\":", "\"p99_latency_ms\":", "\"lines_per_s\":"})
+  for (const char* key :
+       {"\"lines_captured\":", "\"p50_latency_ms\":", "\"p99_latency_ms\":", "\"lines_per_s\":"})
     EXPECT_THAT(r.json, HasSubstr(key));
 }
 

@@ -60,7 +60,8 @@ TEST(TimeKeeper, LockedTimeFollowsThePpsAtTheMeasuredRate) {
   clock.advance_by(500'000'000);
   const TimeStamp s = tk.stamp(clock.monotonic_ns());
   EXPECT_EQ(s.quality, TimeQuality::kPpsLocked);
-  EXPECT_NEAR(s.t_utc_s, static_cast<double>(clock.true_utc_ns_at(clock.monotonic_ns())) / 1e9, 2e-9);
+  EXPECT_NEAR(s.t_utc_s, static_cast<double>(clock.true_utc_ns_at(clock.monotonic_ns())) / 1e9,
+              2e-9);
   EXPECT_NEAR(s.drift_ppm, -35.0, 0.002);
   EXPECT_EQ(s.since_pps_s, 0.5f);  // local-clock seconds since the edge
 }
@@ -85,7 +86,8 @@ TEST(TimeKeeper, HoldoverThenFreeRunWhenThePpsStops) {
   TimeStamp s = tk.stamp(clock.monotonic_ns());
   EXPECT_EQ(s.quality, TimeQuality::kHoldover);
   // Holdover keeps the measured rate: 50 ppm would otherwise be 80 us after 1.6 s.
-  EXPECT_NEAR(s.t_utc_s, static_cast<double>(clock.true_utc_ns_at(clock.monotonic_ns())) / 1e9, 2e-9);
+  EXPECT_NEAR(s.t_utc_s, static_cast<double>(clock.true_utc_ns_at(clock.monotonic_ns())) / 1e9,
+              2e-9);
   clock.advance_by(9 * kNsPerSecond);  // 10.6 s: past the holdover limit
   drain(lines, tk);
   s = tk.stamp(clock.monotonic_ns());

@@ -38,7 +38,8 @@ std::string write_signed(const TempDir& dir, const lut::SecretKey& key, const st
 
 // The signed table with one byte of its first section changed and every checksum recomputed:
 // the container accepts it, only the signature can refuse it.
-std::string write_tampered(const TempDir& dir, const std::string& signed_path, const std::string& name) {
+std::string write_tampered(const TempDir& dir, const std::string& signed_path,
+                           const std::string& name) {
   const lut::LutFile f = lut::LutFile::read(signed_path);
   lut::FileWriter w;
   bool first = true;
@@ -56,7 +57,8 @@ std::string write_tampered(const TempDir& dir, const std::string& signed_path, c
 
 std::string not_signed(const std::string& path, const lut::PublicKey& k) {
   return "table refused, previous one stays in use: " + path +
-         ": not signed (no SIGN section); a table signed by the trusted key " + k.id_hex() + " is required";
+         ": not signed (no SIGN section); a table signed by the trusted key " + k.id_hex() +
+         " is required";
 }
 
 TEST(TrustKey, AtStartOnlyASignedTableIsAccepted) {
@@ -73,13 +75,16 @@ TEST(TrustKey, AtStartOnlyASignedTableIsAccepted) {
   EXPECT_EQ(message, not_signed(plain, key.public_key()));
   EXPECT_FALSE(holder.load(foreign, message));
   EXPECT_EQ(message, "table refused, previous one stays in use: " + foreign + ": signed by key " +
-                         other.public_key().id_hex() + ", not by the trusted key " + key.public_key().id_hex());
+                         other.public_key().id_hex() + ", not by the trusted key " +
+                         key.public_key().id_hex());
   EXPECT_EQ(holder.current(), nullptr);
   EXPECT_EQ(holder.rejected(), 2u);
   EXPECT_EQ(holder.signature_refused(), 2u);
   ASSERT_TRUE(holder.load(good, message)) << message;
-  EXPECT_EQ(message, "table " + good + " generation 1 in use from the next line (8 bands, material 'paint', "
-                     "signed by key " + key.public_key().id_hex() + ")");
+  EXPECT_EQ(message, "table " + good +
+                         " generation 1 in use from the next line (8 bands, material 'paint', "
+                         "signed by key " +
+                         key.public_key().id_hex() + ")");
   EXPECT_EQ(holder.current()->signed_by, key.public_key().id_hex());
 
   // Without a key the same unsigned table loads (unsigned files stay usable), and a corrupt
@@ -91,7 +96,8 @@ TEST(TrustKey, AtStartOnlyASignedTableIsAccepted) {
   std::vector<char> bytes = read_raw<char>(good);
   bytes[bytes.size() / 2] ^= 0x01;
   const std::string corrupt = dir.file("corrupt.lut");
-  std::ofstream(corrupt, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  std::ofstream(corrupt, std::ios::binary)
+      .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   EXPECT_FALSE(holder.load(corrupt, message));
   EXPECT_THAT(message, StartsWith("table refused, previous one stays in use: " + corrupt + ": "));
   EXPECT_EQ(holder.rejected(), 3u);
@@ -119,8 +125,11 @@ TEST(TrustKey, BadLiveSwapsKeepTheOldTableAndAreRecorded) {
   std::vector<std::string> messages;
   std::vector<bool> accepted;
   pc.before_line = [&](std::uint64_t seq) {
-    const std::string* offer = seq == 20 ? &plain : seq == 30 ? &tampered : seq == 40 ? &foreign
-                               : seq == 50 ? &second : nullptr;
+    const std::string* offer = seq == 20   ? &plain
+                               : seq == 30 ? &tampered
+                               : seq == 40 ? &foreign
+                               : seq == 50 ? &second
+                                           : nullptr;
     if (offer == nullptr) return;
     std::string m;
     accepted.push_back(flight.holder().load(*offer, m));
@@ -131,10 +140,11 @@ TEST(TrustKey, BadLiveSwapsKeepTheOldTableAndAreRecorded) {
   ASSERT_EQ(messages.size(), 4u);
   EXPECT_EQ(messages[0], not_signed(plain, key.public_key()));
   EXPECT_EQ(messages[1], "table refused, previous one stays in use: " + tampered +
-                             ": signature does not verify against the trusted key " + key.public_key().id_hex() +
-                             " (the file was altered after signing)");
-  EXPECT_EQ(messages[2], "table refused, previous one stays in use: " + foreign + ": signed by key " +
-                             other.public_key().id_hex() + ", not by the trusted key " + key.public_key().id_hex());
+                             ": signature does not verify against the trusted key " +
+                             key.public_key().id_hex() + " (the file was altered after signing)");
+  EXPECT_EQ(messages[2], "table refused, previous one stays in use: " + foreign +
+                             ": signed by key " + other.public_key().id_hex() +
+                             ", not by the trusted key " + key.public_key().id_hex());
   EXPECT_THAT(messages[3], StartsWith("table " + second + " generation 2 in use"));
   EXPECT_EQ(flight.holder().rejected(), 3u);
   EXPECT_EQ(flight.holder().signature_refused(), 3u);
@@ -157,8 +167,10 @@ TEST(TrustKey, BadLiveSwapsKeepTheOldTableAndAreRecorded) {
   EXPECT_THAT(rejected[1], StartsWith("lut_rejected,30,30,1,"));
   EXPECT_THAT(rejected[2], StartsWith("lut_rejected,40,40,1,"));
   const std::string summary = flight.pipeline()->summary_json(PipelineResult{});
-  EXPECT_THAT(summary,
-              HasSubstr("\"lut_swaps\":1,\"lut_rejected\":3,\"lut_signature_refused\":3,\"lut_generation\":2,"));
+  EXPECT_THAT(
+      summary,
+      HasSubstr(
+          "\"lut_swaps\":1,\"lut_rejected\":3,\"lut_signature_refused\":3,\"lut_generation\":2,"));
 }
 
 TEST(TrustKey, AReloadRequestForAnUnsignedTableIsRefusedInTheThreadedPipeline) {
@@ -218,8 +230,9 @@ TEST(TrustKey, BrdfSensorTrustKeyRefusesAnUnsignedTable) {
   const std::string good = write_signed(dir, key, "good.lut");
   const std::string plain = write_table(dir, kBands, "plain.lut");
   TempDir out;
-  const std::vector<std::string> sim = {"--simulate", "20", "--sim-pixels", "32", "--out", out.path(),
-                                        "--material", "paint", "--trust-key", paths[0]};
+  const std::vector<std::string> sim = {"--simulate",  "20",       "--sim-pixels", "32",
+                                        "--out",       out.path(), "--material",   "paint",
+                                        "--trust-key", paths[0]};
   std::vector<std::string> args = sim;
   args.insert(args.end(), {"--lut", plain});
   AppRun r = run_app(args);
@@ -233,20 +246,21 @@ TEST(TrustKey, BrdfSensorTrustKeyRefusesAnUnsignedTable) {
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("\"lines_written\":20"));
   // The board path: the table is refused before any device is opened.
-  Calibration(16, kBands, std::vector<float>(16 * kBands, 1e-3f), std::vector<float>(16 * kBands, 0.0f),
-              std::vector<std::uint8_t>(16 * kBands, 0))
+  Calibration(16, kBands, std::vector<float>(16 * kBands, 1e-3f),
+              std::vector<float>(16 * kBands, 0.0f), std::vector<std::uint8_t>(16 * kBands, 0))
       .write(dir.file("board.cal"));
-  r = run_app({"--lut", plain, "--calibration", dir.file("board.cal"), "--width", "16", "--height", "8",
-               "--out", out.path(), "--status-period-ms", "0", "--gpio", "off", "--video",
+  r = run_app({"--lut", plain, "--calibration", dir.file("board.cal"), "--width", "16", "--height",
+               "8", "--out", out.path(), "--status-period-ms", "0", "--gpio", "off", "--video",
                dir.file("no-such-video"), "--trust-key", paths[0]});
   EXPECT_EQ(r.status, 1);
   EXPECT_EQ(r.err, "brdf-sensor: " + not_signed(plain, key.public_key()) + "\n");
   // A key file that is not a public key.
-  r = run_app({"--lut", good, "--calibration", dir.file("board.cal"), "--width", "16", "--height", "8",
-               "--out", out.path(), "--status-period-ms", "0", "--gpio", "off", "--video",
+  r = run_app({"--lut", good, "--calibration", dir.file("board.cal"), "--width", "16", "--height",
+               "8", "--out", out.path(), "--status-period-ms", "0", "--gpio", "off", "--video",
                dir.file("no-such-video"), "--trust-key", paths[1]});
   EXPECT_EQ(r.status, 1);
-  EXPECT_EQ(r.err, "brdf-sensor: " + paths[1] + ": is a secret key file; give the public key (KEYBASE.pub)\n");
+  EXPECT_EQ(r.err, "brdf-sensor: " + paths[1] +
+                       ": is a secret key file; give the public key (KEYBASE.pub)\n");
   EXPECT_THAT(Options::help_text(), HasSubstr("--trust-key"));
 }
 

@@ -31,8 +31,7 @@ FrameGenerator pattern_generator(std::uint32_t width, std::uint32_t height) {
 
 struct Rig {
   explicit Rig(FakeV4l2Config fc = {}, V4l2Config vc = {})
-      : device(clock, fc, pattern_generator(fc.width, fc.height)),
-        source(device, clock, vc) {}
+      : device(clock, fc, pattern_generator(fc.width, fc.height)), source(device, clock, vc) {}
   FakeClock clock;
   FakeV4l2Device device;
   V4l2FrameSource source;
@@ -89,7 +88,8 @@ TEST(V4l2FrameSource, HonoursBytesPerLinePadding) {
   ASSERT_EQ(rig.source.dequeue(std::chrono::milliseconds(100), f), Status::kOk);
   EXPECT_EQ(f.stride_px, 16u + 32);
   for (std::uint32_t b = 0; b < 5; ++b)
-    for (std::uint32_t x = 0; x < 16; ++x) EXPECT_EQ(f.pixels[b * f.stride_px + x], pattern(0, b, x));
+    for (std::uint32_t x = 0; x < 16; ++x)
+      EXPECT_EQ(f.pixels[b * f.stride_px + x], pattern(0, b, x));
 }
 
 TEST(V4l2FrameSource, RefusesFewerBuffersThanTheMinimumAndReleasesThem) {
@@ -303,7 +303,8 @@ TEST(V4l2FrameSource, HoldingEveryBufferIsPollErrNotAHang) {
   Rig rig(small_fake(), small_config());
   ASSERT_EQ(rig.source.start(), Status::kOk);
   Frame held[8];
-  for (Frame& f : held) ASSERT_EQ(rig.source.dequeue(std::chrono::milliseconds(100), f), Status::kOk);
+  for (Frame& f : held)
+    ASSERT_EQ(rig.source.dequeue(std::chrono::milliseconds(100), f), Status::kOk);
   Frame f;
   EXPECT_EQ(rig.source.dequeue(std::chrono::milliseconds(100), f), Status::kIoError);
   EXPECT_NE(std::string(rig.source.last_error()).find("POLLERR"), std::string::npos);

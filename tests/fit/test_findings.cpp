@@ -59,15 +59,18 @@ FitResult fit_log(const phys::ModelSpec& base, const std::vector<Measurement>& d
 // against 1.2-1.5 (polished). Required: rough < 0.3 and polished > 4x rough at each wavelength.
 TEST(SeedFindings, CookTorranceFitsVeryRoughWellAndPolishedBadly) {
   for (double w : {3.39, 10.6}) {
-    const auto rough = phys::make_model(spec("mbk", with({{"sigma_s_um", 10.0}, {"lc_um", 100.0}}, kNi)));
-    const auto polished = phys::make_model(spec("mbk", with({{"sigma_s_um", 0.071}, {"lc_um", 50.0}}, kNi)));
+    const auto rough =
+        phys::make_model(spec("mbk", with({{"sigma_s_um", 10.0}, {"lc_um", 100.0}}, kNi)));
+    const auto polished =
+        phys::make_model(spec("mbk", with({{"sigma_s_um", 0.071}, {"lc_um", 50.0}}, kNi)));
     const auto ct = spec("cook-torrance", kNi);
     const FitResult r = fit_log(ct, scan(*rough, w, 1));
     const FitResult p = fit_log(ct, scan(*polished, w, 1));
-    std::printf("lambda %.2f um: Cook-Torrance d (eq 157) rough %.2f (rms %.3f, N %zu), "
-                "polished %.2f (rms %.3f, N %zu)\n",
-                w, r.total.d, r.total.rms_relative, r.n_points, p.total.d, p.total.rms_relative,
-                p.n_points);
+    std::printf(
+        "lambda %.2f um: Cook-Torrance d (eq 157) rough %.2f (rms %.3f, N %zu), "
+        "polished %.2f (rms %.3f, N %zu)\n",
+        w, r.total.d, r.total.rms_relative, r.n_points, p.total.d, p.total.rms_relative,
+        p.n_points);
     EXPECT_LT(r.total.rms_relative, 0.3) << w;
     EXPECT_GT(p.total.rms_relative, 4.0 * r.total.rms_relative) << w;
   }
@@ -83,7 +86,8 @@ TEST(SeedFindings, CookTorranceFitsVeryRoughWellAndPolishedBadly) {
 // 2.81 -> 2.17 (10.6), i.e. 21-23% lower; the noise alone gives ~2.0. Required: >= 10% lower
 // at each wavelength, and a larger relative gain at |theta_s| >= 45 deg than at |theta_s| <= 20.
 TEST(SeedFindings, Eq156LowersFitErrorForRoughSurfacesMostAtLargeAngles) {
-  const auto truth = phys::make_model(spec("mbk", with({{"sigma_s_um", 10.0}, {"lc_um", 30.0}}, kNi)));
+  const auto truth =
+      phys::make_model(spec("mbk", with({{"sigma_s_um", 10.0}, {"lc_um", 30.0}}, kNi)));
   for (double w : {3.39, 6.4, 10.6}) {
     const auto data = scan(*truth, w, 2, 3e-4);
     const FitResult ct = fit_log(spec("cook-torrance", with({{"rho_d", 0.0}}, kNi)), data);
@@ -97,10 +101,10 @@ TEST(SeedFindings, Eq156LowersFitErrorForRoughSurfacesMostAtLargeAngles) {
     const auto q_s = residual_stats(data, q.fitted_brdf, Metric::kLog, small);
     const auto ct_l = residual_stats(data, ct.fitted_brdf, Metric::kLog, large);
     const auto q_l = residual_stats(data, q.fitted_brdf, Metric::kLog, large);
-    std::printf("lambda %5.2f um: d Cook-Torrance %.2f, eq 156 %.2f (%.0f%% lower); "
-                "|theta_s| <= 20: %.2f -> %.2f, >= 45: %.2f -> %.2f\n",
-                w, ct.total.d, q.total.d, 100 * (1 - q.total.d / ct.total.d), ct_s.d, q_s.d,
-                ct_l.d, q_l.d);
+    std::printf(
+        "lambda %5.2f um: d Cook-Torrance %.2f, eq 156 %.2f (%.0f%% lower); "
+        "|theta_s| <= 20: %.2f -> %.2f, >= 45: %.2f -> %.2f\n",
+        w, ct.total.d, q.total.d, 100 * (1 - q.total.d / ct.total.d), ct_s.d, q_s.d, ct_l.d, q_l.d);
     EXPECT_LT(q.total.d, 0.9 * ct.total.d) << w;
     EXPECT_LT(q_l.d / ct_l.d, q_s.d / ct_s.d) << w;
   }
@@ -120,8 +124,11 @@ TEST(SeedFindings, Eq93InterpolationErrsMostNearTheSpecularPeak) {
   m.law.kind = phys::SpectralLawKind::kSigmaGPolished;
   m.law.coefficients = {40.0};
   m.law.scale = std::sqrt(2.0);
-  const phys::SpectralModel truth(spec("cook-torrance", with({{"rho_s", 0.25}, {"rho_d", 0.05}}, kNi)), {m});
-  const auto target_dhr = [&](double ti, double pi, double w) { return phys::dhr(truth, ti, pi, w).value; };
+  const phys::SpectralModel truth(
+      spec("cook-torrance", with({{"rho_s", 0.25}, {"rho_d", 0.05}}, kNi)), {m});
+  const auto target_dhr = [&](double ti, double pi, double w) {
+    return phys::dhr(truth, ti, pi, w).value;
+  };
   const auto interp = phys::SpectralInterpolator::from_model(truth, {3.39, 10.6}, target_dhr);
 
   // The spectral fit from noisy scans at the two laser wavelengths.
@@ -147,9 +154,10 @@ TEST(SeedFindings, Eq93InterpolationErrsMostNearTheSpecularPeak) {
     }
     if (offset >= 40) far = std::max(far, std::fabs(eps));
   }
-  std::printf("eq 93 at 8 um, theta_i = 40: max |eps| %.3f within 25 deg of specular, %.2e beyond "
-              "40 deg; spectral fit (eq 153 law): %.3f near the peak (l_c = %.2f +- %.2f um)\n",
-              near, far, fit_near, fit.coefficients[1].value, fit.coefficients[1].sigma);
+  std::printf(
+      "eq 93 at 8 um, theta_i = 40: max |eps| %.3f within 25 deg of specular, %.2e beyond "
+      "40 deg; spectral fit (eq 153 law): %.3f near the peak (l_c = %.2f +- %.2f um)\n",
+      near, far, fit_near, fit.coefficients[1].value, fit.coefficients[1].sigma);
   EXPECT_GT(near, 0.5);
   EXPECT_LT(far, 0.05);
   EXPECT_LT(fit_near, 0.1);

@@ -13,9 +13,7 @@ namespace {
 std::string error_of(const std::function<void()>& f) {
   try {
     f();
-  } catch (const phys::InputError& e) {
-    return e.what();
-  }
+  } catch (const phys::InputError& e) { return e.what(); }
   return "(no error)";
 }
 
@@ -39,7 +37,8 @@ bool planned(const FitProblem& p, const std::string& name) {
 }
 
 TEST(FitSpec, ParametersInTheModelFileAreFixedTheOthersFitted) {
-  const auto spec = parse_fit_spec("model = \"cook-torrance\"\nn = 4.06\nkappa = 12.5\n", "s.toml", ".");
+  const auto spec =
+      parse_fit_spec("model = \"cook-torrance\"\nn = 4.06\nkappa = 12.5\n", "s.toml", ".");
   const auto problem = make_fit_problem(spec, two_wavelengths());
   EXPECT_EQ(problem.base.params.at("n"), 4.06);
   EXPECT_TRUE(planned(problem, "rho_s"));
@@ -83,7 +82,8 @@ TEST(FitSpec, ParamTablesChooseLawsStartsAndBounds) {
 
   // value = v holds the parameter (all table nodes) fixed at v.
   const auto fixed = make_fit_problem(
-      parse_fit_spec("model = \"lambertian\"\n[param.rho_d]\nlaw = \"table\"\nvalue = 0.3\n", "f.toml", "."),
+      parse_fit_spec("model = \"lambertian\"\n[param.rho_d]\nlaw = \"table\"\nvalue = 0.3\n",
+                     "f.toml", "."),
       two_wavelengths());
   for (const auto& c : plan_of(fixed, "rho_d").coefficients) {
     EXPECT_TRUE(c.fixed);
@@ -124,10 +124,11 @@ TEST(FitSpec, SpectralLawsInTheSpecAreHeldFixed) {
 }
 
 TEST(FitSpec, CommandLineOverrides) {
-  FitSpec spec = parse_fit_spec("model = \"cook-torrance\"\nn = 4.06\nkappa = 12.5\n", "s.toml", ".");
+  FitSpec spec =
+      parse_fit_spec("model = \"cook-torrance\"\nn = 4.06\nkappa = 12.5\n", "s.toml", ".");
   apply_overrides(spec, parse_overrides("n", "rho_d=0,kappa", "m=0.3", "m=0.1:0.5", "rho_s=power"));
   const auto problem = make_fit_problem(spec, two_wavelengths());
-  EXPECT_EQ(problem.base.params.at("rho_d"), 0.0);        // --fix rho_d=0
+  EXPECT_EQ(problem.base.params.at("rho_d"), 0.0);  // --fix rho_d=0
   EXPECT_FALSE(planned(problem, "rho_d"));
   EXPECT_EQ(plan_of(problem, "n").coefficients[0].start, 4.06);  // --free n
   EXPECT_FALSE(plan_of(problem, "n").coefficients[0].fixed);
@@ -138,8 +139,10 @@ TEST(FitSpec, CommandLineOverrides) {
   EXPECT_EQ(m.lower, 0.1);
   EXPECT_EQ(m.upper, 0.5);
   EXPECT_EQ(plan_of(problem, "rho_s").law, LawChoice::kPower);
-  EXPECT_EQ(error_of([] { (void)parse_overrides("", "", "m", "", ""); }), "--start m: expected NAME=VALUE");
-  EXPECT_EQ(error_of([] { (void)parse_overrides("", "", "", "m=1", ""); }), "--bounds m=1: expected NAME=LO:HI");
+  EXPECT_EQ(error_of([] { (void)parse_overrides("", "", "m", "", ""); }),
+            "--start m: expected NAME=VALUE");
+  EXPECT_EQ(error_of([] { (void)parse_overrides("", "", "", "m=1", ""); }),
+            "--bounds m=1: expected NAME=LO:HI");
   EXPECT_EQ(error_of([] { (void)parse_overrides("", "", "", "", "m=cubic"); }),
             "law 'cubic' is not one of: shared, table, power, sigma-g-rough, sigma-g-polished");
 }
@@ -149,26 +152,32 @@ TEST(FitSpec, MessagesNameTheFileLineAndProblem) {
   EXPECT_EQ(error_of([&] { (void)parse_fit_spec(head + "[param.m]\nstep = 2\n", "s.toml", "."); }),
             "s.toml:5: [param.m]: unknown key 'step' (allowed: law, start, value, min, max, fixed, "
             "lambda0_um, exponent, sigma_s_um, lc_um, scale, outside)");
-  EXPECT_EQ(error_of([&] { (void)parse_fit_spec(head + "[param.m]\nexponent = { slope = 2 }\n", "s.toml", "."); }),
-            "s.toml:5: [param.m]: unknown key 'slope' in 'exponent' (allowed: start, value, min, max, fixed)");
   EXPECT_EQ(error_of([&] {
-              (void)make_fit_problem(parse_fit_spec(head + "[param.n]\nstart = 3\n", "s.toml", "."),
-                                     two_wavelengths());
+              (void)parse_fit_spec(head + "[param.m]\nexponent = { slope = 2 }\n", "s.toml", ".");
             }),
-            "s.toml:4: [param.n]: 'n' is held fixed by the spec (remove it there, or use --free n)");
+            "s.toml:5: [param.m]: unknown key 'slope' in 'exponent' (allowed: start, value, min, "
+            "max, fixed)");
+  EXPECT_EQ(
+      error_of([&] {
+        (void)make_fit_problem(parse_fit_spec(head + "[param.n]\nstart = 3\n", "s.toml", "."),
+                               two_wavelengths());
+      }),
+      "s.toml:4: [param.n]: 'n' is held fixed by the spec (remove it there, or use --free n)");
   EXPECT_EQ(error_of([&] {
               (void)make_fit_problem(parse_fit_spec(head + "[param.q]\nstart = 3\n", "s.toml", "."),
                                      two_wavelengths());
             }),
             "s.toml:4: [param.q]: model 'cook-torrance-q' has no parameter 'q'");
   EXPECT_EQ(error_of([&] {
-              (void)make_fit_problem(parse_fit_spec(head + "[param.m]\nstart = 20\n", "s.toml", "."),
-                                     two_wavelengths());
+              (void)make_fit_problem(
+                  parse_fit_spec(head + "[param.m]\nstart = 20\n", "s.toml", "."),
+                  two_wavelengths());
             }),
             "s.toml:4: [param.m]: start 20.0 is outside [0.0, 10.0]");
   EXPECT_EQ(error_of([&] {
               (void)make_fit_problem(
-                  parse_fit_spec(head + "[param.m]\nlaw = \"sigma-g-polished\"\nstart = 0.2\n", "s.toml", "."),
+                  parse_fit_spec(head + "[param.m]\nlaw = \"sigma-g-polished\"\nstart = 0.2\n",
+                                 "s.toml", "."),
                   two_wavelengths());
             }),
             "s.toml:4: [param.m]: law 'sigma-g-polished' has no 'value'; give its coefficients "

@@ -39,7 +39,8 @@ const FittedCoefficient& coefficient(const FitResult& r, const std::string& para
   throw std::runtime_error("no coefficient " + param + "/" + name);
 }
 
-ScanPlan small_plan(std::vector<double> wavelengths, std::vector<double> theta_i, std::uint64_t seed) {
+ScanPlan small_plan(std::vector<double> wavelengths, std::vector<double> theta_i,
+                    std::uint64_t seed) {
   ScanPlan p;
   p.wavelengths_um = std::move(wavelengths);
   p.theta_i_deg = std::move(theta_i);
@@ -67,8 +68,7 @@ TEST(FitRoundTrip, EveryCatalogueModelReproducesItsOwnData) {
           (void)phys::make_model(t);
           truth = t;
           break;
-        } catch (const phys::InputError&) {
-        }
+        } catch (const phys::InputError&) {}
       }
     }
     const auto model = phys::make_model(truth);
@@ -88,8 +88,9 @@ TEST(FitRoundTrip, EveryCatalogueModelReproducesItsOwnData) {
 // the rms pull (fit - truth) / sigma must be that of a standard normal: within [0.5, 1.6]
 // (the 99% band of a chi distribution with 16 degrees of freedom, / sqrt(16), is [0.6, 1.45]).
 TEST(FitRecovery, CookTorranceParametersWithinReportedUncertainty) {
-  const auto truth = phys::make_model(spec(
-      "cook-torrance", {{"rho_s", 0.3}, {"m", 0.2}, {"rho_d", 0.02}, {"n", 4.06}, {"kappa", 12.5}}));
+  const auto truth = phys::make_model(
+      spec("cook-torrance",
+           {{"rho_s", 0.3}, {"m", 0.2}, {"rho_d", 0.02}, {"n", 4.06}, {"kappa", 12.5}}));
   double sum_pull2 = 0;
   int pulls = 0;
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
@@ -97,7 +98,8 @@ TEST(FitRecovery, CookTorranceParametersWithinReportedUncertainty) {
     FitOptions opt;
     opt.metric = Metric::kLinear;
     opt.starts = 1;
-    const FitResult r = fit_model(plan_fit(spec("cook-torrance", {{"n", 4.06}, {"kappa", 12.5}}), data), data, opt);
+    const FitResult r =
+        fit_model(plan_fit(spec("cook-torrance", {{"n", 4.06}, {"kappa", 12.5}}), data), data, opt);
     for (const auto& [name, value] : {std::pair{"rho_s", 0.3}, {"m", 0.2}, {"rho_d", 0.02}}) {
       const auto& c = coefficient(r, name);
       EXPECT_NEAR(c.value, value, 3 * c.sigma) << name << " seed " << seed;
@@ -116,7 +118,8 @@ TEST(FitRecovery, CookTorranceParametersWithinReportedUncertainty) {
 // The log metric (eq 137, g = ln) with relative noise: E[ln(1 + u z)] = -u^2/2 biases every value
 // low by ~0.4% (u ~ 0.085), a known property of the log metric. Tolerance: 3 sigma plus that bias.
 TEST(FitRecovery, MbkSeriesSurfaceStatisticsInLogMetric) {
-  phys::ModelSpec t = spec("mbk", {{"sigma_s_um", 1.0}, {"lc_um", 20.0}, {"n", 4.06}, {"kappa", 12.5}});
+  phys::ModelSpec t =
+      spec("mbk", {{"sigma_s_um", 1.0}, {"lc_um", 20.0}, {"n", 4.06}, {"kappa", 12.5}});
   t.flags["renormalize"] = false;
   const auto truth = phys::make_model(t);
   const auto data = above(synthesize_scan(*truth, small_plan({3.39, 10.6}, {20, 40}, 5)), 3e-4);
@@ -143,8 +146,10 @@ TEST(FitSpectral, PowerLawWidthAndTabulatedReflectance) {
   rho.law.kind = phys::SpectralLawKind::kTable;
   rho.law.nodes_um = {7.5, 10.0, 12.5};
   rho.law.coefficients = {0.7, 0.8, 0.95};
-  const phys::SpectralModel truth(spec("cook-torrance-q", {{"n", 4.06}, {"kappa", 12.5}}), {m, rho});
-  const auto data = above(synthesize_scan(truth, small_plan({7.5, 10.0, 12.5}, {20, 40}, 11)), 3e-4);
+  const phys::SpectralModel truth(spec("cook-torrance-q", {{"n", 4.06}, {"kappa", 12.5}}),
+                                  {m, rho});
+  const auto data =
+      above(synthesize_scan(truth, small_plan({7.5, 10.0, 12.5}, {20, 40}, 11)), 3e-4);
   FitProblem problem = plan_fit(spec("cook-torrance-q", {{"n", 4.06}, {"kappa", 12.5}}), data,
                                 {{"m", LawChoice::kPower}, {"rho_s", LawChoice::kTable}});
   for (auto& p : problem.params)
@@ -207,7 +212,7 @@ TEST(FitSpectral, MbkSeriesWithMaterialFileEvaluatesAcrossTheLwirBand) {
   {
     std::ofstream f(dir / "truth.toml");
     f << "model = \"mbk\"\nsigma_s_um = 1.5\nlc_um = 25\nrenormalize = false\nnk_file = \""
-      << BRDF_SHARED_DIR << "/data/nk/Ni-Ordal.yml\"\n";
+      << BRDF_DATA_DIR << "/nk/Ni-Ordal.yml\"\n";
   }
   const auto truth_file = io::read_model_file((dir / "truth.toml").string());
   const auto truth = io::make_model(truth_file);
@@ -230,7 +235,8 @@ TEST(FitSpectral, MbkSeriesWithMaterialFileEvaluatesAcrossTheLwirBand) {
 }
 
 TEST(FitMultiStart, SameSeedSameFitAndBestStartIsTheLowestCost) {
-  const auto truth = phys::make_model(spec("cook-torrance-q", {{"rho_s", 0.8}, {"m", 0.1}, {"n", 4.06}, {"kappa", 12.5}}));
+  const auto truth = phys::make_model(
+      spec("cook-torrance-q", {{"rho_s", 0.8}, {"m", 0.1}, {"n", 4.06}, {"kappa", 12.5}}));
   const auto data = above(synthesize_scan(*truth, small_plan({10.6}, {30}, 4)), 3e-4);
   const auto problem = plan_fit(spec("cook-torrance-q", {{"n", 4.06}, {"kappa", 12.5}}), data);
   FitOptions opt;
@@ -243,8 +249,8 @@ TEST(FitMultiStart, SameSeedSameFitAndBestStartIsTheLowestCost) {
   for (double c : a.start_costs) EXPECT_GE(c, a.start_costs[static_cast<size_t>(a.best_start)]);
   opt.seed = 100;
   const FitResult c = fit_model(problem, data, opt);
-  EXPECT_EQ(c.start_costs[0], a.start_costs[0]);   // start 0 is the given start
-  EXPECT_NE(c.start_costs[1], a.start_costs[1]);   // the hypercube depends on the seed
+  EXPECT_EQ(c.start_costs[0], a.start_costs[0]);  // start 0 is the given start
+  EXPECT_NE(c.start_costs[1], a.start_costs[1]);  // the hypercube depends on the seed
   EXPECT_NEAR(c.spec.params.at("m"), a.spec.params.at("m"), 1e-6);
 }
 
@@ -252,7 +258,8 @@ TEST(FitMultiStart, SameSeedSameFitAndBestStartIsTheLowestCost) {
 // same data without outliers (sigma_clean). Plain least squares moves the width by more than
 // 3 sigma_clean; a Huber loss (c = 2, in sigmas) keeps it within 1 sigma_clean of the clean fit.
 TEST(FitRobustLoss, HuberResistsOutliers) {
-  const auto truth = phys::make_model(spec("cook-torrance-q", {{"rho_s", 0.8}, {"m", 0.25}, {"n", 4.06}, {"kappa", 12.5}}));
+  const auto truth = phys::make_model(
+      spec("cook-torrance-q", {{"rho_s", 0.8}, {"m", 0.25}, {"n", 4.06}, {"kappa", 12.5}}));
   const auto clean = above(synthesize_scan(*truth, small_plan({10.6}, {20, 40}, 8)), 3e-4);
   auto data = clean;
   for (size_t k = 0; k < data.size(); k += 20) data[k].brdf_per_sr *= 5.0;
@@ -265,7 +272,8 @@ TEST(FitRobustLoss, HuberResistsOutliers) {
   opt.loss = RobustLoss::kHuber;
   opt.loss_scale = 2.0;
   const double robust = fit_model(problem, data, opt).spec.params.at("m");
-  std::printf("m: clean %.5f +- %.5f, with outliers: plain %.5f, huber %.5f\n", mc.value, mc.sigma, plain, robust);
+  std::printf("m: clean %.5f +- %.5f, with outliers: plain %.5f, huber %.5f\n", mc.value, mc.sigma,
+              plain, robust);
   EXPECT_GT(std::fabs(plain - mc.value), 3 * mc.sigma);
   EXPECT_LT(std::fabs(robust - mc.value), mc.sigma);
 }
@@ -278,8 +286,8 @@ TEST(FitPlanning, UnusedParametersAreHeldAndReported) {
   ScanPlan plan = small_plan({10.6}, {30}, 1);
   plan.noise = false;
   const auto data = above(synthesize_scan(*truth, plan), 1e-6);
-  const FitResult r = fit_model(plan_fit(spec("microfacet", {{"n", 4.06}, {"kappa", 12.5}}), data), data,
-                                FitOptions{});
+  const FitResult r = fit_model(plan_fit(spec("microfacet", {{"n", 4.06}, {"kappa", 12.5}}), data),
+                                data, FitOptions{});
   EXPECT_TRUE(coefficient(r, "k").unconstrained);  // cosine-lobe exponent: not in beckmann D
   EXPECT_FALSE(coefficient(r, "m").unconstrained);
   EXPECT_NEAR(r.spec.params.at("m"), 0.15, 1e-6);
@@ -301,19 +309,22 @@ TEST(FitPlanning, ErrorsSayWhatIsWrong) {
   }
   // Fewer points than unknowns.
   try {
-    (void)fit_model(plan_fit(spec("cook-torrance-q", {{"n", 4}, {"kappa", 10}}), one), one, FitOptions{});
+    (void)fit_model(plan_fit(spec("cook-torrance-q", {{"n", 4}, {"kappa", 10}}), one), one,
+                    FitOptions{});
     FAIL();
   } catch (const phys::InputError& e) {
     EXPECT_STREQ(e.what(), "1 data points cannot determine 2 free coefficients");
   }
-  EXPECT_THROW((void)plan_fit(spec("lambertian", {}), one, {{"m", LawChoice::kPower}}), phys::InputError);
+  EXPECT_THROW((void)plan_fit(spec("lambertian", {}), one, {{"m", LawChoice::kPower}}),
+               phys::InputError);
 }
 
 // Guard: ln(f_model) at f_model = 0 is taken at 1e-300, so a sample the model cannot reach
 // (here: beyond the far wing of a polished lobe, where the series underflows to 0) gives a large
 // but finite residual, and the fit still runs.
 TEST(FitGuards, ZeroModelValueUnderTheLogMetricIsFinite) {
-  const auto model = phys::make_model(spec("mbk-polished", {{"sigma_s_um", 0.01}, {"lc_um", 1000}, {"n", 4}, {"kappa", 10}}));
+  const auto model = phys::make_model(
+      spec("mbk-polished", {{"sigma_s_um", 0.01}, {"lc_um", 1000}, {"n", 4}, {"kappa", 10}}));
   ASSERT_EQ(model->eval(phys::scatter_geometry_deg(20, 0, 60, 0), 3.39), 0.0);
   std::vector<Measurement> data(3);
   data[0] = {3.39, 20, 0, 20, 180, 1e3, 1e2, 1};

@@ -21,9 +21,7 @@ using phys::Vec3;
 std::string error_of(const std::function<void()>& f) {
   try {
     f();
-  } catch (const phys::InputError& e) {
-    return e.what();
-  }
+  } catch (const phys::InputError& e) { return e.what(); }
   return "(no error)";
 }
 
@@ -48,10 +46,12 @@ TEST(Merl, IndexFollowsMerlQuantizationOfRusinkiewiczAngles) {
     EXPECT_EQ(got.theta_d, std::min(89, static_cast<int>(td / (kPi / 2) * 90))) << k;
     EXPECT_EQ(got.phi_d, std::min(179, static_cast<int>(pd / kPi * 180))) << k;
     // Offset layout: phi_d fastest, then theta_d, then theta_h.
-    EXPECT_EQ(merl_offset(got), size_t(got.phi_d) + 180u * (size_t(got.theta_d) + 90u * size_t(got.theta_h)));
+    EXPECT_EQ(merl_offset(got),
+              size_t(got.phi_d) + 180u * (size_t(got.theta_d) + 90u * size_t(got.theta_h)));
   }
   // Exact specular: theta_h = 0 is bin 0; theta_d = theta_i.
-  const MerlIndex spec = merl_index(phys::direction_from_deg(31.5, 0), phys::direction_from_deg(31.5, 180));
+  const MerlIndex spec =
+      merl_index(phys::direction_from_deg(31.5, 0), phys::direction_from_deg(31.5, 180));
   EXPECT_EQ(spec.theta_h, 0);
   EXPECT_EQ(spec.theta_d, 31);
 }
@@ -72,7 +72,8 @@ TEST(Merl, BinCentresMapBackToTheirBins) {
   for (int i = 0; i < 90; i += 7)
     for (int j = 0; j < 90; j += 11)
       for (int k = 0; k < 180; k += 13) {
-        const MerlIndex b = merl_index(merl_bin_directions({i, j, k})[0], merl_bin_directions({i, j, k})[1]);
+        const MerlIndex b =
+            merl_index(merl_bin_directions({i, j, k})[0], merl_bin_directions({i, j, k})[1]);
         EXPECT_EQ(merl_offset(b), merl_offset({i, j, k}));
       }
 }
@@ -98,7 +99,8 @@ TEST(Merl, FileRoundTripIsExactAndDamagedFilesAreRefused) {
   const std::string path = (dir / "m.binary").string();
   MerlBrdf b;
   b.dims = {6, 5, 10};
-  for (size_t i = 0; i < 3 * b.channel_size(); ++i) b.stored.push_back(static_cast<double>(i) / 7.0 - 3.0);
+  for (size_t i = 0; i < 3 * b.channel_size(); ++i)
+    b.stored.push_back(static_cast<double>(i) / 7.0 - 3.0);
   write_merl_binary(b, path);
   EXPECT_EQ(std::filesystem::file_size(path), 12u + 8u * 900u);
   const MerlBrdf back = read_merl_binary(path);
@@ -106,16 +108,18 @@ TEST(Merl, FileRoundTripIsExactAndDamagedFilesAreRefused) {
   EXPECT_EQ(back.stored, b.stored);
   // Truncated by one value.
   std::filesystem::resize_file(path, 12u + 8u * 899u);
-  EXPECT_EQ(error_of([&] { (void)read_merl_binary(path); }),
-            path + ": MERL file is 7204 bytes; dimensions 6 x 5 x 10 x 3 channels need 7212 (truncated)");
+  EXPECT_EQ(
+      error_of([&] { (void)read_merl_binary(path); }),
+      path + ": MERL file is 7204 bytes; dimensions 6 x 5 x 10 x 3 channels need 7212 (truncated)");
   // A corrupt header.
   {
     std::ofstream f(path, std::ios::binary);
     const int dims[3] = {90, -90, 180};
     f.write(reinterpret_cast<const char*>(dims), sizeof dims);
   }
-  EXPECT_EQ(error_of([&] { (void)read_merl_binary(path); }),
-            path + ": MERL header dimension 1 = -90 is not in 1..4096 (MERL files are 90 x 90 x 180)");
+  EXPECT_EQ(
+      error_of([&] { (void)read_merl_binary(path); }),
+      path + ": MERL header dimension 1 = -90 is not in 1..4096 (MERL files are 90 x 90 x 180)");
   EXPECT_EQ(error_of([&] { (void)read_merl_binary((dir / "none.binary").string()); }),
             (dir / "none.binary").string() + ": cannot open MERL file");
   std::filesystem::remove_all(dir);
@@ -146,7 +150,8 @@ TEST(Merl, FitThroughAMerlFileRecoversTheModel) {
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "ct.binary").string();
   write_merl_binary(b, path);
-  const auto samples = merl_in_plane_samples(read_merl_binary(path), 0, 0.65, {20, 40, 60}, 1.0, 80.0);
+  const auto samples =
+      merl_in_plane_samples(read_merl_binary(path), 0, 0.65, {20, 40, 60}, 1.0, 80.0);
   std::filesystem::remove_all(dir);
   ASSERT_GT(samples.size(), 400u);
 

@@ -18,9 +18,7 @@ namespace {
 std::string error_of(const std::function<void()>& f) {
   try {
     f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
+  } catch (const InputError& e) { return e.what(); }
   return "(no error)";
 }
 
@@ -122,7 +120,8 @@ TEST(SpectralModel, ConcurrentEvaluationMatchesSerial) {
   for (size_t t = 0; t < 4; ++t)
     threads.emplace_back([&, t] {
       for (int rep = 0; rep < 5; ++rep)
-        for (size_t k = 0; k < w.size(); ++k) got[t][(k + 16 * t) % 64] = model.eval(g, w[(k + 16 * t) % 64]);
+        for (size_t k = 0; k < w.size(); ++k)
+          got[t][(k + 16 * t) % 64] = model.eval(g, w[(k + 16 * t) % 64]);
     });
   for (auto& th : threads) th.join();
   for (size_t t = 0; t < 4; ++t) EXPECT_EQ(got[t], serial);
@@ -139,18 +138,30 @@ TEST(SpectralModel, RangeAndConsistencyErrors) {
   EXPECT_EQ(error_of([&] { (void)model.eval(scatter_geometry_deg(20, 0, 20, 180), 7.0); }),
             "model 'cook-torrance-q': wavelength 7 um is outside the range of its spectral laws "
             "and index [8, 12] um");
-  EXPECT_EQ(error_of([] { SpectralModel(ct_q(), {{"q", power(1, 10, 0)}}); }),
-            "model 'cook-torrance-q': spectral law for unknown parameter 'q' (allowed: rho_s, m, n, kappa)");
-  EXPECT_EQ(error_of([] { SpectralModel(ct_q(), {{"m", power(0.1, 10, 0)}, {"m", power(0.2, 10, 0)}}); }),
+  EXPECT_EQ(error_of([] {
+              SpectralModel(ct_q(), {{"q", power(1, 10, 0)}});
+            }),
+            "model 'cook-torrance-q': spectral law for unknown parameter 'q' (allowed: rho_s, m, "
+            "n, kappa)");
+  EXPECT_EQ(error_of([] {
+              SpectralModel(ct_q(), {{"m", power(0.1, 10, 0)}, {"m", power(0.2, 10, 0)}});
+            }),
             "model 'cook-torrance-q': parameter 'm' has two spectral laws");
-  EXPECT_EQ(error_of([] { SpectralModel(ct_q(), {{"rho_s", power(0.5, 10, 0)}}); }),
-            "model 'cook-torrance-q': parameter 'rho_s' is given both as a constant and as a spectral law");
+  EXPECT_EQ(error_of([] {
+              SpectralModel(ct_q(), {{"rho_s", power(0.5, 10, 0)}});
+            }),
+            "model 'cook-torrance-q': parameter 'rho_s' is given both as a constant and as a "
+            "spectral law");
   ModelSpec nk = ct_q();
   nk.params.erase("n");
   nk.params.erase("kappa");
-  nk.index = RefractiveIndex::from_data("t.yml", {{5.0, 15.0}, {4.0, 5.0}}, {}, {{5.0, 15.0}, {10.0, 12.0}});
-  EXPECT_EQ(error_of([&] { SpectralModel(nk, {{"n", power(4, 10, 0)}}); }),
-            "model 'cook-torrance-q': parameter 'n' cannot follow a law when the index comes from nk_file");
+  nk.index = RefractiveIndex::from_data("t.yml", {{5.0, 15.0}, {4.0, 5.0}}, {},
+                                        {{5.0, 15.0}, {10.0, 12.0}});
+  EXPECT_EQ(error_of([&] {
+              SpectralModel(nk, {{"n", power(4, 10, 0)}});
+            }),
+            "model 'cook-torrance-q': parameter 'n' cannot follow a law when the index comes from "
+            "nk_file");
   // The range is the intersection of the laws' and the index's.
   const SpectralModel both(nk, {{"m", t}});
   EXPECT_EQ(both.min_wavelength_um(), 8.0);

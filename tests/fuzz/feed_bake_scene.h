@@ -15,9 +15,7 @@ inline Outcome feed_bake_scene(Bytes data) {
   bake::Scene s;
   try {
     s = bake::parse_scene(as_text(data), "fuzz.toml", data_dir());
-  } catch (const phys::InputError&) {
-    return Outcome::kRejected;
-  }
+  } catch (const phys::InputError&) { return Outcome::kRejected; }
   const std::size_t n = s.bands.size();
   if (n == 0) property_failed("accepted scene has no bands");
   if (s.transmission.size() != n || s.path_radiance.size() != n)

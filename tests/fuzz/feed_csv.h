@@ -14,9 +14,7 @@ inline Outcome feed_csv(Bytes data) {
   io::CsvTable t;
   try {
     t = io::parse_csv(as_text(data), "fuzz.csv");
-  } catch (const phys::InputError&) {
-    return Outcome::kRejected;
-  }
+  } catch (const phys::InputError&) { return Outcome::kRejected; }
   if (t.rows.size() != t.line_numbers.size())
     property_failed("csv: rows and line numbers differ in count");
   for (std::size_t r = 0; r < t.rows.size(); ++r) {

@@ -79,9 +79,7 @@ inline Outcome feed_envi_cube(Bytes data) {
       std::vector<std::uint16_t> counts(block);
       cube.read_counts_bil(0, lines, counts);
     }
-  } catch (const phys::InputError&) {
-    return Outcome::kRejected;
-  }
+  } catch (const phys::InputError&) { return Outcome::kRejected; }
   return Outcome::kAccepted;
 }
 

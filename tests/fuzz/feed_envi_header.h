@@ -29,9 +29,7 @@ inline Outcome feed_envi_header(Bytes data) {
   host::EnviHeader h;
   try {
     h = host::parse_envi_header(text, "fuzz.hdr");
-  } catch (const phys::InputError&) {
-    return Outcome::kRejected;
-  }
+  } catch (const phys::InputError&) { return Outcome::kRejected; }
   for (const auto& [key, value] : h.extra) {
     (void)h.line_of(key);
     try {
@@ -52,7 +50,8 @@ inline Outcome feed_envi_header(Bytes data) {
   const bool same = back.samples == h.samples && back.lines == h.lines && back.bands == h.bands &&
                     back.header_offset == h.header_offset && back.data_type == h.data_type &&
                     back.interleave == h.interleave && back.byte_order == h.byte_order &&
-                    back.description == h.description && same_list(back.wavelength_um, h.wavelength_um) &&
+                    back.description == h.description &&
+                    same_list(back.wavelength_um, h.wavelength_um) &&
                     same_list(back.fwhm_um, h.fwhm_um) && same_list(back.data_gain, h.data_gain) &&
                     same_list(back.data_offset, h.data_offset) && back.band_names == h.band_names &&
                     back.extra == h.extra;

@@ -36,9 +36,7 @@ inline Outcome feed_fit_spec(Bytes data) {
   try {
     const fit::FitSpec spec = fit::parse_fit_spec(as_text(data), "fuzz.toml", data_dir());
     (void)fit::make_fit_problem(spec, fit_spec_data());
-  } catch (const phys::InputError&) {
-    return Outcome::kRejected;
-  }
+  } catch (const phys::InputError&) { return Outcome::kRejected; }
   return Outcome::kAccepted;
 }
 

@@ -18,9 +18,11 @@ namespace brdf::fuzz {
 inline void check_line_nav(const std::vector<host::LineNav>& nav, std::size_t lines) {
   if (nav.size() != lines) property_failed("line_nav: not one entry per cube line");
   for (const host::LineNav& n : nav) {
-    const double v[7] = {n.t_utc_s, n.lat_deg, n.lon_deg, n.height_m, n.roll_deg, n.pitch_deg, n.yaw_deg};
+    const double v[7] = {n.t_utc_s,  n.lat_deg,   n.lon_deg, n.height_m,
+                         n.roll_deg, n.pitch_deg, n.yaw_deg};
     for (double x : v)
-      if (!std::isfinite(x)) property_failed("line_nav: accepted navigation with a non-finite value");
+      if (!std::isfinite(x))
+        property_failed("line_nav: accepted navigation with a non-finite value");
     if (!(n.t_utc_s > 0) || std::abs(n.lat_deg) > 90 || std::abs(n.lon_deg) > 180 ||
         n.height_m < -1000 || n.height_m > 1e5 || std::abs(n.roll_deg) > 180 ||
         std::abs(n.pitch_deg) > 90 || std::abs(n.yaw_deg) > 360)

@@ -64,9 +64,7 @@ inline Outcome feed_lut_file(Bytes data) {
         lut::LutFile::parse(std::vector<std::uint8_t>(data.begin(), data.end()), "fuzz.lut");
     (void)file.has("META");
     table = rt::load_table(file);
-  } catch (const lut::FormatError&) {
-    return Outcome::kRejected;
-  }
+  } catch (const lut::FormatError&) { return Outcome::kRejected; }
   try {
     rt::validate_table(table, "fuzz.lut");
   } catch (const lut::FormatError& e) {

@@ -19,9 +19,7 @@ inline Outcome feed_measurements_csv(Bytes data) {
   fit::MeasurementSet set;
   try {
     set = fit::parse_measurements_csv(as_text(data), "fuzz.csv");
-  } catch (const phys::InputError&) {
-    return Outcome::kRejected;
-  }
+  } catch (const phys::InputError&) { return Outcome::kRejected; }
   (void)fit::describe_bad_rows(set, 5);
   (void)fit::distinct_wavelengths(set.rows);
   for (const fit::Measurement& m : set.rows) {

@@ -18,11 +18,10 @@ inline Outcome feed_merl(Bytes data) {
   fit::MerlBrdf b;
   try {
     b = fit::read_merl_binary(file.path());
-  } catch (const phys::InputError&) {
-    return Outcome::kRejected;
-  }
+  } catch (const phys::InputError&) { return Outcome::kRejected; }
   if (b.stored.size() != 3 * b.channel_size()) property_failed("merl: stored size != 3 channels");
-  const std::array<phys::Vec3, 3> dirs = {phys::Vec3{0, 0, 1}, phys::Vec3{0.5, 0, 0.8660254037844386},
+  const std::array<phys::Vec3, 3> dirs = {phys::Vec3{0, 0, 1},
+                                          phys::Vec3{0.5, 0, 0.8660254037844386},
                                           phys::Vec3{-0.6, 0.1, 0.7937253933193772}};
   for (int channel = 0; channel < 3; ++channel)
     for (const auto& wi : dirs)

@@ -17,9 +17,7 @@ inline Outcome feed_model_toml(Bytes data) {
   try {
     file = io::parse_model_file(text, "fuzz.toml", data_dir());
     const std::unique_ptr<phys::BrdfModel> model = io::make_model(file);
-  } catch (const phys::InputError&) {
-    return Outcome::kRejected;
-  }
+  } catch (const phys::InputError&) { return Outcome::kRejected; }
   const std::string once = io::format_model_toml(file, file.nk_file);
   io::ModelFile again;
   try {

@@ -18,7 +18,8 @@
 namespace brdf::fuzz {
 
 inline void check_nav_record(const fw::NavRecord& r) {
-  const double v[7] = {r.t_utc_s, r.lat_deg, r.lon_deg, r.height_m, r.roll_deg, r.pitch_deg, r.yaw_deg};
+  const double v[7] = {r.t_utc_s,  r.lat_deg,   r.lon_deg, r.height_m,
+                       r.roll_deg, r.pitch_deg, r.yaw_deg};
   for (double x : v)
     if (!std::isfinite(x)) property_failed("nav: accepted record has a non-finite field");
   if (!(r.t_utc_s > 0) || std::abs(r.lat_deg) > 90 || std::abs(r.lon_deg) > 180 ||
@@ -35,7 +36,8 @@ inline bool feed_nav_line(std::string_view line) {
     check_nav_record(r);
     return true;
   }
-  if (s == fw::Status::kCorrupt && why.empty()) property_failed("nav: corrupt record without a reason");
+  if (s == fw::Status::kCorrupt && why.empty())
+    property_failed("nav: corrupt record without a reason");
   if (s != fw::Status::kCorrupt && s != fw::Status::kWouldBlock)
     property_failed("nav: parse_nav_record returned an undocumented status");
   return false;
@@ -49,7 +51,8 @@ inline void feed_nav_assembler(std::string_view text, std::size_t chunk, bool da
     std::string_view line;
     bool overlong = false;
     while (lines.next_line(line, overlong)) {
-      if (line.size() > fw::LineAssembler::kCapacity) property_failed("nav: line longer than the buffer");
+      if (line.size() > fw::LineAssembler::kCapacity)
+        property_failed("nav: line longer than the buffer");
       if (!overlong) feed_nav_line(line);
     }
     if (at >= text.size()) break;
@@ -90,7 +93,8 @@ inline Outcome feed_nav_record(Bytes data) {
     fw::NavRecord r;
     const fw::Status s = source.read(std::chrono::milliseconds{0}, r);
     if (s == fw::Status::kEndOfStream) break;
-    if (s == fw::Status::kOk) check_nav_record(r);
+    if (s == fw::Status::kOk)
+      check_nav_record(r);
     else if (s == fw::Status::kCorrupt) {
       if (source.last_error()[0] == '\0') property_failed("nav: kCorrupt without a message");
     } else {

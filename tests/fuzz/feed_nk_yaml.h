@@ -15,9 +15,7 @@ inline Outcome feed_nk_yaml(Bytes data) {
   io::NkFile f;
   try {
     f = io::parse_nk_yaml(as_text(data), "fuzz.yml");
-  } catch (const phys::InputError&) {
-    return Outcome::kRejected;
-  }
+  } catch (const phys::InputError&) { return Outcome::kRejected; }
   const double lo = f.index.min_wavelength_um(), hi = f.index.max_wavelength_um();
   for (double w : {lo, hi, 0.5 * (lo + hi), 10.0, 0.0, -1.0}) {
     try {

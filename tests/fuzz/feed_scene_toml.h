@@ -12,9 +12,7 @@ namespace brdf::fuzz {
 inline Outcome feed_scene_toml(Bytes data) {
   try {
     (void)io::parse_scene_toml(as_text(data), "fuzz.toml", data_dir());
-  } catch (const phys::InputError&) {
-    return Outcome::kRejected;
-  }
+  } catch (const phys::InputError&) { return Outcome::kRejected; }
   return Outcome::kAccepted;
 }
 

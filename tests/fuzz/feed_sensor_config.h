@@ -19,9 +19,7 @@ inline Outcome feed_sensor_config(Bytes data) {
   fw::Options o;
   try {
     o.parse(3, argv);
-  } catch (const fw::UsageError&) {
-    return Outcome::kRejected;
-  }
+  } catch (const fw::UsageError&) { return Outcome::kRejected; }
   for (const fw::OptionSpec& s : fw::Options::specs()) {
     const std::string name = s.name;
     try {

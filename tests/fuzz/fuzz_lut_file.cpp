@@ -34,9 +34,11 @@ void repair_checksums(std::uint8_t* data, std::size_t size) {
     const auto offset = load_le<std::uint64_t>(e + 24);
     const auto bytes = load_le<std::uint64_t>(e + 32);
     if (offset <= size && bytes <= size - offset)
-      store_le(e + 40, crc32(all.subspan(static_cast<std::size_t>(offset), static_cast<std::size_t>(bytes))));
+      store_le(e + 40, crc32(all.subspan(static_cast<std::size_t>(offset),
+                                         static_cast<std::size_t>(bytes))));
   }
-  if (count <= fit) store_le(data + 28, crc32(all.subspan(kHeader, static_cast<std::size_t>(kEntry * count))));
+  if (count <= fit)
+    store_le(data + 28, crc32(all.subspan(kHeader, static_cast<std::size_t>(kEntry * count))));
   store_le(data + 60, crc32(all.first(60)));
 }
 

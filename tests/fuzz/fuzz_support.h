@@ -55,8 +55,8 @@ class MemFile {
     if (::ftruncate(fd_, 0) != 0) fail("ftruncate");
     std::size_t done = 0;
     while (done < data.size()) {
-      const ssize_t n = ::pwrite(fd_, data.data() + done, data.size() - done,
-                                 static_cast<off_t>(done));
+      const ssize_t n =
+          ::pwrite(fd_, data.data() + done, data.size() - done, static_cast<off_t>(done));
       if (n <= 0) fail("pwrite");
       done += static_cast<std::size_t>(n);
     }

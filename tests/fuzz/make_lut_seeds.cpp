@@ -28,7 +28,8 @@ constexpr long double kH = 6.62607015e-34L, kC = 299792458.0L, kK = 1.380649e-23
 double planck(double lambda_um, double T_K) {
   const long double l = static_cast<long double>(lambda_um) * 1e-6L;
   return static_cast<double>(2 * kH * kC * kC / (l * l * l * l * l) /
-                             std::expm1(kH * kC / (l * kK * static_cast<long double>(T_K))) * 1e-6L);
+                             std::expm1(kH * kC / (l * kK * static_cast<long double>(T_K))) *
+                             1e-6L);
 }
 
 // eq 5: brightness temperature of radiance L (same units).
@@ -59,13 +60,15 @@ rt::CorrectionTable base_table(const std::vector<double>& centres_um) {
   for (std::uint32_t b = 0; b < nb; ++b) {
     std::uint32_t first = 0, count = 0;
     rt::bt_node_range(static_cast<float>(planck(centres_um[b], 250)),
-                      static_cast<float>(planck(centres_um[b], 350)), t.bt.segment_shift, &first, &count);
+                      static_cast<float>(planck(centres_um[b], 350)), t.bt.segment_shift, &first,
+                      &count);
     t.bt.first.push_back(first);
     t.bt.count.push_back(count);
     t.bt.offset.push_back(static_cast<std::uint32_t>(t.bt.values.size()));
     for (std::uint32_t j = 0; j < count; ++j) {
       const double L = static_cast<double>(rt::bt_node_radiance(t.bt, b, j));
-      t.bt.values.push_back(static_cast<std::uint32_t>(std::llround(brightness_K(centres_um[b], L) * 65536.0)));
+      t.bt.values.push_back(
+          static_cast<std::uint32_t>(std::llround(brightness_K(centres_um[b], L) * 65536.0)));
     }
   }
   return t;
@@ -75,7 +78,8 @@ rt::MaterialTable lambertian(std::uint32_t nb) {
   rt::MaterialTable m;
   m.name = "paint";
   m.solar = rt::SolarKind::kLambertian;
-  m.lambertian = rt::ScaledColumns::encode(1, nb, std::vector<double>(nb, 0.5 * 0.08 / 3.141592653589793));
+  m.lambertian =
+      rt::ScaledColumns::encode(1, nb, std::vector<double>(nb, 0.5 * 0.08 / 3.141592653589793));
   m.eps = rt::ScaledColumns::encode(1, nb, std::vector<double>(nb, 0.92));
   return m;
 }
@@ -158,8 +162,9 @@ int main(int argc, char** argv) {
 
   // Edge cases for the container: no sections at all, a truncated file, a flipped payload bit.
   write_bytes(corpus + "/bad-empty-container.lut", lut::FileWriter().serialize());
-  write_bytes(corpus + "/bad-truncated.lut",
-              std::vector<std::uint8_t>(one_bytes.begin(), one_bytes.begin() + one_bytes.size() / 2));
+  write_bytes(
+      corpus + "/bad-truncated.lut",
+      std::vector<std::uint8_t>(one_bytes.begin(), one_bytes.begin() + one_bytes.size() / 2));
   std::vector<std::uint8_t> flipped = three_bytes;
   flipped[flipped.size() - 9] ^= 0x10;
   write_bytes(corpus + "/bad-checksum.lut", flipped);

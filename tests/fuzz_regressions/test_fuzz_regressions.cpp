@@ -67,7 +67,8 @@ std::vector<fs::path> files_in(const fs::path& dir) {
 
 std::vector<std::uint8_t> read_bytes(const fs::path& p) {
   std::ifstream f(p, std::ios::binary);
-  return std::vector<std::uint8_t>(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+  return std::vector<std::uint8_t>(std::istreambuf_iterator<char>(f),
+                                   std::istreambuf_iterator<char>());
 }
 
 void run_file(const Target& t, const fs::path& p) {
@@ -96,10 +97,13 @@ TEST_P(FuzzInputs, SeedCorpus) {
 
 // Minimized findings (the directory may be empty: no finding for this parser yet).
 TEST_P(FuzzInputs, Regressions) {
-  for (const auto& p : files_in(kFuzzDir / "regressions" / GetParam().name)) run_file(GetParam(), p);
+  for (const auto& p : files_in(kFuzzDir / "regressions" / GetParam().name))
+    run_file(GetParam(), p);
 }
 
 INSTANTIATE_TEST_SUITE_P(Parsers, FuzzInputs, ::testing::ValuesIn(kTargets),
-                         [](const ::testing::TestParamInfo<Target>& p) { return std::string(p.param.name); });
+                         [](const ::testing::TestParamInfo<Target>& p) {
+                           return std::string(p.param.name);
+                         });
 
 }  // namespace

@@ -28,7 +28,8 @@ inline void write_file(const std::string& path, const std::string& text) {
 template <class T>
 void write_raw(const std::string& path, const std::vector<T>& v) {
   std::ofstream f(path, std::ios::binary);
-  f.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(T)));
+  f.write(reinterpret_cast<const char*>(v.data()),
+          static_cast<std::streamsize>(v.size() * sizeof(T)));
 }
 
 // Runs a shell command; returns its stdout (and the exit status through `status`).

@@ -13,9 +13,7 @@ namespace {
 std::string error_of(const std::string& text) {
   try {
     parse_envi_header(text, "x.hdr");
-  } catch (const phys::InputError& e) {
-    return e.what();
-  }
+  } catch (const phys::InputError& e) { return e.what(); }
   return "";
 }
 
@@ -79,8 +77,10 @@ TEST(EnviHeader, BadHeadersNameTheFileLineAndProblem) {
             "x.hdr:7: 'wavelength' has 3 values, the header says bands = 2");
   EXPECT_EQ(error_of("ENVI\nsamples = 2\nlines = 2\ndata type = 4\ninterleave = bil\n"),
             "x.hdr: missing required field 'bands'");
-  EXPECT_EQ(error_of("ENVI\nsamples = -3\n"), "x.hdr:2: 'samples' = '-3' is not a non-negative integer");
-  EXPECT_EQ(error_of("ENVI\nwavelength = {8, 9\n"), "x.hdr:2: the '{' of 'wavelength' is never closed");
+  EXPECT_EQ(error_of("ENVI\nsamples = -3\n"),
+            "x.hdr:2: 'samples' = '-3' is not a non-negative integer");
+  EXPECT_EQ(error_of("ENVI\nwavelength = {8, 9\n"),
+            "x.hdr:2: the '{' of 'wavelength' is never closed");
 }
 
 }  // namespace

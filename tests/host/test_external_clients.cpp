@@ -17,7 +17,8 @@ using testing::run;
 using testing::temp_dir;
 
 // A 6 x 4 x 3 float32 product, value(l, x, b) = 100 l + 10 x + b + 0.5.
-std::string write_product(const std::string& dir, Interleave il, RasterFormat fmt = RasterFormat::kEnvi) {
+std::string write_product(const std::string& dir, Interleave il,
+                          RasterFormat fmt = RasterFormat::kEnvi) {
   RasterSpec s;
   s.format = fmt;
   s.interleave = il;
@@ -51,7 +52,9 @@ TEST(ExternalClients, GdalinfoReadsEnviProducts) {
   const std::string d = temp_dir();
   for (Interleave il : {Interleave::kBil, Interleave::kBip, Interleave::kBsq}) {
     const std::string p = write_product(d, il);
-    const char* expect_il = il == Interleave::kBil ? "LINE" : il == Interleave::kBip ? "PIXEL" : "BAND";
+    const char* expect_il = il == Interleave::kBil   ? "LINE"
+                            : il == Interleave::kBip ? "PIXEL"
+                                                     : "BAND";
     const std::string script =
         "import json, subprocess, sys\n"
         "j = json.loads(subprocess.check_output(['gdalinfo', '-json', '-mm', sys.argv[1]]))\n"
@@ -68,7 +71,8 @@ TEST(ExternalClients, GdalinfoReadsEnviProducts) {
         "print('OK')\n";
     testing::write_file(d + "/check.py", script);
     int st = 0;
-    const std::string out = run("/usr/bin/python3 " + d + "/check.py " + p + " " + expect_il + " 2>&1", &st);
+    const std::string out =
+        run("/usr/bin/python3 " + d + "/check.py " + p + " " + expect_il + " 2>&1", &st);
     EXPECT_EQ(out, "OK\n") << interleave_name(il);
     EXPECT_EQ(st, 0);
   }
@@ -102,7 +106,8 @@ TEST(ExternalClients, SpectralPythonReadsEnviProducts) {
         "img = spectral.envi.open(sys.argv[1], sys.argv[2])\n"
         "assert img.shape == (4, 6, 3), img.shape\n"
         "assert img.interleave == {'bil': 1, 'bip': 2, 'bsq': 0}[sys.argv[3]], img.interleave\n"
-        "assert img.dtype == numpy.float32 or numpy.dtype(img.dtype) == numpy.dtype('<f4'), img.dtype\n"
+        "assert img.dtype == numpy.float32 or numpy.dtype(img.dtype) == numpy.dtype('<f4'), "
+        "img.dtype\n"
         "assert list(img.bands.centers) == [8.25, 9.5, 11.75], img.bands.centers\n"
         "assert list(img.bands.bandwidths) == [0.1, 0.1, 0.2], img.bands.bandwidths\n"
         "a = img.load()\n"
@@ -110,8 +115,9 @@ TEST(ExternalClients, SpectralPythonReadsEnviProducts) {
         "print('OK')\n";
     testing::write_file(d + "/check.py", script);
     int st = 0;
-    const std::string out =
-        run("/usr/bin/python3 " + d + "/check.py " + hdr + " " + p + " " + interleave_name(il) + " 2>&1", &st);
+    const std::string out = run("/usr/bin/python3 " + d + "/check.py " + hdr + " " + p + " " +
+                                    interleave_name(il) + " 2>&1",
+                                &st);
     EXPECT_EQ(out, "OK\n") << interleave_name(il);
     EXPECT_EQ(st, 0);
   }

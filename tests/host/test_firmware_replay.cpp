@@ -55,8 +55,10 @@ fw::SensorModelConfig unusual_sensor() {
 }
 
 void expect_identical_products(const std::string& ours, const std::string& fw_prefix) {
-  for (const char* p : {"emission", "temperature", "glint", "lambertian_delta", "glint_mask", "flags"}) {
-    const ProductComparison cmp = compare_products(ours + "_" + p + ".bil", fw_prefix + "_" + p + ".bil");
+  for (const char* p :
+       {"emission", "temperature", "glint", "lambertian_delta", "glint_mask", "flags"}) {
+    const ProductComparison cmp =
+        compare_products(ours + "_" + p + ".bil", fw_prefix + "_" + p + ".bil");
     const bool per_pixel = p == std::string("glint_mask") || p == std::string("flags");
     EXPECT_EQ(cmp.samples, per_pixel ? kLines * kPixels : kLines * kPixels * 3u) << p;
     EXPECT_EQ(cmp.differing, 0u) << p << ": " << cmp.first_difference;
@@ -131,7 +133,8 @@ TEST(FirmwareReplay, FromTheProductsAloneTheHeadersSensorModelAndTheCsvRebuildTh
 
   // The w_i, w_s a replay computes from the CSV and the header equal the geometry product.
   {
-    const std::vector<LineNav> nav = read_line_nav(fwp + "_lines.csv", kLines, h, fwp + "_radiance.bil");
+    const std::vector<LineNav> nav =
+        read_line_nav(fwp + "_lines.csv", kLines, h, fwp + "_radiance.bil");
     const NavGeometry g(m->sensor, m->delta_t_s);
     AuxRaster geo(fwp + "_geometry.hdr", kPixels, kLines, "geometry");
     std::vector<double> board, wi(3 * kPixels), ws(3 * kPixels);
@@ -141,7 +144,8 @@ TEST(FirmwareReplay, FromTheProductsAloneTheHeadersSensorModelAndTheCsvRebuildTh
       g.line(nav[l], nullptr, wi.data(), ws.data());
       for (std::size_t x = 0; x < kPixels; ++x)
         for (std::size_t k = 0; k < 3; ++k)
-          differing += (board[6 * x + k] != wi[3 * x + k]) + (board[6 * x + 3 + k] != ws[3 * x + k]);
+          differing +=
+              (board[6 * x + k] != wi[3 * x + k]) + (board[6 * x + 3 + k] != ws[3 * x + k]);
     }
     EXPECT_EQ(differing, 0u);
   }
@@ -151,7 +155,9 @@ TEST(FirmwareReplay, FromTheProductsAloneTheHeadersSensorModelAndTheCsvRebuildTh
   const ReplayOptions o = options_into(d + "/re");
   const ReplayStats st = replay(in, o);
   EXPECT_EQ(st.geometry_note.rfind("sensor model of the cube header (FOV 36.7 deg, boresight "
-                                   "0.31/-0.17/0.53 deg, flipped,", 0), 0u)
+                                   "0.31/-0.17/0.53 deg, flipped,",
+                                   0),
+            0u)
       << st.geometry_note;
   EXPECT_TRUE(st.warnings.empty());
   expect_identical_products(o.out_dir + "/sim_0000", fwp);
@@ -164,7 +170,9 @@ TEST(FirmwareReplay, FromTheProductsAloneTheHeadersSensorModelAndTheCsvRebuildTh
   EXPECT_NE(st2.warnings[0].find("declares the sensor model FOV 36.7 deg"), std::string::npos)
       << st2.warnings[0];
   EXPECT_NE(st2.warnings[0].find("the options' differs and is used"), std::string::npos);
-  EXPECT_NE(compare_products(d + "/re2/sim_0000_temperature.bil", fwp + "_temperature.bil").differing, 0u);
+  EXPECT_NE(
+      compare_products(d + "/re2/sim_0000_temperature.bil", fwp + "_temperature.bil").differing,
+      0u);
 }
 
 TEST(FirmwareReplay, RawCountsWithTheCopiedCalibrationReplayToTheFirmwaresProducts) {

@@ -46,10 +46,11 @@ Flight make_flight() {
       f.geo.insert(f.geo.end(), {std::sin(ti), 0.0, std::cos(ti), std::sin(ts) * std::cos(dphi),
                                  std::sin(ts) * std::sin(dphi), std::cos(ts)});
       for (std::size_t b = 0; b < kB; ++b)
-        f.rad.push_back(static_cast<float>(rt::testing::planck_ld(fx.table.center_um[b], 290 + static_cast<double>(l + x)) +
-                                           0.5 * static_cast<double>(b)));
+        f.rad.push_back(static_cast<float>(
+            rt::testing::planck_ld(fx.table.center_um[b], 290 + static_cast<double>(l + x)) +
+            0.5 * static_cast<double>(b)));
     }
-  f.rad[(2 * kS + 1) * kB + 1] = NAN;   // line 2, sample 1, band 1
+  f.rad[(2 * kS + 1) * kB + 1] = NAN;    // line 2, sample 1, band 1
   f.rad[(4 * kS + 3) * kB + 0] = -1.0f;  // line 4, sample 3, band 0
   RasterSpec s;
   s.path = f.dir + "/cube.bil";
@@ -109,7 +110,8 @@ TEST(Replay, ProductsAreTheKernelsOutputsBitForBit) {
       const std::size_t p = l * kS + x;
       std::vector<float> e(kB), t(kB), g(kB), d(kB);
       const rt::PixelGeometry pg = rt::prepare_geometry(&f.geo[6 * p], &f.geo[6 * p + 3]);
-      std::uint32_t fl = k.correct_pixel(std::span<const float>(&f.rad[p * kB], kB), pg, 1, {e, t, g, d});
+      std::uint32_t fl =
+          k.correct_pixel(std::span<const float>(&f.rad[p * kB], kB), pg, 1, {e, t, g, d});
       for (std::size_t b = 0; b < kB; ++b) {
         t_bil[(l * kB + b) * kS + x] = t[b];
         e_bil[(l * kB + b) * kS + x] = e[b];
@@ -156,7 +158,8 @@ TEST(Replay, ThreadsBlocksAndInterleaveDoNotChangeABit) {
   b.block_lines = 64;
   b.threads = 3;
   replay(in, b);
-  for (const char* p : {"emission", "temperature", "glint", "lambertian_delta", "glint_mask", "flags"}) {
+  for (const char* p :
+       {"emission", "temperature", "glint", "lambertian_delta", "glint_mask", "flags"}) {
     const ProductComparison c =
         compare_products(a.out_dir + "/replay_" + p + ".bil", b.out_dir + "/replay_" + p + ".bil");
     EXPECT_EQ(c.differing, 0u) << p << ": " << c.first_difference;
@@ -216,7 +219,8 @@ TEST(Replay, RefusesAMismatchedTableOrMissingGeometry) {
     replay(in, o);
     FAIL();
   } catch (const phys::InputError& e) {
-    EXPECT_STREQ(e.what(), "--material 'steel' is not in the table (0 = paint, 1 = gloss, 2 = dropped)");
+    EXPECT_STREQ(e.what(),
+                 "--material 'steel' is not in the table (0 = paint, 1 = gloss, 2 = dropped)");
   }
 }
 

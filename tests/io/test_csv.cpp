@@ -13,9 +13,7 @@ namespace {
 std::string error_of(const std::function<void()>& f) {
   try {
     f();
-  } catch (const phys::InputError& e) {
-    return e.what();
-  }
+  } catch (const phys::InputError& e) { return e.what(); }
   return "(no error)";
 }
 

@@ -18,9 +18,7 @@ namespace {
 std::string error_of(const std::function<void()>& f) {
   try {
     f();
-  } catch (const phys::InputError& e) {
-    return e.what();
-  }
+  } catch (const phys::InputError& e) { return e.what(); }
   return "(no error)";
 }
 
@@ -48,8 +46,8 @@ TEST(ModelToml, ErrorsNameTheFile) {
             }),
             "m.toml:2: key 'rho_d' has an unsupported type (numbers, strings, booleans and "
             "nk_file only)");
-  const std::string syntax =
-      error_of([] { (void)parse_model_toml("model = \"lambertian\"\nrho_d = = 2\n", "m.toml", "."); });
+  const std::string syntax = error_of(
+      [] { (void)parse_model_toml("model = \"lambertian\"\nrho_d = = 2\n", "m.toml", "."); });
   EXPECT_EQ(syntax.rfind("m.toml:2:", 0), 0u) << syntax;
   EXPECT_NE(syntax.find("TOML syntax error"), std::string::npos) << syntax;
   EXPECT_EQ(error_of([] { (void)read_model_toml("/nonexistent/m.toml"); }),
@@ -59,8 +57,8 @@ TEST(ModelToml, ErrorsNameTheFile) {
 TEST(ModelToml, NkFileIsResolvedRelativeToTheModelFileAndRefusedOnNonIndexModels) {
   const auto dir = std::filesystem::temp_directory_path() / "brdf_model_toml_test";
   std::filesystem::create_directories(dir);
-  std::filesystem::copy_file(std::string(BRDF_SHARED_DIR) + "/data/nk/Ni-Ordal.yml",
-                             dir / "Ni.yml", std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::copy_file(std::string(BRDF_DATA_DIR) + "/nk/Ni-Ordal.yml", dir / "Ni.yml",
+                             std::filesystem::copy_options::overwrite_existing);
   {
     std::ofstream f(dir / "lam.toml");
     f << "model = \"lambertian\"\nnk_file = \"Ni.yml\"\n";
@@ -71,12 +69,12 @@ TEST(ModelToml, NkFileIsResolvedRelativeToTheModelFileAndRefusedOnNonIndexModels
   std::filesystem::remove_all(dir);
 }
 
-
 // ---------------------------------------------------------------------------------------------
 // Spectral laws ([spectral.NAME] tables)
 
 TEST(ModelTomlSpectral, ConstantFilesReadTheSameThroughBothReaders) {
-  const std::string text = "model = \"lambertian\"\nrho_d = 0.25\n[fit]\nd = 1.5\nmetric = \"log\"\n";
+  const std::string text =
+      "model = \"lambertian\"\nrho_d = 0.25\n[fit]\nd = 1.5\nmetric = \"log\"\n";
   const auto file = parse_model_file(text, "m.toml", ".");
   EXPECT_EQ(file.spec.model, "lambertian");
   EXPECT_EQ(file.spec.params.at("rho_d"), 0.25);
@@ -96,10 +94,10 @@ TEST(ModelTomlSpectral, PowerLawFileEvaluatesAsTheConstantModelAtEachWavelength)
   const auto model = make_model(file);
   const auto g = phys::scatter_geometry_deg(30, 0, 35, 180);
   for (double w : {7.5, 10.0, 12.5}) {
-    const auto plain = parse_model_toml(
-        "model = \"cook-torrance-q\"\nrho_s = 0.8\nn = 4.06\nkappa = 12.5\nm = " +
-            format_toml_number(0.2 * std::pow(w / 10.0, -0.5)) + "\n",
-        "p.toml", ".");
+    const auto plain =
+        parse_model_toml("model = \"cook-torrance-q\"\nrho_s = 0.8\nn = 4.06\nkappa = 12.5\nm = " +
+                             format_toml_number(0.2 * std::pow(w / 10.0, -0.5)) + "\n",
+                         "p.toml", ".");
     EXPECT_EQ(model->eval(g, w), phys::make_model(plain)->eval(g, w)) << w;
   }
 }
@@ -183,8 +181,9 @@ TEST(ModelTomlSpectral, WriterRoundTripsEveryLawExactly) {
 TEST(ModelTomlSpectral, StrictKeysAndConsistencyErrors) {
   const std::string head = "model = \"cook-torrance-q\"\nrho_s = 1\nn = 4\nkappa = 10\n";
   EXPECT_EQ(error_of([&] {
-              (void)parse_model_file(head + "[spectral.m]\nlaw = \"power\"\nvalue = 0.2\n"
-                                            "lambda0_um = 10\nexponent = 0\nslope = 2\n",
+              (void)parse_model_file(head +
+                                         "[spectral.m]\nlaw = \"power\"\nvalue = 0.2\n"
+                                         "lambda0_um = 10\nexponent = 0\nslope = 2\n",
                                      "m.toml", ".");
             }),
             "m.toml:10: [spectral.m]: unknown key 'slope' for law 'power' (allowed: law, value, "
@@ -195,34 +194,39 @@ TEST(ModelTomlSpectral, StrictKeysAndConsistencyErrors) {
             "m.toml: [spectral.m]: unknown spectral law 'cubic' (known: table, power, "
             "sigma-g-rough, sigma-g-polished)");
   EXPECT_EQ(error_of([&] {
-              (void)parse_model_file(head + "[spectral.m]\nlaw = \"power\"\nvalue = 0.2\n"
-                                            "lambda0_um = 10\n",
+              (void)parse_model_file(head +
+                                         "[spectral.m]\nlaw = \"power\"\nvalue = 0.2\n"
+                                         "lambda0_um = 10\n",
                                      "m.toml", ".");
             }),
             "m.toml: [spectral.m]: missing key 'exponent'");
   EXPECT_EQ(error_of([&] {
-              (void)parse_model_file(head + "[spectral.rho_s]\nlaw = \"table\"\n"
-                                            "wavelength_um = [8, 9]\nvalue = [1]\n",
+              (void)parse_model_file(head +
+                                         "[spectral.rho_s]\nlaw = \"table\"\n"
+                                         "wavelength_um = [8, 9]\nvalue = [1]\n",
                                      "m.toml", ".");
             }),
             "m.toml: [spectral.rho_s]: wavelength_um has 2 entries but value has 1");
   EXPECT_EQ(error_of([&] {
-              (void)parse_model_file(head + "[spectral.rho_s]\nlaw = \"table\"\n"
-                                            "wavelength_um = [9, 8]\nvalue = [1, 1]\n",
+              (void)parse_model_file(head +
+                                         "[spectral.rho_s]\nlaw = \"table\"\n"
+                                         "wavelength_um = [9, 8]\nvalue = [1, 1]\n",
                                      "m.toml", ".");
             }),
             "m.toml: [spectral.rho_s]: parameter 'rho_s': law 'table': wavelength_um must be "
             "strictly increasing (9 then 8)");
   EXPECT_EQ(error_of([&] {
-              (void)parse_model_file(head + "[spectral.rho_s]\nlaw = \"table\"\n"
-                                            "wavelength_um = [8]\nvalue = [2]\n",
+              (void)parse_model_file(head +
+                                         "[spectral.rho_s]\nlaw = \"table\"\n"
+                                         "wavelength_um = [8]\nvalue = [2]\n",
                                      "m.toml", ".");
             }),
             "m.toml: model 'cook-torrance-q': parameter 'rho_s' is given both as a constant and "
             "as a spectral law");
   EXPECT_EQ(error_of([&] {
-              (void)parse_model_file(head + "[spectral.q]\nlaw = \"sigma-g-polished\"\n"
-                                            "lc_um = 3\n",
+              (void)parse_model_file(head +
+                                         "[spectral.q]\nlaw = \"sigma-g-polished\"\n"
+                                         "lc_um = 3\n",
                                      "m.toml", ".");
             }),
             "m.toml: [spectral.q]: missing key 'scale' (parameter = scale * sigma_g; defaults "
@@ -238,24 +242,26 @@ TEST(ModelTomlSpectral, StrictKeysAndConsistencyErrors) {
             "(diffuse reflectance (DHR), 1) at 12.5 um (from its spectral law)");
   // The constant-only reader refuses laws instead of dropping them.
   EXPECT_NE(error_of([&] {
-              (void)parse_model_toml("model = \"lambertian\"\n[spectral.rho_d]\nlaw = \"table\"\n"
-                                     "wavelength_um = [8]\nvalue = [0.2]\n",
-                                     "m.toml", ".");
+              (void)parse_model_toml(
+                  "model = \"lambertian\"\n[spectral.rho_d]\nlaw = \"table\"\n"
+                  "wavelength_um = [8]\nvalue = [0.2]\n",
+                  "m.toml", ".");
             }).find("m.toml:2: [spectral] laws are not supported here"),
             std::string::npos);
   // Foreign tables are left to the caller; without the declaration they are errors.
   const std::string spec_text = "model = \"lambertian\"\n[param.rho_d]\nstart = 0.1\n";
   EXPECT_NO_THROW((void)parse_model_file(spec_text, "s.toml", ".", {"param"}));
-  EXPECT_NE(error_of([&] { (void)parse_model_file(spec_text, "s.toml", "."); })
-                .find("key 'param' has an unsupported type"),
+  EXPECT_NE(error_of([&] {
+              (void)parse_model_file(spec_text, "s.toml", ".");
+            }).find("key 'param' has an unsupported type"),
             std::string::npos);
 }
 
 TEST(ModelTomlSpectral, NkFileModelsEvaluateOnlyInsideTheMaterialRange) {
   const auto dir = std::filesystem::temp_directory_path() / "brdf_model_toml_spectral";
   std::filesystem::create_directories(dir);
-  std::filesystem::copy_file(std::string(BRDF_SHARED_DIR) + "/data/nk/Ni-Ordal.yml",
-                             dir / "Ni.yml", std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::copy_file(std::string(BRDF_DATA_DIR) + "/nk/Ni-Ordal.yml", dir / "Ni.yml",
+                             std::filesystem::copy_options::overwrite_existing);
   {
     std::ofstream f(dir / "ct.toml");
     f << "model = \"cook-torrance-q\"\nrho_s = 1\nnk_file = \"Ni.yml\"\n"

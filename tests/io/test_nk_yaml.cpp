@@ -1,9 +1,9 @@
 // refractiveindex.info YAML reader (lut/io/nk_yaml.h).
 //
-// References: the shared nk files read in place and their check table
-// (shared/data/nk/check-values.csv: linear interpolation / formula values printed to 6
+// References: the repository's nk files (data/nk/) read in place and their check table
+// (data/nk/check-values.csv: linear interpolation / formula values printed to 6
 // significant digits); the dispersion formulas 1-9 as the database's "Dispersion formulas"
-// document defines them (shared/data/nk/README.md), evaluated by hand below; published
+// document defines them (data/nk/README.md), evaluated by hand below; published
 // indices of fused silica and air.
 #include <gtest/gtest.h>
 
@@ -23,7 +23,7 @@ namespace {
 
 using phys::InputError;
 
-const std::string kNkDir = std::string(BRDF_SHARED_DIR) + "/data/nk";
+const std::string kNkDir = std::string(BRDF_DATA_DIR) + "/nk";
 std::string nk_path(const std::string& file) { return kNkDir + "/" + file; }
 
 // Half a unit in the 6th significant digit of a value printed with 6 significant digits: the
@@ -38,9 +38,7 @@ template <class F>
 std::string error_of(F&& f) {
   try {
     f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
+  } catch (const InputError& e) { return e.what(); }
   return "<no InputError>";
 }
 
@@ -71,12 +69,13 @@ double formula_n(int type, const std::string& range, const std::string& coeffici
 constexpr double kFormulaRelTol = 1e-13;
 
 // ---------------------------------------------------------------------------------------
-// The shared files, against check-values.csv.
+// The repository's nk files, against check-values.csv.
 
 TEST(NkYamlSharedFiles, EveryFileReadsAndIsInTheCheckTable) {
   const CsvTable check = read_csv(nk_path("check-values.csv"));
   std::set<std::string> listed;
-  for (size_t r = 0; r < check.rows.size(); ++r) listed.insert(check.rows[r][check.require("file")]);
+  for (size_t r = 0; r < check.rows.size(); ++r)
+    listed.insert(check.rows[r][check.require("file")]);
 
   int files = 0;
   for (const auto& entry : std::filesystem::directory_iterator(kNkDir)) {
@@ -90,7 +89,7 @@ TEST(NkYamlSharedFiles, EveryFileReadsAndIsInTheCheckTable) {
     EXPECT_FALSE(f.index.is_constant());
     EXPECT_LT(f.index.min_wavelength_um(), f.index.max_wavelength_um());
   }
-  EXPECT_EQ(files, 18);  // the table in shared/data/nk/README.md
+  EXPECT_EQ(files, 18);  // the table in data/nk/README.md
   EXPECT_EQ(listed.size(), 18u);
 }
 
@@ -99,8 +98,8 @@ TEST(NkYamlSharedFiles, EveryFileReadsAndIsInTheCheckTable) {
 TEST(NkYamlSharedFiles, MatchTheCheckTableToSixSignificantDigits) {
   const CsvTable check = read_csv(nk_path("check-values.csv"));
   const size_t c_file = check.require("file"), c_wl = check.require("wavelength_um"),
-               c_n = check.require("n"), c_k = check.require("k"),
-               c_ns = check.require("n_source"), c_ks = check.require("k_source");
+               c_n = check.require("n"), c_k = check.require("k"), c_ns = check.require("n_source"),
+               c_ks = check.require("k_source");
   std::map<std::string, NkFile> files;
   int compared = 0, refused = 0;
   for (size_t r = 0; r < check.rows.size(); ++r) {
@@ -137,7 +136,7 @@ TEST(NkYamlSharedFiles, MatchTheCheckTableToSixSignificantDigits) {
     ++compared;
   }
   EXPECT_EQ(compared + refused, 126);  // 18 files x 7 wavelengths
-  EXPECT_EQ(refused, 13);  // Ni-Rakic-BB 3, Ni-Rakic-LD 3, Malitson 2, Popova 5
+  EXPECT_EQ(refused, 13);              // Ni-Rakic-BB 3, Ni-Rakic-LD 3, Malitson 2, Popova 5
 }
 
 // Reference: README / check table, Ni (Rakic 1998 Brendel-Bormann) at the 3.39 um HeNe line:
@@ -148,9 +147,10 @@ TEST(NkYamlSharedFiles, NickelRakicBBAt3p39um) {
   EXPECT_NEAR(index.real(), 4.06049, six_digit_tolerance(4.06049));
   EXPECT_NEAR(index.imag(), 12.4964, six_digit_tolerance(12.4964));
   // The curve ends at 6.1992 um; the LWIR band is refused, not extrapolated.
-  EXPECT_EQ(error_of([&] { ni.at(8.0); }),
-            nk_path("Ni-Rakic-BB.yml") +
-                ": wavelength 8 um is outside the data range [0.24797, 6.1992] um (no extrapolation)");
+  EXPECT_EQ(
+      error_of([&] { ni.at(8.0); }),
+      nk_path("Ni-Rakic-BB.yml") +
+          ": wavelength 8 um is outside the data range [0.24797, 6.1992] um (no extrapolation)");
 }
 
 // Malitson fused silica, formula 1. References: published n_d = 1.45846 at 0.58756 um
@@ -161,7 +161,9 @@ TEST(NkYamlSharedFiles, MalitsonFormula1StaysInsideItsRange) {
   const NkFile f = read_nk_file(path);
   EXPECT_EQ(f.n_type, "formula 1");
   EXPECT_FALSE(f.has_k);
-  EXPECT_EQ(f.comments, "Fused silica, 20 \xC2\xB0" "C\n");
+  EXPECT_EQ(f.comments,
+            "Fused silica, 20 \xC2\xB0"
+            "C\n");
   ASSERT_TRUE(f.temperature_K.has_value());
   EXPECT_EQ(*f.temperature_K, 293.0);
   EXPECT_NEAR(f.index.n(0.5875618), 1.45846, 3e-5);
@@ -219,7 +221,9 @@ TEST(NkYamlSharedFiles, SegelsteinReachesTenMetres) {
 
 TEST(NkYamlSharedFiles, ReferencesTextIsKept) {
   const NkFile f = read_nk_file(nk_path("Ni-Ordal.yml"));
-  EXPECT_EQ(f.references.rfind("M. A. Ordal, R. J. Bell, R. W. Alexander, L. L. Long, M. R. Querry.\n", 0), 0u);
+  EXPECT_EQ(f.references.rfind(
+                "M. A. Ordal, R. J. Bell, R. W. Alexander, L. L. Long, M. R. Querry.\n", 0),
+            0u);
   EXPECT_NE(f.references.find("https://doi.org/10.1364/AO.26.000744"), std::string::npos);
   EXPECT_EQ(f.comments, "");
   EXPECT_FALSE(f.temperature_K.has_value());
@@ -232,14 +236,18 @@ TEST(NkYamlSharedFiles, ReferencesTextIsKept) {
 
 TEST(NkYamlFormulas, Formula1Sellmeier) {
   // n^2 - 1 = C1 + C2 l^2/(l^2 - C3^2) + C4 l^2/(l^2 - C5^2), l = 1.5
-  const double expected = std::sqrt(1.0 + 0.2 + 1.1 * 2.25 / (2.25 - 0.09) + 0.5 * 2.25 / (2.25 - 6.25));
-  EXPECT_NEAR(formula_n(1, "0.5 2", "0.2 1.1 0.3 0.5 2.5", 1.5), expected, kFormulaRelTol * expected);
+  const double expected =
+      std::sqrt(1.0 + 0.2 + 1.1 * 2.25 / (2.25 - 0.09) + 0.5 * 2.25 / (2.25 - 6.25));
+  EXPECT_NEAR(formula_n(1, "0.5 2", "0.2 1.1 0.3 0.5 2.5", 1.5), expected,
+              kFormulaRelTol * expected);
 }
 
 TEST(NkYamlFormulas, Formula2SellmeierWithSquaredPoles) {
   // Same physics as formula 1 with C3, C5 given as squares: identical n.
-  const double expected = std::sqrt(1.0 + 0.2 + 1.1 * 2.25 / (2.25 - 0.09) + 0.5 * 2.25 / (2.25 - 6.25));
-  EXPECT_NEAR(formula_n(2, "0.5 2", "0.2 1.1 0.09 0.5 6.25", 1.5), expected, kFormulaRelTol * expected);
+  const double expected =
+      std::sqrt(1.0 + 0.2 + 1.1 * 2.25 / (2.25 - 0.09) + 0.5 * 2.25 / (2.25 - 6.25));
+  EXPECT_NEAR(formula_n(2, "0.5 2", "0.2 1.1 0.09 0.5 6.25", 1.5), expected,
+              kFormulaRelTol * expected);
 }
 
 TEST(NkYamlFormulas, Formula3Polynomial) {
@@ -258,7 +266,8 @@ TEST(NkYamlFormulas, Formula4RefractiveIndexInfo) {
 
 TEST(NkYamlFormulas, Formula5Cauchy) {
   // n = C1 + C2 l^C3 + C4 l^C5 = 1.5 + 0.004 * 0.5^-2 + 0.0001 * 0.5^-4 = 1.5176 at l = 0.5
-  EXPECT_NEAR(formula_n(5, "0.4 1", "1.5 0.004 -2 0.0001 -4", 0.5), 1.5176, kFormulaRelTol * 1.5176);
+  EXPECT_NEAR(formula_n(5, "0.4 1", "1.5 0.004 -2 0.0001 -4", 0.5), 1.5176,
+              kFormulaRelTol * 1.5176);
 }
 
 // Ciddor (1996) standard air in the database's formula 6 form. References: hand evaluation;
@@ -284,7 +293,8 @@ TEST(NkYamlFormulas, Formula8Retro) {
   // (n^2 - 1)/(n^2 + 2) = r = C1 + C2 l^2/(l^2 - C3) + C4 l^2, l = 1; n^2 = (1 + 2r)/(1 - r)
   const double r = 0.2 + 0.1 / (1.0 - 0.01) - 0.001;
   const double expected = std::sqrt((1.0 + 2.0 * r) / (1.0 - r));
-  EXPECT_NEAR(formula_n(8, "0.5 2", "0.2 0.1 0.01 -0.001", 1.0), expected, kFormulaRelTol * expected);
+  EXPECT_NEAR(formula_n(8, "0.5 2", "0.2 0.1 0.01 -0.001", 1.0), expected,
+              kFormulaRelTol * expected);
   // The defining relation holds for the returned n.
   const double n2 = expected * expected;
   EXPECT_NEAR((n2 - 1.0) / (n2 + 2.0), r, 1e-15);
@@ -293,7 +303,8 @@ TEST(NkYamlFormulas, Formula8Retro) {
 TEST(NkYamlFormulas, Formula9Exotic) {
   // n^2 = C1 + C2/(l^2 - C3) + C4 (l - C5)/((l - C5)^2 + C6), l = 2
   const double expected = std::sqrt(2.0 + 0.5 / (4.0 - 0.04) + 0.1 * (2.0 - 3.0) / (1.0 + 0.25));
-  EXPECT_NEAR(formula_n(9, "1 5", "2 0.5 0.04 0.1 3 0.25", 2.0), expected, kFormulaRelTol * expected);
+  EXPECT_NEAR(formula_n(9, "1 5", "2 0.5 0.04 0.1 3 0.25", 2.0), expected,
+              kFormulaRelTol * expected);
 }
 
 // Missing trailing coefficients count as 0 (nkexplorer.py): formula 5 with C1, C2 only is
@@ -352,7 +363,8 @@ TEST(NkYamlTabulated, SeparateNAndKBlocksCombineOnTheirOverlap) {
 // E notation and a leading '+'.
 TEST(NkYamlTabulated, TabulatedNAloneHasZeroKappa) {
   const NkFile f = parse_nk_yaml(
-      "DATA:\r\n  - type: tabulated n\r\n    data: |\r\n        1.0E+00\t+1.5\r\n        2.0e0 1.7\r\n",
+      "DATA:\r\n  - type: tabulated n\r\n    data: |\r\n        1.0E+00\t+1.5\r\n        2.0e0 "
+      "1.7\r\n",
       "n.yml");
   EXPECT_FALSE(f.has_k);
   EXPECT_EQ(f.index.at(1.5), std::complex<double>(1.6, 0.0));
@@ -369,7 +381,8 @@ TEST(NkYamlErrors, UnreadableFile) {
 }
 
 TEST(NkYamlErrors, NotYamlOrNotAnNkFile) {
-  EXPECT_EQ(parse_error("DATA: [1, 2\n"), "t.yml:2:1: not valid YAML: end of sequence flow not found");
+  EXPECT_EQ(parse_error("DATA: [1, 2\n"),
+            "t.yml:2:1: not valid YAML: end of sequence flow not found");
   EXPECT_EQ(parse_error("DATA:\n  - type: tabulated nk\n   data: x\n"),
             "t.yml:3:4: not valid YAML: end of sequence not found");
   EXPECT_EQ(parse_error(""),
@@ -387,7 +400,8 @@ TEST(NkYamlErrors, DataMissingOrNotAList) {
             "t.yml: no DATA (the list of tabulated or formula n, k blocks)");
   EXPECT_EQ(parse_error("REFERENCES: x\nDATA: 5\n"), "t.yml:2: DATA is not a list");
   EXPECT_EQ(parse_error("REFERENCES: x\nDATA: []\n"), "t.yml:2: DATA list is empty");
-  EXPECT_EQ(parse_error("DATA: []\nREFERENCES: x\nDATA: []\n"), "t.yml:3: key 'DATA' appears twice");
+  EXPECT_EQ(parse_error("DATA: []\nREFERENCES: x\nDATA: []\n"),
+            "t.yml:3: key 'DATA' appears twice");
   EXPECT_EQ(parse_error("REFERENCES:\n  - a\nDATA: []\n"), "t.yml:2: REFERENCES is not text");
 }
 
@@ -398,7 +412,8 @@ TEST(NkYamlErrors, BadBlocks) {
   EXPECT_EQ(parse_error("DATA:\n  - type: formula 10\n"),
             "t.yml:2: DATA block 1: unknown type 'formula 10' (known: tabulated nk, "
             "tabulated n, tabulated k, formula 1 to formula 9)");
-  EXPECT_EQ(parse_error("DATA:\n  - data: |\n        1 2 3\n"), "t.yml:2: DATA block 1 has no type");
+  EXPECT_EQ(parse_error("DATA:\n  - data: |\n        1 2 3\n"),
+            "t.yml:2: DATA block 1 has no type");
   EXPECT_EQ(parse_error("DATA:\n  - tabulated nk\n"),
             "t.yml:2: DATA block 1 is not a mapping with a type");
   EXPECT_EQ(parse_error("DATA:\n  - type: tabulated nk\n"),
@@ -459,13 +474,17 @@ TEST(NkYamlErrors, BadFormulaBlocks) {
   EXPECT_EQ(parse_error("DATA:\n  - type: formula 2\n    wavelength_range: 1 2\n"),
             "t.yml:2: DATA block 1 (formula 2) has no coefficients");
   EXPECT_EQ(parse_error(formula_file(1, "0.21", "0 1 0.1")),
-            "t.yml:3: DATA block 1 (formula 1): wavelength_range '0.21' is not two numbers (min max, um)");
+            "t.yml:3: DATA block 1 (formula 1): wavelength_range '0.21' is not two numbers (min "
+            "max, um)");
   EXPECT_EQ(parse_error(formula_file(1, "0.21 6.7 9", "0 1 0.1")),
-            "t.yml:3: DATA block 1 (formula 1): wavelength_range '0.21 6.7 9' is not two numbers (min max, um)");
+            "t.yml:3: DATA block 1 (formula 1): wavelength_range '0.21 6.7 9' is not two numbers "
+            "(min max, um)");
   EXPECT_EQ(parse_error(formula_file(1, "6.7 0.21", "0 1 0.1")),
-            "t.yml:3: DATA block 1 (formula 1): wavelength_range '6.7 0.21' does not satisfy 0 < min < max");
-  EXPECT_EQ(parse_error(formula_file(1, "0 6.7", "0 1 0.1")),
-            "t.yml:3: DATA block 1 (formula 1): wavelength_range '0 6.7' does not satisfy 0 < min < max");
+            "t.yml:3: DATA block 1 (formula 1): wavelength_range '6.7 0.21' does not satisfy 0 < "
+            "min < max");
+  EXPECT_EQ(
+      parse_error(formula_file(1, "0 6.7", "0 1 0.1")),
+      "t.yml:3: DATA block 1 (formula 1): wavelength_range '0 6.7' does not satisfy 0 < min < max");
   EXPECT_EQ(parse_error(formula_file(1, "0.2 x", "0 1 0.1")),
             "t.yml:3: DATA block 1 (formula 1): wavelength_range: 'x' is not a number");
   EXPECT_EQ(parse_error(formula_file(1, "1 2", "0 1 zero")),
@@ -486,17 +505,20 @@ TEST(NkYamlErrors, FormulaWithAPoleInsideItsRangeIsRefused) {
   const std::string err = parse_error(
       formula_file(1, "0.21 14", "0 0.6961663 0.0684043 0.4079426 0.1162414 0.8974794 9.896161"));
   EXPECT_EQ(err.rfind("t.yml:2: DATA block 1 (formula 1): n = nan at ", 0), 0u) << err;
-  EXPECT_NE(err.find(" um is not a finite positive index (wavelength_range 0.21 14)"), std::string::npos)
+  EXPECT_NE(err.find(" um is not a finite positive index (wavelength_range 0.21 14)"),
+            std::string::npos)
       << err;
 }
 
 TEST(NkYamlErrors, ConflictingOrMissingNAndK) {
-  const std::string nk_block = "  - type: tabulated nk\n    data: |\n        1 2 3\n        2 2 3\n";
+  const std::string nk_block =
+      "  - type: tabulated nk\n    data: |\n        1 2 3\n        2 2 3\n";
   EXPECT_EQ(parse_error("DATA:\n" + nk_block +
                         "  - type: formula 1\n    wavelength_range: 1 2\n    coefficients: 1\n"),
             "t.yml:6: DATA block 2 (formula 1): n is already given by DATA block 1 (tabulated nk)");
-  EXPECT_EQ(parse_error("DATA:\n" + nk_block + "  - type: tabulated k\n    data: |\n        1 0\n"),
-            "t.yml:6: DATA block 2 (tabulated k): k is already given by DATA block 1 (tabulated nk)");
+  EXPECT_EQ(
+      parse_error("DATA:\n" + nk_block + "  - type: tabulated k\n    data: |\n        1 0\n"),
+      "t.yml:6: DATA block 2 (tabulated k): k is already given by DATA block 1 (tabulated nk)");
   EXPECT_EQ(parse_error("DATA:\n  - type: tabulated k\n    data: |\n        1 0\n"),
             "t.yml: no n data (DATA has only a tabulated k block)");
   EXPECT_EQ(parse_error("DATA:\n  - type: tabulated n\n    data: |\n        1 1.5\n        2 1.5\n"

@@ -61,7 +61,8 @@ struct Fixture {
     t.glint_threshold = 0.1;
     const std::uint32_t nb = 3;
     std::vector<double> atm;
-    for (std::uint32_t b = 0; b < nb; ++b) atm.insert(atm.end(), {tau[b], path[b], down[b], sun[b], sat[b]});
+    for (std::uint32_t b = 0; b < nb; ++b)
+      atm.insert(atm.end(), {tau[b], path[b], down[b], sun[b], sat[b]});
     t.atmosphere = ScaledColumns::encode(nb, kAtmosphereColumns, atm);
 
     // Brightness tables over 150..450 K, 64 segments per octave.
@@ -71,13 +72,15 @@ struct Fixture {
     for (std::uint32_t b = 0; b < nb; ++b) {
       std::uint32_t first = 0, count = 0;
       bt_node_range(static_cast<float>(planck_ld(t.center_um[b], 150)),
-                    static_cast<float>(planck_ld(t.center_um[b], 450)), t.bt.segment_shift, &first, &count);
+                    static_cast<float>(planck_ld(t.center_um[b], 450)), t.bt.segment_shift, &first,
+                    &count);
       t.bt.first.push_back(first);
       t.bt.count.push_back(count);
       t.bt.offset.push_back(static_cast<std::uint32_t>(t.bt.values.size()));
       for (std::uint32_t j = 0; j < count; ++j) {
         const double L = bt_node_radiance(t.bt, b, j);
-        t.bt.values.push_back(static_cast<std::uint32_t>(std::llround(bt_ld(t.center_um[b], L) * 65536.0)));
+        t.bt.values.push_back(
+            static_cast<std::uint32_t>(std::llround(bt_ld(t.center_um[b], L) * 65536.0)));
       }
     }
 
@@ -105,7 +108,8 @@ struct Fixture {
     for (std::uint32_t i = 0; i < 4; ++i)
       for (std::uint32_t j = 0; j < 9; ++j)
         for (std::uint32_t k = 0; k < 5; ++k) {
-          const double ti = gloss.axis_theta_i.node(i), aa = gloss.axis_p.node(j), bb = gloss.axis_q.node(k);
+          const double ti = gloss.axis_theta_i.node(i), aa = gloss.axis_p.node(j),
+                       bb = gloss.axis_q.node(k);
           basis.push_back(c0(ti, aa, bb));
           basis.push_back(c1(ti, aa, bb));
         }

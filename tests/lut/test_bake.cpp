@@ -26,18 +26,16 @@
 namespace brdf::bake {
 namespace {
 
-using ::testing::HasSubstr;
 using phys::InputError;
 using phys::kDegToRad;
+using ::testing::HasSubstr;
 
 const std::string kExamples = std::string(BRDF_SOURCE_DIR) + "/examples";
 
 std::string error_of(const std::string& text) {
   try {
     parse_scene(text, "s.toml", kExamples + "/scenes");
-  } catch (const InputError& e) {
-    return e.what();
-  }
+  } catch (const InputError& e) { return e.what(); }
   return "accepted";
 }
 
@@ -59,24 +57,32 @@ TEST(Scene, ExampleScenesParse) {
 }
 
 TEST(Scene, RefusalsNameFileLineAndKey) {
-  EXPECT_EQ(error_of(std::string(kMinimal) + "[view]\nfov = 3\n"), "s.toml:9: [view] unknown key 'fov'");
+  EXPECT_EQ(error_of(std::string(kMinimal) + "[view]\nfov = 3\n"),
+            "s.toml:9: [view] unknown key 'fov'");
   EXPECT_EQ(error_of("[sun]\nzenith_deg = 30\n"), "s.toml: missing [sensor] table");
-  EXPECT_THAT(error_of("[sensor]\nbands = [[10.0, 0.1]]\n[sun]\nzenith_deg = 30\ntime_start = \"x\"\n"
-                       "[[material]]\nname = \"p\"\nmodel = \"../materials/lambertian_paint.toml\"\n"),
-              HasSubstr("give zenith_deg or a time window and place, not both"));
+  EXPECT_THAT(
+      error_of("[sensor]\nbands = [[10.0, 0.1]]\n[sun]\nzenith_deg = 30\ntime_start = \"x\"\n"
+               "[[material]]\nname = \"p\"\nmodel = \"../materials/lambertian_paint.toml\"\n"),
+      HasSubstr("give zenith_deg or a time window and place, not both"));
   EXPECT_THAT(error_of("[sensor]\nbands = [[10.0, 0.1]]\n[sun]\nzenith_deg = 95\n"),
               HasSubstr("'zenith_deg' = 95 is outside [0, 90]"));
-  EXPECT_THAT(error_of("[sensor]\nbands = [[10.0, 0.1], [11.0, 0.1]]\n[sun]\nzenith_deg = 30\n"
-                       "[atmosphere]\ntransmission = [0.9]\n"
-                       "[[material]]\nname = \"p\"\nmodel = \"../materials/lambertian_paint.toml\"\n"),
-              HasSubstr("'transmission' has 1 values for 2 bands"));
-  EXPECT_THAT(error_of(std::string(kMinimal) + "[temperature]\nobject_K = [250, 350]\ntable_K = [260, 340]\n"),
+  EXPECT_THAT(
+      error_of("[sensor]\nbands = [[10.0, 0.1], [11.0, 0.1]]\n[sun]\nzenith_deg = 30\n"
+               "[atmosphere]\ntransmission = [0.9]\n"
+               "[[material]]\nname = \"p\"\nmodel = \"../materials/lambertian_paint.toml\"\n"),
+      HasSubstr("'transmission' has 1 values for 2 bands"));
+  EXPECT_THAT(error_of(std::string(kMinimal) +
+                       "[temperature]\nobject_K = [250, 350]\ntable_K = [260, 340]\n"),
               HasSubstr("table_K must contain object_K"));
-  EXPECT_THAT(error_of(std::string(kMinimal) + "[[material]]\nname = \"p\"\nmodel = \"../materials/lambertian_paint.toml\"\n"),
-              HasSubstr("material 'p' appears twice"));
-  EXPECT_THAT(error_of("[sensor]\nbands = [[10.0, 0.1]]\n[sun]\nzenith_deg = 30\n[[material]]\nname = \"p\"\n"
-                       "model = \"nope.toml\"\n"),
-              HasSubstr("cannot open model file"));
+  EXPECT_THAT(
+      error_of(std::string(kMinimal) +
+               "[[material]]\nname = \"p\"\nmodel = \"../materials/lambertian_paint.toml\"\n"),
+      HasSubstr("material 'p' appears twice"));
+  EXPECT_THAT(
+      error_of(
+          "[sensor]\nbands = [[10.0, 0.1]]\n[sun]\nzenith_deg = 30\n[[material]]\nname = \"p\"\n"
+          "model = \"nope.toml\"\n"),
+      HasSubstr("cannot open model file"));
   EXPECT_THAT(error_of("[sensor]\nband_first_um = 8\nband_count = 3\n[sun]\nzenith_deg = 30\n"),
               HasSubstr("band_first_um, band_last_um and band_count go together"));
   EXPECT_THAT(error_of("[sensor\n"), HasSubstr("s.toml:1:"));
@@ -84,7 +90,8 @@ TEST(Scene, RefusalsNameFileLineAndKey) {
 
 TEST(Scene, EnviHeaderBandsInNanometres) {
   const auto bands = parse_envi_bands(
-      "ENVI\nsamples = 384\nwavelength units = Nanometers\nwavelength = { 7600.0, 7647.5,\n 7695 }\n"
+      "ENVI\nsamples = 384\nwavelength units = Nanometers\nwavelength = { 7600.0, 7647.5,\n 7695 "
+      "}\n"
       "fwhm = {50, 50, 50}\n",
       "x.hdr");
   ASSERT_EQ(bands.size(), 3u);
@@ -177,7 +184,8 @@ TEST(Coordinates, SlopeBoxBoundsTheDomain) {
     const double ti = lo + (hi - lo) * (i % 7 == 0 ? std::round(u(rng)) : u(rng));
     const double ts = ts_hi * (i % 5 == 0 ? 1.0 : u(rng));
     const double ph = (i % 3 == 0) ? phys::kPi * std::round(2 * u(rng)) / 2 : phys::kTwoPi * u(rng);
-    const rt::PixelGeometry g = rt::geometry_from_angles_deg(ti / kDegToRad, ts / kDegToRad, ph / kDegToRad);
+    const rt::PixelGeometry g =
+        rt::geometry_from_angles_deg(ti / kDegToRad, ts / kDegToRad, ph / kDegToRad);
     p_lo = std::min(p_lo, g.p());
     p_hi = std::max(p_hi, g.p());
     q_hi = std::max(q_hi, g.q());
@@ -208,7 +216,8 @@ TEST(Reference, InversionUndoesTheForwardModel) {
   const double rho = ref.rho_h(2, 0, g.cos_theta_s > 0 ? std::acos(g.cos_theta_s) : 0);
   EXPECT_NEAR(rho, 0.08, 1e-12);
   const double ls = ref.solar(2, 0, g);
-  const Reference::Inverse inv = ref.invert(0, ref.forward(0, ls, rho, 300), ls, rho, g.cos_theta_i);
+  const Reference::Inverse inv =
+      ref.invert(0, ref.forward(0, ls, rho, 300), ls, rho, g.cos_theta_i);
   EXPECT_NEAR(inv.lambertian_delta_K, 0.0, 1e-8);
 }
 
@@ -234,7 +243,8 @@ TEST(Bake, TestSceneMeetsTheBudgetAndPicksRepresentations) {
   EXPECT_THAT(r.report, HasSubstr("dropped: the whole solar term is worth at most"));
 
   // Unique per process: other test binaries share the temporary directory.
-  const std::string path = ::testing::TempDir() + "tiny_test_" + std::to_string(::getpid()) + ".lut";
+  const std::string path =
+      ::testing::TempDir() + "tiny_test_" + std::to_string(::getpid()) + ".lut";
   write_lut(r, s, path, "test");
   const lut::LutFile f = lut::LutFile::read(path);
   EXPECT_THAT(f.text("PROV"), HasSubstr("scene_file = " + s.source));
@@ -264,7 +274,8 @@ TEST(Bake, SolarTermIsSetToZeroOnlyWhereItIsBelowTheFloor) {
   ASSERT_EQ(t.materials[m].solar, rt::SolarKind::kTable);
   const double floor = t.materials[m].floor_radiance;
   const std::size_t nb = t.bands();
-  for (const rt::KernelPath path : {rt::KernelPath::kPortable, rt::KernelPath::kX86V3, rt::KernelPath::kX86V4}) {
+  for (const rt::KernelPath path :
+       {rt::KernelPath::kPortable, rt::KernelPath::kX86V3, rt::KernelPath::kX86V4}) {
     if (!rt::kernel_path_available(path)) continue;
     const rt::Corrector k(t, path);
     std::mt19937_64 rng(91);
@@ -277,9 +288,11 @@ TEST(Bake, SolarTermIsSetToZeroOnlyWhereItIsBelowTheFloor) {
       const bool near_specular = i % 4 == 0 && ti <= t.theta_s_hi;
       const double ts = near_specular ? std::min(ti * (1 + 0.01 * (u01(rng) - 0.5)), t.theta_s_hi)
                                       : t.theta_s_hi * std::sqrt(u01(rng));
-      const double dphi = near_specular ? phys::kPi * (1 - 0.01 * u01(rng)) : 2 * phys::kPi * u01(rng);
+      const double dphi =
+          near_specular ? phys::kPi * (1 - 0.01 * u01(rng)) : 2 * phys::kPi * u01(rng);
       const phys::Vec3 wi{std::sin(ti), 0.0, std::cos(ti)};
-      const phys::Vec3 ws{std::sin(ts) * std::cos(dphi), std::sin(ts) * std::sin(dphi), std::cos(ts)};
+      const phys::Vec3 ws{std::sin(ts) * std::cos(dphi), std::sin(ts) * std::sin(dphi),
+                          std::cos(ts)};
       const double wia[3] = {wi.x, wi.y, wi.z}, wsa[3] = {ws.x, ws.y, ws.z};
       const rt::PixelGeometry g = rt::prepare_geometry(wia, wsa);
       ++pixels;
@@ -301,9 +314,11 @@ TEST(Bake, SolarTermIsSetToZeroOnlyWhereItIsBelowTheFloor) {
     const char* name = rt::kernel_path_name(path);
     EXPECT_GT(zero, pixels / 2) << name << ": " << zero << " of " << pixels << " pixels zeroed";
     EXPECT_GT(lit_kept, 300) << name;
-    EXPECT_LE(worst_zeroed, 4.0) << name << ": a zeroed pixel's reference L_S reaches " << worst_zeroed << " floors";
-    std::printf("%s: %d of %d pixels below the floor, zeroed (reference L_S <= %.3g floors there)\n", name, zero,
-                pixels, worst_zeroed);
+    EXPECT_LE(worst_zeroed, 4.0) << name << ": a zeroed pixel's reference L_S reaches "
+                                 << worst_zeroed << " floors";
+    std::printf(
+        "%s: %d of %d pixels below the floor, zeroed (reference L_S <= %.3g floors there)\n", name,
+        zero, pixels, worst_zeroed);
   }
 }
 

@@ -141,8 +141,8 @@ TEST(Cli, LutInfoRefusesBrokenFilesWithOneClearLine) {
   // A header byte changed without fixing its CRC.
   b = good;
   b[24] ^= 1;
-  std::snprintf(crcs, sizeof crcs, "(stored 0x%08x, computed 0x%08x)", lut::load_le<std::uint32_t>(b.data() + 60),
-                lut::crc32(std::span(b).first(60)));
+  std::snprintf(crcs, sizeof crcs, "(stored 0x%08x, computed 0x%08x)",
+                lut::load_le<std::uint32_t>(b.data() + 60), lut::crc32(std::span(b).first(60)));
   refused(b, "header checksum mismatch " + std::string(crcs));
   // Missing file.
   std::remove(path.c_str());
@@ -155,7 +155,8 @@ TEST(Cli, LutCheckWritesTheIssueJsonKeysWithSaneValues) {
   const auto& res = bake::testing::tiny_bake();
   const std::string path = scratch("tiny.lut"), js = scratch("check.json");
   bake::write_lut(res, bake::testing::tiny_scene(), path, "test");
-  const CliRun r = run("lut-check " + path + " --json " + js + " --theta-s 3 --geometries 6 --temperatures 1");
+  const CliRun r =
+      run("lut-check " + path + " --json " + js + " --theta-s 3 --geometries 6 --temperatures 1");
   EXPECT_EQ(r.status, 0) << r.out << r.err;
   EXPECT_THAT(r.out, HasSubstr("within budget"));
   EXPECT_THAT(r.out, HasSubstr("material 'polished-aluminium': worst "));
@@ -175,7 +176,8 @@ TEST(Cli, LutCheckWritesTheIssueJsonKeysWithSaneValues) {
   const std::string other = scratch("other_scene.toml");
   {
     std::ofstream o(other);
-    o << "[sensor]\nbands = [[8.6, 0.1], [10.5, 0.1]]\n[sun]\nzenith_deg = 30\n[[material]]\nname = \"p\"\n"
+    o << "[sensor]\nbands = [[8.6, 0.1], [10.5, 0.1]]\n[sun]\nzenith_deg = 30\n[[material]]\nname "
+         "= \"p\"\n"
          "model = \""
       << bake::testing::examples_dir() << "/materials/lambertian_paint.toml\"\n";
   }
@@ -192,8 +194,9 @@ TEST(Cli, LutCheckWritesTheIssueJsonKeysWithSaneValues) {
 // possible (positive rates, RMS <= worst, speedups consistent with the rates).
 TEST(Cli, BenchWritesTheIssueJsonKeysAndAPlot) {
   const std::string js = scratch("bench.json"), png = scratch("bench.png");
-  const CliRun r = run("bench --scene " + bake::testing::examples_dir() + "/scenes/tiny_test.toml --json " + js +
-                       " --png " + png + " --quick --pixels 16 --seconds 0.01");
+  const CliRun r =
+      run("bench --scene " + bake::testing::examples_dir() + "/scenes/tiny_test.toml --json " + js +
+          " --png " + png + " --quick --pixels 16 --seconds 0.01");
   ASSERT_EQ(r.status, 0) << r.out << r.err;
   const std::string j = slurp(js);
   ASSERT_EQ(j.front(), '[') << j;
@@ -201,14 +204,17 @@ TEST(Cli, BenchWritesTheIssueJsonKeysAndAPlot) {
   for (std::size_t at = j.find('{'); at != std::string::npos; at = j.find('{', at + 1)) {
     const std::string row = j.substr(at, j.find('}', at) - at + 1);
     ++n_rows;
-    for (const char* key : {"\"name\"", "\"default\"", "\"samples_per_s\"", "\"worst_bt_error_K\"",
-                            "\"rms_bt_error_K\"", "\"worst_rel_radiance_error\"", "\"speedup_vs_direct_ct\"",
-                            "\"speedup_vs_direct_mbk\"", "\"memcpy_time_ratio\""})
+    for (const char* key :
+         {"\"name\"", "\"default\"", "\"samples_per_s\"", "\"worst_bt_error_K\"",
+          "\"rms_bt_error_K\"", "\"worst_rel_radiance_error\"", "\"speedup_vs_direct_ct\"",
+          "\"speedup_vs_direct_mbk\"", "\"memcpy_time_ratio\""})
       EXPECT_THAT(row, HasSubstr(key)) << row;
     if (row.find("\"default\": true") != std::string::npos) ++n_default;
-    const double sps = json_number(row, "samples_per_s"), worst = json_number(row, "worst_bt_error_K");
+    const double sps = json_number(row, "samples_per_s"),
+                 worst = json_number(row, "worst_bt_error_K");
     const double rms = json_number(row, "rms_bt_error_K");
-    const double ct = json_number(row, "speedup_vs_direct_ct"), mbk = json_number(row, "speedup_vs_direct_mbk");
+    const double ct = json_number(row, "speedup_vs_direct_ct"),
+                 mbk = json_number(row, "speedup_vs_direct_mbk");
     EXPECT_GT(sps, 0.0) << row;
     EXPECT_GT(worst, 0.0) << row;
     EXPECT_LE(rms, worst) << row;
@@ -232,15 +238,19 @@ TEST(Cli, BenchVariantsAreChosenByName) {
   const std::string scene = bake::testing::examples_dir() + "/scenes/tiny_test.toml";
   const CliRun bad = run("bench --scene " + scene + " --json " + js + " --variants rank-1,rank-2");
   EXPECT_EQ(bad.status, 2) << bad.out << bad.err;
-  EXPECT_THAT(bad.err, HasSubstr("--variants: unknown variant 'rank-2' (rank-1, loose-x8, tight-x0.25, "
-                                 "bt-16-per-octave, all-tables, portable-kernel, x86-64-v3-kernel, or all)"));
+  EXPECT_THAT(
+      bad.err,
+      HasSubstr("--variants: unknown variant 'rank-2' (rank-1, loose-x8, tight-x0.25, "
+                "bt-16-per-octave, all-tables, portable-kernel, x86-64-v3-kernel, or all)"));
   EXPECT_THAT(bad.err, Not(HasSubstr("baking")));
-  const CliRun both = run("bench --scene " + scene + " --json " + js + " --variants loose-x8 --no-variants");
+  const CliRun both =
+      run("bench --scene " + scene + " --json " + js + " --variants loose-x8 --no-variants");
   EXPECT_EQ(both.status, 2);
   EXPECT_THAT(both.err, HasSubstr("--no-variants and --variants exclude each other"));
-  const CliRun r = run("bench --scene " + scene + " --json " + js +
-                       " --quick --variants bt-16-per-octave,portable-kernel,x86-64-v3-kernel --pixels 16"
-                       " --seconds 0.01");
+  const CliRun r =
+      run("bench --scene " + scene + " --json " + js +
+          " --quick --variants bt-16-per-octave,portable-kernel,x86-64-v3-kernel --pixels 16"
+          " --seconds 0.01");
   ASSERT_EQ(r.status, 0) << r.out << r.err;
   const std::string j = slurp(js);
   const std::string best = rt::kernel_path_name(rt::best_kernel_path());
@@ -260,7 +270,10 @@ TEST(Cli, BenchVariantsAreChosenByName) {
     EXPECT_THAT(j, HasSubstr("\"kernel_path\": \"x86-64-v3\"}"));
   } else {
     EXPECT_THAT(j, Not(HasSubstr("x86-64-v3-kernel")));
-    EXPECT_THAT(r.err, HasSubstr("bench: skipping 'x86-64-v3-kernel': this CPU does not run the x86-64-v3 kernel"));
+    EXPECT_THAT(
+        r.err,
+        HasSubstr(
+            "bench: skipping 'x86-64-v3-kernel': this CPU does not run the x86-64-v3 kernel"));
   }
   std::remove(js.c_str());
 }
@@ -274,7 +287,8 @@ TEST(Cli, HelpOfEveryTableSubcommandExplainsUnits) {
   EXPECT_THAT(run("lut-check --help").out, HasSubstr("kelvin"));
   EXPECT_THAT(run("lut-info --help").out, HasSubstr("W m^-2 sr^-1 um^-1"));
   const CliRun bench = run("bench --help");
-  for (const char* word : {"pixel-band samples per second", "kelvin", "memcpy", "speedup_vs_direct_mbk"})
+  for (const char* word :
+       {"pixel-band samples per second", "kelvin", "memcpy", "speedup_vs_direct_mbk"})
     EXPECT_THAT(bench.out, HasSubstr(word));
   EXPECT_EQ(run("bake --scene").status, 2);
   EXPECT_EQ(run("lut-info").status, 2);

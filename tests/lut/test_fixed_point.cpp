@@ -77,11 +77,11 @@ TEST(FixedPoint, WideAccumulatorNarrowMatchesRealNarrow) {
     EXPECT_EQ(wide.raw(), real.raw()) << a << " * " << b;
   }
   // Ties away from zero on the integer path too.
-  EXPECT_EQ(Q1_15::from_wide(3, 16).raw(), 2);    // 1.5 LSB -> 2
-  EXPECT_EQ(Q1_15::from_wide(-3, 16).raw(), -2);  // -1.5 LSB -> -2
-  EXPECT_EQ(Q1_15::from_wide(5, 17).raw(), 1);    // 1.25 LSB -> 1
+  EXPECT_EQ(Q1_15::from_wide(3, 16).raw(), 2);                          // 1.5 LSB -> 2
+  EXPECT_EQ(Q1_15::from_wide(-3, 16).raw(), -2);                        // -1.5 LSB -> -2
+  EXPECT_EQ(Q1_15::from_wide(5, 17).raw(), 1);                          // 1.25 LSB -> 1
   EXPECT_EQ(Q1_15::from_wide(std::int64_t{1} << 40, 15).raw(), 32767);  // saturates
-  EXPECT_EQ(Q1_15::from_wide(3, 14).raw(), 6);    // fewer fractional bits: exact shift
+  EXPECT_EQ(Q1_15::from_wide(3, 14).raw(), 6);  // fewer fractional bits: exact shift
   EXPECT_EQ(Q1_15::from_wide(std::int64_t{1} << 60, 0).raw(), 32767);  // shift overflow saturates
 }
 
@@ -136,7 +136,8 @@ TEST(FastMath, Exp2ApproxRelativeErrorBelow1e8) {
 // neighbourhood of the reduction's switch at tan(pi/8); the limits and guards exactly.
 TEST(FastMath, PolarAngleWithinTwoUlpOfAtan2) {
   const auto ulp_error = [](double a, double ref) {
-    return a == ref ? 0.0 : std::abs(a - ref) / (std::nextafter(std::abs(ref), INFINITY) - std::abs(ref));
+    return a == ref ? 0.0
+                    : std::abs(a - ref) / (std::nextafter(std::abs(ref), INFINITY) - std::abs(ref));
   };
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(-1, 1), e10(-300, 300), th(0, 3.14159265358979323846);
@@ -160,9 +161,20 @@ TEST(FastMath, PolarAngleWithinTwoUlpOfAtan2) {
   EXPECT_GT(worst, 0.0);  // not std::atan2 itself
   // Limits: the axes and the diagonals exactly as atan2 gives them.
   const double inf = std::numeric_limits<double>::infinity();
-  for (const auto& [s, c] : std::vector<std::pair<double, double>>{
-           {0, 1}, {0, -1}, {0, 0}, {0, -0.0}, {1, 0}, {1, 1}, {1, -1}, {inf, 1}, {1, inf}, {1, -inf}, {inf, inf},
-           {5e-324, 1}, {1, 5e-324}, {1e-300, 1e300}})
+  for (const auto& [s, c] : std::vector<std::pair<double, double>>{{0, 1},
+                                                                   {0, -1},
+                                                                   {0, 0},
+                                                                   {0, -0.0},
+                                                                   {1, 0},
+                                                                   {1, 1},
+                                                                   {1, -1},
+                                                                   {inf, 1},
+                                                                   {1, inf},
+                                                                   {1, -inf},
+                                                                   {inf, inf},
+                                                                   {5e-324, 1},
+                                                                   {1, 5e-324},
+                                                                   {1e-300, 1e300}})
     EXPECT_EQ(polar_angle_rad(s, c), std::atan2(s, c)) << s << ", " << c;
   EXPECT_TRUE(std::isnan(polar_angle_rad(std::nan(""), 1)));
   EXPECT_TRUE(std::isnan(polar_angle_rad(1, std::nan(""))));

@@ -92,8 +92,8 @@ TEST(LutFile, RoundTrip) {
   EXPECT_EQ(f.array<float>("FLOATS"), (std::vector<float>{0.5f, -1.25f}));
   for (const auto& s : f.sections()) EXPECT_EQ(s.offset % kSectionAlignment, 0u) << s.tag;
   EXPECT_FALSE(f.has("NOPE"));
-  EXPECT_THAT([&] { f.info("NOPE"); }, ::testing::ThrowsMessage<FormatError>(
-                                           "mem: missing section 'NOPE'"));
+  EXPECT_THAT([&] { f.info("NOPE"); },
+              ::testing::ThrowsMessage<FormatError>("mem: missing section 'NOPE'"));
   EXPECT_THAT([&] { f.array<std::int16_t>("INTS"); },
               ::testing::ThrowsMessage<FormatError>(HasSubstr("holds i32, expected i16")));
 }
@@ -106,9 +106,7 @@ TEST(LutFile, EmptyFileOfSectionsIsValid) {
 std::string parse_error(std::vector<std::uint8_t> bytes) {
   try {
     LutFile::parse(std::move(bytes), "t.lut");
-  } catch (const FormatError& e) {
-    return e.what();
-  }
+  } catch (const FormatError& e) { return e.what(); }
   return "accepted";
 }
 
@@ -124,9 +122,7 @@ TEST(LutFile, RefusesTruncatedFiles) {
   for (std::size_t n = 0; n < good.size(); ++n) {
     const std::string msg = parse_error(std::vector<std::uint8_t>(good.begin(), good.begin() + n));
     EXPECT_NE(msg, "accepted") << n;
-    if (n >= kHeaderBytes) {
-      EXPECT_THAT(msg, HasSubstr("truncated")) << n;
-    }
+    if (n >= kHeaderBytes) { EXPECT_THAT(msg, HasSubstr("truncated")) << n; }
   }
   auto longer = good;
   longer.push_back(0);

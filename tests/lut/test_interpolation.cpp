@@ -58,7 +58,8 @@ TEST(Interpolation, SmoothFunctionErrorWithinTheStatedBound) {
   double worst_inner = 0, worst_edge = 0;
   for (double x = 0; x <= 1.0; x += 0.001) {
     const double e = std::abs(interpolate(a, f, x) - f(x));
-    (x < 0.1 || x > 0.9 ? worst_edge : worst_inner) = std::max(x < 0.1 || x > 0.9 ? worst_edge : worst_inner, e);
+    (x < 0.1 || x > 0.9 ? worst_edge : worst_inner) =
+        std::max(x < 0.1 || x > 0.9 ? worst_edge : worst_inner, e);
   }
   EXPECT_LT(worst_inner, 0.5625 * 1e-4 / 24.0);
   EXPECT_LT(worst_edge, 1e-4 / 24.0);

@@ -20,11 +20,11 @@
 namespace brdf::rt {
 namespace {
 
+using testing::bt_ld;
 using testing::Fixture;
 using testing::kDeg;
 using testing::kPi;
 using testing::planck_ld;
-using testing::bt_ld;
 
 struct Truth {
   double ls, eps;
@@ -33,14 +33,15 @@ struct Truth {
 Truth truth(const Fixture& fx, std::uint32_t m, std::size_t b, const PixelGeometry& g) {
   switch (m) {
     case 0: return {fx.sun[b] * fx.paint_rho[b] / kPi * g.cos_theta_i, 1.0 - fx.paint_rho[b]};
-    case 1: return {fx.gloss_solar(b, g.theta_i_rad, g.p(), g.q()), Fixture::gloss_eps(g.theta_s_rad)};
+    case 1:
+      return {fx.gloss_solar(b, g.theta_i_rad, g.p(), g.q()), Fixture::gloss_eps(g.theta_s_rad)};
     default: return {0.0, fx.dropped_eps};
   }
 }
 
 struct Out {
-  std::vector<float> e = std::vector<float>(3), t = std::vector<float>(3), gl = std::vector<float>(3),
-                     d = std::vector<float>(3);
+  std::vector<float> e = std::vector<float>(3), t = std::vector<float>(3),
+                     gl = std::vector<float>(3), d = std::vector<float>(3);
   PixelOutputs view() { return {e, t, gl, d}; }
 };
 
@@ -50,7 +51,8 @@ std::vector<float> forward(const Fixture& fx, std::uint32_t m, const PixelGeomet
   for (std::size_t b = 0; b < 3; ++b) {
     const Truth tr = truth(fx, m, b, g);
     const double lb = planck_ld(fx.table.center_um[b], T);
-    lp.push_back(static_cast<float>(fx.tau[b] * (tr.ls + tr.eps * lb + (1 - tr.eps) * fx.down[b]) + fx.path[b]));
+    lp.push_back(static_cast<float>(fx.tau[b] * (tr.ls + tr.eps * lb + (1 - tr.eps) * fx.down[b]) +
+                                    fx.path[b]));
   }
   return lp;
 }
@@ -101,11 +103,13 @@ TEST_P(KernelOnPath, BrightnessNodesExactAndInterpolationWithinBound) {
   }
   // Out of range: below, above, zero, negative, NaN, inf.
   bool out = false;
-  EXPECT_TRUE(std::isnan(k.brightness_temperature(0, static_cast<float>(planck_ld(8.0, 140)), &out)));
+  EXPECT_TRUE(
+      std::isnan(k.brightness_temperature(0, static_cast<float>(planck_ld(8.0, 140)), &out)));
   EXPECT_TRUE(out);
-  for (const float bad : {static_cast<float>(planck_ld(8.0, 460)), 0.0f, -1.0f,
-                          std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
-                          std::numeric_limits<float>::denorm_min()}) {
+  for (const float bad :
+       {static_cast<float>(planck_ld(8.0, 460)), 0.0f, -1.0f,
+        std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+        std::numeric_limits<float>::denorm_min()}) {
     out = false;
     EXPECT_TRUE(std::isnan(k.brightness_temperature(0, bad, &out))) << bad;
     EXPECT_TRUE(out) << bad;
@@ -182,7 +186,9 @@ TEST_P(KernelOnPath, RecoversTheTemperatureTheRadianceWasMadeFrom) {
       for (std::size_t b = 0; b < 3; ++b) {
         const Truth tr = truth(fx, m, b, g);
         worst = std::max(worst, std::abs(static_cast<double>(o.t[b]) - T));
-        worst_glint = std::max(worst_glint, std::abs(static_cast<double>(o.gl[b]) - fx.tau[b] * tr.ls / static_cast<double>(lp[b])));
+        worst_glint =
+            std::max(worst_glint, std::abs(static_cast<double>(o.gl[b]) -
+                                           fx.tau[b] * tr.ls / static_cast<double>(lp[b])));
         const double le = tr.eps * planck_ld(fx.table.center_um[b], T);
         worst_emis = std::max(worst_emis, std::abs(static_cast<double>(o.e[b]) - le) / le);
       }
@@ -224,7 +230,8 @@ ScaledColumns repeat_columns(const ScaledColumns& s, std::uint32_t n) {
   r.cols = n;
   for (std::uint32_t c = 0; c < n; ++c) r.frac_bits.push_back(s.frac_bits[c % s.cols]);
   for (std::uint32_t row = 0; row < s.rows; ++row)
-    for (std::uint32_t c = 0; c < n; ++c) r.raw.push_back(s.raw[std::size_t{row} * s.cols + c % s.cols]);
+    for (std::uint32_t c = 0; c < n; ++c)
+      r.raw.push_back(s.raw[std::size_t{row} * s.cols + c % s.cols]);
   return r;
 }
 CorrectionTable repeat_bands(const CorrectionTable& t, std::uint32_t n) {
@@ -271,7 +278,9 @@ TEST_P(KernelOnPath, LambertianLookupIsRightInItsOwnSegmentAnotherOneAndOutside)
   const CorrectionTable table = repeat_bands(fx.table, kBands);
   const Corrector k(table, GetParam());
   const std::uint32_t shift = table.bt.segment_shift;
-  const auto segment = [&](double L) { return std::bit_cast<std::uint32_t>(static_cast<float>(L)) >> shift; };
+  const auto segment = [&](double L) {
+    return std::bit_cast<std::uint32_t>(static_cast<float>(L)) >> shift;
+  };
   // The case of a radiance with no doubt about it: its segment the same at +-1e-4 relative.
   const auto firm_segment = [&](double L, std::uint32_t* s) {
     *s = segment(L);
@@ -296,11 +305,13 @@ TEST_P(KernelOnPath, LambertianLookupIsRightInItsOwnSegmentAnotherOneAndOutside)
     const std::uint32_t flags = k.correct_pixel(lp, g, m, {e, t, gl, d});
     for (std::uint32_t b = 0; b < kBands; ++b) {
       const std::uint32_t s = b % 3;
-      const double lo = bt_node_radiance(table.bt, s, 0), hi = bt_node_radiance(table.bt, s, table.bt.count[s] - 1);
+      const double lo = bt_node_radiance(table.bt, s, 0),
+                   hi = bt_node_radiance(table.bt, s, table.bt.count[s] - 1);
       std::uint32_t seg_b = 0, seg_l = 0;
       if (!firm_segment(lb[b], &seg_b) || !firm_segment(lbl[b], &seg_l)) continue;
       if (lbl[b] < lo * (1 - 1e-4) || lbl[b] > hi * (1 + 1e-4)) {
-        EXPECT_TRUE(std::isnan(d[b])) << "pixel " << i << " band " << b << ": L_b,lamb " << lbl[b] << " outside";
+        EXPECT_TRUE(std::isnan(d[b]))
+            << "pixel " << i << " band " << b << ": L_b,lamb " << lbl[b] << " outside";
         EXPECT_NE(flags & kFlagLambertianRange, 0u) << "pixel " << i;
         ++outside;
         continue;
@@ -308,14 +319,16 @@ TEST_P(KernelOnPath, LambertianLookupIsRightInItsOwnSegmentAnotherOneAndOutside)
       if (lbl[b] < lo * (1 + 1e-4) || lbl[b] > hi * (1 - 1e-4)) continue;  // at a table end
       const double um = fx.table.center_um[s];
       EXPECT_NEAR(d[b], bt_ld(um, lbl[b]) - bt_ld(um, lb[b]), 3e-3)
-          << "material " << m << " pixel " << i << " band " << b << " segments " << seg_b << ", " << seg_l;
+          << "material " << m << " pixel " << i << " band " << b << " segments " << seg_b << ", "
+          << seg_l;
       ++(seg_l == seg_b ? same : other);
     }
   }
   EXPECT_GT(same, 500u);
   EXPECT_GT(other, 500u);
   EXPECT_GT(outside, 500u);
-  std::printf("Lambertian lookups: %zu in the emission segment, %zu in another, %zu outside\n", same, other, outside);
+  std::printf("Lambertian lookups: %zu in the emission segment, %zu in another, %zu outside\n",
+              same, other, outside);
 }
 
 // Every band gets its own result whichever block it falls in: the 19-band kernel's outputs at
@@ -347,8 +360,10 @@ TEST_P(KernelOnPath, EveryBlockAndTheTailGiveEachBandItsOwnResult) {
       const std::uint32_t f19 = wide.correct_pixel(lp, g, m, {e, t, gl, d});
       ASSERT_EQ(f19, f3) << "material " << m << " pixel " << i;
       for (std::size_t b = 0; b < 19; ++b) {
-        ASSERT_TRUE(close(e[b], o3.e[b % 3])) << "band " << b << ": " << e[b] << " vs " << o3.e[b % 3];
-        ASSERT_TRUE(close(t[b], o3.t[b % 3])) << "band " << b << ": " << t[b] << " vs " << o3.t[b % 3];
+        ASSERT_TRUE(close(e[b], o3.e[b % 3]))
+            << "band " << b << ": " << e[b] << " vs " << o3.e[b % 3];
+        ASSERT_TRUE(close(t[b], o3.t[b % 3]))
+            << "band " << b << ": " << t[b] << " vs " << o3.t[b % 3];
         ASSERT_TRUE(close(gl[b], o3.gl[b % 3])) << "band " << b;
         ASSERT_TRUE(close(d[b], o3.d[b % 3])) << "band " << b;
       }
@@ -363,7 +378,8 @@ TEST_P(KernelOnPath, EveryBlockAndTheTailGiveEachBandItsOwnResult) {
   lp[9] = 41.0f;  // above sat = 40
   EXPECT_EQ(wide.correct_pixel(lp, g, 2, {e, t, gl, d}), std::uint32_t{kFlagSaturated});
   lp[18] = std::numeric_limits<float>::quiet_NaN();
-  EXPECT_EQ(wide.correct_pixel(lp, g, 2, {e, t, gl, d}), std::uint32_t{kFlagSaturated | kFlagInvalidInput});
+  EXPECT_EQ(wide.correct_pixel(lp, g, 2, {e, t, gl, d}),
+            std::uint32_t{kFlagSaturated | kFlagInvalidInput});
   for (std::size_t b = 0; b < 19; ++b) {
     const bool bad = b == 9 || b == 18;
     EXPECT_EQ(std::isnan(e[b]), bad) << b;
@@ -382,14 +398,23 @@ TEST_P(KernelOnPath, FlagsEveryInvalidCaseAndNeverClampsSilently) {
   EXPECT_EQ(k.correct_pixel(lp, g, 2, o.view()), 0u);
 
   // Domain edges: exactly on the edge is inside; beyond is flagged, outputs still finite.
-  EXPECT_EQ(k.correct_pixel(lp, geometry_from_angles_deg(50, 40, 0), 1, o.view()) & kFlagOutsideDomain, 0u);
-  EXPECT_EQ(k.correct_pixel(lp, geometry_from_angles_deg(20, 0, 0), 1, o.view()) & kFlagOutsideDomain, 0u);
+  EXPECT_EQ(
+      k.correct_pixel(lp, geometry_from_angles_deg(50, 40, 0), 1, o.view()) & kFlagOutsideDomain,
+      0u);
+  EXPECT_EQ(
+      k.correct_pixel(lp, geometry_from_angles_deg(20, 0, 0), 1, o.view()) & kFlagOutsideDomain,
+      0u);
   const PixelGeometry beyond = geometry_from_angles_deg(50.2, 20, 0);
-  EXPECT_NE(k.correct_pixel(forward(fx, 1, beyond, 300), beyond, 1, o.view()) & kFlagOutsideDomain, 0u);
+  EXPECT_NE(k.correct_pixel(forward(fx, 1, beyond, 300), beyond, 1, o.view()) & kFlagOutsideDomain,
+            0u);
   EXPECT_TRUE(std::isfinite(o.t[0]));  // evaluated at the clamped edge, flagged
   EXPECT_NEAR(o.t[0], 300.0, 1.0);
-  EXPECT_NE(k.correct_pixel(lp, geometry_from_angles_deg(30, 40.1, 0), 2, o.view()) & kFlagOutsideDomain, 0u);
-  EXPECT_NE(k.correct_pixel(lp, geometry_from_angles_deg(19.9, 20, 0), 0, o.view()) & kFlagOutsideDomain, 0u);
+  EXPECT_NE(
+      k.correct_pixel(lp, geometry_from_angles_deg(30, 40.1, 0), 2, o.view()) & kFlagOutsideDomain,
+      0u);
+  EXPECT_NE(
+      k.correct_pixel(lp, geometry_from_angles_deg(19.9, 20, 0), 0, o.view()) & kFlagOutsideDomain,
+      0u);
 
   // Saturation: L_p >= L_sat in one band -> that band NaN, the others valid.
   auto sat = lp;
@@ -403,7 +428,8 @@ TEST_P(KernelOnPath, FlagsEveryInvalidCaseAndNeverClampsSilently) {
   EXPECT_EQ(k.correct_pixel(sat, g, 2, o.view()), std::uint32_t{kFlagSaturated});
 
   // Invalid input: NaN, inf, negative radiance; unknown material; short spans.
-  for (const float bad : {std::numeric_limits<float>::quiet_NaN(), -1.0f, std::numeric_limits<float>::infinity()}) {
+  for (const float bad :
+       {std::numeric_limits<float>::quiet_NaN(), -1.0f, std::numeric_limits<float>::infinity()}) {
     auto b = lp;
     b[2] = bad;
     EXPECT_EQ(k.correct_pixel(b, g, 2, o.view()), std::uint32_t{kFlagInvalidInput}) << bad;
@@ -436,7 +462,9 @@ TEST_P(KernelOnPath, FlagsEveryInvalidCaseAndNeverClampsSilently) {
   std::vector<float> lp_dark(3);  // eqs 2-3 without the solar term
   for (std::size_t b = 0; b < 3; ++b) {
     const double e = Fixture::gloss_eps(night.theta_s_rad);
-    lp_dark[b] = static_cast<float>(fx.tau[b] * (e * planck_ld(fx.table.center_um[b], 300) + (1 - e) * fx.down[b]) + fx.path[b]);
+    lp_dark[b] = static_cast<float>(
+        fx.tau[b] * (e * planck_ld(fx.table.center_um[b], 300) + (1 - e) * fx.down[b]) +
+        fx.path[b]);
   }
   EXPECT_EQ(k.correct_pixel(lp_dark, night, 1, o.view()), std::uint32_t{kFlagSunBelowHorizon});
   for (std::size_t b = 0; b < 3; ++b) EXPECT_NEAR(o.t[b], 300.0, 2e-3);
@@ -457,7 +485,8 @@ TEST_P(KernelOnPath, FlagsEveryInvalidCaseAndNeverClampsSilently) {
 // double until the final rounding to float32: at most one float32 ulp apart; eps is a float32
 // 4-point Lagrange sum (FMA or not: a few ulps of eps, the weights' absolute sum <= 1.63).
 TEST(Kernel, PortableAndX86V3PathsAgree) {
-  if (!kernel_path_available(KernelPath::kX86V3)) GTEST_SKIP() << "this CPU does not run the x86-64-v3 kernel";
+  if (!kernel_path_available(KernelPath::kX86V3))
+    GTEST_SKIP() << "this CPU does not run the x86-64-v3 kernel";
   const Fixture fx;
   const CorrectionTable table = repeat_bands(fx.table, 19);
   const Corrector portable(table, KernelPath::kPortable), v3(table, KernelPath::kX86V3);
@@ -485,7 +514,8 @@ TEST(Kernel, PortableAndX86V3PathsAgree) {
   double worst_t = 0;
   std::vector<float> e[2], t[2], gl[2], d[2], ls[2], eps[2];
   for (int i = 0; i < 2; ++i) {
-    e[i].resize(19), t[i].resize(19), gl[i].resize(19), d[i].resize(19), ls[i].resize(19), eps[i].resize(19);
+    e[i].resize(19), t[i].resize(19), gl[i].resize(19), d[i].resize(19), ls[i].resize(19),
+        eps[i].resize(19);
   }
   for (std::uint32_t m = 0; m < 3; ++m) {
     for (int i = 0; i < 1500; ++i) {
@@ -495,7 +525,8 @@ TEST(Kernel, PortableAndX86V3PathsAgree) {
       for (std::size_t b = 0; b < 19; ++b) lp[b] = lp3[b % 3];
       if (i % 3 == 0) {  // a third of the pixels get hard values in a few bands
         ++hard_pixels;
-        for (int k = 0; k < 3; ++k) lp[std::size_t(u01(rng) * 19) % 19] = hard[std::size_t(u01(rng) * 11) % 11];
+        for (int k = 0; k < 3; ++k)
+          lp[std::size_t(u01(rng) * 19) % 19] = hard[std::size_t(u01(rng) * 11) % 11];
       }
       const std::uint32_t fp = portable.correct_pixel(lp, g, m, {e[0], t[0], gl[0], d[0]});
       const std::uint32_t fv = v3.correct_pixel(lp, g, m, {e[1], t[1], gl[1], d[1]});
@@ -505,10 +536,12 @@ TEST(Kernel, PortableAndX86V3PathsAgree) {
       portable.emissivity(g, m, eps[0]);
       v3.emissivity(g, m, eps[1]);
       for (std::size_t b = 0; b < 19; ++b) {
-        ASSERT_TRUE(ulp_close(ls[1][b], ls[0][b])) << "L_S band " << b << ": " << ls[1][b] << " vs " << ls[0][b];
-        ASSERT_LE(std::abs(eps[1][b] - eps[0][b]), kEpsUlps * 0x1p-24f * eps[0][b]) << "eps band " << b;
-        ASSERT_TRUE(same_nan(e[1][b], e[0][b]) && same_nan(t[1][b], t[0][b]) && same_nan(gl[1][b], gl[0][b]) &&
-                    same_nan(d[1][b], d[0][b]))
+        ASSERT_TRUE(ulp_close(ls[1][b], ls[0][b]))
+            << "L_S band " << b << ": " << ls[1][b] << " vs " << ls[0][b];
+        ASSERT_LE(std::abs(eps[1][b] - eps[0][b]), kEpsUlps * 0x1p-24f * eps[0][b])
+            << "eps band " << b;
+        ASSERT_TRUE(same_nan(e[1][b], e[0][b]) && same_nan(t[1][b], t[0][b]) &&
+                    same_nan(gl[1][b], gl[0][b]) && same_nan(d[1][b], d[0][b]))
             << "material " << m << " pixel " << i << " band " << b << " L_p " << lp[b];
         if (std::isnan(t[0][b])) continue;
         // Rounding bound: a few float32 roundings (4 x 2^-24) of the terms that cancel in L_e,
@@ -517,14 +550,18 @@ TEST(Kernel, PortableAndX86V3PathsAgree) {
         // L_b, plus four float32 ulps of T (the interpolation's own rounding).
         const double lq = (static_cast<double>(lp[b]) - fx.path[b % 3]) / fx.tau[b % 3];
         const double e_b = eps[0][b], d_eps = static_cast<double>(kEpsUlps) * 0x1p-24 * e_b;
-        const double terms = std::abs(lq) + static_cast<double>(ls[0][b]) + (1 - e_b) * fx.down[b % 3];
+        const double terms =
+            std::abs(lq) + static_cast<double>(ls[0][b]) + (1 - e_b) * fx.down[b % 3];
         const double de = 4 * 0x1p-24 * terms + d_eps * fx.down[b % 3];
         const float lb = static_cast<float>(static_cast<double>(e[0][b]) / e_b), h = 1e-3f * lb;
         const double d_lb = de / e_b + static_cast<double>(lb) * d_eps / e_b;
-        const double slope = std::abs(static_cast<double>(portable.brightness_temperature(static_cast<std::uint32_t>(b), lb + h) -
-                                                          portable.brightness_temperature(static_cast<std::uint32_t>(b), lb))) /
-                             static_cast<double>(h);
-        const double tol_t = 4 * 0x1p-24 * 400.0 + 2 * slope * d_lb;  // 2: the slope varies within a segment
+        const double slope =
+            std::abs(static_cast<double>(
+                portable.brightness_temperature(static_cast<std::uint32_t>(b), lb + h) -
+                portable.brightness_temperature(static_cast<std::uint32_t>(b), lb))) /
+            static_cast<double>(h);
+        const double tol_t =
+            4 * 0x1p-24 * 400.0 + 2 * slope * d_lb;  // 2: the slope varies within a segment
         EXPECT_NEAR(e[1][b], e[0][b], de) << "band " << b;
         EXPECT_NEAR(t[1][b], t[0][b], tol_t) << "band " << b << " eps " << e_b;
         EXPECT_NEAR(gl[1][b], gl[0][b], 1e-6) << "band " << b;
@@ -548,11 +585,18 @@ TEST(Kernel, PortableAndX86V3PathsAgree) {
 // NaN patterns, for band counts that fill whole 16-band vectors, end in a partial one, or are
 // shorter than one (19 = 16 + 3, 16, 33, 5), hard inputs included.
 TEST(Kernel, X86V4IsBitIdenticalToX86V3) {
-  if (!kernel_path_available(KernelPath::kX86V4)) GTEST_SKIP() << "this CPU does not run the x86-64-v4 kernel";
+  if (!kernel_path_available(KernelPath::kX86V4))
+    GTEST_SKIP() << "this CPU does not run the x86-64-v4 kernel";
   const Fixture fx;
-  const float hard[] = {0.0f, -1.0f, std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
-                        std::numeric_limits<float>::denorm_min(), 40.0f, bt_node_radiance(fx.table.bt, 1, 0),
-                        static_cast<float>(planck_ld(10.0, 140)), static_cast<float>(planck_ld(10.0, 470))};
+  const float hard[] = {0.0f,
+                        -1.0f,
+                        std::numeric_limits<float>::quiet_NaN(),
+                        std::numeric_limits<float>::infinity(),
+                        std::numeric_limits<float>::denorm_min(),
+                        40.0f,
+                        bt_node_radiance(fx.table.bt, 1, 0),
+                        static_cast<float>(planck_ld(10.0, 140)),
+                        static_cast<float>(planck_ld(10.0, 470))};
   const auto same_bits = [](const std::vector<float>& a, const std::vector<float>& b) {
     return std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
   };
@@ -562,7 +606,8 @@ TEST(Kernel, X86V4IsBitIdenticalToX86V3) {
     const Corrector v3(table, KernelPath::kX86V3), v4(table, KernelPath::kX86V4);
     EXPECT_EQ(v4.path(), KernelPath::kX86V4);
     std::mt19937_64 rng(47 + nb);
-    std::uniform_real_distribution<double> ui(15, 55), us(0, 45), up(0, 360), ut(220, 380), u01(0, 1);
+    std::uniform_real_distribution<double> ui(15, 55), us(0, 45), up(0, 360), ut(220, 380),
+        u01(0, 1);
     std::vector<float> out[2][6];
     for (auto& side : out)
       for (auto& v : side) v.assign(nb, 0.0f);
@@ -573,16 +618,20 @@ TEST(Kernel, X86V4IsBitIdenticalToX86V3) {
         std::vector<float> lp(nb);
         for (std::size_t b = 0; b < nb; ++b) lp[b] = lp3[b % 3];
         if (i % 3 == 0)
-          for (int k = 0; k < 3; ++k) lp[std::size_t(u01(rng) * nb) % nb] = hard[std::size_t(u01(rng) * 9) % 9];
-        const std::uint32_t f3 = v3.correct_pixel(lp, g, m, {out[0][0], out[0][1], out[0][2], out[0][3]});
-        const std::uint32_t f4 = v4.correct_pixel(lp, g, m, {out[1][0], out[1][1], out[1][2], out[1][3]});
+          for (int k = 0; k < 3; ++k)
+            lp[std::size_t(u01(rng) * nb) % nb] = hard[std::size_t(u01(rng) * 9) % 9];
+        const std::uint32_t f3 =
+            v3.correct_pixel(lp, g, m, {out[0][0], out[0][1], out[0][2], out[0][3]});
+        const std::uint32_t f4 =
+            v4.correct_pixel(lp, g, m, {out[1][0], out[1][1], out[1][2], out[1][3]});
         ASSERT_EQ(f4, f3) << nb << " bands, material " << m << " pixel " << i;
         v3.solar_radiance(g, m, out[0][4]);
         v4.solar_radiance(g, m, out[1][4]);
         v3.emissivity(g, m, out[0][5]);
         v4.emissivity(g, m, out[1][5]);
         for (int q = 0; q < 6; ++q)
-          ASSERT_TRUE(same_bits(out[0][q], out[1][q])) << nb << " bands, output " << q << ", pixel " << i;
+          ASSERT_TRUE(same_bits(out[0][q], out[1][q]))
+              << nb << " bands, output " << q << ", pixel " << i;
         ++compared;
       }
   }
@@ -606,7 +655,8 @@ TEST(Kernel, AnUnknownOrUnavailablePathIsRefused) {
       ADD_FAILURE() << kernel_path_name(p) << " was accepted on a CPU that does not run it";
     } catch (const std::invalid_argument& e) {
       EXPECT_EQ(std::string(e.what()),
-                std::string("Corrector: this CPU (or this build) does not run the ") + kernel_path_name(p) + " kernel");
+                std::string("Corrector: this CPU (or this build) does not run the ") +
+                    kernel_path_name(p) + " kernel");
     }
   }
   const KernelPath best = kernel_path_available(KernelPath::kX86V4)   ? KernelPath::kX86V4
@@ -632,7 +682,8 @@ TEST(Kernel, NearlyNormalSunHasAnAzimuthFreeGeometry) {
   // unit vectors, to rounding.
   const double wi_tiny[3] = {3e-310, 1e-310, 2e-310}, ws_tiny[3] = {-1e-310, 2e-310, 4e-310};
   const double wi_unit[3] = {3, 1, 2}, ws_unit[3] = {-1, 2, 4};
-  const PixelGeometry t = prepare_geometry(wi_tiny, ws_tiny), r = prepare_geometry(wi_unit, ws_unit);
+  const PixelGeometry t = prepare_geometry(wi_tiny, ws_tiny),
+                      r = prepare_geometry(wi_unit, ws_unit);
   EXPECT_NEAR(t.theta_i_rad, r.theta_i_rad, 1e-14);
   EXPECT_NEAR(t.theta_s_rad, r.theta_s_rad, 1e-14);
   EXPECT_NEAR(t.vx, r.vx, 1e-14);
@@ -670,7 +721,8 @@ TEST(CorrectionFile, RoundTripIsBitExactAndRefusalsAreClear) {
   Fixture bad3;
   bad3.table.materials[1].axis_p.hi = 0.1;
   EXPECT_THAT([&] { validate_table(bad3.table, "x.lut"); },
-              ::testing::ThrowsMessage<lut::FormatError>(::testing::HasSubstr("does not cover the geometry domain")));
+              ::testing::ThrowsMessage<lut::FormatError>(
+                  ::testing::HasSubstr("does not cover the geometry domain")));
   // A file with a section missing is refused by name.
   lut::FileWriter partial;
   partial.add_text("META", "x");

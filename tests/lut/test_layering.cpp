@@ -13,10 +13,11 @@
 namespace {
 
 const std::set<std::string> kStandardHeaders = {
-    "algorithm", "array", "atomic", "bit", "cassert", "cerrno", "cmath", "concepts", "cstddef",
-    "cstdint", "cstdio", "cstdlib", "cstring", "exception", "fstream", "functional", "iterator",
-    "limits", "memory", "numeric", "optional", "set", "span", "sstream", "stdexcept", "string",
-    "string_view", "type_traits", "utility", "vector", "map", "mutex", "chrono", "ios", "ostream"};
+    "algorithm", "array",      "atomic",   "bit",       "cassert", "cerrno",      "cmath",
+    "concepts",  "cstddef",    "cstdint",  "cstdio",    "cstdlib", "cstring",     "exception",
+    "fstream",   "functional", "iterator", "limits",    "memory",  "numeric",     "optional",
+    "set",       "span",       "sstream",  "stdexcept", "string",  "string_view", "type_traits",
+    "utility",   "vector",     "map",      "mutex",     "chrono",  "ios",         "ostream"};
 
 // `extra_system` maps a file name to the non-standard <headers> that file alone may include.
 void check_folder(const std::string& folder, const std::set<std::string>& allowed_prefixes,
@@ -39,9 +40,9 @@ void check_folder(const std::string& folder, const std::set<std::string>& allowe
       const std::string where = entry.path().filename().string() + ":" + std::to_string(n);
       const auto extra = extra_system.find(entry.path().filename().string());
       if (m[1] == "<") {
-        EXPECT_TRUE(kStandardHeaders.count(what) || (extra != extra_system.end() && extra->second.count(what)))
-            << where << " includes <" << what
-                                                  << ">, not a standard header";
+        EXPECT_TRUE(kStandardHeaders.count(what) ||
+                    (extra != extra_system.end() && extra->second.count(what)))
+            << where << " includes <" << what << ">, not a standard header";
       } else {
         bool ok = false;
         for (const auto& p : allowed_prefixes) ok = ok || what.rfind(p, 0) == 0;

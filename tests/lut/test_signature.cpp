@@ -91,7 +91,8 @@ std::vector<std::uint8_t> signed_sample(const SecretKey& key) {
 // Rebuilds a parsed file through the writer after `edit` changed its sections: the container's
 // checksums are all recomputed, so only the signature can notice the change.
 using Sections = std::vector<FileWriter::Pending>;
-std::vector<std::uint8_t> rewrite(const std::vector<std::uint8_t>& bytes, const std::function<void(Sections&)>& edit) {
+std::vector<std::uint8_t> rewrite(const std::vector<std::uint8_t>& bytes,
+                                  const std::function<void(Sections&)>& edit) {
   const LutFile f = LutFile::parse(bytes, "in");
   Sections s;
   for (const SectionInfo& i : f.sections()) {
@@ -147,21 +148,25 @@ TEST(Signature, UnsignedIsRefusedOnlyWhenAKeyIsConfigured) {
   const SecretKey key = SecretKey::generate();
   const LutFile f = LutFile::parse(sample_writer().serialize(), "t.lut");
   EXPECT_FALSE(signature_info(f).present);  // loadable when no key is configured
-  EXPECT_THAT([&] { verify_signature(f, key.public_key()); },
-              ThrowsMessage<SignatureError>("t.lut: not signed (no SIGN section); a table signed by the "
-                                            "trusted key " + key.public_key().id_hex() + " is required"));
+  EXPECT_THAT(
+      [&] { verify_signature(f, key.public_key()); },
+      ThrowsMessage<SignatureError>("t.lut: not signed (no SIGN section); a table signed by the "
+                                    "trusted key " +
+                                    key.public_key().id_hex() + " is required"));
 }
 
 TEST(Signature, AnotherKeysSignatureIsRefused) {
   const SecretKey signer = SecretKey::generate(), trusted = SecretKey::generate();
   ASSERT_NE(signer.public_key().id_hex(), trusted.public_key().id_hex());
   const LutFile f = LutFile::parse(signed_sample(signer), "t.lut");
-  EXPECT_THAT([&] { verify_signature(f, trusted.public_key()); },
-              ThrowsMessage<SignatureError>("t.lut: signed by key " + signer.public_key().id_hex() +
-                                            ", not by the trusted key " + trusted.public_key().id_hex()));
+  EXPECT_THAT(
+      [&] { verify_signature(f, trusted.public_key()); },
+      ThrowsMessage<SignatureError>("t.lut: signed by key " + signer.public_key().id_hex() +
+                                    ", not by the trusted key " + trusted.public_key().id_hex()));
   // Relabelling the signature with the trusted key's id does not help.
   const auto relabelled = rewrite(signed_sample(signer), [&](Sections& s) {
-    std::copy(trusted.public_key().id().begin(), trusted.public_key().id().end(), s.back().bytes.begin() + 8);
+    std::copy(trusted.public_key().id().begin(), trusted.public_key().id().end(),
+              s.back().bytes.begin() + 8);
   });
   EXPECT_THAT([&] { verify_signature(LutFile::parse(relabelled, "t.lut"), trusted.public_key()); },
               ThrowsMessage<SignatureError>(altered(trusted.public_key())));
@@ -180,9 +185,7 @@ TEST(Signature, EverySingleBitFlipIsRefused) {
       const LutFile f = LutFile::parse(std::move(b), "t.lut");
       verify_signature(f, key.public_key());
       ADD_FAILURE() << "bit " << bit << " accepted";
-    } catch (const SignatureError&) {
-      ++by_signature;
-    } catch (const FormatError&) {
+    } catch (const SignatureError&) { ++by_signature; } catch (const FormatError&) {
       ++by_container;
     }
   }
@@ -207,9 +210,7 @@ TEST(Signature, EveryBitFlipBehindRecomputedChecksumsIsRefusedByTheSignature) {
       std::string what;
       try {
         verify_signature(f, key.public_key());
-      } catch (const SignatureError& e) {
-        what = e.what();
-      }
+      } catch (const SignatureError& e) { what = e.what(); }
       if (tag != "SIGN" || bit >= 128) {  // section content, or the signature bytes
         EXPECT_EQ(what, altered(key.public_key())) << tag << " bit " << bit;
       } else if (bit < 32) {  // the algorithm field
@@ -217,7 +218,8 @@ TEST(Signature, EveryBitFlipBehindRecomputedChecksumsIsRefusedByTheSignature) {
       } else if (bit < 64) {  // reserved
         EXPECT_EQ(what, "t.lut: section 'SIGN': reserved bytes are not zero") << bit;
       } else {  // the key id
-        EXPECT_THAT(what, HasSubstr(", not by the trusted key " + key.public_key().id_hex())) << bit;
+        EXPECT_THAT(what, HasSubstr(", not by the trusted key " + key.public_key().id_hex()))
+            << bit;
       }
       ++checked;
     }
@@ -232,28 +234,31 @@ TEST(Signature, StructuralEditsBehindRecomputedChecksumsAreRefused) {
   auto refused = [&](const std::vector<std::uint8_t>& b) {
     try {
       verify_signature(LutFile::parse(b, "t.lut"), pk);
-    } catch (const SignatureError& e) {
-      return std::string(e.what());
-    }
+    } catch (const SignatureError& e) { return std::string(e.what()); }
     return std::string("accepted");
   };
   // A renamed section, a changed element type, two sections swapped, one dropped, one added
   // before the signature, one byte appended to a section.
   EXPECT_EQ(refused(rewrite(good, [](Sections& s) { s[1].tag = "INTX"; })), altered(pk));
-  EXPECT_EQ(refused(rewrite(good, [](Sections& s) { s[1].type = ElementType::kU32; })), altered(pk));
+  EXPECT_EQ(refused(rewrite(good, [](Sections& s) { s[1].type = ElementType::kU32; })),
+            altered(pk));
   EXPECT_EQ(refused(rewrite(good, [](Sections& s) { std::swap(s[1], s[2]); })), altered(pk));
   EXPECT_EQ(refused(rewrite(good, [](Sections& s) { s.erase(s.begin() + 1); })), altered(pk));
-  EXPECT_EQ(refused(rewrite(good, [](Sections& s) {
-              s.insert(s.end() - 1, FileWriter::Pending{"EXTRA", ElementType::kText, {'x'}});
-            })),
+  EXPECT_EQ(refused(rewrite(
+                good,
+                [](Sections& s) {
+                  s.insert(s.end() - 1, FileWriter::Pending{"EXTRA", ElementType::kText, {'x'}});
+                })),
             altered(pk));
   EXPECT_EQ(refused(rewrite(good, [](Sections& s) { s[0].bytes.push_back(' '); })), altered(pk));
   // A section after SIGN is not covered by it.
-  EXPECT_EQ(refused(rewrite(good, [](Sections& s) {
-              s.push_back(FileWriter::Pending{"LATE", ElementType::kText, {'x'}});
-            })),
-            "t.lut: section 'LATE' follows the SIGN section (a signature covers the sections before "
-            "it and must be the last section)");
+  EXPECT_EQ(
+      refused(rewrite(good,
+                      [](Sections& s) {
+                        s.push_back(FileWriter::Pending{"LATE", ElementType::kText, {'x'}});
+                      })),
+      "t.lut: section 'LATE' follows the SIGN section (a signature covers the sections before "
+      "it and must be the last section)");
   // A truncated signature record.
   EXPECT_EQ(refused(rewrite(good, [](Sections& s) { s.back().bytes.pop_back(); })),
             "t.lut: section 'SIGN' is not an 80-byte signature record");
@@ -276,7 +281,9 @@ TEST(Signature, SigningTwiceIsRefusedAndSignFileReplacesTheSignature) {
   sign_file(in, out, b);
   const LutFile f = LutFile::read(out);
   EXPECT_NO_THROW(verify_signature(f, b.public_key()));
-  EXPECT_EQ(std::count_if(f.sections().begin(), f.sections().end(), [](const SectionInfo& s) { return s.tag == "SIGN"; }), 1);
+  EXPECT_EQ(std::count_if(f.sections().begin(), f.sections().end(),
+                          [](const SectionInfo& s) { return s.tag == "SIGN"; }),
+            1);
   EXPECT_THROW(verify_signature(f, a.public_key()), SignatureError);
 }
 
@@ -307,7 +314,8 @@ TEST(KeyFiles, RoundTripWithModesAndNoSecretInThePublicFile) {
   EXPECT_NO_THROW(verify_signature(LutFile::parse(signed_sample(s), "t.lut"), p));
   // Never overwritten.
   EXPECT_THAT([&] { write_key_files(SecretKey::generate(), dir.file("k")); },
-              ThrowsMessage<SignatureError>(dir.file("k.pub") + ": exists; refusing to overwrite a key file"));
+              ThrowsMessage<SignatureError>(dir.file("k.pub") +
+                                            ": exists; refusing to overwrite a key file"));
   EXPECT_EQ(slurp(paths[1]), sec);
 }
 
@@ -321,8 +329,9 @@ TEST(KeyFiles, ASecretKeyOpenToGroupOrOthersIsRefused) {
     char m[8];
     std::snprintf(m, sizeof m, "%04o", static_cast<unsigned>(mode));
     EXPECT_THAT([&] { SecretKey::read(k); },
-                ThrowsMessage<SignatureError>(k + ": secret key file is accessible by group or others (mode " +
-                                              m + "); refusing to use it (chmod 600 " + k + ")"));
+                ThrowsMessage<SignatureError>(
+                    k + ": secret key file is accessible by group or others (mode " + m +
+                    "); refusing to use it (chmod 600 " + k + ")"));
   }
   ::chmod(k.c_str(), 0400);
   EXPECT_NO_THROW(SecretKey::read(k));
@@ -337,12 +346,14 @@ TEST(KeyFiles, WrongOrDamagedKeyFilesAreRefusedWithoutPrintingSecrets) {
   const std::string sec = slurp(paths[1]), pub = slurp(paths[0]);
   // The files swapped.
   EXPECT_THAT([&] { PublicKey::read(paths[1]); },
-              ThrowsMessage<SignatureError>(paths[1] + ": is a secret key file; give the public key (KEYBASE.pub)"));
+              ThrowsMessage<SignatureError>(
+                  paths[1] + ": is a secret key file; give the public key (KEYBASE.pub)"));
   const std::string pub_as_secret = dir.file("pub-as-secret.key");
   write_text(pub_as_secret, pub, 0600);
-  EXPECT_THAT([&] { SecretKey::read(pub_as_secret); },
-              ThrowsMessage<SignatureError>(pub_as_secret +
-                                            ": is a public key file; --sign needs the secret key (KEYBASE.key)"));
+  EXPECT_THAT(
+      [&] { SecretKey::read(pub_as_secret); },
+      ThrowsMessage<SignatureError>(
+          pub_as_secret + ": is a public key file; --sign needs the secret key (KEYBASE.key)"));
   // One base64 character of the secret changed: the key id no longer matches.
   std::string damaged = sec;
   const std::size_t at = damaged.find('\n') + 5;
@@ -353,8 +364,8 @@ TEST(KeyFiles, WrongOrDamagedKeyFilesAreRefusedWithoutPrintingSecrets) {
     SecretKey::read(dk);
     ADD_FAILURE() << "accepted";
   } catch (const SignatureError& e) {
-    EXPECT_THAT(e.what(), HasSubstr(dk + ": damaged secret key file (key id " + key.public_key().id_hex() +
-                                    " in the header, "));
+    EXPECT_THAT(e.what(), HasSubstr(dk + ": damaged secret key file (key id " +
+                                    key.public_key().id_hex() + " in the header, "));
     const std::string b64 = damaged.substr(damaged.find('\n') + 1, 44);
     EXPECT_THAT(e.what(), Not(HasSubstr(b64.substr(0, 12))));
   }
@@ -362,20 +373,23 @@ TEST(KeyFiles, WrongOrDamagedKeyFilesAreRefusedWithoutPrintingSecrets) {
   const std::string junk = dir.file("junk.key");
   write_text(junk, "brdf-lut-secret-key ed25519 0123456789abcdef\nS3CR3T-not-base64!\n", 0600);
   EXPECT_THAT([&] { SecretKey::read(junk); },
-              ThrowsMessage<SignatureError>(junk + ": not a secret key file (expected a line 'brdf-lut-secret-key "
-                                                   "ed25519 KEYID' and a line of base64 holding 32 bytes)"));
+              ThrowsMessage<SignatureError>(
+                  junk + ": not a secret key file (expected a line 'brdf-lut-secret-key "
+                         "ed25519 KEYID' and a line of base64 holding 32 bytes)"));
   // A public key with a changed character.
   std::string bad_pub = pub;
   const std::size_t pat = bad_pub.find('\n') + 3;
   bad_pub[pat] = bad_pub[pat] == 'A' ? 'B' : 'A';
   const std::string bp = dir.file("bad.pub");
   write_text(bp, bad_pub, 0644);
-  EXPECT_THAT([&] { PublicKey::read(bp); },
-              ThrowsMessage<SignatureError>(HasSubstr(bp + ": damaged public key file (key id " +
-                                                      key.public_key().id_hex() + " in the header, ")));
-  EXPECT_THAT([&] { PublicKey::read(dir.file("missing.pub")); },
-              ThrowsMessage<SignatureError>(dir.file("missing.pub") +
-                                            ": cannot open the public key: No such file or directory"));
+  EXPECT_THAT(
+      [&] { PublicKey::read(bp); },
+      ThrowsMessage<SignatureError>(HasSubstr(bp + ": damaged public key file (key id " +
+                                              key.public_key().id_hex() + " in the header, ")));
+  EXPECT_THAT(
+      [&] { PublicKey::read(dir.file("missing.pub")); },
+      ThrowsMessage<SignatureError>(dir.file("missing.pub") +
+                                    ": cannot open the public key: No such file or directory"));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -409,7 +423,8 @@ TEST(SignatureCli, KeygenThenLutInfoTrustKey) {
   EXPECT_THAT(g.out + g.err, Not(HasSubstr(sec.substr(sec.find('\n') + 1, 43))));
   const CliRun again = run(dir, "keygen --out " + dir.file("ground"));
   EXPECT_EQ(again.status, 1);
-  EXPECT_EQ(again.err, "brdf keygen: " + dir.file("ground.pub") + ": exists; refusing to overwrite a key file\n");
+  EXPECT_EQ(again.err, "brdf keygen: " + dir.file("ground.pub") +
+                           ": exists; refusing to overwrite a key file\n");
 
   const rt::testing::Fixture fx;
   const std::string plain = dir.file("plain.lut"), good = dir.file("signed.lut");
@@ -419,33 +434,36 @@ TEST(SignatureCli, KeygenThenLutInfoTrustKey) {
   CliRun r = run(dir, "lut-info --trust-key " + dir.file("ground.pub") + " " + good);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("correction table format 1.1"));
-  EXPECT_THAT(r.out, HasSubstr("signature: Ed25519ph by key " + pk.id_hex() + ", verified against " +
-                               dir.file("ground.pub") + "\n"));
+  EXPECT_THAT(r.out, HasSubstr("signature: Ed25519ph by key " + pk.id_hex() +
+                               ", verified against " + dir.file("ground.pub") + "\n"));
   r = run(dir, "lut-info " + good);
   EXPECT_EQ(r.status, 0);
-  EXPECT_THAT(r.out, HasSubstr("signature: Ed25519ph by key " + pk.id_hex() + " (not verified: no --trust-key)\n"));
+  EXPECT_THAT(r.out, HasSubstr("signature: Ed25519ph by key " + pk.id_hex() +
+                               " (not verified: no --trust-key)\n"));
   r = run(dir, "lut-info " + plain);
   EXPECT_EQ(r.status, 0);
   EXPECT_THAT(r.out, HasSubstr("signature: none (unsigned)\n"));
 
   r = run(dir, "lut-info --trust-key " + dir.file("ground.pub") + " " + plain);
   EXPECT_EQ(r.status, 2);
-  EXPECT_EQ(r.err, "brdf lut-info: " + plain + ": not signed (no SIGN section); a table signed by the trusted key " +
+  EXPECT_EQ(r.err, "brdf lut-info: " + plain +
+                       ": not signed (no SIGN section); a table signed by the trusted key " +
                        pk.id_hex() + " is required\n");
   EXPECT_EQ(r.out, "");
   ASSERT_EQ(run(dir, "keygen --out " + dir.file("other")).status, 0);
   const PublicKey other = PublicKey::read(dir.file("other.pub"));
   r = run(dir, "lut-info --trust-key " + dir.file("other.pub") + " " + good);
   EXPECT_EQ(r.status, 2);
-  EXPECT_EQ(r.err, "brdf lut-info: " + good + ": signed by key " + pk.id_hex() + ", not by the trusted key " +
-                       other.id_hex() + "\n");
+  EXPECT_EQ(r.err, "brdf lut-info: " + good + ": signed by key " + pk.id_hex() +
+                       ", not by the trusted key " + other.id_hex() + "\n");
   // Altered content behind recomputed checksums.
   const auto tampered = rewrite(read_bytes(good), [](Sections& s) { s[0].bytes[0] ^= 0x01; });
   const std::string bad = dir.file("tampered.lut");
   write_bytes(bad, tampered);
   r = run(dir, "lut-info --trust-key " + dir.file("ground.pub") + " " + bad);
   EXPECT_EQ(r.status, 2);
-  EXPECT_EQ(r.err, "brdf lut-info: " + bad + ": signature does not verify against the trusted key " + pk.id_hex() +
+  EXPECT_EQ(r.err, "brdf lut-info: " + bad +
+                       ": signature does not verify against the trusted key " + pk.id_hex() +
                        " (the file was altered after signing)\n");
 }
 
@@ -456,11 +474,15 @@ TEST(SignatureCli, BakeRefusesAnExposedKeyBeforeBakingAndSignsWithAGoodOne) {
   const std::string out = dir.file("s.lut");
   const std::string fast = " --check-theta-s 2 --check-geometries 1 --check-temperatures 1 --quiet";
   ::chmod(dir.file("k.key").c_str(), 0640);
-  CliRun r = run(dir, "bake --scene " + scene + " --out " + out + " --sign " + dir.file("k.key") + fast);
+  CliRun r =
+      run(dir, "bake --scene " + scene + " --out " + out + " --sign " + dir.file("k.key") + fast);
   EXPECT_EQ(r.status, 2);
-  EXPECT_EQ(r.err, "brdf bake: " + dir.file("k.key") +
-                       ": secret key file is accessible by group or others (mode 0640); refusing to use it "
-                       "(chmod 600 " + dir.file("k.key") + ")\n");
+  EXPECT_EQ(
+      r.err,
+      "brdf bake: " + dir.file("k.key") +
+          ": secret key file is accessible by group or others (mode 0640); refusing to use it "
+          "(chmod 600 " +
+          dir.file("k.key") + ")\n");
   EXPECT_FALSE(std::filesystem::exists(out));
   ::chmod(dir.file("k.key").c_str(), 0600);
   r = run(dir, "bake --scene " + scene + " --out " + out + " --sign " + dir.file("k.key") + fast);

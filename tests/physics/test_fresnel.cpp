@@ -30,7 +30,8 @@ double relative_error(std::complex<double> got, cld want) {
 }
 
 TEST(Fresnel, AmplitudesMatchTheLiteralEquationsOnMetalsAndDielectrics) {
-  for (const std::complex<double> n : {std::complex<double>{1.5, 0.0}, {7.12, 29.0}, {2.4, 0.3}, {0.4, 4.0}})
+  for (const std::complex<double> n :
+       {std::complex<double>{1.5, 0.0}, {7.12, 29.0}, {2.4, 0.3}, {0.4, 4.0}})
     for (double deg = 0; deg < 90; deg += 7.5) {
       const double c = std::cos(deg * 3.14159265358979323846 / 180);
       const FresnelAmplitudes r = fresnel_amplitudes(c, n);
@@ -45,7 +46,8 @@ TEST(Fresnel, AmplitudesMatchTheLiteralEquationsOnMetalsAndDielectrics) {
 // n~ = 1 + 1e-6 (+ 1e-7 i): the long-double reference keeps ~1e-13 relative there, the literal
 // double form only ~1e-10. Also the limit: F -> 0 as (n - 1)^2 / 4 at normal incidence.
 TEST(Fresnel, NearIndexMatchingKeepsFullRelativeAccuracy) {
-  for (const std::complex<double> n : {std::complex<double>{1.0 + 1e-6, 0.0}, {1.0 - 1e-6, 1e-7}, {1.0 + 3e-7, 2e-7}})
+  for (const std::complex<double> n :
+       {std::complex<double>{1.0 + 1e-6, 0.0}, {1.0 - 1e-6, 1e-7}, {1.0 + 3e-7, 2e-7}})
     for (double deg = 0; deg < 85; deg += 5) {
       const double c = std::cos(deg * 3.14159265358979323846 / 180);
       const FresnelAmplitudes r = fresnel_amplitudes(c, n);

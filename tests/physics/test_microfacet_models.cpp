@@ -41,32 +41,43 @@ std::unique_ptr<BrdfModel> make(const std::string& name, const Params& p = {},
 std::string error_of(const std::string& name, const Params& p, const Options& o = {}) {
   try {
     make(name, p, o);
-  } catch (const InputError& e) {
-    return e.what();
-  }
+  } catch (const InputError& e) { return e.what(); }
   return "(no error)";
 }
 
-const std::vector<std::string> kFamily = {
-    "lambertian", "phong", "blinn-phong", "ashikhmin-shirley", "priest", "ward-duer",
-    "torrance-sparrow", "cook-torrance", "cook-torrance-hyper-cauchy", "wellems",
-    "beard-maxwell", "sandford-robertson", "cook-torrance-volumetric", "microfacet"};
+const std::vector<std::string> kFamily = {"lambertian",
+                                          "phong",
+                                          "blinn-phong",
+                                          "ashikhmin-shirley",
+                                          "priest",
+                                          "ward-duer",
+                                          "torrance-sparrow",
+                                          "cook-torrance",
+                                          "cook-torrance-hyper-cauchy",
+                                          "wellems",
+                                          "beard-maxwell",
+                                          "sandford-robertson",
+                                          "cook-torrance-volumetric",
+                                          "microfacet"};
 
 constexpr double kLambda = 10.0;  // um; constant indices make every model wavelength-free
 
 // ---------------------------------------------------------------------------------------
 // Quadrature (adaptive Gauss-Kronrod 7/15), written for these tests.
 // ---------------------------------------------------------------------------------------
-constexpr double kXgk[8] = {0.991455371120812639206854697526329, 0.949107912342758524526189684047851,
-                            0.864864423359769072789712788640926, 0.741531185599394439863864773280788,
-                            0.586087235467691130294144845693013, 0.405845151377397166906606412076961,
-                            0.207784955007898467600689403773245, 0.0};
-constexpr double kWgk[8] = {0.022935322010529224963732008058970, 0.063092092629978553290700663189204,
-                            0.104790010322250183839876322541518, 0.140653259715525918745189590510238,
-                            0.169004726639267902826583426598550, 0.190350578064785409913256402421014,
-                            0.204432940075298892414161999234649, 0.209482141084727828012999174891714};
+constexpr double kXgk[8] = {
+    0.991455371120812639206854697526329, 0.949107912342758524526189684047851,
+    0.864864423359769072789712788640926, 0.741531185599394439863864773280788,
+    0.586087235467691130294144845693013, 0.405845151377397166906606412076961,
+    0.207784955007898467600689403773245, 0.0};
+constexpr double kWgk[8] = {
+    0.022935322010529224963732008058970, 0.063092092629978553290700663189204,
+    0.104790010322250183839876322541518, 0.140653259715525918745189590510238,
+    0.169004726639267902826583426598550, 0.190350578064785409913256402421014,
+    0.204432940075298892414161999234649, 0.209482141084727828012999174891714};
 constexpr double kWg[4] = {0.129484966168869693270611432679082, 0.279705391489276667901467771423780,
-                           0.381830050505118944950369775488975, 0.417959183673469387755102040816327};
+                           0.381830050505118944950369775488975,
+                           0.417959183673469387755102040816327};
 using Fn = std::function<double(double)>;
 
 double adaptive_gk(const Fn& f, double a, double b, double abs_tol, int depth = 0) {
@@ -157,12 +168,11 @@ TEST(MicrofacetModels, CatalogueHasEveryPresetWithCompleteTables) {
     EXPECT_EQ(has_kappa, info.uses_index) << name;
     for (const auto& o : info.options)
       EXPECT_NE(std::find(o.choices.begin(), o.choices.end(), o.default_value), o.choices.end());
-    if (name != "lambertian") {
-      EXPECT_FALSE(info.notes.empty()) << name;
-    }
+    if (name != "lambertian") { EXPECT_FALSE(info.notes.empty()) << name; }
     // Defaults build and evaluate to finite, non-negative values.
     const auto m = make(name);
-    for (const auto& g : {scatter_geometry_deg(30, 0, 30, 180), scatter_geometry_deg(10, 0, 70, 45)}) {
+    for (const auto& g :
+         {scatter_geometry_deg(30, 0, 30, 180), scatter_geometry_deg(10, 0, 70, 45)}) {
       const double v = m->eval(g, kLambda);
       EXPECT_TRUE(std::isfinite(v) && v >= 0.0) << name;
     }
@@ -232,7 +242,8 @@ std::vector<Config> reciprocity_configs() {
   c.push_back({"cook-torrance-volumetric", {{"rho_v", 0.1}, {"m", 0.4}}, {}});
   for (const char* d : {"beckmann", "gaussian", "cosine-lobe", "hyper-cauchy", "trowbridge-reitz",
                         "modified-cauchy", "beckmann-anisotropic", "cosine-lobe-anisotropic"})
-    c.push_back({"microfacet", {{"rho_v", 0.1}, {"m_x", 0.05}, {"m_y", 0.4}, {"k_x", 5}},
+    c.push_back({"microfacet",
+                 {{"rho_v", 0.1}, {"m_x", 0.05}, {"m_y", 0.4}, {"k_x", 5}},
                  {{"distribution", d}}});
   for (const char* f : {"schlick", "sandford-robertson", "none"})
     c.push_back({"microfacet", {}, {{"fresnel", f}}});
@@ -360,17 +371,17 @@ TEST(MicrofacetModels, PresetsAtExactSpecularEqualTheirClosedForms) {
       check("beard-maxwell",
             with({{"rho_s", rs}, {"B", B}, {"s", sb}, {"rho_v", rv}, {"rho_d", rdb}}), {},
             rs * B / (sb * sb) * F / (4 * c2) + rv / ci + rdb);
-      check("cook-torrance-volumetric", with({{"rho_s", rs}, {"m", m}, {"rho_v", rv}, {"rho_d", rd}}),
-            {}, rs * F / (4 * c2) / (kPi * m * m) + rv / ci + rd / kPi);
+      check("cook-torrance-volumetric",
+            with({{"rho_s", rs}, {"m", m}, {"rho_v", rv}, {"rho_d", rd}}), {},
+            rs * F / (4 * c2) / (kPi * m * m) + rv / ci + rd / kPi);
       check("microfacet", with({{"rho_s", rs}, {"m", m}, {"rho_v", rv}, {"rho_d", rd}}), {},
             rs * F / (4 * c2) / (kPi * m * m) + rv / ci + rd / kPi);
       // Sandford-Robertson (index-free): N_e / (4 pi cos) [1 - (rho_v + eps0) F_s] / c^4 + rho_v F_s^2/pi
       const double c = 0.2, b = 0.5, e0 = 0.4;
-      const double Fs = fresnel_sandford_robertson(
-          ci, b, SandfordRobertsonNormalization::kEnergyConserving);
+      const double Fs =
+          fresnel_sandford_robertson(ci, b, SandfordRobertsonNormalization::kEnergyConserving);
       check("sandford-robertson", {{"rho_v", rv}, {"epsilon0", e0}, {"b", b}, {"c", c}}, {},
-            sandford_robertson_Ne(ci, c) / (4 * kPi * ci) * (1 - (rv + e0) * Fs) /
-                    (c * c * c * c) +
+            sandford_robertson_Ne(ci, c) / (4 * kPi * ci) * (1 - (rv + e0) * Fs) / (c * c * c * c) +
                 rv * Fs * Fs / kPi);
     }
   }
@@ -388,18 +399,29 @@ TEST(MicrofacetModels, FreeCompositionReproducesThePresets) {
       {{"microfacet", {{"m", 0.3}, {"rho_v", 0.1}, {"rho_d", 0.1}}, {}},
        {"cook-torrance-volumetric", {{"m", 0.3}, {"rho_v", 0.1}, {"rho_d", 0.1}}, {}}},
       {{"microfacet", ct, {{"prefactor", "4"}, {"volumetric", "none"}}}, {"cook-torrance", ct, {}}},
-      {{"microfacet", {{"s", 0.2}, {"q", 1.3}}, {{"distribution", "hyper-cauchy"}, {"volumetric", "none"}}},
+      {{"microfacet",
+        {{"s", 0.2}, {"q", 1.3}},
+        {{"distribution", "hyper-cauchy"}, {"volumetric", "none"}}},
        {"cook-torrance-hyper-cauchy", {{"s", 0.2}, {"q", 1.3}}, {}}},
       {{"wellems", {{"s", 0.2}, {"q", 1.3}, {"rho_d", 0.05}}, {}},
        {"cook-torrance-hyper-cauchy", {{"s", 0.2}, {"q", 1.3}, {"rho_d", 0.05}}, {}}},
-      {{"microfacet", {{"m", 0.3}, {"rho_d", 0.1}},
-        {{"prefactor", "ward-duer"}, {"fresnel", "none"}, {"geometry", "none"}, {"volumetric", "none"}}},
+      {{"microfacet",
+        {{"m", 0.3}, {"rho_d", 0.1}},
+        {{"prefactor", "ward-duer"},
+         {"fresnel", "none"},
+         {"geometry", "none"},
+         {"volumetric", "none"}}},
        {"ward-duer", {{"m", 0.3}, {"rho_d", 0.1}}, {}}},
-      {{"microfacet", {{"k", 30}},
-        {{"distribution", "cosine-lobe"}, {"prefactor", "ashikhmin-shirley"}, {"sigma", "none"},
-         {"geometry", "none"}, {"volumetric", "none"}}},
+      {{"microfacet",
+        {{"k", 30}},
+        {{"distribution", "cosine-lobe"},
+         {"prefactor", "ashikhmin-shirley"},
+         {"sigma", "none"},
+         {"geometry", "none"},
+         {"volumetric", "none"}}},
        {"ashikhmin-shirley", {{"k", 30}}, {}}},
-      {{"microfacet", {{"sigma_g", 0.2}},
+      {{"microfacet",
+        {{"sigma_g", 0.2}},
         {{"distribution", "gaussian"}, {"geometry", "none"}, {"volumetric", "none"}}},
        {"priest", {{"sigma_g", 0.2}}, {}}},
   };
@@ -442,8 +464,8 @@ TEST(MicrofacetModels, SandfordRobertsonDhrIsOneMinusEpsilon0Fs) {
                          {{"rho_v", cs.rho_v}, {"epsilon0", cs.eps0}, {"b", cs.b}, {"c", cs.c}});
     for (double ti : {0.0, 20.0, 45.0, 70.0, 85.0, 89.0}) {
       const double ci = std::cos(ti * kDegToRad);
-      const double Fs = fresnel_sandford_robertson(
-          ci, cs.b, SandfordRobertsonNormalization::kEnergyConserving);
+      const double Fs =
+          fresnel_sandford_robertson(ci, cs.b, SandfordRobertsonNormalization::kEnergyConserving);
       EXPECT_NEAR(dhr(*sr, ti * kDegToRad, cs.c), 1.0 - cs.eps0 * Fs, 1e-8)
           << "rho_v " << cs.rho_v << " eps0 " << cs.eps0 << " b " << cs.b << " c " << cs.c
           << " theta_i " << ti;
@@ -457,8 +479,9 @@ TEST(MicrofacetModels, SandfordRobertsonDhrIsOneMinusEpsilon0Fs) {
 // test requires < 50%).
 TEST(MicrofacetModels, SandfordRobertsonAsPrintedFallsShortOfKirchhoff) {
   const double rho_v = 0.1, eps0 = 0.3, b = 0.5, c = 0.3;
-  const auto sr = make("sandford-robertson", {{"rho_v", rho_v}, {"epsilon0", eps0}, {"b", b}, {"c", c}},
-                       {{"normalization", "as-printed"}});
+  const auto sr =
+      make("sandford-robertson", {{"rho_v", rho_v}, {"epsilon0", eps0}, {"b", b}, {"c", c}},
+           {{"normalization", "as-printed"}});
   for (double ti : {0.0, 30.0, 60.0, 85.0}) {
     const double ci = std::cos(ti * kDegToRad);
     const double Fs = fresnel_sandford_robertson(ci, b, SandfordRobertsonNormalization::kAsPrinted);
@@ -481,11 +504,15 @@ std::vector<Config> hard_case_configs() {
   c.push_back({"cook-torrance-hyper-cauchy", {{"q", 1.001}, {"s", 0.05}}, {}});
   c.push_back({"wellems", {{"q", 1.001}, {"s", 3.0}}, {}});
   c.push_back({"priest", {{"sigma_g", 1e-6}}, {}});
-  c.push_back({"microfacet", {{"c", 1e-6}}, {{"distribution", "trowbridge-reitz"}, {"geometry", "none"}}});
-  c.push_back({"microfacet", {{"k", 1e12}}, {{"distribution", "cosine-lobe"}, {"sigma", "none"},
-                                             {"prefactor", "ashikhmin-shirley"}}});
+  c.push_back(
+      {"microfacet", {{"c", 1e-6}}, {{"distribution", "trowbridge-reitz"}, {"geometry", "none"}}});
+  c.push_back(
+      {"microfacet",
+       {{"k", 1e12}},
+       {{"distribution", "cosine-lobe"}, {"sigma", "none"}, {"prefactor", "ashikhmin-shirley"}}});
   // sigma without G times a Hyper-Cauchy that grows like cos^-2 towards theta_h = 90 deg
-  c.push_back({"microfacet", {{"q", 1.000001}, {"s", 10.0}},
+  c.push_back({"microfacet",
+               {{"q", 1.000001}, {"s", 10.0}},
                {{"distribution", "hyper-cauchy"}, {"geometry", "none"}}});
   return c;
 }
@@ -597,10 +624,12 @@ TEST(MicrofacetModels, NarrowLobePeaksAreAccurate) {
   const double peak = ct->eval(scatter_geometry_deg(0, 0, 0, 0), kLambda);
   EXPECT_NEAR(peak / (F0 / (4 * kPi * m * m)), 1.0, 1e-14);
   EXPECT_GT(peak, 7e4);
-  const double near = ct->eval(make_scatter_geometry({0, 0, 1}, direction_from_angles(4 * m, kPi)), kLambda);
+  const double near =
+      ct->eval(make_scatter_geometry({0, 0, 1}, direction_from_angles(4 * m, kPi)), kLambda);
   EXPECT_GT(near, 0.0);
   EXPECT_LT(near, peak);
-  EXPECT_EQ(ct->eval(make_scatter_geometry({0, 0, 1}, direction_from_angles(0.1, kPi)), kLambda), 0.0);
+  EXPECT_EQ(ct->eval(make_scatter_geometry({0, 0, 1}, direction_from_angles(0.1, kPi)), kLambda),
+            0.0);
   EXPECT_NEAR(ct->lobe_width_rad(kLambda, 0.0), m, 1e-18);
   // A 1e6 1/sr peak: rho_s = 1 at theta_i = 60 deg, 4 F / (4 cos^2) / (pi m^2).
   const auto ct1 = make("cook-torrance", {{"m", m}, {"rho_s", 1.0}, {"n", 0.25}, {"kappa", 3.0}});
@@ -614,9 +643,9 @@ TEST(MicrofacetModels, NarrowLobePeaksAreAccurate) {
 TEST(MicrofacetModels, HyperCauchyNearQEqualsOne) {
   const double q = 1.001, s = 0.05;
   const auto m = make("cook-torrance-hyper-cauchy", {{"q", q}, {"s", s}});
-  EXPECT_NEAR(m->eval(scatter_geometry_deg(0, 0, 0, 0), kLambda) /
-                  ((q - 1) / (2 * kPi * s * s) * 0.04 / 4),
-              1.0, 1e-13);
+  EXPECT_NEAR(
+      m->eval(scatter_geometry_deg(0, 0, 0, 0), kLambda) / ((q - 1) / (2 * kPi * s * s) * 0.04 / 4),
+      1.0, 1e-13);
   std::mt19937_64 rng(1);
   for (int i = 0; i < 2000; ++i) {
     const double v = m->eval(make_scatter_geometry(random_upper(rng), random_upper(rng)), kLambda);

@@ -23,16 +23,19 @@ namespace {
 // ---------------------------------------------------------------------------------------
 // Adaptive Gauss-Kronrod (7/15) quadrature, written for these tests.
 // ---------------------------------------------------------------------------------------
-constexpr double kXgk[8] = {0.991455371120812639206854697526329, 0.949107912342758524526189684047851,
-                            0.864864423359769072789712788640926, 0.741531185599394439863864773280788,
-                            0.586087235467691130294144845693013, 0.405845151377397166906606412076961,
-                            0.207784955007898467600689403773245, 0.0};
-constexpr double kWgk[8] = {0.022935322010529224963732008058970, 0.063092092629978553290700663189204,
-                            0.104790010322250183839876322541518, 0.140653259715525918745189590510238,
-                            0.169004726639267902826583426598550, 0.190350578064785409913256402421014,
-                            0.204432940075298892414161999234649, 0.209482141084727828012999174891714};
+constexpr double kXgk[8] = {
+    0.991455371120812639206854697526329, 0.949107912342758524526189684047851,
+    0.864864423359769072789712788640926, 0.741531185599394439863864773280788,
+    0.586087235467691130294144845693013, 0.405845151377397166906606412076961,
+    0.207784955007898467600689403773245, 0.0};
+constexpr double kWgk[8] = {
+    0.022935322010529224963732008058970, 0.063092092629978553290700663189204,
+    0.104790010322250183839876322541518, 0.140653259715525918745189590510238,
+    0.169004726639267902826583426598550, 0.190350578064785409913256402421014,
+    0.204432940075298892414161999234649, 0.209482141084727828012999174891714};
 constexpr double kWg[4] = {0.129484966168869693270611432679082, 0.279705391489276667901467771423780,
-                           0.381830050505118944950369775488975, 0.417959183673469387755102040816327};
+                           0.381830050505118944950369775488975,
+                           0.417959183673469387755102040816327};
 
 using Fn = std::function<double(double)>;
 
@@ -107,8 +110,7 @@ TEST(MicrofacetParts, Eq41CosineLobeIntegratesToOneForKFrom0To1e5) {
 
 TEST(MicrofacetParts, Eq41GaussianIntegratesToOne) {
   for (double sg : {0.002, 0.1, 0.5}) {
-    const double I =
-        eq41_isotropic([sg](double c, double s) { return gaussian_D(c, s, sg); }, sg);
+    const double I = eq41_isotropic([sg](double c, double s) { return gaussian_D(c, s, sg); }, sg);
     EXPECT_NEAR(I, 1.0, kEq41Tol) << "sigma_g = " << sg;
   }
 }
@@ -196,11 +198,10 @@ TEST(MicrofacetParts, Eq41AnisotropicBeckmannIntegratesToOne) {
 
 TEST(MicrofacetParts, Eq41AnisotropicCosineLobeIntegratesToOne) {
   for (auto [kx, ky] : {std::pair{10.0, 1000.0}, std::pair{1.0, 50.0}, std::pair{0.0, 200.0}}) {
-    const double I = eq41_anisotropic(
-        [kx, ky](double c, double s, double p) {
-          return cosine_lobe_anisotropic_D(c, s, p, kx, ky);
-        },
-        std::sqrt(2.0 / (std::max(kx, ky) + 2.0)));
+    const double I =
+        eq41_anisotropic([kx, ky](double c, double s,
+                                  double p) { return cosine_lobe_anisotropic_D(c, s, p, kx, ky); },
+                         std::sqrt(2.0 / (std::max(kx, ky) + 2.0)));
     EXPECT_NEAR(I, 1.0, kEq41Tol) << kx << " " << ky;
   }
 }
@@ -361,7 +362,7 @@ TEST(MicrofacetParts, CookTorranceGNearNormalAndAtGrazing) {
   EXPECT_EQ(cook_torrance_G(scatter_geometry_deg(90, 0, 30, 180)), 0.0);
   EXPECT_NEAR(cook_torrance_G(scatter_geometry_deg(60, 0, 60, 0)), 0.5, 1e-15);
   EXPECT_EQ(cook_torrance_G(scatter_geometry_deg(89.9, 0, 89.9, 180)), 1.0);  // grazing specular
-  EXPECT_EQ(cook_torrance_G(scatter_geometry_deg(90, 0, 90, 180)), 0.0);  // w_i + w_s = 0
+  EXPECT_EQ(cook_torrance_G(scatter_geometry_deg(90, 0, 90, 180)), 0.0);      // w_i + w_s = 0
 }
 
 // sigma * G_c in closed form equals the product wherever both are finite (1e-14 relative)
@@ -472,8 +473,8 @@ TEST(MicrofacetParts, SeedPrintedEqs52And53ContradictGTEqualsOneAtSpecular) {
 }
 
 TEST(MicrofacetParts, BeardMaxwellGEq57) {
-  EXPECT_EQ(beard_maxwell_G(0.0, 0.7, 0.1, 0.5), 1.0);   // theta_h = 0
-  EXPECT_EQ(beard_maxwell_G(0.7, 0.0, 0.1, 0.5), 1.0);   // theta_d = 0
+  EXPECT_EQ(beard_maxwell_G(0.0, 0.7, 0.1, 0.5), 1.0);            // theta_h = 0
+  EXPECT_EQ(beard_maxwell_G(0.7, 0.0, 0.1, 0.5), 1.0);            // theta_d = 0
   EXPECT_NEAR(beard_maxwell_G(0.7, 0.5, 1e12, 0.5), 1.0, 1e-12);  // Omega -> inf
   // tau -> 0: 1/(1 + theta_h/Omega)
   EXPECT_NEAR(beard_maxwell_G(0.2, 0.3, 0.1, 1e-300), 1.0 / 3.0, 1e-15);

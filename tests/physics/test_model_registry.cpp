@@ -12,9 +12,7 @@ namespace {
 std::string message_of(const ModelSpec& s) {
   try {
     (void)resolve_spec(s);
-  } catch (const InputError& e) {
-    return e.what();
-  }
+  } catch (const InputError& e) { return e.what(); }
   return "(no error)";
 }
 

@@ -227,9 +227,7 @@ TEST(PolarimetricFresnel, InPlaneSymmetryOfTheSeed) {
     for (int r = 0; r < 4; ++r)
       for (int c = 0; c < 4; ++c) {
         const bool block = (r < 2 && c < 2) || (r >= 2 && c >= 2);
-        if (!block) {
-          EXPECT_NEAR(M(r, c), 0.0, 4 * tol) << r << c;
-        }
+        if (!block) { EXPECT_NEAR(M(r, c), 0.0, 4 * tol) << r << c; }
       }
   }
 }

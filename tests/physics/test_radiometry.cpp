@@ -24,8 +24,8 @@ constexpr double kC2_um_K = 14387.768775039337;  // h c / k (SI 2019), um K
 
 // Reference: eq 23 in long double; tolerance 1e-14 relative (a few ulp of double).
 TEST(RadiometryPlanck, MatchesLongDoubleEvaluation) {
-  const double cases[][2] = {{3.0, 150.0}, {8.0, 300.0}, {10.0, 300.0}, {12.0, 250.0},
-                             {0.5, 5800.0}, {14.0, 6000.0}, {1.0, 300.0}, {100.0, 50.0}};
+  const double cases[][2] = {{3.0, 150.0},  {8.0, 300.0},   {10.0, 300.0}, {12.0, 250.0},
+                             {0.5, 5800.0}, {14.0, 6000.0}, {1.0, 300.0},  {100.0, 50.0}};
   for (const auto& c : cases) {
     const double L = planck_radiance(c[0], c[1]);
     const double ref = static_cast<double>(planck_ld(c[0], c[1]));
@@ -60,9 +60,17 @@ TEST(RadiometryPlanck, PeakFollowsWienDisplacementLaw) {
     double f1 = planck_radiance(x1, T), f2 = planck_radiance(x2, T);
     while (b - a > 1e-9 * expected) {
       if (f1 < f2) {
-        a = x1; x1 = x2; f1 = f2; x2 = a + g * (b - a); f2 = planck_radiance(x2, T);
+        a = x1;
+        x1 = x2;
+        f1 = f2;
+        x2 = a + g * (b - a);
+        f2 = planck_radiance(x2, T);
       } else {
-        b = x2; x2 = x1; f2 = f1; x1 = b - g * (b - a); f1 = planck_radiance(x1, T);
+        b = x2;
+        x2 = x1;
+        f2 = f1;
+        x1 = b - g * (b - a);
+        f1 = planck_radiance(x1, T);
       }
     }
     EXPECT_NEAR(0.5 * (a + b) / expected, 1.0, 1e-6) << "T = " << T;
@@ -77,8 +85,8 @@ TEST(RadiometryPlanck, IntegratesToStefanBoltzmann) {
   const double sigma = 5.670374419e-8;
   const long double h = 6.62607015e-34L, c = 299792458.0L, k = 1.380649e-23L;
   const long double pi = 3.14159265358979323846264338327950288L;
-  const long double sigma_si = 2.0L * std::pow(pi, 5.0L) * std::pow(k, 4.0L) /
-                               (15.0L * h * h * h * c * c);
+  const long double sigma_si =
+      2.0L * std::pow(pi, 5.0L) * std::pow(k, 4.0L) / (15.0L * h * h * h * c * c);
   EXPECT_NEAR(static_cast<double>(sigma_si) / sigma, 1.0, 1e-9);
   for (double T : {150.0, 300.0, 5800.0}) {
     const double x_hi = 300.0, x_lo = 1e-4;
@@ -243,8 +251,9 @@ TEST(RadiometryBand, NarrowBandTendsToMonochromatic) {
   const double center = 10.0;
   for (double T : {200.0, 300.0, 1000.0}) {
     const long double dl = 1e-3L;
-    const long double d2 = (planck_ld(center + dl, T) - 2.0L * planck_ld(center, T) +
-                            planck_ld(center - dl, T)) / (dl * dl);
+    const long double d2 =
+        (planck_ld(center + dl, T) - 2.0L * planck_ld(center, T) + planck_ld(center - dl, T)) /
+        (dl * dl);
     for (double fwhm : {1e-4, 1e-3, 1e-2}) {
       const double var = fwhm * fwhm / (8.0 * std::log(2.0));
       const double predicted = 0.5 * static_cast<double>(d2) * var;
@@ -292,8 +301,8 @@ TEST(RadiometryBand, WideBandDiffersFromMonochromaticByTheSecondMoment) {
     const double t_band = band_brightness_temperature(band, Lb);
     EXPECT_NEAR(t_band, T, 1e-9);
     const long double dl = 1e-3L;
-    const long double d2 = (planck_ld(10.0 + dl, T) - 2.0L * planck_ld(10.0, T) +
-                            planck_ld(10.0 - dl, T)) / (dl * dl);
+    const long double d2 =
+        (planck_ld(10.0 + dl, T) - 2.0L * planck_ld(10.0, T) + planck_ld(10.0 - dl, T)) / (dl * dl);
     const double var = band.fwhm_um * band.fwhm_um / (8.0 * std::log(2.0));
     const double predicted = 0.5 * static_cast<double>(d2) * var / planck_radiance_dT(10.0, T);
     EXPECT_NEAR((t_mono - T) / predicted, 1.0, 1e-3);
@@ -320,8 +329,8 @@ TEST(RadiometryBand, RejectsInvalidBands) {
 TEST(RadiometrySun, SolidAngleIsTheExactCone) {
   const long double s = 6.957e8L / 1.495978707e11L;
   const long double half = std::asin(s) / 2.0L;
-  const long double exact = 4.0L * 3.14159265358979323846264338327950288L *
-                            std::sin(half) * std::sin(half);
+  const long double exact =
+      4.0L * 3.14159265358979323846264338327950288L * std::sin(half) * std::sin(half);
   EXPECT_NEAR(sun_solid_angle_sr() / static_cast<double>(exact), 1.0, 1e-15);
   EXPECT_NEAR(sun_solid_angle_sr(), 6.794e-5, 0.0005e-5);
   EXPECT_NEAR(sun_solid_angle_sr(kSunRadius_m, kSunDistance_m), sun_solid_angle_sr(), 0.0);

@@ -185,8 +185,9 @@ TEST(Reflectance, BeckmannClosedFormAtNormalIncidence) {
     EXPECT_NEAR(r.value / exact, 1.0, 1e-10) << "m = " << m;
     EXPECT_LE(std::fabs(r.value - exact), std::fmax(r.error_estimate, 1e-15)) << "m = " << m;
     EXPECT_TRUE(r.converged);
-    std::printf("[ measured ] Beckmann m = %-5g DHR(0): rel. error %.2g, estimate %.2g, %ld evals\n",
-                m, std::fabs(r.value / exact - 1.0), r.error_estimate / exact, r.evaluations);
+    std::printf(
+        "[ measured ] Beckmann m = %-5g DHR(0): rel. error %.2g, estimate %.2g, %ld evals\n", m,
+        std::fabs(r.value / exact - 1.0), r.error_estimate / exact, r.evaluations);
   }
 }
 
@@ -205,8 +206,10 @@ TEST(Reflectance, NarrowBeckmannLobeIntegratesToOneUpTo85Degrees) {
     EXPECT_NEAR(rh.value, 1.0, 1e-10) << th;
     if (th == 85.0) {
       EXPECT_GT(peak, 4e5);
-      std::printf("[ measured ] m = 0.005, theta_i = 85 deg (peak %.3g 1/sr): DHR - 1 = %.2g, "
-                  "%ld evals\n", peak, r.value - 1.0, r.evaluations);
+      std::printf(
+          "[ measured ] m = 0.005, theta_i = 85 deg (peak %.3g 1/sr): DHR - 1 = %.2g, "
+          "%ld evals\n",
+          peak, r.value - 1.0, r.evaluations);
     }
   }
 }
@@ -355,9 +358,7 @@ TEST(Reflectance, CatalogueCookTorranceIntegrates) {
     EXPECT_TRUE(r.converged);
     const double bf = brute_force(*model, deg(th), 0.0, true, 600, 480);
     EXPECT_NEAR(r.value / bf, 1.0, 2e-8) << th;
-    if (model->info().energy_conserving) {
-      EXPECT_LE(r.value, 1.0 + 1e-9);
-    }
+    if (model->info().energy_conserving) { EXPECT_LE(r.value, 1.0 + 1e-9); }
   }
 }
 

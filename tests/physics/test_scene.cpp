@@ -104,7 +104,11 @@ class GlossyLobe final : public BrdfModel {
     return 0.9 * d / (4.0 * g.cos_theta_i * g.cos_theta_s);       // eq 37
   }
   const ModelInfo& info() const override {
-    static const ModelInfo i = [] { ModelInfo x; x.name = "test-glossy"; return x; }();
+    static const ModelInfo i = [] {
+      ModelInfo x;
+      x.name = "test-glossy";
+      return x;
+    }();
     return i;
   }
   double lobe_width_rad(double, double) const override { return 0.05; }
@@ -124,8 +128,10 @@ TEST(Scene, ModelOverloadAndGlossySpecularCase) {
   const SceneRadiance s = scene_radiance(glossy, g, 8.0, 0.9);
   EXPECT_GT(s.L_sun / s.L_total, 0.5);
   EXPECT_GT(s.T_b_K - a.T_b_K, 100.0);
-  std::printf("[ measured ] glossy specular at 8 um: L_S/L_P = %.3f, T_b = %.1f K vs Lambertian "
-              "%.1f K\n", s.L_sun / s.L_total, s.T_b_K, a.T_b_K);
+  std::printf(
+      "[ measured ] glossy specular at 8 um: L_S/L_P = %.3f, T_b = %.1f K vs Lambertian "
+      "%.1f K\n",
+      s.L_sun / s.L_total, s.T_b_K, a.T_b_K);
   // Off the lobe the glossy surface is colder than the Lambertian one (no diffuse solar part).
   const ScatterGeometry off = scatter_geometry_deg(45.0, 0.0, 10.0, 0.0);
   EXPECT_LT(scene_radiance(glossy, off, 8.0, 0.9).T_b_K, scene_radiance(*lam, off, 8.0, 0.9).T_b_K);

@@ -31,7 +31,9 @@ double deg(double d) { return d * kDegToRad; }
 // the horizon (theta_i <= 80 deg: the lobe beyond the horizon is below exp(-38)).
 class SeparableModel final : public BrdfModel {
  public:
-  static double scale(double lambda) { return 1.0 / (1.0 + 0.1 * (lambda - 10.0) * (lambda - 10.0)); }
+  static double scale(double lambda) {
+    return 1.0 / (1.0 + 0.1 * (lambda - 10.0) * (lambda - 10.0));
+  }
   static constexpr double kd = 0.2, ks = 0.6, n = 1e4;
   double eval(const ScatterGeometry& g, double lambda) const override {
     double f = kd / kPi;
@@ -62,11 +64,10 @@ class TwoComponentModel final : public BrdfModel {
 
 const std::vector<ScatterGeometry>& test_geometries() {
   static const std::vector<ScatterGeometry> gs = {
-      scatter_geometry_deg(10.0, 0.0, 10.0, 180.0),   // specular
-      scatter_geometry_deg(30.0, 0.0, 30.3, 179.5),   // inside the lobe
-      scatter_geometry_deg(60.0, 0.0, 40.0, 120.0),   // off the lobe
-      scatter_geometry_deg(0.0, 0.0, 45.0, 90.0),
-      scatter_geometry_deg(75.0, 0.0, 75.0, 180.0)};
+      scatter_geometry_deg(10.0, 0.0, 10.0, 180.0),  // specular
+      scatter_geometry_deg(30.0, 0.0, 30.3, 179.5),  // inside the lobe
+      scatter_geometry_deg(60.0, 0.0, 40.0, 120.0),  // off the lobe
+      scatter_geometry_deg(0.0, 0.0, 45.0, 90.0), scatter_geometry_deg(75.0, 0.0, 75.0, 180.0)};
   return gs;
 }
 
@@ -79,8 +80,8 @@ TEST(SpectralInterp, ExactForWavelengthIndependentShape) {
     return SeparableModel::scale(l) * (SeparableModel::kd + SeparableModel::ks);
   };
   for (ReferenceIncidence mode : {ReferenceIncidence::fixed, ReferenceIncidence::variable}) {
-    const auto interp = SpectralInterpolator::from_model(model, {8.0, 10.6, 12.0}, truth_dhr,
-                                                         Eq93Reference{mode});
+    const auto interp =
+        SpectralInterpolator::from_model(model, {8.0, 10.6, 12.0}, truth_dhr, Eq93Reference{mode});
     for (const auto& g : test_geometries()) {
       for (double l : {8.0, 9.9, 11.3}) {
         const double f = model.eval(g, l);
@@ -117,7 +118,8 @@ TEST(SpectralInterp, MatchesEquations92And93ByHand) {
       EXPECT_NEAR(variable.eq93(g, l) / eq93_at(ci), 1.0, 1e-9);
       const double l0 = (l - lk <= lj - l) ? lk : lj;
       const double eq92 = TwoComponentModel::dhr_exact(l, ci) /
-                          TwoComponentModel::dhr_exact(l0, ci) * TwoComponentModel::brdf(l0, ci, cs);
+                          TwoComponentModel::dhr_exact(l0, ci) *
+                          TwoComponentModel::brdf(l0, ci, cs);
       EXPECT_NEAR(fixed.eq92(g, l) / eq92, 1.0, 1e-9);
     }
   }

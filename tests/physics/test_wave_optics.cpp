@@ -20,7 +20,7 @@ namespace {
 using cd = std::complex<double>;
 
 // The five indices of Figure 73 and Ni / fused silica at 3.39 um (Figures 71-72).
-const cd kIndices[] = {{4.0, 10.0}, {1.5, 1.0}, {1.4, 0.0}, {1.7, 5.0},
+const cd kIndices[] = {{4.0, 10.0}, {1.5, 1.0},       {1.4, 0.0},   {1.7, 5.0},
                        {0.25, 3.0}, {4.0605, 12.497}, {1.4091, 0.0}};
 
 TEST(WaveOpticsQ, EqualsTwiceFresnelAtExactSpecular) {
@@ -46,7 +46,8 @@ TEST(WaveOpticsQ, CrossPolarizedTermsVanishInPlane) {
   for (const cd n : kIndices)
     for (double ts = 0.0; ts <= 90.0; ts += 7.5)
       for (double ps : {0.0, 180.0}) {
-        const PolarizationFactor q = polarization_factor_terms(scatter_geometry_deg(35.0, 0.0, ts, ps), n);
+        const PolarizationFactor q =
+            polarization_factor_terms(scatter_geometry_deg(35.0, 0.0, ts, ps), n);
         EXPECT_EQ(q.sp, 0.0);
         EXPECT_EQ(q.ps, 0.0);
         EXPECT_GT(q.total(), 0.0);
@@ -143,7 +144,8 @@ TEST(WaveOpticsS, ApproximatesTwoFOverQExactlyAtSpecularAndCloselyAtSmallAngles)
       for (double ts = 0.0; ts <= 89.5; ts += 0.5)
         for (double ps = 0.0; ps <= 180.0; ps += 3.0) {
           const ScatterGeometry g = scatter_geometry_deg(theta_i[j], 0.0, ts, ps);
-          const double ratio = 2.0 * fresnel_unpolarized(g.cos_theta_d, n) / polarization_factor(g, n);
+          const double ratio =
+              2.0 * fresnel_unpolarized(g.cos_theta_d, n) / polarization_factor(g, n);
           const double rd = std::fabs(ratio - s_factor(g)) / ratio;
           if (ts <= 30.0) worst = std::max(worst, rd);
           worst_all = std::max(worst_all, rd);
@@ -167,16 +169,19 @@ TEST(WaveOpticsBeckmannFactor, Eq107EqualsEq154AndIsOneAtSpecular) {
   std::uniform_real_distribution<double> th(0.0, 89.0), ph(0.0, 360.0);
   for (int k = 0; k < 2000; ++k) {
     const ScatterGeometry g = scatter_geometry_deg(th(rng), 0.0, th(rng), ph(rng));
-    const double a = beckmann_geometric_factor_sq(g), b = beckmann_geometric_factor_sq_half_angles(g);
+    const double a = beckmann_geometric_factor_sq(g),
+                 b = beckmann_geometric_factor_sq_half_angles(g);
     EXPECT_NEAR(a, b, 1e-12 * a);
   }
   for (double t : {0.0, 20.0, 70.0})
     EXPECT_NEAR(beckmann_geometric_factor_sq(scatter_geometry_deg(t, 0.0, t, 180.0)), 1.0, 1e-14);
   const ScatterGeometry g1 = scatter_geometry_deg(20.0, 0.0, 60.0, 180.0);
   const ScatterGeometry g2 = scatter_geometry_deg(60.0, 0.0, 20.0, 180.0);
-  EXPECT_GT(std::fabs(beckmann_geometric_factor_sq(g1) / beckmann_geometric_factor_sq(g2) - 1.0), 0.5);
+  EXPECT_GT(std::fabs(beckmann_geometric_factor_sq(g1) / beckmann_geometric_factor_sq(g2) - 1.0),
+            0.5);
   // eq 155: 1/S has the reciprocal form cos^2 td / (c_i c_s cos^2 th) = F_bk^2 c_i / c_s.
-  EXPECT_NEAR(1.0 / s_factor(g1), beckmann_geometric_factor_sq(g1) * g1.cos_theta_i / g1.cos_theta_s,
+  EXPECT_NEAR(1.0 / s_factor(g1),
+              beckmann_geometric_factor_sq(g1) * g1.cos_theta_i / g1.cos_theta_s,
               1e-12 / s_factor(g1));
   // Guard: cos_i = 0 diverges (defined +inf), unless w_s = -w_i.
   EXPECT_EQ(beckmann_geometric_factor_sq(scatter_geometry_deg(90.0, 0.0, 30.0, 180.0)),
@@ -193,28 +198,27 @@ TEST(WaveOpticsRoughness, ReproducesTable6_2) {
   // -0.1%) is checked to be within one unit of its last digit.
   const double sigma[3] = {0.071, 2.5, 4.29};
   const double lambda[7] = {3.39, 4.40, 5.20, 5.63, 6.40, 8.00, 10.60};
-  const double printed[3][7][4] = {
-      {{0.0612, 0.0519, 0.0406, 0.0286},
-       {0.0363, 0.0308, 0.0241, 0.0170},
-       {0.0260, 0.0221, 0.0173, 0.0122},
-       {0.0222, 0.0188, 0.0147, 0.0104},
-       {0.0172, 0.0146, 0.0114, 0.00803},
-       {0.0110, 0.00933, 0.00730, 0.00514},
-       {0.00626, 0.00531, 0.00416, 0.00293}},
-      {{75.8, 64.4, 50.4, 35.5},
-       {45.0, 38.2, 29.9, 21.1},
-       {32.2, 27.4, 21.4, 15.1},
-       {27.5, 23.4, 18.3, 12.9},
-       {21.3, 18.1, 14.1, 9.96},
-       {13.6, 11.6, 9.05, 6.37},
-       {7.76, 6.59, 5.15, 3.63}},
-      {{223, 190, 148, 104},
-       {133, 113, 88.1, 62.0},
-       {94.9, 80.6, 63.1, 44.4},
-       {81.0, 68.8, 53.8, 37.9},
-       {62.7, 53.2, 41.6, 29.3},
-       {40.1, 34.1, 26.6, 18.8},
-       {22.8, 19.4, 15.2, 10.7}}};
+  const double printed[3][7][4] = {{{0.0612, 0.0519, 0.0406, 0.0286},
+                                    {0.0363, 0.0308, 0.0241, 0.0170},
+                                    {0.0260, 0.0221, 0.0173, 0.0122},
+                                    {0.0222, 0.0188, 0.0147, 0.0104},
+                                    {0.0172, 0.0146, 0.0114, 0.00803},
+                                    {0.0110, 0.00933, 0.00730, 0.00514},
+                                    {0.00626, 0.00531, 0.00416, 0.00293}},
+                                   {{75.8, 64.4, 50.4, 35.5},
+                                    {45.0, 38.2, 29.9, 21.1},
+                                    {32.2, 27.4, 21.4, 15.1},
+                                    {27.5, 23.4, 18.3, 12.9},
+                                    {21.3, 18.1, 14.1, 9.96},
+                                    {13.6, 11.6, 9.05, 6.37},
+                                    {7.76, 6.59, 5.15, 3.63}},
+                                   {{223, 190, 148, 104},
+                                    {133, 113, 88.1, 62.0},
+                                    {94.9, 80.6, 63.1, 44.4},
+                                    {81.0, 68.8, 53.8, 37.9},
+                                    {62.7, 53.2, 41.6, 29.3},
+                                    {40.1, 34.1, 26.6, 18.8},
+                                    {22.8, 19.4, 15.2, 10.7}}};
   int mismatches = 0;
   for (int a = 0; a < 3; ++a)
     for (int b = 0; b < 7; ++b)
@@ -261,9 +265,11 @@ TEST(WaveOpticsMicrofacetForms, EqualTheQFormsAtSpecularAndDifferByOneMinusRdEls
   const cd n(4.0, 10.0);
   for (double t : {0.0, 20.0, 45.0, 70.0}) {
     const ScatterGeometry g = scatter_geometry_deg(t, 0.0, t, 180.0);
-    EXPECT_NEAR(mbk_microfacet_brdf(s, lambda, n, 1.3, g) / mbk_brdf(s, lambda, n, 1.3, g), 1.0, 1e-12);
+    EXPECT_NEAR(mbk_microfacet_brdf(s, lambda, n, 1.3, g) / mbk_brdf(s, lambda, n, 1.3, g), 1.0,
+                1e-12);
     EXPECT_NEAR(mbk_polished_microfacet_brdf(s, lambda, n, 1.3, g) /
-                    mbk_polished_brdf(s, lambda, n, 1.3, g), 1.0, 1e-12);
+                    mbk_polished_brdf(s, lambda, n, 1.3, g),
+                1.0, 1e-12);
     EXPECT_NEAR(mbk_very_rough_microfacet_brdf(s, n, 1.3, g) / mbk_very_rough_brdf(s, n, 1.3, g),
                 1.0, 1e-12);
   }
@@ -271,8 +277,8 @@ TEST(WaveOpticsMicrofacetForms, EqualTheQFormsAtSpecularAndDifferByOneMinusRdEls
   std::uniform_real_distribution<double> th(0.5, 85.0), ph(0.0, 360.0);
   for (int k = 0; k < 500; ++k) {
     const ScatterGeometry g = scatter_geometry_deg(th(rng), 0.0, th(rng), ph(rng));
-    const double expect = 2.0 * fresnel_unpolarized(g.cos_theta_d, n) / polarization_factor(g, n) /
-                          s_factor(g);
+    const double expect =
+        2.0 * fresnel_unpolarized(g.cos_theta_d, n) / polarization_factor(g, n) / s_factor(g);
     const double a = mbk_brdf(s, lambda, n, 1.0, g);
     if (a > 1e-250) {
       EXPECT_NEAR(mbk_microfacet_brdf(s, lambda, n, 1.0, g) / a, expect, 1e-10 * expect);
@@ -301,7 +307,8 @@ TEST(WaveOpticsMicrofacetForms, CloseAtSmallAnglesDeviateAtLargeAngles) {
     return mbk_microfacet_brdf(s, lambda, n, 1.0, g) / mbk_brdf(s, lambda, n, 1.0, g);
   };
   for (double ts = 0.0; ts <= 30.0; ts += 1.0)
-    for (double ps : {180.0, 150.0, 120.0}) EXPECT_NEAR(ratio(ts, ps), 1.0, 0.021) << ts << " " << ps;
+    for (double ps : {180.0, 150.0, 120.0})
+      EXPECT_NEAR(ratio(ts, ps), 1.0, 0.021) << ts << " " << ps;
   for (double ps : {180.0, 90.0, 0.0}) {
     EXPECT_LT(ratio(75.0, ps), 0.7) << ps;
     EXPECT_GT(ratio(89.9, ps), 5.0) << ps;
@@ -312,9 +319,9 @@ TEST(WaveOpticsMicrofacetForms, HorizonGuardsGiveZeroNotInfinity) {
   // Guard: 1/(c_i c_s cos^4 th) at cos = 0 returns 0; just above the horizon finite.
   const MbkSurface s{1.0, 10.0};
   const cd n(1.5, 1.0);
-  for (const auto& g : {scatter_geometry_deg(90.0, 0.0, 30.0, 180.0),
-                        scatter_geometry_deg(30.0, 0.0, 90.0, 180.0),
-                        scatter_geometry_deg(90.0, 0.0, 90.0, 180.0)}) {
+  for (const auto& g :
+       {scatter_geometry_deg(90.0, 0.0, 30.0, 180.0), scatter_geometry_deg(30.0, 0.0, 90.0, 180.0),
+        scatter_geometry_deg(90.0, 0.0, 90.0, 180.0)}) {
     EXPECT_EQ(mbk_microfacet_brdf(s, 10.0, n, 1.0, g), 0.0);
     EXPECT_EQ(mbk_polished_microfacet_brdf(s, 10.0, n, 1.0, g), 0.0);
     EXPECT_EQ(mbk_very_rough_microfacet_brdf(s, n, 1.0, g), 0.0);

@@ -105,7 +105,8 @@ TEST(WaveOpticsK, FrozenLobeIntegratesToOneMinusExpMinusG0OverThePlane) {
       for (int j = 0; j < 8; ++j) {
         const double eta = h * (p + 0.5 + 0.5 * x8[j]);
         const double a = mbk_lobe_exponent(lc, lambda, eta);
-        sum += 0.5 * h * w8[j] * kTwoPi * eta * kPi * (lc / lambda) * (lc / lambda) * mbk_series(g0, a);
+        sum += 0.5 * h * w8[j] * kTwoPi * eta * kPi * (lc / lambda) * (lc / lambda) *
+               mbk_series(g0, a);
       }
     EXPECT_NEAR(sum, -std::expm1(-g0), 1e-9 * -std::expm1(-g0)) << g0;
   }
@@ -137,7 +138,8 @@ TEST(WaveOpticsK, LimitsAndMonotonicity) {
   const MbkSurface smooth{0.0, 20.0};
   EXPECT_NEAR(mbk_renormalization_K(MbkForm::kSeries, smooth, lambda, 1.2),
               mbk_renormalization_K(MbkForm::kPolished, smooth, lambda, 1.2), 1e-15);
-  EXPECT_EQ(mbk_renormalization_K(MbkForm::kVeryRough, MbkSurface{3.0, 40.0}, lambda, 0.5 * kPi), 2.0);
+  EXPECT_EQ(mbk_renormalization_K(MbkForm::kVeryRough, MbkSurface{3.0, 40.0}, lambda, 0.5 * kPi),
+            2.0);
 }
 
 // ---- Directional-hemispherical reflectance, brute force in direction-cosine space:
@@ -197,7 +199,8 @@ TEST(WaveOpticsDhr, IntegratorReproducesLambertianAndTheRenormalizedFrozenLobe) 
         return K * kPi * l * l * mbk_series(g0, mbk_lobe_exponent(s.lc_um, lambda, g.eta_r));
       };
       const double width = mbk_lobe_width_rad(MbkForm::kSeries, s, lambda, t) * 2.0 * std::cos(t);
-      EXPECT_NEAR(dhr_direction_cosines(frozen, t, width), -std::expm1(-g0), 1e-6 * -std::expm1(-g0))
+      EXPECT_NEAR(dhr_direction_cosines(frozen, t, width), -std::expm1(-g0),
+                  1e-6 * -std::expm1(-g0))
           << s.sigma_s_um << " " << ti;
     }
 }
@@ -278,12 +281,14 @@ TEST(WaveOpticsModels, EntriesEvaluateTheDocumentedFormulas) {
   // true, the default) or K = 1; to 1e-14 relative.
   const cd n(1.7, 5.0);
   const double lambda = 9.0;
-  const std::map<std::string, double> p = {{"sigma_s_um", 0.6}, {"lc_um", 15.0}, {"n", 1.7}, {"kappa", 5.0}};
+  const std::map<std::string, double> p = {
+      {"sigma_s_um", 0.6}, {"lc_um", 15.0}, {"n", 1.7}, {"kappa", 5.0}};
   const auto mbk = make_model(spec_of("mbk", p));
   const auto mbk1 = make_model(spec_of("mbk", p, {{"renormalize", false}}));
   const auto pol = make_model(spec_of("mbk-polished", p));
   const auto vr = make_model(spec_of("mbk-rough", p));
-  const auto ctq = make_model(spec_of("cook-torrance-q", {{"rho_s", 0.8}, {"m", 0.25}, {"n", 1.7}, {"kappa", 5.0}}));
+  const auto ctq = make_model(
+      spec_of("cook-torrance-q", {{"rho_s", 0.8}, {"m", 0.25}, {"n", 1.7}, {"kappa", 5.0}}));
   const MbkSurface s{0.6, 15.0};
   std::mt19937_64 rng(21);
   std::uniform_real_distribution<double> th(0.0, 89.0), ph(0.0, 360.0);
@@ -310,7 +315,8 @@ TEST(WaveOpticsModels, EntriesEvaluateTheDocumentedFormulas) {
 
 TEST(WaveOpticsModels, WithoutRenormalizationTheMbkModelIsReciprocal) {
   // g (eq 110), eta_r (eq 99) and Q are symmetric in (w_i, w_s); only K(theta_i) is not.
-  const auto m = make_model(spec_of("mbk", {{"sigma_s_um", 1.5}, {"lc_um", 20.0}}, {{"renormalize", false}}));
+  const auto m =
+      make_model(spec_of("mbk", {{"sigma_s_um", 1.5}, {"lc_um", 20.0}}, {{"renormalize", false}}));
   std::mt19937_64 rng(4);
   std::uniform_real_distribution<double> th(0.0, 89.0), ph(0.0, 360.0);
   for (int k = 0; k < 100; ++k) {
@@ -327,7 +333,8 @@ TEST(WaveOpticsModels, DefaultsAreFiniteEverywhereIncludingTheHorizon) {
   std::vector<ScatterGeometry> gs;
   for (double ti : {0.0, 30.0, 75.0, 89.99, 90.0})
     for (double ts : {0.0, 30.0, 75.0, 89.99, 90.0})
-      for (double ps : {0.0, 90.0, 179.0, 180.0}) gs.push_back(scatter_geometry_deg(ti, 0.0, ts, ps));
+      for (double ps : {0.0, 90.0, 179.0, 180.0})
+        gs.push_back(scatter_geometry_deg(ti, 0.0, ts, ps));
   for (const char* name : {"mbk", "mbk-polished", "mbk-rough", "cook-torrance-q"}) {
     const auto m = make_model(spec_of(name, {}));
     for (const auto& g : gs)
@@ -351,9 +358,10 @@ TEST(WaveOpticsModels, LobeWidthIsWithinAFactorThreeOfTheMeasuredHalfWidth) {
     const char* model;
     double sigma, lc, lambda, ti;
   };
-  for (const Case c : {Case{"mbk", 0.071, 50.0, 10.6, 20.0}, Case{"mbk", 2.5, 25.0, 3.39, 30.0},
-                       Case{"mbk", 1.0, 20.0, 8.0, 45.0}, Case{"mbk-polished", 0.071, 30.0, 4.4, 10.0},
-                       Case{"mbk-rough", 25.0, 250.0, 10.0, 40.0}}) {
+  for (const Case c :
+       {Case{"mbk", 0.071, 50.0, 10.6, 20.0}, Case{"mbk", 2.5, 25.0, 3.39, 30.0},
+        Case{"mbk", 1.0, 20.0, 8.0, 45.0}, Case{"mbk-polished", 0.071, 30.0, 4.4, 10.0},
+        Case{"mbk-rough", 25.0, 250.0, 10.0, 40.0}}) {
     const auto m = make_model(spec_of(c.model, {{"sigma_s_um", c.sigma}, {"lc_um", c.lc}}));
     const double peak = m->eval(scatter_geometry_deg(c.ti, 0.0, c.ti, 180.0), c.lambda);
     double half = 0.0;

@@ -98,17 +98,17 @@ TEST(WaveOpticsSeries, GuardsAndExtremes) {
 TEST(WaveOpticsSeries, AsfIsZeroWithoutRoughnessAndFiniteOnTheHorizon) {
   // Guard: sigma_s = 0 gives f_a = 0 off (and at) specular; cos theta = 0 is finite (eq 113
   // has no division by a cosine).
-  for (const auto& g : {scatter_geometry_deg(30.0, 0.0, 30.0, 180.0),
-                        scatter_geometry_deg(30.0, 0.0, 50.0, 120.0),
-                        scatter_geometry_deg(90.0, 0.0, 90.0, 180.0),
-                        scatter_geometry_deg(90.0, 0.0, 40.0, 0.0)}) {
+  for (const auto& g :
+       {scatter_geometry_deg(30.0, 0.0, 30.0, 180.0), scatter_geometry_deg(30.0, 0.0, 50.0, 120.0),
+        scatter_geometry_deg(90.0, 0.0, 90.0, 180.0), scatter_geometry_deg(90.0, 0.0, 40.0, 0.0)}) {
     EXPECT_EQ(mbk_asf(MbkSurface{0.0, 10.0}, 10.0, g), 0.0);
     const double f = mbk_asf(MbkSurface{2.0, 10.0}, 10.0, g);
     EXPECT_TRUE(std::isfinite(f));
     EXPECT_GE(f, 0.0);
   }
   // Both on the horizon: g = 0, f_a = 0.
-  EXPECT_EQ(mbk_asf(MbkSurface{2.0, 10.0}, 10.0, scatter_geometry_deg(90.0, 0.0, 90.0, 180.0)), 0.0);
+  EXPECT_EQ(mbk_asf(MbkSurface{2.0, 10.0}, 10.0, scatter_geometry_deg(90.0, 0.0, 90.0, 180.0)),
+            0.0);
 }
 
 // Surface with the specular g0 of eq 110 at theta_i.
@@ -135,9 +135,7 @@ TEST(WaveOpticsLimits, PolishedFormAgreesWithSeriesWhereSmoothWithinThreeQuarter
           if (gg >= 0.025 || fp < 0.1 * peak) continue;
           ++checked;
           EXPECT_NEAR(mbk_asf(s, lambda, g) / fp, 1.0, 0.76 * gg) << g0 << " " << ti << " " << ts;
-          if (gg < 0.0134) {
-            EXPECT_NEAR(mbk_asf(s, lambda, g) / fp, 1.0, 0.01);
-          }
+          if (gg < 0.0134) { EXPECT_NEAR(mbk_asf(s, lambda, g) / fp, 1.0, 0.01); }
         }
       EXPECT_GT(checked, 10);
     }
@@ -215,8 +213,8 @@ TEST(WaveOpticsLimits, VeryRoughGuardsOnTheHorizon) {
   const double f = mbk_very_rough_brdf(s, {4.0, 10.0}, 1.0, g);
   EXPECT_TRUE(std::isfinite(f));
   EXPECT_GT(f, 1e300);
-  EXPECT_TRUE(std::isfinite(mbk_very_rough_brdf(s, {4.0, 10.0}, 1.0,
-                                                scatter_geometry_deg(90.0, 0.0, 30.0, 180.0))));
+  EXPECT_TRUE(std::isfinite(
+      mbk_very_rough_brdf(s, {4.0, 10.0}, 1.0, scatter_geometry_deg(90.0, 0.0, 30.0, 180.0))));
 }
 
 }  // namespace

@@ -86,7 +86,7 @@ def test_layouts_and_xarray_give_the_same_products(line, table):
         assert same_bits(bil[key].transpose(0, 2, 1), bip[key]), key
         assert same_bits(bsq[key].transpose(1, 2, 0), bip[key]), key
     np.testing.assert_array_equal(bil["flags"], bip["flags"])
-    xr = pytest.importorskip("xarray")
+    import xarray as xr  # python3-xarray (setup.sh installs it): a missing module fails here
     cube_x = xr.DataArray(radiance.transpose(2, 0, 1), dims=("band", "line", "sample"),
                           coords={"band": table.center_um})
     ds = table.correct(cube_x, wi=wi, ws=ws)

@@ -109,7 +109,7 @@ def test_reciprocity_and_broadcasting():
 def test_three_ways_of_making_a_model_agree():
     # The same parameters given as arguments, as TOML text and as a file: identical values.
     path = os.path.join(MATERIALS, "rough_nickel.toml")
-    nk = os.path.normpath(os.path.join(MATERIALS, "../../../shared/data/nk/Ni-Ordal.yml"))
+    nk = os.path.normpath(os.path.join(MATERIALS, "../../data/nk/Ni-Ordal.yml"))
     a = brdf.Model.load(path)
     b = brdf.Model("cook-torrance", rho_s=0.25, m=0.3, rho_d=0.0, nk_file=nk)
     with open(path) as f:

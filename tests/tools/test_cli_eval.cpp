@@ -58,8 +58,9 @@ TEST(CliEval, BadInputGetsOneLineNamingFileRowAndField) {
 
   s.write("neg.csv", std::string(kHeader) + "-10,30,0,30,180\n");
   r = s.run("eval --model m.toml --geometry neg.csv");
-  EXPECT_EQ(r.err, "brdf eval: neg.csv:2: field 'wavelength_um' = -10 must be a positive "
-                   "wavelength in um\n");
+  EXPECT_EQ(r.err,
+            "brdf eval: neg.csv:2: field 'wavelength_um' = -10 must be a positive "
+            "wavelength in um\n");
 
   s.write("unknown.toml", "model = \"lambertion\"\n");
   r = s.run("eval --model unknown.toml --geometry neg.csv");
@@ -69,8 +70,9 @@ TEST(CliEval, BadInputGetsOneLineNamingFileRowAndField) {
 
   s.write("range.toml", "model = \"lambertian\"\nrho_d = 1.5\n");
   r = s.run("eval --model range.toml --geometry neg.csv");
-  EXPECT_EQ(r.err, "brdf eval: range.toml: model 'lambertian': parameter 'rho_d' = 1.5 is "
-                   "outside its range [0, 1] (diffuse reflectance (DHR), 1)\n");
+  EXPECT_EQ(r.err,
+            "brdf eval: range.toml: model 'lambertian': parameter 'rho_d' = 1.5 is "
+            "outside its range [0, 1] (diffuse reflectance (DHR), 1)\n");
 
   r = s.run("eval --model m.toml");
   EXPECT_EQ(r.status, 2);
@@ -109,11 +111,12 @@ std::vector<double> row_numbers(const std::string& csv, int row) {
 // light for unpolarized illumination is at most 1.
 TEST(CliEval, MuellerColumnsAreFresnelInPlaneAndPhysicalOutOfPlane) {
   Scratch s("eval_mueller");
-  s.write("m.toml", "model = \"cook-torrance\"\nrho_s = 0.3\nm = 0.2\nrho_d = 0\nn = 1.5\nkappa = 0\n");
+  s.write("m.toml",
+          "model = \"cook-torrance\"\nrho_s = 0.3\nm = 0.2\nrho_d = 0\nn = 1.5\nkappa = 0\n");
   const double brewster_deg = std::atan(1.5) * 180.0 / phys::kPi;
   char rows[256];
-  std::snprintf(rows, sizeof rows, "10,%.17g,0,%.17g,180\n10,60,0,60,180\n10,30,0,50,120\n", brewster_deg,
-                brewster_deg);
+  std::snprintf(rows, sizeof rows, "10,%.17g,0,%.17g,180\n10,60,0,60,180\n10,30,0,50,120\n",
+                brewster_deg, brewster_deg);
   s.write("g.csv", std::string(kHeader) + rows);
   const ToolResult r = s.run("eval --model m.toml --geometry g.csv --mueller");
   ASSERT_EQ(r.status, 0) << r.err;
@@ -142,7 +145,8 @@ TEST(CliEval, MuellerColumnsAreFresnelInPlaneAndPhysicalOutOfPlane) {
   EXPECT_NEAR(m(p, 0, 1) / p00, (rs * rs - rp * rp) / (rs * rs + rp * rp), 1e-12);
   EXPECT_NEAR(m(p, 2, 2) / p00, 2 * rs * rp / (rs * rs + rp * rp), 1e-12);
   EXPECT_NEAR(m(p, 3, 3) / p00, 2 * rs * rp / (rs * rs + rp * rp), 1e-12);
-  for (const auto [i, j] : {std::pair{0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 0}, {2, 1}, {3, 0}, {3, 1}, {2, 3}, {3, 2}})
+  for (const auto [i, j] :
+       {std::pair{0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 0}, {2, 1}, {3, 0}, {3, 1}, {2, 3}, {3, 2}})
     EXPECT_EQ(m(p, i, j), 0.0) << i << j;
 
   const auto o = row_numbers(r.out, 3);
@@ -165,8 +169,9 @@ TEST(CliDhr, LambertianIsRhoDAndThetaSColumnsAreOptional) {
 
 TEST(CliSunpos, SpaReferenceExampleAndBadTimeMessage) {
   Scratch s("sunpos");
-  s.write("t.csv", "time_utc,lat_deg,lon_deg,elevation_m,delta_t_s\n"
-                   "2003-10-17T19:30:30Z,39.742476,-105.1786,1830.14,67\n");
+  s.write("t.csv",
+          "time_utc,lat_deg,lon_deg,elevation_m,delta_t_s\n"
+          "2003-10-17T19:30:30Z,39.742476,-105.1786,1830.14,67\n");
   ToolResult r = s.run("sunpos --csv t.csv");
   ASSERT_EQ(r.status, 0) << r.err;
   // Reda & Andreas (2004) example: azimuth 194.34024 deg (refraction does not change azimuth).

@@ -57,16 +57,18 @@ TEST(CliScene, UnknownAndOutOfRangeKeysAreRefused) {
   s.write("a.toml", "material = \"lam.toml\"\nT_sky_K = 200\n");
   ToolResult r = s.run("scene --scene a.toml --geometry g.csv");
   EXPECT_EQ(r.status, 2);
-  EXPECT_EQ(r.err, "brdf scene: a.toml:2: unknown key 'T_sky_K' (allowed: material, T_sun_K, "
-                   "T_object_K, T_atm_K, transmission, path_radiance, sun_radius_m, "
-                   "sun_distance_m)\n");
+  EXPECT_EQ(r.err,
+            "brdf scene: a.toml:2: unknown key 'T_sky_K' (allowed: material, T_sun_K, "
+            "T_object_K, T_atm_K, transmission, path_radiance, sun_radius_m, "
+            "sun_distance_m)\n");
   s.write("b.toml", "material = \"lam.toml\"\ntransmission = 1.2\n");
   r = s.run("scene --scene b.toml --geometry g.csv");
   EXPECT_EQ(r.err, "brdf scene: b.toml:2: 'transmission' = 1.2 must be in [0, 1]\n");
   s.write("c.toml", "[material]\nmodel = \"lambertian\"\nrho_d = 2\n");
   r = s.run("scene --scene c.toml --geometry g.csv");
-  EXPECT_EQ(r.err, "brdf scene: c.toml [material]: model 'lambertian': parameter 'rho_d' = 2 is "
-                   "outside its range [0, 1] (diffuse reflectance (DHR), 1)\n");
+  EXPECT_EQ(r.err,
+            "brdf scene: c.toml [material]: model 'lambertian': parameter 'rho_d' = 2 is "
+            "outside its range [0, 1] (diffuse reflectance (DHR), 1)\n");
 }
 
 }  // namespace

@@ -39,8 +39,8 @@ class Scratch {
   // Runs `brdf ARGS` with the scratch directory as working directory.
   ToolResult run(const std::string& args) const {
     const std::string out = path(".stdout"), err = path(".stderr");
-    const std::string cmd = "cd '" + dir_.string() + "' && '" + std::string(BRDF_TOOL_PATH) +
-                            "' " + args + " > '" + out + "' 2> '" + err + "' < /dev/null";
+    const std::string cmd = "cd '" + dir_.string() + "' && '" + std::string(BRDF_TOOL_PATH) + "' " +
+                            args + " > '" + out + "' 2> '" + err + "' < /dev/null";
     const int raw = std::system(cmd.c_str());
     ToolResult r;
     r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;

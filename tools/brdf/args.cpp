@@ -90,7 +90,8 @@ std::vector<double> Args::number_list(const std::string& name) const {
   size_t start = 0;
   while (start <= s.size()) {
     size_t comma = s.find(',', start);
-    std::string item = s.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    std::string item =
+        s.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     char* end = nullptr;
     const double x = std::strtod(item.c_str(), &end);
     if (item.empty() || end == item.c_str() || *end != '\0' || std::isnan(x))

@@ -60,7 +60,8 @@ int run_bake(int argc, char** argv) {
   opt.check.theta_s_samples = static_cast<int>(args.integer("check-theta-s", 10));
   opt.check.geometries_per_theta_s = static_cast<int>(args.integer("check-geometries", 24));
   opt.check.temperatures = static_cast<int>(args.integer("check-temperatures", 3));
-  if (opt.check.theta_s_samples < 2 || opt.check.geometries_per_theta_s < 1 || opt.check.temperatures < 1)
+  if (opt.check.theta_s_samples < 2 || opt.check.geometries_per_theta_s < 1 ||
+      opt.check.temperatures < 1)
     throw UsageError("check sample counts must be positive (theta_s at least 2)");
   if (!args.has("quiet")) opt.log = &std::cerr;
   // The signing key is checked before the bake, which may take minutes.

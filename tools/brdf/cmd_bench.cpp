@@ -95,7 +95,8 @@ struct Workload {
   std::vector<float> radiance;  // pixels x bands
 };
 
-Workload make_workload(const bake::Reference& ref, const rt::CorrectionTable& t, std::size_t pixels) {
+Workload make_workload(const bake::Reference& ref, const rt::CorrectionTable& t,
+                       std::size_t pixels) {
   Workload w;
   w.pixels = pixels;
   w.bands = ref.bands();
@@ -116,9 +117,11 @@ Workload make_workload(const bake::Reference& ref, const rt::CorrectionTable& t,
     const rt::PixelGeometry g = rt::prepare_geometry(w.wi.back().data(), w.ws.back().data());
     k.solar_radiance(g, m, ls);
     k.emissivity(g, m, eps);
-    const double T = ref.scene().object_T_lo_K + (ref.scene().object_T_hi_K - ref.scene().object_T_lo_K) * u(rng);
+    const double T = ref.scene().object_T_lo_K +
+                     (ref.scene().object_T_hi_K - ref.scene().object_T_lo_K) * u(rng);
     for (std::size_t b = 0; b < w.bands; ++b)
-      w.radiance.push_back(static_cast<float>(ref.forward(b, ls[b], 1.0 - static_cast<double>(eps[b]), T)));
+      w.radiance.push_back(
+          static_cast<float>(ref.forward(b, ls[b], 1.0 - static_cast<double>(eps[b]), T)));
   }
   return w;
 }
@@ -175,8 +178,9 @@ AlternatingTiming time_alternating(A&& a, B&& b, double min_s, int rounds = 5) {
 // The kernel's seconds per pass over the workload, timed in alternation with `copy` (the memcpy
 // baseline): AlternatingTiming a = kernel, b = copy.
 template <class Copy>
-AlternatingTiming kernel_seconds(const rt::CorrectionTable& t, rt::KernelPath path, const Workload& w, double min_s,
-                                 std::vector<float>& sink, Copy&& copy) {
+AlternatingTiming kernel_seconds(const rt::CorrectionTable& t, rt::KernelPath path,
+                                 const Workload& w, double min_s, std::vector<float>& sink,
+                                 Copy&& copy) {
   const rt::Corrector k(t, path);
   const std::size_t nb = w.bands;
   std::vector<float> e(w.pixels * nb), tt(w.pixels * nb), gl(w.pixels * nb), d(w.pixels * nb);
@@ -186,9 +190,10 @@ AlternatingTiming kernel_seconds(const rt::CorrectionTable& t, rt::KernelPath pa
         for (std::size_t p = 0; p < w.pixels; ++p) {
           const rt::PixelGeometry g = rt::prepare_geometry(w.wi[p].data(), w.ws[p].data());
           const std::size_t o = p * nb;
-          flags[p] = k.correct_pixel(std::span<const float>(w.radiance.data() + o, nb), g, w.material[p],
-                                     {std::span<float>(e.data() + o, nb), std::span<float>(tt.data() + o, nb),
-                                      std::span<float>(gl.data() + o, nb), std::span<float>(d.data() + o, nb)});
+          flags[p] = k.correct_pixel(
+              std::span<const float>(w.radiance.data() + o, nb), g, w.material[p],
+              {std::span<float>(e.data() + o, nb), std::span<float>(tt.data() + o, nb),
+               std::span<float>(gl.data() + o, nb), std::span<float>(d.data() + o, nb)});
         }
       },
       copy, min_s);
@@ -199,27 +204,31 @@ AlternatingTiming kernel_seconds(const rt::CorrectionTable& t, rt::KernelPath pa
 // Direct double-precision chain for one model over `pixels` pixels of the workload; returns
 // seconds per pixel-band sample.
 double direct_seconds_per_sample(const phys::BrdfModel& model, const bake::Reference& ref,
-                                 const rt::CorrectionTable& t, std::size_t material_for_eps, const Workload& w,
-                                 std::size_t pixels, double min_s) {
+                                 const rt::CorrectionTable& t, std::size_t material_for_eps,
+                                 const Workload& w, std::size_t pixels, double min_s) {
   const std::size_t nb = w.bands;
   const rt::MaterialTable& mt = t.materials[material_for_eps];
   std::vector<double> eps_values(std::size_t{mt.eps.rows} * nb);
   for (std::uint32_t r = 0; r < mt.eps.rows; ++r)
-    for (std::size_t b = 0; b < nb; ++b) eps_values[r * nb + b] = mt.eps.value(r, static_cast<std::uint32_t>(b));
+    for (std::size_t b = 0; b < nb; ++b)
+      eps_values[r * nb + b] = mt.eps.value(r, static_cast<std::uint32_t>(b));
   std::vector<double> out(4 * nb);
   double sink = 0;
   const double s = time_per_pass(
       [&] {
         for (std::size_t p = 0; p < pixels; ++p) {
-          const phys::Vec3 wi{w.wi[p][0], w.wi[p][1], w.wi[p][2]}, ws{w.ws[p][0], w.ws[p][1], w.ws[p][2]};
+          const phys::Vec3 wi{w.wi[p][0], w.wi[p][1], w.wi[p][2]},
+              ws{w.ws[p][0], w.ws[p][1], w.ws[p][2]};
           const phys::ScatterGeometry g = phys::make_scatter_geometry(wi, ws);
           const double ts = std::acos(std::clamp(ws.z, -1.0, 1.0));
-          const rt::Stencil st = mt.emissivity == rt::EmissivityKind::kTable ? rt::axis_stencil(mt.axis_theta_s, ts)
-                                                                             : rt::Stencil{0, 1, {1, 0, 0, 0}, false};
+          const rt::Stencil st = mt.emissivity == rt::EmissivityKind::kTable
+                                     ? rt::axis_stencil(mt.axis_theta_s, ts)
+                                     : rt::Stencil{0, 1, {1, 0, 0, 0}, false};
           for (std::size_t b = 0; b < nb; ++b) {
             const bake::BandConstants& c = ref.band(b);
             double eps = 0;
-            for (std::uint32_t j = 0; j < st.count; ++j) eps += st.w[j] * eps_values[(st.first + j) * nb + b];
+            for (std::uint32_t j = 0; j < st.count; ++j)
+              eps += st.w[j] * eps_values[(st.first + j) * nb + b];
             const double rho = 1 - eps;
             const double ls = c.sun * g.cos_theta_i * model.eval(g, c.band.center_um);
             const double lp = w.radiance[p * nb + b];
@@ -240,14 +249,15 @@ double direct_seconds_per_sample(const phys::BrdfModel& model, const bake::Refer
 struct Row {
   std::string name;
   bool is_default = false;
-  double samples_per_s = 0, worst = 0, rms = 0, rel = 0, vs_ct = 0, vs_mbk = 0, memcpy_ratio = 0, kib = 0;
+  double samples_per_s = 0, worst = 0, rms = 0, rel = 0, vs_ct = 0, vs_mbk = 0, memcpy_ratio = 0,
+         kib = 0;
   double spread = 1;
   long n_samples = 0;
   rt::KernelPath path = rt::KernelPath::kPortable;
 };
 
-void plot(const std::vector<Row>& rows, double ct_rate, double mbk_rate, double memcpy_rate, double budget,
-          const std::string& path) {
+void plot(const std::vector<Row>& rows, double ct_rate, double mbk_rate, double memcpy_rate,
+          double budget, const std::string& path) {
   const int W = 1000, H = 700, L = 110, R = 40, T = 50, B = 90;
   cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
   double xmin = std::log10(std::min(mbk_rate, ct_rate)) - 0.3, xmax = std::log10(memcpy_rate) + 0.3;
@@ -256,25 +266,31 @@ void plot(const std::vector<Row>& rows, double ct_rate, double mbk_rate, double 
     ymin = std::min(ymin, std::log10(std::max(r.worst, 1e-9)) - 0.3);
     ymax = std::max(ymax, std::log10(std::max(r.worst, 1e-9)) + 0.3);
   }
-  auto X = [&](double v) { return L + static_cast<int>((std::log10(v) - xmin) / (xmax - xmin) * (W - L - R)); };
+  auto X = [&](double v) {
+    return L + static_cast<int>((std::log10(v) - xmin) / (xmax - xmin) * (W - L - R));
+  };
   auto Y = [&](double v) {
-    return T + static_cast<int>((ymax - std::log10(std::max(v, 1e-9))) / (ymax - ymin) * (H - T - B));
+    return T +
+           static_cast<int>((ymax - std::log10(std::max(v, 1e-9))) / (ymax - ymin) * (H - T - B));
   };
   const cv::Scalar black(0, 0, 0), grey(200, 200, 200);
   for (int e = static_cast<int>(std::ceil(xmin)); e <= static_cast<int>(std::floor(xmax)); ++e) {
     const int x = X(std::pow(10.0, e));
     cv::line(img, {x, T}, {x, H - B}, grey, 1);
-    cv::putText(img, "1e" + std::to_string(e), {x - 20, H - B + 25}, cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1);
+    cv::putText(img, "1e" + std::to_string(e), {x - 20, H - B + 25}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
+                black, 1);
   }
   for (int e = static_cast<int>(std::ceil(ymin)); e <= static_cast<int>(std::floor(ymax)); ++e) {
     const int y = Y(std::pow(10.0, e));
     cv::line(img, {L, y}, {W - R, y}, grey, 1);
-    cv::putText(img, "1e" + std::to_string(e), {L - 60, y + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1);
+    cv::putText(img, "1e" + std::to_string(e), {L - 60, y + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
+                black, 1);
   }
   cv::rectangle(img, {L, T}, {W - R, H - B}, black, 1);
   const int yb = Y(budget);
   cv::line(img, {L, yb}, {W - R, yb}, cv::Scalar(0, 0, 220), 1);
-  cv::putText(img, "budget", {W - R - 70, yb - 6}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 220), 1);
+  cv::putText(img, "budget", {W - R - 70, yb - 6}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
+              cv::Scalar(0, 0, 220), 1);
   const std::pair<double, std::string> lines[] = {
       {ct_rate, "direct CT"}, {mbk_rate, "direct MBK"}, {memcpy_rate, "memcpy"}};
   int label_row = 0;  // staggered: the two direct baselines are often close together
@@ -284,16 +300,18 @@ void plot(const std::vector<Row>& rows, double ct_rate, double mbk_rate, double 
     cv::line(img, {x, T}, {x, H - B}, cv::Scalar(160, 90, 0), 1);
     int base = 0;
     const int w = cv::getTextSize(label, cv::FONT_HERSHEY_SIMPLEX, 0.5, 1, &base).width;
-    cv::putText(img, label, {std::min(x + 4, label_right - w), T + 18 + 18 * label_row++}, cv::FONT_HERSHEY_SIMPLEX,
-                0.5, cv::Scalar(160, 90, 0), 1);
+    cv::putText(img, label, {std::min(x + 4, label_right - w), T + 18 + 18 * label_row++},
+                cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(160, 90, 0), 1);
   }
   // The two speed targets of the default configuration, dashed: 1e8 samples/s and a tenth of
   // the memcpy rate (within 10x of its time).
   const cv::Scalar target(0, 140, 0);
-  const std::pair<double, std::string> targets[] = {{1e8, "1e8/s target"}, {memcpy_rate / 10, "memcpy/10 target"}};
+  const std::pair<double, std::string> targets[] = {{1e8, "1e8/s target"},
+                                                    {memcpy_rate / 10, "memcpy/10 target"}};
   for (const auto& [rate, label] : targets) {
     const int x = X(rate);
-    for (int y = T; y < H - B; y += 12) cv::line(img, {x, y}, {x, std::min(y + 6, H - B)}, target, 1);
+    for (int y = T; y < H - B; y += 12)
+      cv::line(img, {x, y}, {x, std::min(y + 6, H - B)}, target, 1);
     int base = 0;
     const int w = cv::getTextSize(label, cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, &base).width;
     cv::putText(img, label, {std::min(x + 4, label_right - w), H - B - 10 - 18 * (label_row++ % 2)},
@@ -304,7 +322,8 @@ void plot(const std::vector<Row>& rows, double ct_rate, double mbk_rate, double 
   std::vector<cv::Rect> taken;
   for (const auto& r : rows) {
     const cv::Point pt{X(r.samples_per_s), Y(r.worst)};
-    cv::circle(img, pt, r.is_default ? 7 : 5, r.is_default ? cv::Scalar(0, 140, 0) : black, cv::FILLED);
+    cv::circle(img, pt, r.is_default ? 7 : 5, r.is_default ? cv::Scalar(0, 140, 0) : black,
+               cv::FILLED);
     taken.emplace_back(pt.x - 7, pt.y - 7, 15, 15);
   }
   for (const auto& r : rows) {
@@ -318,7 +337,8 @@ void plot(const std::vector<Row>& rows, double ct_rate, double mbk_rate, double 
         for (const int dy : {-6 - 16 * ring, 14 + 16 * ring}) {
           const cv::Point p{side > 0 ? pt.x + 8 : pt.x - 8 - sz.width, pt.y + dy};
           const cv::Rect box(p.x, p.y - sz.height, sz.width, sz.height + base);
-          const bool inside = box.x > L && box.x + box.width < W - R && box.y > T && box.y + box.height < H - B;
+          const bool inside =
+              box.x > L && box.x + box.width < W - R && box.y > T && box.y + box.height < H - B;
           const bool free = std::none_of(taken.begin(), taken.end(),
                                          [&](const cv::Rect& t) { return (t & box).area() > 0; });
           if (!placed && inside && free) {
@@ -331,14 +351,16 @@ void plot(const std::vector<Row>& rows, double ct_rate, double mbk_rate, double 
       cv::line(img, pt, {at.x + (at.x > pt.x ? 0 : sz.width), at.y - sz.height / 2}, grey, 1);
     cv::putText(img, r.name, at, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1);
   }
-  cv::putText(img, "throughput (pixel-band samples/s, one core)", {W / 2 - 200, H - 30}, cv::FONT_HERSHEY_SIMPLEX,
-              0.6, black, 1);
-  cv::putText(img, "worst recovered-temperature error (K)", {10, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.6, black, 1);
+  cv::putText(img, "throughput (pixel-band samples/s, one core)", {W / 2 - 200, H - 30},
+              cv::FONT_HERSHEY_SIMPLEX, 0.6, black, 1);
+  cv::putText(img, "worst recovered-temperature error (K)", {10, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.6,
+              black, 1);
   if (!cv::imwrite(path, img)) throw UsageError("cannot write " + path);
 }
 
 int run_bench(int argc, char** argv) {
-  Args args(argc, argv, {"scene", "json", "png", "pixels", "seconds", "mbk-model", "default-lut", "variants"},
+  Args args(argc, argv,
+            {"scene", "json", "png", "pixels", "seconds", "mbk-model", "default-lut", "variants"},
             {"quick", "no-variants"});
   if (args.help()) {
     std::fputs(kHelp, stdout);
@@ -402,10 +424,12 @@ int run_bench(int argc, char** argv) {
       const auto it = std::find_if(all_variants.begin(), all_variants.end(),
                                    [&](const Config& c) { return c.name == name; });
       if (it == all_variants.end())
-        throw UsageError("--variants: unknown variant '" + name +
-                         "' (rank-1, loose-x8, tight-x0.25, bt-16-per-octave, all-tables, portable-kernel, "
-                         "x86-64-v3-kernel, or all)");
-      if (std::none_of(configs.begin(), configs.end(), [&](const Config& c) { return c.name == name; }))
+        throw UsageError(
+            "--variants: unknown variant '" + name +
+            "' (rank-1, loose-x8, tight-x0.25, bt-16-per-octave, all-tables, portable-kernel, "
+            "x86-64-v3-kernel, or all)");
+      if (std::none_of(configs.begin(), configs.end(),
+                       [&](const Config& c) { return c.name == name; }))
         configs.push_back(*it);
     }
   }
@@ -416,8 +440,8 @@ int run_bench(int argc, char** argv) {
       ++it;
       continue;
     }
-    std::fprintf(stderr, "bench: skipping '%s': this CPU does not run the %s kernel\n", it->name.c_str(),
-                 rt::kernel_path_name(it->path));
+    std::fprintf(stderr, "bench: skipping '%s': this CPU does not run the %s kernel\n",
+                 it->name.c_str(), rt::kernel_path_name(it->path));
     it = configs.erase(it);
   }
 
@@ -429,11 +453,14 @@ int run_bench(int argc, char** argv) {
       const std::string path = *args.get("default-lut");
       bake::BakeResult r;
       r.table = rt::load_table_file(path);
-      if (r.table.bands() != scene.bands.size() || r.table.materials.size() != scene.materials.size())
-        throw UsageError(path + " was not baked from " + scene.source + " (bands or materials differ)");
+      if (r.table.bands() != scene.bands.size() ||
+          r.table.materials.size() != scene.materials.size())
+        throw UsageError(path + " was not baked from " + scene.source +
+                         " (bands or materials differ)");
       for (std::size_t m = 0; m < scene.materials.size(); ++m)
         if (r.table.materials[m].name != scene.materials[m].name)
-          throw UsageError(path + ": material " + std::to_string(m) + " is not '" + scene.materials[m].name + "'");
+          throw UsageError(path + ": material " + std::to_string(m) + " is not '" +
+                           scene.materials[m].name + "'");
       std::fprintf(stderr, "bench: configuration 'default' from %s\n", path.c_str());
       results.push_back(std::move(r));
       continue;
@@ -466,16 +493,22 @@ int run_bench(int argc, char** argv) {
       ct_m = m;
       break;
     }
-  if (ct_m == scene.materials.size()) throw UsageError(scene.source + " has no cook-torrance material for the direct baseline");
+  if (ct_m == scene.materials.size())
+    throw UsageError(scene.source + " has no cook-torrance material for the direct baseline");
   const std::size_t direct_pixels = std::min<std::size_t>(w.pixels, quick ? 8 : 32);
-  std::fprintf(stderr, "bench: direct evaluation of '%s' (%s)\n", scene.materials[ct_m].name.c_str(),
+  std::fprintf(stderr, "bench: direct evaluation of '%s' (%s)\n",
+               scene.materials[ct_m].name.c_str(),
                scene.materials[ct_m].model->info().name.c_str());
-  const double ct_sps = 1.0 / direct_seconds_per_sample(*scene.materials[ct_m].model, ref, def, ct_m, w, direct_pixels, min_s);
+  const double ct_sps = 1.0 / direct_seconds_per_sample(*scene.materials[ct_m].model, ref, def,
+                                                        ct_m, w, direct_pixels, min_s);
   std::vector<double> centres;
   for (const auto& b : scene.bands) centres.push_back(b.center_um);
   const auto mbk = io::make_model(io::read_model_file(mbk_path), centres);
-  std::fprintf(stderr, "bench: direct evaluation of %s (%s)\n", mbk_path.c_str(), mbk->info().name.c_str());
-  const double mbk_sps = 1.0 / direct_seconds_per_sample(*mbk, ref, def, ct_m, w, std::min<std::size_t>(direct_pixels, 8), min_s);
+  std::fprintf(stderr, "bench: direct evaluation of %s (%s)\n", mbk_path.c_str(),
+               mbk->info().name.c_str());
+  const double mbk_sps =
+      1.0 / direct_seconds_per_sample(*mbk, ref, def, ct_m, w,
+                                      std::min<std::size_t>(direct_pixels, 8), min_s);
 
   std::vector<float> sink;
   for (std::size_t i = 0; i < configs.size(); ++i) {
@@ -506,17 +539,22 @@ int run_bench(int argc, char** argv) {
     rows.push_back(r);
   }
 
-  std::printf("%zu pixels x %zu bands, one core, kernel path %s; memcpy %.3g GB/s (%.3g samples/s at 20 B)\n",
-              w.pixels, w.bands, rt::kernel_path_name(rt::best_kernel_path()),
-              static_cast<double>(bytes) / memcpy_s / 1e9, samples / memcpy_s);
+  std::printf(
+      "%zu pixels x %zu bands, one core, kernel path %s; memcpy %.3g GB/s (%.3g samples/s at 20 "
+      "B)\n",
+      w.pixels, w.bands, rt::kernel_path_name(rt::best_kernel_path()),
+      static_cast<double>(bytes) / memcpy_s / 1e9, samples / memcpy_s);
   std::printf("direct double evaluation: %s %.4g samples/s, %s %.4g samples/s\n",
-              scene.materials[ct_m].model->info().name.c_str(), ct_sps, mbk->info().name.c_str(), mbk_sps);
-  std::printf("%-18s %7s %12s %7s %11s %11s %11s %9s %10s %8s %9s  %s\n", "configuration", "default",
-              "samples/s", "spread", "worst K", "rms K", "rel rad", "vs CT", "vs MBK", "memcpy x", "KiB", "kernel");
+              scene.materials[ct_m].model->info().name.c_str(), ct_sps, mbk->info().name.c_str(),
+              mbk_sps);
+  std::printf("%-18s %7s %12s %7s %11s %11s %11s %9s %10s %8s %9s  %s\n", "configuration",
+              "default", "samples/s", "spread", "worst K", "rms K", "rel rad", "vs CT", "vs MBK",
+              "memcpy x", "KiB", "kernel");
   for (const auto& r : rows)
-    std::printf("%-18s %7s %12.4g %7.3f %11.3g %11.3g %11.3g %9.3g %10.3g %8.3g %9.1f  %s\n", r.name.c_str(),
-                r.is_default ? "yes" : "", r.samples_per_s, r.spread, r.worst, r.rms, r.rel, r.vs_ct, r.vs_mbk,
-                r.memcpy_ratio, r.kib, rt::kernel_path_name(r.path));
+    std::printf("%-18s %7s %12.4g %7.3f %11.3g %11.3g %11.3g %9.3g %10.3g %8.3g %9.1f  %s\n",
+                r.name.c_str(), r.is_default ? "yes" : "", r.samples_per_s, r.spread, r.worst,
+                r.rms, r.rel, r.vs_ct, r.vs_mbk, r.memcpy_ratio, r.kib,
+                rt::kernel_path_name(r.path));
 
   std::ofstream js(json_path);
   if (!js) throw UsageError("cannot write " + json_path);
@@ -524,22 +562,27 @@ int run_bench(int argc, char** argv) {
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const Row& r = rows[i];
     char buf[1024];
-    std::snprintf(buf, sizeof buf,
-                  "  {\"name\": \"%s\", \"default\": %s, \"samples_per_s\": %.6g, \"worst_bt_error_K\": %.6g, "
-                  "\"rms_bt_error_K\": %.6g, \"worst_rel_radiance_error\": %.6g, \"speedup_vs_direct_ct\": %.6g, "
-                  "\"speedup_vs_direct_mbk\": %.6g, \"memcpy_time_ratio\": %.6g, \"timing_spread\": %.4g, "
-                  "\"n_check_samples\": %ld, \"table_kib\": %.6g, \"kernel_path\": \"%s\"}%s\n",
-                  r.name.c_str(), r.is_default ? "true" : "false", r.samples_per_s, r.worst, r.rms, r.rel, r.vs_ct,
-                  r.vs_mbk, r.memcpy_ratio, r.spread, r.n_samples, r.kib, rt::kernel_path_name(r.path),
-                  i + 1 < rows.size() ? "," : "");
+    std::snprintf(
+        buf, sizeof buf,
+        "  {\"name\": \"%s\", \"default\": %s, \"samples_per_s\": %.6g, \"worst_bt_error_K\": "
+        "%.6g, "
+        "\"rms_bt_error_K\": %.6g, \"worst_rel_radiance_error\": %.6g, \"speedup_vs_direct_ct\": "
+        "%.6g, "
+        "\"speedup_vs_direct_mbk\": %.6g, \"memcpy_time_ratio\": %.6g, \"timing_spread\": %.4g, "
+        "\"n_check_samples\": %ld, \"table_kib\": %.6g, \"kernel_path\": \"%s\"}%s\n",
+        r.name.c_str(), r.is_default ? "true" : "false", r.samples_per_s, r.worst, r.rms, r.rel,
+        r.vs_ct, r.vs_mbk, r.memcpy_ratio, r.spread, r.n_samples, r.kib,
+        rt::kernel_path_name(r.path), i + 1 < rows.size() ? "," : "");
     js << buf;
   }
   js << "]\n";
-  if (auto png = args.get("png")) plot(rows, ct_sps, mbk_sps, samples / memcpy_s, scene.budget_bt_K, *png);
+  if (auto png = args.get("png"))
+    plot(rows, ct_sps, mbk_sps, samples / memcpy_s, scene.budget_bt_K, *png);
   return 0;
 }
 
-const Registration reg{{"bench", "speed against error of table configurations (JSON, PNG)", &run_bench}};
+const Registration reg{
+    {"bench", "speed against error of table configurations (JSON, PNG)", &run_bench}};
 
 }  // namespace
 }  // namespace brdf::cli

@@ -58,7 +58,6 @@ const char* kBundledMaterial =
     "n = 7.12\n"
     "kappa = 29.0\n";
 
-
 // The demo scene's materials (constant n + i kappa at 10 um so that nothing outside the
 // repository is needed): nickel (Ordal et al. 1987), aluminium (Rakic 1998), approximately.
 const char* kDemoPolished =
@@ -79,9 +78,11 @@ const char* kHelp =
     "1. Seed chapter II: Table 2.1 (Lambertian radiance fractions at 8 um, theta_i = 45 deg),\n"
     "   then a bundled glossy material (polished nickel, Cook-Torrance, m = 0.08,\n"
     "   n + i kappa = 7.12 + 29i at 8 um) over the viewing hemisphere: the in-plane radiance\n"
-    "   fractions (seed Fig. 6), the solid angle where reflected sunlight exceeds 10% of the pupil\n"
+    "   fractions (seed Fig. 6), the solid angle where reflected sunlight exceeds 10% of the "
+    "pupil\n"
     "   radiance (Fig. 7), and the brightness-temperature error a Lambertian assumption with the\n"
-    "   same hemispherical reflectance makes (Figs. 8-9). Scene: T_sun = 5800 K, T_object = 300 K,\n"
+    "   same hemispherical reflectance makes (Figs. 8-9). Scene: T_sun = 5800 K, T_object = 300 "
+    "K,\n"
     "   T_atm = 250 K, tau = 1, L_path = 0.\n"
     "2. End to end: writes a scene (three materials: polished nickel, rough aluminium, matte\n"
     "   paint; bands 7.6-12.3 um) and a synthetic flight line (35 N 117 W, 2024-06-21 near noon,\n"
@@ -103,9 +104,10 @@ void print_chapter_ii() {
   const auto spec = io::parse_model_toml(kBundledMaterial, "bundled polished nickel", ".");
   const auto model = phys::make_model(spec);
   const double wl = 8.0, ti_deg = 45.0;
-  std::printf("== Bundled material: polished nickel (cook-torrance, m = 0.08) at %.1f um, "
-              "theta_i = %.0f deg ==\n",
-              wl, ti_deg);
+  std::printf(
+      "== Bundled material: polished nickel (cook-torrance, m = 0.08) at %.1f um, "
+      "theta_i = %.0f deg ==\n",
+      wl, ti_deg);
 
   // The material is isotropic, so rho_H(w_s) depends on theta_s only: one HDR integral per
   // theta_s, reused for every azimuth.
@@ -115,7 +117,8 @@ void print_chapter_ii() {
     const auto g = phys::scatter_geometry_deg(ti_deg, 0.0, ts_deg, ps_deg);
     auto it = rho_H_cache.find(ts_deg);
     if (it == rho_H_cache.end())
-      it = rho_H_cache.emplace(ts_deg, phys::hdr(*model, ts_deg * phys::kDegToRad, 0.0, wl).value).first;
+      it = rho_H_cache.emplace(ts_deg, phys::hdr(*model, ts_deg * phys::kDegToRad, 0.0, wl).value)
+               .first;
     rho_H = it->second;
     brdf = phys::scene_radiance(*model, g, wl, rho_H, cond);
     // The Lambertian assumption with the same HDR: f = rho_H / pi.
@@ -159,9 +162,10 @@ void print_chapter_ii() {
   std::printf("\nHemisphere (%d x %d directions):\n", n_theta, n_phi);
   std::printf("  solid angle where L_S/L_P > 0.1 (seed Fig. 7): %.4f sr of %.4f sr (%.1f%%)\n",
               omega_glint, omega_total, 100.0 * omega_glint / omega_total);
-  std::printf("  largest BT error of the Lambertian assumption: %+.1f K at theta_s = %.2f deg, "
-              "phi_s = %.1f deg\n",
-              worst_dT, worst_ts, worst_ps);
+  std::printf(
+      "  largest BT error of the Lambertian assumption: %+.1f K at theta_s = %.2f deg, "
+      "phi_s = %.1f deg\n",
+      worst_dT, worst_ts, worst_ps);
 }
 
 std::string fresh_directory(const std::string& base) {
@@ -211,36 +215,39 @@ int run_demo(int argc, char** argv) {
   namespace fs = std::filesystem;
   const std::string out = args.get("out").value_or(fresh_directory("brdf-demo-out"));
   fs::create_directories(out + "/scene/materials");
-  std::printf("\n== Part 2: a synthetic flight line, end to end (output in %s) ==\n\n", out.c_str());
+  std::printf("\n== Part 2: a synthetic flight line, end to end (output in %s) ==\n\n",
+              out.c_str());
 
   host::SyntheticFlightConfig fc;
   fc.lines = static_cast<std::size_t>(lines);
   fc.samples = static_cast<std::size_t>(samples);
   fc.seed = static_cast<std::uint64_t>(seed);
   const host::FlightGeometrySummary fg = host::summarize_flight(fc);
-  std::printf("flight: %zu lines x %zu samples, sun zenith %.2f deg, azimuth %.1f deg; the sun's "
-              "specular point is at sample %zu\n",
-              fc.lines, fc.samples, fg.sun_zenith_deg, fg.sun_azimuth_deg, fg.glint_sample);
+  std::printf(
+      "flight: %zu lines x %zu samples, sun zenith %.2f deg, azimuth %.1f deg; the sun's "
+      "specular point is at sample %zu\n",
+      fc.lines, fc.samples, fg.sun_zenith_deg, fg.sun_azimuth_deg, fg.glint_sample);
 
   // The scene (bundled text, written out so that the table's provenance points at real files).
   write_text(out + "/scene/materials/polished_nickel.toml", kDemoPolished);
   write_text(out + "/scene/materials/rough_aluminium.toml", kDemoRough);
   write_text(out + "/scene/materials/matte_paint.toml", kDemoPaint);
   char scene[2048];
-  std::snprintf(scene, sizeof scene,
-                "# brdf demo: the synthetic flight line's scene.\n"
-                "name = \"demo-flight\"\n\n[sensor]\nband_first_um = 7.6\nband_last_um = 12.3\n"
-                "band_count = %ld\nfwhm_um = 0.1\nsaturation_K = 400\n\n"
-                "[sun]\nzenith_deg = [%.3f, %.3f]\n\n"
-                "[view]\nfov_deg = %.1f\nroll_max_deg = %.2f\npitch_max_deg = %.2f\n\n"
-                "[terrain]\ntilt_max_deg = 0\n\n"
-                "[temperature]\nobject_K = [280, 325]\ntable_K = [200, 420]\n\n"
-                "[budget]\nbt_K = 0.01\nrelative_radiance = 1e-3\nglint_threshold = 0.1\n\n"
-                "[[material]]\nname = \"polished-nickel\"\nmodel = \"materials/polished_nickel.toml\"\n\n"
-                "[[material]]\nname = \"rough-aluminium\"\nmodel = \"materials/rough_aluminium.toml\"\n\n"
-                "[[material]]\nname = \"matte-paint\"\nmodel = \"materials/matte_paint.toml\"\n",
-                nbands, fg.sun_zenith_deg - 0.2, fg.sun_zenith_deg + 0.2, fc.fov_deg,
-                fc.attitude_amplitude_deg + 0.3, 0.5 * fc.attitude_amplitude_deg + 0.3);
+  std::snprintf(
+      scene, sizeof scene,
+      "# brdf demo: the synthetic flight line's scene.\n"
+      "name = \"demo-flight\"\n\n[sensor]\nband_first_um = 7.6\nband_last_um = 12.3\n"
+      "band_count = %ld\nfwhm_um = 0.1\nsaturation_K = 400\n\n"
+      "[sun]\nzenith_deg = [%.3f, %.3f]\n\n"
+      "[view]\nfov_deg = %.1f\nroll_max_deg = %.2f\npitch_max_deg = %.2f\n\n"
+      "[terrain]\ntilt_max_deg = 0\n\n"
+      "[temperature]\nobject_K = [280, 325]\ntable_K = [200, 420]\n\n"
+      "[budget]\nbt_K = 0.01\nrelative_radiance = 1e-3\nglint_threshold = 0.1\n\n"
+      "[[material]]\nname = \"polished-nickel\"\nmodel = \"materials/polished_nickel.toml\"\n\n"
+      "[[material]]\nname = \"rough-aluminium\"\nmodel = \"materials/rough_aluminium.toml\"\n\n"
+      "[[material]]\nname = \"matte-paint\"\nmodel = \"materials/matte_paint.toml\"\n",
+      nbands, fg.sun_zenith_deg - 0.2, fg.sun_zenith_deg + 0.2, fc.fov_deg,
+      fc.attitude_amplitude_deg + 0.3, 0.5 * fc.attitude_amplitude_deg + 0.3);
   const std::string scene_path = fs::absolute(out + "/scene/demo_scene.toml").string();
   write_text(scene_path, scene);
   const bake::Scene sc = bake::read_scene(scene_path);
@@ -320,7 +327,8 @@ int run_demo(int argc, char** argv) {
       for (std::size_t x = 0; x < ns; ++x) {
         TruthError& e = te[static_cast<std::size_t>(mm[x])];
         for (std::size_t b = 0; b < nb; ++b) {
-          const double T = static_cast<double>(tv[x * nb + b]), D = static_cast<double>(dv[x * nb + b]);
+          const double T = static_cast<double>(tv[x * nb + b]),
+                       D = static_cast<double>(dv[x * nb + b]);
           if (!std::isfinite(T) || !std::isfinite(D)) continue;
           e.sum_sq_brdf += (T - tr[x]) * (T - tr[x]);
           e.sum_sq_lamb += (T + D - tr[x]) * (T + D - tr[x]);
@@ -330,38 +338,43 @@ int run_demo(int argc, char** argv) {
       }
     }
   }
-  std::printf("\nrecovered temperature against the scene's truth (sensor noise NEdT %.2f K "
-              "included):\n  %-16s %14s %18s %18s\n",
-              fc.nedt_K, "material", "BRDF: RMS (K)", "Lambertian: RMS", "Lambertian: worst");
+  std::printf(
+      "\nrecovered temperature against the scene's truth (sensor noise NEdT %.2f K "
+      "included):\n  %-16s %14s %18s %18s\n",
+      fc.nedt_K, "material", "BRDF: RMS (K)", "Lambertian: RMS", "Lambertian: worst");
   std::vector<std::string> notes;
   for (std::size_t m = 0; m < te.size(); ++m) {
     const TruthError& e = te[m];
     if (e.n == 0) continue;
     const double rb = std::sqrt(e.sum_sq_brdf / static_cast<double>(e.n)),
                  rl = std::sqrt(e.sum_sq_lamb / static_cast<double>(e.n));
-    std::printf("  %-16s %14.3f %18.3f %18.3f\n", sc.materials[m].name.c_str(), rb, rl, e.worst_lamb);
+    std::printf("  %-16s %14.3f %18.3f %18.3f\n", sc.materials[m].name.c_str(), rb, rl,
+                e.worst_lamb);
     char note[200];
-    std::snprintf(note, sizeof note,
-                  "against the truth, %s: BRDF-corrected RMS %.3f K, Lambertian assumption RMS %.3f K "
-                  "(worst %.2f K)",
-                  sc.materials[m].name.c_str(), rb, rl, e.worst_lamb);
+    std::snprintf(
+        note, sizeof note,
+        "against the truth, %s: BRDF-corrected RMS %.3f K, Lambertian assumption RMS %.3f K "
+        "(worst %.2f K)",
+        sc.materials[m].name.c_str(), rb, rl, e.worst_lamb);
     notes.push_back(note);
   }
   const std::string report = out + "/report.md";
   host::write_report(report, "brdf demo: a synthetic flight line, end to end", in, rs, &vr, notes);
-  std::printf("\nreport: %s\nscene: %s\ntable: %s\nflight: %s/flight/\nproducts and pictures: %s/\n",
-              report.c_str(), scene_path.c_str(), lut_path.c_str(), out.c_str(), ro.out_dir.c_str());
-  std::printf("demo finished in %.1f s (%.1f s of CPU on %u threads); wall / CPU seconds: chapter II "
-              "%.1f / %.1f, bake %.1f / %.1f, rho_H interpolant %.1f / %.1f, flight %.1f / %.1f, "
-              "replay + validation + pictures %.1f / %.1f (reference chain %.1f s and kernel %.2f s "
-              "summed over the worker threads)\n",
-              elapsed(), cpu() - cpu0, threads, t_part1, c_part1, t_bake, c_bake, rho.seconds(), c_rho,
-              fl.seconds, c_flight, t_validate, c_validate, vr.reference_seconds, rs.seconds_kernel);
+  std::printf(
+      "\nreport: %s\nscene: %s\ntable: %s\nflight: %s/flight/\nproducts and pictures: %s/\n",
+      report.c_str(), scene_path.c_str(), lut_path.c_str(), out.c_str(), ro.out_dir.c_str());
+  std::printf(
+      "demo finished in %.1f s (%.1f s of CPU on %u threads); wall / CPU seconds: chapter II "
+      "%.1f / %.1f, bake %.1f / %.1f, rho_H interpolant %.1f / %.1f, flight %.1f / %.1f, "
+      "replay + validation + pictures %.1f / %.1f (reference chain %.1f s and kernel %.2f s "
+      "summed over the worker threads)\n",
+      elapsed(), cpu() - cpu0, threads, t_part1, c_part1, t_bake, c_bake, rho.seconds(), c_rho,
+      fl.seconds, c_flight, t_validate, c_validate, vr.reference_seconds, rs.seconds_kernel);
   return vr.passed ? 0 : 1;
 }
 
-const Registration reg{{"demo", "run the embedded default end to end (no input files needed)",
-                        &run_demo}};
+const Registration reg{
+    {"demo", "run the embedded default end to end (no input files needed)", &run_demo}};
 
 }  // namespace
 }  // namespace brdf::cli

@@ -34,7 +34,8 @@ const char* kEvalHelp =
     "  and are counted in one warning on stderr (exit status 0).\n"
     "\n"
     "Conventions: angles in degrees; theta from the macro-surface normal; phi_i = 0 for isotropic\n"
-    "materials and in-plane forward scatter (the specular direction) at phi_s = 180 deg (phi_s = 0\n"
+    "materials and in-plane forward scatter (the specular direction) at phi_s = 180 deg (phi_s = "
+    "0\n"
     "is backscatter). Half/difference angles come from the unnormalized half vector w_i + w_s\n"
     "(robust at exact specular and backscatter). Index of refraction n + i kappa, kappa >= 0;\n"
     "n and kappa may instead come from nk_file = \"file.yml\" (refractiveindex.info YAML, path\n"
@@ -81,26 +82,26 @@ std::vector<std::string> mueller_column_names() {
 }
 
 std::unique_ptr<phys::PolarimetricBrdfModel> polarimetric_model(const phys::ModelSpec& spec,
-                                                                 const std::string& file) {
+                                                                const std::string& file) {
   try {
     return phys::make_polarimetric_model(spec);
-  } catch (const phys::InputError& e) {
-    throw phys::InputError(file + ": " + e.what());
-  }
+  } catch (const phys::InputError& e) { throw phys::InputError(file + ": " + e.what()); }
 }
 
 void print_catalogue(std::FILE* out) {
   std::fprintf(out, "\nModels (name, seed equation, summary) and their parameters:\n");
   for (const auto& e : phys::model_catalogue()) {
     const auto& m = e.info;
-    std::fprintf(out, "\n  %s  (%s)  %s%s%s\n", m.name.c_str(), m.equation.c_str(), m.summary.c_str(),
-                 m.reciprocal ? "" : "  [not reciprocal]",
+    std::fprintf(out, "\n  %s  (%s)  %s%s%s\n", m.name.c_str(), m.equation.c_str(),
+                 m.summary.c_str(), m.reciprocal ? "" : "  [not reciprocal]",
                  m.energy_conserving ? "  [energy conserving]" : "");
     for (const auto& p : m.params) {
       std::ostringstream range;
       range << (p.min_exclusive ? "(" : "[") << p.min_value << ", ";
-      if (std::isinf(p.max_value)) range << "inf)";
-      else range << p.max_value << (p.max_exclusive ? ")" : "]");
+      if (std::isinf(p.max_value))
+        range << "inf)";
+      else
+        range << p.max_value << (p.max_exclusive ? ")" : "]");
       std::fprintf(out, "      %-12s %-6s default %-8g range %-14s %s\n", p.name.c_str(),
                    p.units.c_str(), p.default_value, range.str().c_str(), p.description.c_str());
     }

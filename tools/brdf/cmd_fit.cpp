@@ -30,7 +30,8 @@ const char* kFitHelp =
     "\n"
     "Nonlinear least squares (Ceres Solver, Levenberg-Marquardt) of any model of the `brdf eval`\n"
     "catalogue to measured BRDF samples, all wavelengths jointly (eq 137):\n"
-    "  min_p || g(f_model(p)) - g(f_meas) ||_2,  g(x) = x (--metric linear) or ln x (log, default)\n"
+    "  min_p || g(f_model(p)) - g(f_meas) ||_2,  g(x) = x (--metric linear) or ln x (log, "
+    "default)\n"
     "each residual divided by the sample's 1-sigma in that metric when the data give\n"
     "sigma_per_sr (linear: sigma; log: sigma / f) unless --no-sigma. --loss huber|cauchy with\n"
     "scale C (in those residual units, default 1) down-weights outliers.\n"
@@ -124,14 +125,32 @@ std::string relative_to(const std::string& target, const std::string& out_path) 
 }
 
 bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 int run_fit(int argc, char** argv) {
   Args args(argc, argv,
-            {"data", "model", "out", "metric", "loss", "loss-scale", "seed", "starts",
-             "max-iterations", "fix", "free", "start", "bounds", "law", "min-brdf-per-sr", "plot",
-             "merl-channel", "merl-wavelength-um", "merl-theta-i-deg", "merl-theta-s-step-deg"},
+            {"data",
+             "model",
+             "out",
+             "metric",
+             "loss",
+             "loss-scale",
+             "seed",
+             "starts",
+             "max-iterations",
+             "fix",
+             "free",
+             "start",
+             "bounds",
+             "law",
+             "min-brdf-per-sr",
+             "plot",
+             "merl-channel",
+             "merl-wavelength-um",
+             "merl-theta-i-deg",
+             "merl-theta-s-step-deg"},
             {"no-sigma", "drop-bad"});
   if (args.help()) {
     std::fputs(kFitHelp, stdout);
@@ -185,8 +204,8 @@ int run_fit(int argc, char** argv) {
   fit::FitSpec spec = (ends_with(model_arg, ".toml") || std::filesystem::exists(model_arg))
                           ? fit::read_fit_spec(model_arg)
                           : fit::fit_spec_for_model(model_arg);
-  fit::apply_overrides(spec, fit::parse_overrides(
-                                 args.get("free").value_or(""), args.get("fix").value_or(""),
+  fit::apply_overrides(
+      spec, fit::parse_overrides(args.get("free").value_or(""), args.get("fix").value_or(""),
                                  args.get("start").value_or(""), args.get("bounds").value_or(""),
                                  args.get("law").value_or("")));
   const fit::FitProblem problem = fit::make_fit_problem(spec, set.rows);
@@ -217,15 +236,16 @@ int run_fit(int argc, char** argv) {
   }
   if (auto prefix = args.get("plot")) {
     const auto model = fit::fitted_model(result);
-    for (const auto& p : fit::plot_fit_by_wavelength(set.rows, *model, *prefix,
-                                                     result.spec.model + " fit (" +
-                                                         fit::metric_name(opt.metric) + " metric)"))
+    for (const auto& p : fit::plot_fit_by_wavelength(
+             set.rows, *model, *prefix,
+             result.spec.model + " fit (" + fit::metric_name(opt.metric) + " metric)"))
       std::fprintf(stderr, "brdf fit: wrote %s\n", p.c_str());
   }
   return 0;
 }
 
-const Registration reg{{"fit", "fit a model to measured BRDF data (all wavelengths jointly)", &run_fit}};
+const Registration reg{
+    {"fit", "fit a model to measured BRDF data (all wavelengths jointly)", &run_fit}};
 
 }  // namespace
 }  // namespace brdf::cli

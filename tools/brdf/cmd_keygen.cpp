@@ -29,7 +29,8 @@ int run_keygen(int argc, char** argv) {
     std::fputs(kHelp, stdout);
     return 0;
   }
-  if (!args.positional().empty()) throw UsageError("unexpected argument '" + args.positional()[0] + "'");
+  if (!args.positional().empty())
+    throw UsageError("unexpected argument '" + args.positional()[0] + "'");
   const std::string base = args.require("out");
   if (base.empty()) throw UsageError("--out needs a path prefix");
   try {
@@ -44,7 +45,8 @@ int run_keygen(int argc, char** argv) {
   return 0;
 }
 
-const Registration reg{{"keygen", "create an Ed25519 key pair for signing correction tables", &run_keygen}};
+const Registration reg{
+    {"keygen", "create an Ed25519 key pair for signing correction tables", &run_keygen}};
 
 }  // namespace
 }  // namespace brdf::cli

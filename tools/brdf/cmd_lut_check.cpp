@@ -89,7 +89,8 @@ int run_lut_check(int argc, char** argv) {
     std::fprintf(stderr, "brdf lut-check: %s\n", e.what());
     return 2;
   }
-  const auto prov = file.has("PROV") ? parse_prov(file.text("PROV")) : std::map<std::string, std::string>{};
+  const auto prov =
+      file.has("PROV") ? parse_prov(file.text("PROV")) : std::map<std::string, std::string>{};
   std::string scene_path;
   if (auto s = args.get("scene")) {
     scene_path = *s;
@@ -103,19 +104,21 @@ int run_lut_check(int argc, char** argv) {
     std::fprintf(stderr, "brdf lut-check: warning: %s changed since the bake (crc32 %s, was %s)\n",
                  scene_path.c_str(), crc_hex(scene.text).c_str(), it->second.c_str());
   if (scene.bands.size() != table.bands())
-    throw UsageError(scene_path + " has " + std::to_string(scene.bands.size()) + " bands, " + path + " has " +
-                     std::to_string(table.bands()));
+    throw UsageError(scene_path + " has " + std::to_string(scene.bands.size()) + " bands, " + path +
+                     " has " + std::to_string(table.bands()));
   for (std::size_t b = 0; b < scene.bands.size(); ++b)
-    if (scene.bands[b].center_um != table.center_um[b] || scene.bands[b].fwhm_um != table.fwhm_um[b])
+    if (scene.bands[b].center_um != table.center_um[b] ||
+        scene.bands[b].fwhm_um != table.fwhm_um[b])
       throw UsageError("band " + std::to_string(b) + " of " + scene_path + " differs from " + path);
   if (scene.materials.size() != table.materials.size())
     throw UsageError(scene_path + " and " + path + " have different material counts");
   for (std::size_t m = 0; m < scene.materials.size(); ++m) {
     if (scene.materials[m].name != table.materials[m].name)
-      throw UsageError("material " + std::to_string(m) + " is '" + scene.materials[m].name + "' in " + scene_path +
-                       " but '" + table.materials[m].name + "' in " + path);
+      throw UsageError("material " + std::to_string(m) + " is '" + scene.materials[m].name +
+                       "' in " + scene_path + " but '" + table.materials[m].name + "' in " + path);
     const auto key = "material." + std::to_string(m) + ".model_crc32";
-    if (auto it = prov.find(key); it != prov.end() && it->second != crc_hex(scene.materials[m].model_text))
+    if (auto it = prov.find(key);
+        it != prov.end() && it->second != crc_hex(scene.materials[m].model_text))
       std::fprintf(stderr, "brdf lut-check: warning: model file %s changed since the bake\n",
                    scene.materials[m].model_path.c_str());
   }
@@ -130,31 +133,37 @@ int run_lut_check(int argc, char** argv) {
   std::vector<bake::ErrorStats> per;
   const bake::ErrorStats all = bake::measure_table(ref, table, opt, &per);
   for (std::size_t m = 0; m < per.size(); ++m)
-    std::printf("material '%s': %s\n", table.materials[m].name.c_str(), bake::describe(per[m]).c_str());
+    std::printf("material '%s': %s\n", table.materials[m].name.c_str(),
+                bake::describe(per[m]).c_str());
   std::printf("total: %s\n", bake::describe(all).c_str());
   const char* kernel_path = rt::kernel_path_name(rt::best_kernel_path());
   std::printf("kernel path: %s\n", kernel_path);
-  const bool ok = all.worst_bt_K <= scene.budget_bt_K && all.worst_rel_radiance <= scene.budget_relative_radiance &&
-                  all.n_refused == 0 && all.n_outside_flags == 0;
-  std::printf("%s (budget %.3g K, %.3g relative radiance)\n", ok ? "within budget" : "OUTSIDE BUDGET",
-              scene.budget_bt_K, scene.budget_relative_radiance);
+  const bool ok = all.worst_bt_K <= scene.budget_bt_K &&
+                  all.worst_rel_radiance <= scene.budget_relative_radiance && all.n_refused == 0 &&
+                  all.n_outside_flags == 0;
+  std::printf("%s (budget %.3g K, %.3g relative radiance)\n",
+              ok ? "within budget" : "OUTSIDE BUDGET", scene.budget_bt_K,
+              scene.budget_relative_radiance);
   if (auto j = args.get("json")) {
     std::ofstream out(*j);
     if (!out) throw UsageError("cannot write " + *j);
     char buf[768];
-    std::snprintf(buf, sizeof buf,
-                  "{\n  \"worst_bt_error_K\": %.9g,\n  \"rms_bt_error_K\": %.9g,\n"
-                  "  \"worst_rel_radiance_error\": %.9g,\n  \"n_samples\": %ld,\n  \"n_saturated\": %ld,\n"
-                  "  \"budget_bt_K\": %.9g,\n  \"budget_relative_radiance\": %.9g,\n  \"within_budget\": %s,\n"
-                  "  \"kernel_path\": \"%s\"\n}\n",
-                  all.worst_bt_K, all.rms_bt_K(), all.worst_rel_radiance, all.n_samples, all.n_saturated,
-                  scene.budget_bt_K, scene.budget_relative_radiance, ok ? "true" : "false", kernel_path);
+    std::snprintf(
+        buf, sizeof buf,
+        "{\n  \"worst_bt_error_K\": %.9g,\n  \"rms_bt_error_K\": %.9g,\n"
+        "  \"worst_rel_radiance_error\": %.9g,\n  \"n_samples\": %ld,\n  \"n_saturated\": %ld,\n"
+        "  \"budget_bt_K\": %.9g,\n  \"budget_relative_radiance\": %.9g,\n  \"within_budget\": "
+        "%s,\n"
+        "  \"kernel_path\": \"%s\"\n}\n",
+        all.worst_bt_K, all.rms_bt_K(), all.worst_rel_radiance, all.n_samples, all.n_saturated,
+        scene.budget_bt_K, scene.budget_relative_radiance, ok ? "true" : "false", kernel_path);
     out << buf;
   }
   return ok ? 0 : 3;
 }
 
-const Registration reg{{"lut-check", "re-measure a correction table against the reference", &run_lut_check}};
+const Registration reg{
+    {"lut-check", "re-measure a correction table against the reference", &run_lut_check}};
 
 }  // namespace
 }  // namespace brdf::cli

@@ -65,7 +65,8 @@ int run_lut_info(int argc, char** argv) {
   lut::SignatureInfo signature;
   try {
     std::optional<lut::PublicKey> trusted;
-    if (const auto key_path = args.get("trust-key")) trusted.emplace(lut::PublicKey::read(*key_path));
+    if (const auto key_path = args.get("trust-key"))
+      trusted.emplace(lut::PublicKey::read(*key_path));
     file = lut::LutFile::read(path);
     // As on the board: authenticity first, then the table's content.
     if (trusted) lut::verify_signature(file, *trusted);
@@ -76,42 +77,50 @@ int run_lut_info(int argc, char** argv) {
     return 2;
   }
   constexpr double kDeg = 180.0 / 3.14159265358979323846;
-  std::printf("file %s: correction table format %u.%u, %llu bytes, %zu sections (all CRC-32 verified)\n",
-              path.c_str(), file.version_major(), file.version_minor(),
-              static_cast<unsigned long long>(file.file_bytes()), file.sections().size());
+  std::printf(
+      "file %s: correction table format %u.%u, %llu bytes, %zu sections (all CRC-32 verified)\n",
+      path.c_str(), file.version_major(), file.version_minor(),
+      static_cast<unsigned long long>(file.file_bytes()), file.sections().size());
   for (const auto& s : file.sections())
-    std::printf("  %-16s %-5s %10llu bytes  crc32 %08x\n", s.tag.c_str(), lut::element_type_name(s.type),
-                static_cast<unsigned long long>(s.size), s.crc);
+    std::printf("  %-16s %-5s %10llu bytes  crc32 %08x\n", s.tag.c_str(),
+                lut::element_type_name(s.type), static_cast<unsigned long long>(s.size), s.crc);
   if (!signature.present)
     std::printf("signature: none (unsigned)\n");
   else if (args.has("trust-key"))
-    std::printf("signature: Ed25519ph by key %s, verified against %s\n", signature.key_id_hex.c_str(),
-                args.get("trust-key")->c_str());
+    std::printf("signature: Ed25519ph by key %s, verified against %s\n",
+                signature.key_id_hex.c_str(), args.get("trust-key")->c_str());
   else
-    std::printf("signature: Ed25519ph by key %s (not verified: no --trust-key)\n", signature.key_id_hex.c_str());
+    std::printf("signature: Ed25519ph by key %s (not verified: no --trust-key)\n",
+                signature.key_id_hex.c_str());
   if (file.has("PROV")) std::printf("provenance:\n%s", file.text("PROV").c_str());
   const std::uint32_t nb = t.bands();
-  std::printf("bands: %u, %.4g..%.4g um (fwhm %.4g..%.4g um)\n", nb, t.center_um.front(), t.center_um.back(),
-              t.fwhm_um.front(), t.fwhm_um.back());
+  std::printf("bands: %u, %.4g..%.4g um (fwhm %.4g..%.4g um)\n", nb, t.center_um.front(),
+              t.center_um.back(), t.fwhm_um.front(), t.fwhm_um.back());
   std::printf("domain: theta_i %.4g..%.4g deg, theta_s %.4g..%.4g deg; glint mask above %.3g\n",
-              t.theta_i_lo * kDeg, t.theta_i_hi * kDeg, t.theta_s_lo * kDeg, t.theta_s_hi * kDeg, t.glint_threshold);
-  std::printf("atmosphere (band 0): tau %.6g, L_path %.6g, L_down %.6g, E_sun %.6g, L_sat %.6g\n",
-              t.atmosphere.value(0, rt::kColTransmission), t.atmosphere.value(0, rt::kColPathRadiance),
-              t.atmosphere.value(0, rt::kColDownwelling), t.atmosphere.value(0, rt::kColSolarIrradiance),
-              t.atmosphere.value(0, rt::kColSaturation));
-  std::printf("brightness tables: UQ16.16 K over %.4g..%.4g K, %u segments per octave, %zu nodes (%zu KiB)\n",
-              t.bt.t_lo_K, t.bt.t_hi_K, 1u << (23 - t.bt.segment_shift), t.bt.values.size(),
-              t.bt.values.size() * 4 / 1024);
+              t.theta_i_lo * kDeg, t.theta_i_hi * kDeg, t.theta_s_lo * kDeg, t.theta_s_hi * kDeg,
+              t.glint_threshold);
+  std::printf(
+      "atmosphere (band 0): tau %.6g, L_path %.6g, L_down %.6g, E_sun %.6g, L_sat %.6g\n",
+      t.atmosphere.value(0, rt::kColTransmission), t.atmosphere.value(0, rt::kColPathRadiance),
+      t.atmosphere.value(0, rt::kColDownwelling), t.atmosphere.value(0, rt::kColSolarIrradiance),
+      t.atmosphere.value(0, rt::kColSaturation));
+  std::printf(
+      "brightness tables: UQ16.16 K over %.4g..%.4g K, %u segments per octave, %zu nodes (%zu "
+      "KiB)\n",
+      t.bt.t_lo_K, t.bt.t_hi_K, 1u << (23 - t.bt.segment_shift), t.bt.values.size(),
+      t.bt.values.size() * 4 / 1024);
   for (std::size_t m = 0; m < t.materials.size(); ++m) {
     const rt::MaterialTable& mt = t.materials[m];
     std::printf("material %zu '%s': solar term %s", m, mt.name.c_str(), solar_name(mt.solar));
     if (mt.solar == rt::SolarKind::kTable) {
       std::printf(", rank %u, theta_i %s deg, p %s, q %s, floor %.3g W m^-2 sr^-1 um^-1 (%zu KiB)",
-                  mt.basis.cols, axis_text(mt.axis_theta_i, kDeg).c_str(), axis_text(mt.axis_p, 1).c_str(),
-                  axis_text(mt.axis_q, 1).c_str(), mt.floor_radiance,
+                  mt.basis.cols, axis_text(mt.axis_theta_i, kDeg).c_str(),
+                  axis_text(mt.axis_p, 1).c_str(), axis_text(mt.axis_q, 1).c_str(),
+                  mt.floor_radiance,
                   (mt.basis.raw.size() + mt.weights.raw.size() + mt.offset.raw.size()) * 4 / 1024);
     }
-    std::printf("\n  emissivity: %s", mt.emissivity == rt::EmissivityKind::kConstant ? "constant" : "table");
+    std::printf("\n  emissivity: %s",
+                mt.emissivity == rt::EmissivityKind::kConstant ? "constant" : "table");
     if (mt.emissivity == rt::EmissivityKind::kTable)
       std::printf(" over theta_s %s deg", axis_text(mt.axis_theta_s, kDeg).c_str());
     double lo = 1, hi = 0;
@@ -122,7 +131,8 @@ int run_lut_info(int argc, char** argv) {
       }
     std::printf(", eps %.4g..%.4g\n", lo, hi);
   }
-  if (args.has("report") && file.has("REPORT")) std::printf("bake report:\n%s", file.text("REPORT").c_str());
+  if (args.has("report") && file.has("REPORT"))
+    std::printf("bake report:\n%s", file.text("REPORT").c_str());
   if (args.has("scene-text")) {
     for (const auto& s : file.sections())
       if (s.type == lut::ElementType::kText && (s.tag == "SCENE" || s.tag.rfind("MODEL.", 0) == 0))
@@ -131,7 +141,8 @@ int run_lut_info(int argc, char** argv) {
   return 0;
 }
 
-const Registration reg{{"lut-info", "print what a correction table file holds (validated)", &run_lut_info}};
+const Registration reg{
+    {"lut-info", "print what a correction table file holds (validated)", &run_lut_info}};
 
 }  // namespace
 }  // namespace brdf::cli

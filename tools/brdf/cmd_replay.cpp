@@ -27,7 +27,8 @@ const char* kReplayOptionsHelp =
     "Inputs:\n"
     "  --cube C          recorded cube (ENVI BIL/BIP/BSQ, data file or .hdr) read through GDAL:\n"
     "                    float32/64 radiance (W m^-2 sr^-1 um^-1), or 16-bit counts converted\n"
-    "                    with the header's 'data gain values'/'data offset values' or --calibration\n"
+    "                    with the header's 'data gain values'/'data offset values' or "
+    "--calibration\n"
     "  --lut S.lut       correction table (brdf bake); its bands must be the cube's\n"
     "  --nav N           navigation: the firmware's PREFIX_NNNN_lines.csv, or nav records\n"
     "                    (t_utc_s,lat_deg,lon_deg,height_m,roll_deg,pitch_deg,yaw_deg) one per\n"
@@ -77,9 +78,10 @@ const char* kHelp =
 }  // namespace
 
 std::set<std::string> replay_value_options() {
-  return {"cube", "lut", "nav", "geometry", "normals", "materials", "material", "calibration",
-          "fov", "boresight", "slope", "aspect", "delta-t", "out", "prefix", "format",
-          "interleave", "spectrum", "report", "block-lines", "threads", "lines", "compare"};
+  return {"cube",     "lut",         "nav",     "geometry",  "normals",    "materials",
+          "material", "calibration", "fov",     "boresight", "slope",      "aspect",
+          "delta-t",  "out",         "prefix",  "format",    "interleave", "spectrum",
+          "report",   "block-lines", "threads", "lines",     "compare"};
 }
 std::set<std::string> replay_flag_options() {
   return {"flip-across-track", "geotiff", "no-pictures", "no-progress"};
@@ -114,14 +116,21 @@ ReplaySetup replay_setup(const Args& a) {
   o.out_dir = a.get("out").value_or(".");
   o.prefix = a.get("prefix").value_or("replay");
   const std::string fmt = a.get("format").value_or("envi");
-  if (fmt == "envi") o.format = host::RasterFormat::kEnvi;
-  else if (fmt == "geotiff") o.format = host::RasterFormat::kGeoTiff;
-  else throw UsageError("--format is envi or geotiff, not '" + fmt + "'");
+  if (fmt == "envi")
+    o.format = host::RasterFormat::kEnvi;
+  else if (fmt == "geotiff")
+    o.format = host::RasterFormat::kGeoTiff;
+  else
+    throw UsageError("--format is envi or geotiff, not '" + fmt + "'");
   const std::string il = a.get("interleave").value_or("bil");
-  if (il == "bil") o.interleave = host::Interleave::kBil;
-  else if (il == "bip") o.interleave = host::Interleave::kBip;
-  else if (il == "bsq") o.interleave = host::Interleave::kBsq;
-  else throw UsageError("--interleave is bil, bip or bsq, not '" + il + "'");
+  if (il == "bil")
+    o.interleave = host::Interleave::kBil;
+  else if (il == "bip")
+    o.interleave = host::Interleave::kBip;
+  else if (il == "bsq")
+    o.interleave = host::Interleave::kBsq;
+  else
+    throw UsageError("--interleave is bil, bip or bsq, not '" + il + "'");
   o.geotiff_too = a.has("geotiff");
   o.pictures = !a.has("no-pictures");
   o.progress = !a.has("no-progress");
@@ -151,13 +160,14 @@ ReplaySetup replay_setup(const Args& a) {
 int compare_with_firmware(const ReplaySetup& s) {
   if (s.compare.empty()) return 0;
   int status = 0;
-  for (const char* name : {"emission", "temperature", "glint", "lambertian_delta", "glint_mask", "flags"}) {
+  for (const char* name :
+       {"emission", "temperature", "glint", "lambertian_delta", "glint_mask", "flags"}) {
     const std::string ours = s.options.out_dir + "/" + s.options.prefix + "_" + name + ".bil";
     const std::string theirs = s.compare + "_" + name + ".bil";
     const host::ProductComparison c = host::compare_products(ours, theirs);
     if (c.differing == 0) {
-      std::printf("compare %-17s identical to %s (%llu samples, bit for bit)\n", name, theirs.c_str(),
-                  static_cast<unsigned long long>(c.samples));
+      std::printf("compare %-17s identical to %s (%llu samples, bit for bit)\n", name,
+                  theirs.c_str(), static_cast<unsigned long long>(c.samples));
     } else {
       std::printf("compare %-17s DIFFERS from %s in %llu of %llu samples; first at %s\n", name,
                   theirs.c_str(), static_cast<unsigned long long>(c.differing),
@@ -190,7 +200,8 @@ int run_replay(int argc, char** argv) {
   return compare_with_firmware(s);
 }
 
-const Registration reg{{"replay", "replay a recorded cube through the firmware kernel", &run_replay}};
+const Registration reg{
+    {"replay", "replay a recorded cube through the firmware kernel", &run_replay}};
 
 }  // namespace
 }  // namespace brdf::cli

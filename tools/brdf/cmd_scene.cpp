@@ -82,12 +82,14 @@ int run_scene(int argc, char** argv) {
   }
   out.write(args.get("out"));
   if (grazing > 0)
-    std::fprintf(stderr, "brdf scene: warning: %zu row(s) with theta_i or theta_s >= 90 deg left empty\n",
+    std::fprintf(stderr,
+                 "brdf scene: warning: %zu row(s) with theta_i or theta_s >= 90 deg left empty\n",
                  grazing);
   return 0;
 }
 
-const Registration reg{{"scene", "pupil radiance and brightness temperature (eqs 2-3)", &run_scene}};
+const Registration reg{
+    {"scene", "pupil radiance and brightness temperature (eqs 2-3)", &run_scene}};
 
 }  // namespace
 }  // namespace brdf::cli

@@ -65,7 +65,8 @@ int run_sunpos(int argc, char** argv) {
   return 0;
 }
 
-const Registration reg{{"sunpos", "sun zenith/azimuth from UTC time and place (NREL SPA)", &run_sunpos}};
+const Registration reg{
+    {"sunpos", "sun zenith/azimuth from UTC time and place (NREL SPA)", &run_sunpos}};
 
 }  // namespace
 }  // namespace brdf::cli

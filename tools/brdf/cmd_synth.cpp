@@ -93,7 +93,8 @@ int run_synth(int argc, char** argv) {
   return 0;
 }
 
-const Registration reg{{"synth", "synthetic CASI-like BRDF scan of a model (for fits)", &run_synth}};
+const Registration reg{
+    {"synth", "synthetic CASI-like BRDF scan of a model (for fits)", &run_synth}};
 
 }  // namespace
 }  // namespace brdf::cli

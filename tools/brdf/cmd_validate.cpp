@@ -76,8 +76,8 @@ int run_validate(int argc, char** argv) {
   return r.passed && cmp == 0 ? 0 : 1;
 }
 
-const Registration reg{{"validate", "replay with the double-precision reference beside the kernel",
-                        &run_validate}};
+const Registration reg{
+    {"validate", "replay with the double-precision reference beside the kernel", &run_validate}};
 
 }  // namespace
 }  // namespace brdf::cli

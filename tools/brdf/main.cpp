@@ -17,7 +17,8 @@ void print_usage() {
       "Spectral BRDF correction for airborne LWIR hyperspectral sensing.\n"
       "Conventions everywhere: angles in degrees at the interfaces, wavelengths in um,\n"
       "BRDF in 1/sr, radiance in W m^-2 sr^-1 um^-1, temperature in K; phi_i = 0 and in-plane\n"
-      "forward scatter (specular) at phi_s = 180 deg; index of refraction n + i kappa, kappa >= 0.\n\n"
+      "forward scatter (specular) at phi_s = 180 deg; index of refraction n + i kappa, kappa >= "
+      "0.\n\n"
       "subcommands:");
   auto cmds = brdf::cli::registry();
   std::sort(cmds.begin(), cmds.end(), [](auto& a, auto& b) { return a.name < b.name; });

@@ -86,7 +86,8 @@ Columns broadcast_columns(const std::vector<py::object>& in) {
   // view with zero strides is not contiguous and is copied).
   for (auto item : b)
     c.arrays.push_back(
-        np.attr("array")(item, "dtype"_a = "float64", "order"_a = "C", "copy"_a = false).cast<DArray>());
+        np.attr("array")(item, "dtype"_a = "float64", "order"_a = "C", "copy"_a = false)
+            .cast<DArray>());
   const DArray& first = c.arrays.front();
   c.shape.assign(first.shape(), first.shape() + first.ndim());
   c.size = static_cast<std::size_t>(first.size());
@@ -139,9 +140,8 @@ struct Model {
 
 py::dict param_dict(const phys::ParamInfo& p) {
   return py::dict("name"_a = p.name, "units"_a = p.units, "default"_a = p.default_value,
-                  "min"_a = p.min_value, "max"_a = p.max_value,
-                  "min_exclusive"_a = p.min_exclusive, "max_exclusive"_a = p.max_exclusive,
-                  "description"_a = p.description);
+                  "min"_a = p.min_value, "max"_a = p.max_value, "min_exclusive"_a = p.min_exclusive,
+                  "max_exclusive"_a = p.max_exclusive, "description"_a = p.description);
 }
 
 py::dict option_dict(const phys::OptionInfo& o) {
@@ -205,8 +205,7 @@ py::object scalar_or_array(py::array_t<double> a) {
 }
 
 py::object model_eval(const Model& m, py::object wavelength_um, py::object theta_i_deg,
-                               py::object phi_i_deg, py::object theta_s_deg,
-                               py::object phi_s_deg) {
+                      py::object phi_i_deg, py::object theta_s_deg, py::object phi_s_deg) {
   const Columns c =
       broadcast_columns({wavelength_um, theta_i_deg, phi_i_deg, theta_s_deg, phi_s_deg});
   py::array_t<double> out = new_array(c.shape);
@@ -227,9 +226,7 @@ py::object model_eval(const Model& m, py::object wavelength_um, py::object theta
       }
       try {
         o[k] = model.eval(phys::scatter_geometry_deg(ti[k], pi[k], ts[k], ps[k]), w[k]);
-      } catch (const InputError& e) {
-        throw InputError(element(k) + e.what());
-      }
+      } catch (const InputError& e) { throw InputError(element(k) + e.what()); }
     }
   }
   return scalar_or_array(std::move(out));
@@ -266,16 +263,14 @@ py::object model_reflectance(const Model& m, bool hemispherical_directional,
       }
       try {
         const double theta_rad = th[k] * phys::kDegToRad, phi_rad = ph[k] * phys::kDegToRad;
-        const phys::ReflectanceResult r =
-            hemispherical_directional ? phys::hdr(model, theta_rad, phi_rad, w[k], options)
-                                      : phys::dhr(model, theta_rad, phi_rad, w[k], options);
+        const phys::ReflectanceResult r = hemispherical_directional
+                                              ? phys::hdr(model, theta_rad, phi_rad, w[k], options)
+                                              : phys::dhr(model, theta_rad, phi_rad, w[k], options);
         v[k] = r.value;
         e[k] = r.error_estimate;
         n[k] = r.evaluations;
         ok[k] = r.converged;
-      } catch (const InputError& ex) {
-        throw InputError(element(k) + ex.what());
-      }
+      } catch (const InputError& ex) { throw InputError(element(k) + ex.what()); }
     }
   }
   if (!full) return scalar_or_array(std::move(value));
@@ -310,7 +305,8 @@ std::string columns_csv(const py::dict& columns) {
   std::vector<py::object> in;
   std::string header;
   for (const char* name : kNames) {
-    if (!columns.contains(name)) throw InputError(std::string("data: missing column '") + name + "'");
+    if (!columns.contains(name))
+      throw InputError(std::string("data: missing column '") + name + "'");
     in.push_back(columns[name]);
     header += (header.empty() ? "" : ",") + std::string(name);
   }
@@ -431,16 +427,14 @@ py::dict run_bake(const std::string& scene_path, const std::string& out, std::ui
   }
   py::list materials;
   for (const auto& m : r.materials)
-    materials.append(py::dict(
-        "name"_a = m.name, "solar"_a = m.solar, "solar_why"_a = m.solar_why,
-        "emissivity"_a = m.emissivity, "emissivity_why"_a = m.emissivity_why,
-        "rank"_a = m.rank, "n_theta_s"_a = m.n_theta_s, "bytes"_a = m.bytes,
-        "max_solar_effect_K"_a = m.max_solar_effect_K, "error"_a = error_dict(m.error),
-        "rounds"_a = m.rounds));
+    materials.append(py::dict("name"_a = m.name, "solar"_a = m.solar, "solar_why"_a = m.solar_why,
+                              "emissivity"_a = m.emissivity, "emissivity_why"_a = m.emissivity_why,
+                              "rank"_a = m.rank, "n_theta_s"_a = m.n_theta_s, "bytes"_a = m.bytes,
+                              "max_solar_effect_K"_a = m.max_solar_effect_K,
+                              "error"_a = error_dict(m.error), "rounds"_a = m.rounds));
   return py::dict("path"_a = out, "meets_budget"_a = r.meets_budget, "seconds"_a = r.seconds,
-                  "report"_a = r.report, "error"_a = error_dict(r.error),
-                  "materials"_a = materials, "table_bytes"_a = bake::table_bytes(r.table),
-                  "bt_why"_a = r.bt_why);
+                  "report"_a = r.report, "error"_a = error_dict(r.error), "materials"_a = materials,
+                  "table_bytes"_a = bake::table_bytes(r.table), "bt_why"_a = r.bt_why);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -511,8 +505,8 @@ py::dict correct_bip(const Table& t, const FArray& radiance, const DArray& wi, c
   const float* rad = radiance.data();
   const double *pwi = wi.data(), *pws = ws.data();
   const std::uint32_t* mat = material.data();
-  float *pe = emission.mutable_data(), *pt = temperature.mutable_data(),
-        *pg = glint.mutable_data(), *pd = delta.mutable_data();
+  float *pe = emission.mutable_data(), *pt = temperature.mutable_data(), *pg = glint.mutable_data(),
+        *pd = delta.mutable_data();
   std::uint32_t* pf = flags.mutable_data();
   const rt::Corrector& corrector = *t.corrector;
   {
@@ -535,12 +529,12 @@ py::dict correct_bip(const Table& t, const FArray& radiance, const DArray& wi, c
 py::dict read_cube(const std::string& path, std::size_t first, std::optional<std::size_t> count) {
   auto cube = std::make_unique<host::CubeReader>(path);
   const std::size_t nl = cube->lines(), ns = cube->samples(), nb = cube->bands();
-  if (first > nl) throw InputError(path + ": first line " + std::to_string(first) +
-                                   " is beyond the cube's " + std::to_string(nl) + " lines");
+  if (first > nl)
+    throw InputError(path + ": first line " + std::to_string(first) + " is beyond the cube's " +
+                     std::to_string(nl) + " lines");
   const std::size_t n = count ? std::min(*count, nl - first) : nl - first;
-  py::array_t<float> out(std::vector<py::ssize_t>{static_cast<py::ssize_t>(n),
-                                                   static_cast<py::ssize_t>(ns),
-                                                   static_cast<py::ssize_t>(nb)});
+  py::array_t<float> out(std::vector<py::ssize_t>{
+      static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(ns), static_cast<py::ssize_t>(nb)});
   float* o = out.mutable_data();
   std::size_t saturated = 0;
   {
@@ -578,10 +572,9 @@ py::dict read_nav(const std::string& nav_path, const std::string& cube_path) {
                   "time_locked"_a = locked, "nav_stale"_a = stale);
 }
 
-fw::SensorModelConfig sensor_config(std::uint32_t pixels, double fov_deg,
-                                    double boresight_roll_deg, double boresight_pitch_deg,
-                                    double boresight_yaw_deg, bool flip_across_track,
-                                    double slope_deg, double aspect_deg) {
+fw::SensorModelConfig sensor_config(std::uint32_t pixels, double fov_deg, double boresight_roll_deg,
+                                    double boresight_pitch_deg, double boresight_yaw_deg,
+                                    bool flip_across_track, double slope_deg, double aspect_deg) {
   fw::SensorModelConfig s;
   s.pixels = pixels;
   s.fov_deg = fov_deg;
@@ -600,9 +593,9 @@ py::tuple nav_geometry(const py::dict& nav, std::uint32_t pixels, double fov_deg
                        double boresight_roll_deg, double boresight_pitch_deg,
                        double boresight_yaw_deg, bool flip_across_track, double slope_deg,
                        double aspect_deg, double delta_t_s, const py::object& normals_enu) {
-  const Columns c = broadcast_columns({nav["t_utc_s"], nav["lat_deg"], nav["lon_deg"],
-                                       nav["height_m"], nav["roll_deg"], nav["pitch_deg"],
-                                       nav["yaw_deg"]});
+  const Columns c =
+      broadcast_columns({nav["t_utc_s"], nav["lat_deg"], nav["lon_deg"], nav["height_m"],
+                         nav["roll_deg"], nav["pitch_deg"], nav["yaw_deg"]});
   if (c.shape.size() != 1) throw InputError("navigation arrays must be one-dimensional (lines)");
   const std::size_t nl = c.size, ns = pixels;
   std::optional<DArray> normals;
@@ -618,9 +611,7 @@ py::tuple nav_geometry(const py::dict& nav, std::uint32_t pixels, double fov_deg
         sensor_config(pixels, fov_deg, boresight_roll_deg, boresight_pitch_deg, boresight_yaw_deg,
                       flip_across_track, slope_deg, aspect_deg),
         delta_t_s);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(e.what());
-  }
+  } catch (const std::invalid_argument& e) { throw InputError(e.what()); }
   const std::vector<py::ssize_t> shape = {static_cast<py::ssize_t>(nl),
                                           static_cast<py::ssize_t>(ns), 3};
   py::array_t<double> wi(shape), ws(shape);
@@ -657,7 +648,8 @@ py::dict replay_stats_dict(const host::ReplayStats& s) {
   return py::dict(
       "lines"_a = s.lines, "samples"_a = s.samples, "bands"_a = s.bands, "pixels"_a = s.pixels,
       "masked_pixels"_a = s.masked_pixels, "invalid_input_pixels"_a = s.invalid_input_pixels,
-      "saturated_pixels"_a = s.saturated_pixels, "outside_domain_pixels"_a = s.outside_domain_pixels,
+      "saturated_pixels"_a = s.saturated_pixels,
+      "outside_domain_pixels"_a = s.outside_domain_pixels,
       "nonphysical_pixels"_a = s.nonphysical_pixels, "glint_pixels"_a = s.glint_pixels,
       "saturated_samples"_a = s.saturated_samples,
       "flag_counts"_a = std::vector<std::uint64_t>(s.flag_counts.begin(), s.flag_counts.end()),
@@ -737,25 +729,23 @@ py::dict validation_dict(const host::ValidationResult& v) {
                           "theta_s_deg"_a = w.theta_s_deg, "dphi_deg"_a = w.dphi_deg,
                           "radiance"_a = w.radiance, "T_reference_K"_a = w.T_reference_K,
                           "T_kernel_K"_a = w.T_kernel_K, "error_K"_a = w.error_K));
-  return py::dict(
-      "bands"_a = bands, "worst_bt_K"_a = v.worst_bt_K, "rms_bt_K"_a = v.rms_bt_K,
-      "worst_rel_radiance"_a = v.worst_rel_radiance, "worst_glint"_a = v.worst_glint,
-      "worst_lambertian_K"_a = v.worst_lambertian_K, "compared"_a = v.compared,
-      "not_compared"_a = v.not_compared, "refused"_a = v.refused, "spurious"_a = v.spurious,
-      "worst"_a = worst, "budget_bt_K"_a = v.budget_bt_K,
-      "budget_relative_radiance"_a = v.budget_relative_radiance, "passed"_a = v.passed,
-      "reference_seconds"_a = v.reference_seconds,
-      "reference_samples_per_s"_a = v.reference_samples_per_s,
-      "reference_setup_seconds"_a = v.reference_setup_seconds,
-      "reference_rho_error"_a = v.reference_rho_error,
-      "reference_rho_nodes"_a = v.reference_rho_nodes, "scene"_a = v.scene,
-      "error_map"_a = v.error_map, "summary"_a = host::format_validation_summary(v));
+  return py::dict("bands"_a = bands, "worst_bt_K"_a = v.worst_bt_K, "rms_bt_K"_a = v.rms_bt_K,
+                  "worst_rel_radiance"_a = v.worst_rel_radiance, "worst_glint"_a = v.worst_glint,
+                  "worst_lambertian_K"_a = v.worst_lambertian_K, "compared"_a = v.compared,
+                  "not_compared"_a = v.not_compared, "refused"_a = v.refused,
+                  "spurious"_a = v.spurious, "worst"_a = worst, "budget_bt_K"_a = v.budget_bt_K,
+                  "budget_relative_radiance"_a = v.budget_relative_radiance, "passed"_a = v.passed,
+                  "reference_seconds"_a = v.reference_seconds,
+                  "reference_samples_per_s"_a = v.reference_samples_per_s,
+                  "reference_setup_seconds"_a = v.reference_setup_seconds,
+                  "reference_rho_error"_a = v.reference_rho_error,
+                  "reference_rho_nodes"_a = v.reference_rho_nodes, "scene"_a = v.scene,
+                  "error_map"_a = v.error_map, "summary"_a = host::format_validation_summary(v));
 }
 
-py::dict run_validate(const py::dict& inputs, const std::string& out_dir,
-                      const std::string& prefix, const std::string& interleave,
-                      std::size_t block_lines, unsigned threads, std::size_t max_lines,
-                      bool pictures, bool progress, const std::string& scene,
+py::dict run_validate(const py::dict& inputs, const std::string& out_dir, const std::string& prefix,
+                      const std::string& interleave, std::size_t block_lines, unsigned threads,
+                      std::size_t max_lines, bool pictures, bool progress, const std::string& scene,
                       double rho_tolerance, std::size_t worst_pixels, bool error_map) {
   const host::ReplayInputs in = replay_inputs(inputs);
   host::ReplayOptions opt;
@@ -793,16 +783,22 @@ PYBIND11_MODULE(_brdf, m) {
   py::register_exception<phys::InputError>(m, "InputError", PyExc_ValueError);
   py::register_exception<brdf::lut::FormatError>(m, "FormatError", PyExc_ValueError);
 
-  m.def("catalogue", [] {
-    py::list out;
-    for (const auto& e : phys::model_catalogue()) out.append(info_dict(e.info));
-    return out;
-  }, "Every model of the catalogue: name, seed equation, parameters (units, default, range).");
-  m.def("model_names", [] {
-    py::list out;
-    for (const auto& e : phys::model_catalogue()) out.append(e.info.name);
-    return out;
-  }, "Names of the catalogue's models, in --help order.");
+  m.def(
+      "catalogue",
+      [] {
+        py::list out;
+        for (const auto& e : phys::model_catalogue()) out.append(info_dict(e.info));
+        return out;
+      },
+      "Every model of the catalogue: name, seed equation, parameters (units, default, range).");
+  m.def(
+      "model_names",
+      [] {
+        py::list out;
+        for (const auto& e : phys::model_catalogue()) out.append(e.info.name);
+        return out;
+      },
+      "Names of the catalogue's models, in --help order.");
 
   py::class_<Model>(m, "Model", "An immutable BRDF model (f_r in 1/sr).")
       .def(py::init(&model_from_arguments), "name"_a,
@@ -815,85 +811,104 @@ PYBIND11_MODULE(_brdf, m) {
       .def_property_readonly("name", [](const Model& x) { return x.impl->info().name; })
       .def_property_readonly("info", [](const Model& x) { return info_dict(x.impl->info()); })
       .def_property_readonly("source", [](const Model& x) { return x.source; })
-      .def("eval", &model_eval, "wavelength_um"_a, "theta_i_deg"_a, "phi_i_deg"_a,
-           "theta_s_deg"_a, "phi_s_deg"_a,
+      .def("eval", &model_eval, "wavelength_um"_a, "theta_i_deg"_a, "phi_i_deg"_a, "theta_s_deg"_a,
+           "phi_s_deg"_a,
            "f_r (1/sr) at every element of the broadcast inputs; NaN where theta >= 90 deg.")
-      .def("dhr",
-           [](const Model& x, py::object w, py::object th, py::object ph, double rel_tol,
-              bool full) { return model_reflectance(x, false, w, th, ph, rel_tol, full); },
-           "wavelength_um"_a, "theta_i_deg"_a, "phi_i_deg"_a = 0.0, "rel_tol"_a = 1e-9,
-           "full"_a = false,
-           "Directional-hemispherical reflectance (eq 28) at every element; full=True also\n"
-           "returns error_estimate, evaluations and converged.")
-      .def("hdr",
-           [](const Model& x, py::object w, py::object th, py::object ph, double rel_tol,
-              bool full) { return model_reflectance(x, true, w, th, ph, rel_tol, full); },
-           "wavelength_um"_a, "theta_s_deg"_a, "phi_s_deg"_a = 0.0, "rel_tol"_a = 1e-9,
-           "full"_a = false, "Hemispherical-directional reflectance (eqs 1, 29).")
-      .def("lobe_width_rad",
-           [](const Model& x, double w, double theta_i_rad) {
-             return x.impl->lobe_width_rad(w, theta_i_rad);
-           },
-           "wavelength_um"_a, "theta_i_rad"_a)
+      .def(
+          "dhr",
+          [](const Model& x, py::object w, py::object th, py::object ph, double rel_tol,
+             bool full) { return model_reflectance(x, false, w, th, ph, rel_tol, full); },
+          "wavelength_um"_a, "theta_i_deg"_a, "phi_i_deg"_a = 0.0, "rel_tol"_a = 1e-9,
+          "full"_a = false,
+          "Directional-hemispherical reflectance (eq 28) at every element; full=True also\n"
+          "returns error_estimate, evaluations and converged.")
+      .def(
+          "hdr",
+          [](const Model& x, py::object w, py::object th, py::object ph, double rel_tol,
+             bool full) { return model_reflectance(x, true, w, th, ph, rel_tol, full); },
+          "wavelength_um"_a, "theta_s_deg"_a, "phi_s_deg"_a = 0.0, "rel_tol"_a = 1e-9,
+          "full"_a = false, "Hemispherical-directional reflectance (eqs 1, 29).")
+      .def(
+          "lobe_width_rad",
+          [](const Model& x, double w, double theta_i_rad) {
+            return x.impl->lobe_width_rad(w, theta_i_rad);
+          },
+          "wavelength_um"_a, "theta_i_rad"_a)
       .def("__repr__", [](const Model& x) {
         return "<brdf_lwir.Model " + x.impl->info().name +
                (x.source.empty() ? std::string() : " from " + x.source) + ">";
       });
 
   py::class_<FitOutcome, std::shared_ptr<FitOutcome>>(m, "FitResult",
-                                                       "The result of brdf_lwir.fit.")
-      .def_property_readonly("toml", [](const FitOutcome& f) {
-        return brdf::fit::format_fit_toml(f.result, relative_nk(f.nk_file, ""), f.data_source);
-      }, "The fitted model file with its [fit] statistics (nk_file as an absolute path).")
-      .def("write", [](const FitOutcome& f, const std::string& path) {
-        const std::string text =
-            brdf::fit::format_fit_toml(f.result, relative_nk(f.nk_file, path), f.data_source);
-        std::FILE* out = std::fopen(path.c_str(), "wb");
-        if (!out) throw phys::InputError(path + ": cannot write");
-        const bool ok = std::fwrite(text.data(), 1, text.size(), out) == text.size();
-        if (std::fclose(out) != 0 || !ok) throw phys::InputError(path + ": error writing");
-      }, "path"_a, "Writes the fitted TOML (nk_file relative to it), as `brdf fit --out`.")
-      .def_property_readonly("report", [](const FitOutcome& f) {
-        return brdf::fit::format_fit_report(f.result);
-      })
-      .def_property_readonly("model", [](const FitOutcome& f) {
-        return Model{std::shared_ptr<const phys::BrdfModel>(brdf::fit::fitted_model(f.result)), ""};
-      })
-      .def_property_readonly("coefficients", [](const FitOutcome& f) {
-        py::list out;
-        for (const auto& c : f.result.coefficients)
-          out.append(py::dict("parameter"_a = c.parameter, "name"_a = c.name, "value"_a = c.value,
-                              "sigma"_a = c.sigma, "fixed"_a = c.fixed,
-                              "unconstrained"_a = c.unconstrained, "at_bound"_a = c.at_bound));
-        return out;
-      })
-      .def_property_readonly("total", [](const FitOutcome& f) { return stats_dict(f.result.total); })
-      .def_property_readonly("by_wavelength", [](const FitOutcome& f) {
-        py::list out;
-        for (const auto& s : f.result.by_wavelength) out.append(stats_dict(s));
-        return out;
-      })
-      .def_property_readonly("by_theta_i", [](const FitOutcome& f) {
-        py::list out;
-        for (const auto& s : f.result.by_theta_i) out.append(stats_dict(s));
-        return out;
-      })
+                                                      "The result of brdf_lwir.fit.")
+      .def_property_readonly(
+          "toml",
+          [](const FitOutcome& f) {
+            return brdf::fit::format_fit_toml(f.result, relative_nk(f.nk_file, ""), f.data_source);
+          },
+          "The fitted model file with its [fit] statistics (nk_file as an absolute path).")
+      .def(
+          "write",
+          [](const FitOutcome& f, const std::string& path) {
+            const std::string text =
+                brdf::fit::format_fit_toml(f.result, relative_nk(f.nk_file, path), f.data_source);
+            std::FILE* out = std::fopen(path.c_str(), "wb");
+            if (!out) throw phys::InputError(path + ": cannot write");
+            const bool ok = std::fwrite(text.data(), 1, text.size(), out) == text.size();
+            if (std::fclose(out) != 0 || !ok) throw phys::InputError(path + ": error writing");
+          },
+          "path"_a, "Writes the fitted TOML (nk_file relative to it), as `brdf fit --out`.")
+      .def_property_readonly(
+          "report", [](const FitOutcome& f) { return brdf::fit::format_fit_report(f.result); })
+      .def_property_readonly(
+          "model",
+          [](const FitOutcome& f) {
+            return Model{std::shared_ptr<const phys::BrdfModel>(brdf::fit::fitted_model(f.result)),
+                         ""};
+          })
+      .def_property_readonly(
+          "coefficients",
+          [](const FitOutcome& f) {
+            py::list out;
+            for (const auto& c : f.result.coefficients)
+              out.append(py::dict("parameter"_a = c.parameter, "name"_a = c.name,
+                                  "value"_a = c.value, "sigma"_a = c.sigma, "fixed"_a = c.fixed,
+                                  "unconstrained"_a = c.unconstrained, "at_bound"_a = c.at_bound));
+            return out;
+          })
+      .def_property_readonly("total",
+                             [](const FitOutcome& f) { return stats_dict(f.result.total); })
+      .def_property_readonly("by_wavelength",
+                             [](const FitOutcome& f) {
+                               py::list out;
+                               for (const auto& s : f.result.by_wavelength)
+                                 out.append(stats_dict(s));
+                               return out;
+                             })
+      .def_property_readonly("by_theta_i",
+                             [](const FitOutcome& f) {
+                               py::list out;
+                               for (const auto& s : f.result.by_theta_i) out.append(stats_dict(s));
+                               return out;
+                             })
       .def_property_readonly("cost", [](const FitOutcome& f) { return f.result.cost; })
-      .def_property_readonly("chi2_reduced", [](const FitOutcome& f) { return f.result.chi2_reduced; })
+      .def_property_readonly("chi2_reduced",
+                             [](const FitOutcome& f) { return f.result.chi2_reduced; })
       .def_property_readonly("n_points", [](const FitOutcome& f) { return f.result.n_points; })
       .def_property_readonly("n_free", [](const FitOutcome& f) { return f.result.n_free; })
       .def_property_readonly("best_start", [](const FitOutcome& f) { return f.result.best_start; })
-      .def_property_readonly("start_costs", [](const FitOutcome& f) { return f.result.start_costs; })
+      .def_property_readonly("start_costs",
+                             [](const FitOutcome& f) { return f.result.start_costs; })
       .def_property_readonly("iterations", [](const FitOutcome& f) { return f.result.iterations; })
-      .def_property_readonly("termination", [](const FitOutcome& f) { return f.result.termination; })
+      .def_property_readonly("termination",
+                             [](const FitOutcome& f) { return f.result.termination; })
       .def_property_readonly("converged", [](const FitOutcome& f) { return f.result.converged; })
-      .def_property_readonly("fitted_brdf", [](const FitOutcome& f) {
-        return vector_array(f.result.fitted_brdf);
-      });
+      .def_property_readonly(
+          "fitted_brdf", [](const FitOutcome& f) { return vector_array(f.result.fitted_brdf); });
 
   m.def("_fit", &run_fit, "data_path"_a, "columns"_a, "model"_a, "metric"_a, "loss"_a,
-        "loss_scale"_a, "use_sigma"_a, "seed"_a, "starts"_a, "max_iterations"_a, "fix"_a,
-        "free"_a, "start"_a, "bounds"_a, "law"_a, "drop_bad"_a, "min_brdf_per_sr"_a);
+        "loss_scale"_a, "use_sigma"_a, "seed"_a, "starts"_a, "max_iterations"_a, "fix"_a, "free"_a,
+        "start"_a, "bounds"_a, "law"_a, "drop_bad"_a, "min_brdf_per_sr"_a);
 
   m.def("bake", &run_bake, "scene"_a, "out"_a, py::kw_only(), "max_rank"_a = 12u, "seed"_a = 1u,
         "check_theta_s"_a = 10, "check_geometries"_a = 24, "check_temperatures"_a = 3,
@@ -905,22 +920,28 @@ PYBIND11_MODULE(_brdf, m) {
       .def_static("load", &load_table, "path"_a)
       .def_property_readonly("path", [](const Table& t) { return t.path; })
       .def_property_readonly("bands", [](const Table& t) { return t.table.bands(); })
-      .def_property_readonly("center_um", [](const Table& t) { return vector_array(t.table.center_um); })
-      .def_property_readonly("fwhm_um", [](const Table& t) { return vector_array(t.table.fwhm_um); })
-      .def_property_readonly("materials", [](const Table& t) {
-        std::vector<std::string> names;
-        for (const auto& x : t.table.materials) names.push_back(x.name);
-        return names;
-      })
-      .def_property_readonly("theta_i_range_deg", [](const Table& t) {
-        return py::make_tuple(t.table.theta_i_lo * brdf::phys::kRadToDeg,
-                              t.table.theta_i_hi * brdf::phys::kRadToDeg);
-      })
-      .def_property_readonly("theta_s_range_deg", [](const Table& t) {
-        return py::make_tuple(t.table.theta_s_lo * brdf::phys::kRadToDeg,
-                              t.table.theta_s_hi * brdf::phys::kRadToDeg);
-      })
-      .def_property_readonly("glint_threshold", [](const Table& t) { return t.table.glint_threshold; })
+      .def_property_readonly("center_um",
+                             [](const Table& t) { return vector_array(t.table.center_um); })
+      .def_property_readonly("fwhm_um",
+                             [](const Table& t) { return vector_array(t.table.fwhm_um); })
+      .def_property_readonly("materials",
+                             [](const Table& t) {
+                               std::vector<std::string> names;
+                               for (const auto& x : t.table.materials) names.push_back(x.name);
+                               return names;
+                             })
+      .def_property_readonly("theta_i_range_deg",
+                             [](const Table& t) {
+                               return py::make_tuple(t.table.theta_i_lo * brdf::phys::kRadToDeg,
+                                                     t.table.theta_i_hi * brdf::phys::kRadToDeg);
+                             })
+      .def_property_readonly("theta_s_range_deg",
+                             [](const Table& t) {
+                               return py::make_tuple(t.table.theta_s_lo * brdf::phys::kRadToDeg,
+                                                     t.table.theta_s_hi * brdf::phys::kRadToDeg);
+                             })
+      .def_property_readonly("glint_threshold",
+                             [](const Table& t) { return t.table.glint_threshold; })
       .def("material_index", &material_index, "material"_a,
            "Index of a material given by name (or an index, returned as is).")
       .def("_correct_bip", &correct_bip, "radiance"_a, "wi"_a, "ws"_a, "material"_a)

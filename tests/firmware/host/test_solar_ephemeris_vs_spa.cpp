@@ -24,8 +24,8 @@ TEST(SolarEphemerisVsSpa, WithinTwoHundredthsOfADegree1950To2050) {
   std::mt19937_64 rng(20240621);
   const double jd_1950 = 2433282.5;  // 1950-01-01T00:00Z
   const double jd_2051 = 2470172.5;  // 2051-01-01T00:00Z
-  std::uniform_real_distribution<double> jd(jd_1950, jd_2051), lat(-89.0, 89.0),
-      lon(-180.0, 180.0), height(0.0, 5000.0);
+  std::uniform_real_distribution<double> jd(jd_1950, jd_2051), lat(-89.0, 89.0), lon(-180.0, 180.0),
+      height(0.0, 5000.0);
   const brdf::phys::RefractionAtmosphere atmosphere{};
   int compared = 0, azimuth_compared = 0;
   double worst_zenith = 0, worst_azimuth = 0, worst_arc = 0;
@@ -44,7 +44,8 @@ TEST(SolarEphemerisVsSpa, WithinTwoHundredthsOfADegree1950To2050) {
     const double c = std::clamp(e * fw.east + n * fw.north + u * fw.up, -1.0, 1.0);
     const double arc = std::atan2(std::hypot(e * fw.north - n * fw.east, n * fw.up - u * fw.north,
                                              u * fw.east - e * fw.up),
-                                  c) / kDeg;
+                                  c) /
+                       kDeg;
     worst_arc = std::max(worst_arc, arc);
     EXPECT_LE(arc, 0.02) << "jd " << j << " lat " << la << " lon " << lo;
     if (spa.zenith_deg >= 2.0) {

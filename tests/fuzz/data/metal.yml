@@ -1,4 +1,4 @@
-# A small tabulated n, k table (a few rows of Ordal's nickel, shared/data/nk/Ni-Ordal.yml)
+# A small tabulated n, k table (a few rows of Ordal's nickel, data/nk/Ni-Ordal.yml)
 REFERENCES: |
     M. A. Ordal et al., Appl. Opt. 26, 744-752 (1987)
 DATA:
