@@ -14,7 +14,9 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstddef>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <utility>
 
@@ -420,411 +422,434 @@ ModelEntry composite_entry(ModelInfo info, Composition comp) {
 }
 
 // ---------------------------------------------------------------------------------------
-// The free composition: option strings -> parts
+// Options: one table each, its names in --help order and the part each name selects. The same
+// table gives the option's choices (OptionInfo) and the part of a resolved option, so the two
+// cannot disagree (resolve_spec admits only the listed names).
 // ---------------------------------------------------------------------------------------
 
-Distribution parse_distribution(const std::string& v) {
-  if (v == "beckmann") return Distribution::kBeckmann;
-  if (v == "gaussian") return Distribution::kGaussian;
-  if (v == "cosine-lobe") return Distribution::kCosineLobe;
-  if (v == "hyper-cauchy") return Distribution::kHyperCauchy;
-  if (v == "trowbridge-reitz") return Distribution::kTrowbridgeReitz;
-  if (v == "modified-cauchy") return Distribution::kModifiedCauchy;
-  if (v == "beckmann-anisotropic") return Distribution::kBeckmannAnisotropic;
-  return Distribution::kCosineLobeAnisotropic;  // resolve_spec admits only the listed choices
+template <class Part>
+struct Choice {
+  const char* name;
+  Part part;
+};
+
+enum class TorranceSparrowForm { kAlternate, kOriginal };
+
+constexpr Choice<Distribution> kDistributionChoices[] = {
+    {"beckmann", Distribution::kBeckmann},
+    {"gaussian", Distribution::kGaussian},
+    {"cosine-lobe", Distribution::kCosineLobe},
+    {"hyper-cauchy", Distribution::kHyperCauchy},
+    {"trowbridge-reitz", Distribution::kTrowbridgeReitz},
+    {"modified-cauchy", Distribution::kModifiedCauchy},
+    {"beckmann-anisotropic", Distribution::kBeckmannAnisotropic},
+    {"cosine-lobe-anisotropic", Distribution::kCosineLobeAnisotropic}};
+constexpr Choice<FresnelTerm> kFresnelChoices[] = {
+    {"exact", FresnelTerm::kExact},
+    {"schlick", FresnelTerm::kSchlick},
+    {"sandford-robertson", FresnelTerm::kSandfordRobertson},
+    {"none", FresnelTerm::kNone}};
+constexpr Choice<GeometryTerm> kGeometryChoices[] = {
+    {"cook-torrance", GeometryTerm::kCookTorrance},
+    {"torrance-sparrow", GeometryTerm::kTorranceSparrow},
+    {"beard-maxwell", GeometryTerm::kBeardMaxwell},
+    {"none", GeometryTerm::kNone}};
+constexpr Choice<VolumetricTerm> kVolumetricChoices[] = {
+    {"beard-maxwell", VolumetricTerm::kBeardMaxwell},
+    {"sandford-robertson", VolumetricTerm::kSandfordRobertson},
+    {"none", VolumetricTerm::kNone}};
+constexpr Choice<Prefactor> kPrefactorChoices[] = {
+    {"1", Prefactor::kOne},
+    {"4", Prefactor::kFour},
+    {"ward-duer", Prefactor::kWardDuer},
+    {"ashikhmin-shirley", Prefactor::kAshikhminShirley}};
+constexpr Choice<bool> kSigmaChoices[] = {{"cross-section", true}, {"none", false}};
+constexpr Choice<TorranceSparrowForm> kTorranceSparrowFormChoices[] = {
+    {"alternate", TorranceSparrowForm::kAlternate}, {"original", TorranceSparrowForm::kOriginal}};
+constexpr Choice<SandfordRobertsonNormalization> kSandfordRobertsonNormalizationChoices[] = {
+    {"energy-conserving", SandfordRobertsonNormalization::kEnergyConserving},
+    {"as-printed", SandfordRobertsonNormalization::kAsPrinted}};
+
+// The option's description for ModelInfo: its choices are the table's names, the default is
+// the table's first entry.
+template <class Part, std::size_t N>
+OptionInfo option_from(const char* name, const Choice<Part> (&table)[N], const char* what) {
+  OptionInfo o{name, {}, table[0].name, what};
+  for (const auto& c : table) o.choices.emplace_back(c.name);
+  return o;
 }
-FresnelTerm parse_fresnel(const std::string& v) {
-  if (v == "none") return FresnelTerm::kNone;
-  if (v == "schlick") return FresnelTerm::kSchlick;
-  if (v == "sandford-robertson") return FresnelTerm::kSandfordRobertson;
-  return FresnelTerm::kExact;
+
+// The part a resolved option names. resolve_spec has already refused any other name, so a
+// miss is a broken invariant of this file, not bad input.
+template <class Part, std::size_t N>
+Part chosen(const ResolvedSpec& r, const char* option, const Choice<Part> (&table)[N]) {
+  const std::string& value = r.option(option);
+  for (const auto& c : table)
+    if (value == c.name) return c.part;
+  throw std::logic_error(std::string("microfacet catalogue: option '") + option + "' = '" + value +
+                         "' is not in its table");
 }
-GeometryTerm parse_geometry(const std::string& v) {
-  if (v == "none") return GeometryTerm::kNone;
-  if (v == "torrance-sparrow") return GeometryTerm::kTorranceSparrow;
-  if (v == "beard-maxwell") return GeometryTerm::kBeardMaxwell;
-  return GeometryTerm::kCookTorrance;
+
+// ---------------------------------------------------------------------------------------
+// The catalogue: one function per model, in --help order
+// ---------------------------------------------------------------------------------------
+
+ModelEntry lambertian_entry() {
+  ModelInfo lam;
+  lam.name = "lambertian";
+  lam.equation = "eq 31";
+  lam.summary = "perfectly diffuse reflector, f = rho_d / pi";
+  lam.params = {{"rho_d", "1", 0.5, 0.0, 1.0, false, false, "diffuse reflectance (DHR)"}};
+  lam.energy_conserving = true;
+  return {lam, [](const ResolvedSpec& r) -> std::unique_ptr<BrdfModel> {
+            return std::make_unique<Lambertian>(*r.info, r.param("rho_d"));
+          }};
 }
-VolumetricTerm parse_volumetric(const std::string& v) {
-  if (v == "none") return VolumetricTerm::kNone;
-  if (v == "sandford-robertson") return VolumetricTerm::kSandfordRobertson;
-  return VolumetricTerm::kBeardMaxwell;
+
+ModelEntry phong_entry() {
+  ModelInfo i;
+  i.name = "phong";
+  i.equation = "eq 64";
+  i.summary = "Phong lobe around the mirror direction, rho_s (k+2)/(2 pi) cos^k + rho_d/pi";
+  i.params = {rho_s_param(0.5), k_param(50.0), rho_d_param()};
+  i.notes =
+      "The seed writes (w_i . w_s)^k, which with this project's convention (both vectors "
+      "point away from the surface) peaks at backscatter; Phong's lobe is around the mirror "
+      "direction, so the base is mirror(w_i) . w_s = cos(angle from the specular direction), "
+      "clamped at 0 (a negative base with non-integer k would be NaN). Not a microfacet model "
+      "(no Fresnel, no facet distribution). DHR <= rho_s cos(theta_i) + rho_d.";
+  return {i, [](const ResolvedSpec& r) -> std::unique_ptr<BrdfModel> {
+            return std::make_unique<Phong>(*r.info, r.param("rho_s"), r.param("k"),
+                                           r.param("rho_d"));
+          }};
 }
-Prefactor parse_prefactor(const std::string& v) {
-  if (v == "4") return Prefactor::kFour;
-  if (v == "ward-duer") return Prefactor::kWardDuer;
-  if (v == "ashikhmin-shirley") return Prefactor::kAshikhminShirley;
-  return Prefactor::kOne;
+
+ModelEntry blinn_phong_entry() {
+  ModelInfo i;
+  i.name = "blinn-phong";
+  i.equation = "eq 65";
+  i.summary = "Blinn-Phong, rho_s D_c(theta_h) + rho_d/pi";
+  i.params = {rho_s_param(0.1), k_param(50.0), rho_d_param()};
+  i.notes = "D_c is the normalized cosine lobe of eq 42. No Fresnel, no sigma, no G.";
+  Composition c;
+  c.distribution = Distribution::kCosineLobe;
+  c.fresnel = FresnelTerm::kNone;
+  c.geometry = GeometryTerm::kNone;
+  c.sigma = false;
+  return composite_entry(i, c);
+}
+
+ModelEntry ashikhmin_shirley_entry() {
+  ModelInfo i;
+  i.name = "ashikhmin-shirley";
+  i.equation = "eq 66";
+  i.summary = "Ashikhmin-Shirley (isotropic), rho_s P_a D_c F + rho_d/pi";
+  i.params = {rho_s_param(1.0), k_param(100.0), rho_d_param(), n_param(), kappa_param()};
+  i.uses_index = true;
+  i.notes = std::string(
+                "P_a = (k+1)/(4(k+2)) / (cos theta_d max[cos theta_i, cos theta_s]) (eq 60), "
+                "D_c eq 42 (the seed's shifted exponent). rho_d/pi is added when rho_d is "
+                "given (default 0), as Ngan's study does. With both directions on the "
+                "horizon the surface term is 0.") +
+            kIndexNote;
+  Composition c;
+  c.distribution = Distribution::kCosineLobe;
+  c.geometry = GeometryTerm::kNone;
+  c.prefactor = Prefactor::kAshikhminShirley;
+  c.sigma = false;
+  return composite_entry(i, c);
+}
+
+ModelEntry priest_entry() {
+  ModelInfo i;
+  i.name = "priest";
+  i.equation = "eq 67";
+  i.summary = "Priest microfacet model, rho_s sigma D_g F";
+  i.params = {rho_s_param(1.0),
+              slope_param("sigma_g", 0.07, "Gaussian slope deviation (m = sigma_g sqrt 2)"),
+              n_param(), kappa_param()};
+  i.uses_index = true;
+  i.notes = std::string(
+                "No geometric attenuation and no diffuse term (eq 67; Table 3.1's rho_d = Y "
+                "is not used). D_g is eq 44.") +
+            kHorizonNote + kIndexNote;
+  Composition c;
+  c.distribution = Distribution::kGaussian;
+  c.geometry = GeometryTerm::kNone;
+  return composite_entry(i, c);
+}
+
+ModelEntry ward_duer_entry() {
+  ModelInfo i;
+  i.name = "ward-duer";
+  i.equation = "eq 68";
+  i.summary = "Ward-Duer (isotropic), rho_s sigma D_b cos^4(theta_h) + rho_d/pi";
+  i.params = {rho_s_param(1.0), m_param(), rho_d_param()};
+  i.notes = std::string(
+                "The full Beckmann D_b with tan(theta_h) as eq 68 writes it; the pre-factor "
+                "P_w = cos^4(theta_h) (eq 61) cancels its normalization, so the specular "
+                "part is rho_s exp(-tan^2/m^2) / (4 pi m^2 cos_i cos_s). No Fresnel, no G.") +
+            kHorizonNote;
+  Composition c;
+  c.distribution = Distribution::kBeckmann;
+  c.fresnel = FresnelTerm::kNone;
+  c.geometry = GeometryTerm::kNone;
+  c.prefactor = Prefactor::kWardDuer;
+  return composite_entry(i, c);
+}
+
+ModelEntry torrance_sparrow_entry() {
+  ModelInfo i;
+  i.name = "torrance-sparrow";
+  i.equation = "eqs 69-71";
+  i.summary = "Torrance-Sparrow, alternate form (eq 71) or original ratio form (eqs 69-70)";
+  i.params = {
+      rho_s_param(1.0),
+      {"c", "1/rad", 10.0, 0.0, 1e6, false, false, "inverse lobe width of exp(-c^2 theta_h^2)"},
+      rho_d_param(),
+      {"B", "1/sr", 1.0, 0.0, 1e12, false, false, "BRDF in the mirror direction (form original)"},
+      n_param(),
+      kappa_param()};
+  i.options = {option_from("form", kTorranceSparrowFormChoices,
+                           "alternate: eq 71, rho_s sigma G_T exp(-c^2 theta_h^2) F + rho_d/pi; "
+                           "original: eqs 69-70 scaled by B")};
+  i.uses_index = true;
+  i.reciprocal = false;
+  i.notes = std::string(
+                "form = alternate uses rho_s, c, rho_d; form = original uses rho_s, c, B "
+                "(B = f_r(w_i, w_i'), so f = B exactly in the mirror direction). The original "
+                "form is not reciprocal: its normalization rho_s F(theta_i) + cos^2 theta_i "
+                "depends on theta_i alone, so f(w_i,w_s) != f(w_s,w_i) whenever theta_i != "
+                "theta_s. G_T (eqs 52-55): eq 53's numerator is taken as sin^2 theta_p and "
+                "eq 52's root as sqrt(1 - A^2), psi_p from the unfolded eq 54; printed, they "
+                "give G_T = 2 - sqrt 2 at exact specular instead of 1. So corrected, G_T "
+                "equals Blinn's G_c (eq 56) identically, and the alternate form is "
+                "reciprocal.") +
+            kHorizonNote + kIndexNote;
+  return {i, [](const ResolvedSpec& r) -> std::unique_ptr<BrdfModel> {
+            if (chosen(r, "form", kTorranceSparrowFormChoices) == TorranceSparrowForm::kOriginal)
+              return std::make_unique<TorranceSparrowOriginal>(*r.info, r.param("rho_s"),
+                                                               r.param("c"), r.param("B"), r.index);
+            Composition c;
+            c.distribution = Distribution::kTorranceSparrow;
+            c.geometry = GeometryTerm::kTorranceSparrow;
+            return build_composite(r, c);
+          }};
+}
+
+ModelEntry cook_torrance_entry() {
+  ModelInfo i;
+  i.name = "cook-torrance";
+  i.equation = "eq 72";
+  i.summary = "Cook-Torrance, 4 rho_s sigma D_b F G_c + rho_d/pi";
+  i.params = {rho_s_param(0.25), m_param(), rho_d_param(), n_param(), kappa_param()};
+  i.uses_index = true;
+  i.notes = std::string(
+                "Eq 72 with its factor 4 (P = 4): for a narrow lobe the specular DHR is about "
+                "4 rho_s F(theta_i), hence the default rho_s = 0.25. D_b eq 43, G_c eq 56; "
+                "sigma G_c is evaluated in closed form near the horizon.") +
+            kHorizonNote + kIndexNote;
+  Composition c;
+  c.prefactor = Prefactor::kFour;
+  return composite_entry(i, c);
+}
+
+ModelEntry cook_torrance_hyper_cauchy_entry() {
+  ModelInfo i;
+  i.name = "cook-torrance-hyper-cauchy";
+  i.equation = "eq 138";
+  i.summary = "Cook-Torrance with the Hyper-Cauchy distribution, rho_s D_h G_c sigma F + rho_d/pi";
+  i.params = {rho_s_param(1.0), s_hc_param(), q_param(), rho_d_param(), n_param(), kappa_param()};
+  i.uses_index = true;
+  i.notes = std::string(
+                "Eq 138 as printed: no factor 4 (rho_s absorbs constant factors). D_h eq 45 "
+                "(normalized for q > 1).") +
+            kHorizonNote + kIndexNote;
+  Composition c;
+  c.distribution = Distribution::kHyperCauchy;
+  return composite_entry(i, c);
+}
+
+ModelEntry wellems_entry() {
+  ModelInfo i;
+  i.name = "wellems";
+  i.equation = "Table 3.1 (eq 45)";
+  i.summary = "Wellems, rho_s sigma D_h F G_T + rho_d/pi";
+  i.params = {rho_s_param(1.0), s_hc_param(), q_param(), rho_d_param(), n_param(), kappa_param()};
+  i.uses_index = true;
+  i.notes = std::string(
+                "Table 3.1's composition: P = 1, Hyper-Cauchy D_h, Torrance-Sparrow G_T, "
+                "sigma, F, rho_d/pi. G_T (corrected eqs 52-55, see torrance-sparrow) equals "
+                "G_c identically, so this model has the values of "
+                "cook-torrance-hyper-cauchy.") +
+            kHorizonNote + kIndexNote;
+  Composition c;
+  c.distribution = Distribution::kHyperCauchy;
+  c.geometry = GeometryTerm::kTorranceSparrow;
+  return composite_entry(i, c);
+}
+
+ModelEntry beard_maxwell_entry() {
+  ModelInfo i;
+  i.name = "beard-maxwell";
+  i.equation = "eq 74";
+  i.summary = "modified Beard-Maxwell, rho_s sigma D_bm G_bm F + rho_v V_bm + rho_d";
+  i.params = {
+      rho_s_param(1.0),
+      {"B", "1/sr", 0.1141, 0.0, 1e6, false, false, "modified Cauchy amplitude (eq 46)"},
+      slope_param("s", 0.2051, "modified Cauchy width (slope)"),
+      omega_param(),
+      tau_param(),
+      rho_v_param(),
+      {"rho_d", "1/sr", 0.0, 0.0, 1.0 / kPi, false, false, "diffuse term, added as is (eq 74)"},
+      n_param(),
+      kappa_param()};
+  i.uses_index = true;
+  i.notes = std::string(
+                "Eq 74 as printed: '+ rho_d' with rho_d in 1/sr (NEF's parameterization; "
+                "range [0, 1/pi] keeps its DHR <= 1), sigma(theta_i, theta_s), F(theta_d) "
+                "not divided by F(0), G_bm eq 57 with theta_h, theta_d, Omega, tau in "
+                "radians, V_bm = 2/(cos_i + cos_s) (eq 58; 0 with both directions on the "
+                "horizon, where it diverges). D_bm,u is unnormalized; only the product "
+                "rho_s B enters (a fit should fix one of them). Defaults B, s from Table 3.2 "
+                "(0886UUUPNT, 3.39 um); Omega, tau illustrative.") +
+            kHorizonNote + kIndexNote;
+  Composition c;
+  c.distribution = Distribution::kModifiedCauchy;
+  c.geometry = GeometryTerm::kBeardMaxwell;
+  c.volumetric = VolumetricTerm::kBeardMaxwell;
+  c.diffuse_over_pi = false;
+  return composite_entry(i, c);
+}
+
+ModelEntry sandford_robertson_entry() {
+  ModelInfo i;
+  i.name = "sandford-robertson";
+  i.equation = "eq 73";
+  i.summary = "Sandford-Robertson, P_s D_e + rho_v V_s (Kirchhoff-normalized)";
+  i.params = {rho_v_param(0.1), reflectance("epsilon0", 0.5, "emittance parameter epsilon_0"),
+              b_param(), c_tr_param()};
+  i.options = {option_from("normalization", kSandfordRobertsonNormalizationChoices,
+                           "energy-conserving: squared Trowbridge-Reitz D and 1/G_s with the "
+                           "hemispherical mean of F_s = 1, so DHR = 1 - epsilon0 F_s(theta_i); "
+                           "as-printed: eq 48 and eq 40 literally")};
+  i.reciprocal = false;
+  i.energy_conserving = true;
+  i.notes =
+      "As printed, eq 63's N_e normalizes the squared Trowbridge-Reitz form "
+      "1/(c^2 cos^2 + sin^2)^2 (exactly: checked to 1e-10), not eq 48, and eq 40's 1/G_s "
+      "lacks a factor (1+b), so the literal DHR falls short of 1 - epsilon0 F_s(theta_i). "
+      "The default normalization fixes both. Constraints (Conant): rho_v + epsilon0 <= G_s "
+      "(checked; it keeps the Kirchhoff bracket >= 0). c = 0 (a mirror) is excluded: "
+      "c >= 1e-6. Not reciprocal (N_e and the bracket depend on theta_i). At theta_s = 90 deg "
+      "the surface term, which carries 1/cos theta_s, is 0.";
+  return {i, [](const ResolvedSpec& r) -> std::unique_ptr<BrdfModel> {
+            const auto norm = chosen(r, "normalization", kSandfordRobertsonNormalizationChoices);
+            const double rho_v = r.param("rho_v"), eps0 = r.param("epsilon0");
+            const double b = r.param("b");
+            const double Gs = 1.0 / sandford_robertson_inv_Gs(b, norm);
+            if (rho_v + eps0 > Gs) {
+              throw InputError("model 'sandford-robertson': parameters rho_v + epsilon0 = " +
+                               std::to_string(rho_v + eps0) + " exceed G_s(b = " +
+                               std::to_string(b) + ") = " + std::to_string(Gs) +
+                               " (required: 0 <= epsilon0 <= G_s and rho_v <= G_s - epsilon0, "
+                               "so that the surface term stays >= 0)");
+            }
+            return std::make_unique<SandfordRobertson>(*r.info, rho_v, eps0, b, r.param("c"), norm);
+          }};
+}
+
+ModelEntry cook_torrance_volumetric_entry() {
+  ModelInfo i;
+  i.name = "cook-torrance-volumetric";
+  i.equation = "eq 75";
+  i.summary =
+      "Cook-Torrance with Beard-Maxwell volumetric term, "
+      "rho_s sigma D_b F G_c + 2 rho_v/(cos_i + cos_s) + rho_d/pi";
+  i.params = {rho_s_param(1.0), m_param(), rho_v_param(), rho_d_param(), n_param(), kappa_param()};
+  i.uses_index = true;
+  i.notes = std::string("Eq 75 as printed (no factor 4).") + kHorizonNote + kIndexNote;
+  Composition c;
+  c.volumetric = VolumetricTerm::kBeardMaxwell;
+  return composite_entry(i, c);
+}
+
+ModelEntry microfacet_entry() {
+  ModelInfo i;
+  i.name = "microfacet";
+  i.equation = "eq 38";
+  i.summary = "free composition rho_s P sigma D F G + rho_v V + rho_d/pi (defaults: eq 75)";
+  i.params = {rho_s_param(1.0),
+              rho_v_param(),
+              rho_d_param(),
+              m_param(),
+              slope_param("sigma_g", 0.07, "Gaussian slope deviation (m = sigma_g sqrt 2)"),
+              k_param(),
+              s_hc_param(),
+              q_param(),
+              c_tr_param(),
+              {"B", "1/sr", 1.0, 0.0, 1e6, false, false, "modified Cauchy amplitude (eq 46)"},
+              slope_param("m_x", 0.1, "anisotropic Beckmann slope along phi_h = 0"),
+              slope_param("m_y", 0.1, "anisotropic Beckmann slope along phi_h = 90 deg"),
+              {"k_x", "1", 100.0, 0.0, 1e12, false, false,
+               "anisotropic cosine-lobe exponent along phi_h = 0"},
+              {"k_y", "1", 100.0, 0.0, 1e12, false, false,
+               "anisotropic cosine-lobe exponent along phi_h = 90 deg"},
+              omega_param(),
+              tau_param(),
+              reflectance("R0", 0.04, "Schlick reflectance at normal incidence"),
+              b_param(),
+              n_param(),
+              kappa_param()};
+  i.options = {
+      option_from("distribution", kDistributionChoices,
+                  "D: eq 43 (m), 44 (sigma_g), 42 (k), 45 (s, q), squared eq 48 normalized (c), "
+                  "46 unnormalized (B, s), 49 (m_x, m_y), 50 (k_x, k_y)"),
+      option_from("fresnel", kFresnelChoices,
+                  "F(theta_d): eqs 19-22 (n, kappa), 39 (R0), 40 energy-conserving (b), or 1"),
+      option_from("geometry", kGeometryChoices, "G: eq 56, eqs 52-55, eq 57 (omega, tau), or 1"),
+      option_from("volumetric", kVolumetricChoices,
+                  "V: eq 58, eq 59 energy-conserving (b), or none"),
+      option_from("prefactor", kPrefactorChoices,
+                  "P: 1, 4 (eq 72), cos^4 theta_h (eq 61), or eq 60 (k)"),
+      option_from("sigma", kSigmaChoices, "include sigma = 1/(4 cos_i cos_s) (eq 37) or not")};
+  i.uses_index = true;
+  i.notes = std::string(
+                "The defaults reproduce eq 75 (cook-torrance-volumetric). Only the parameters "
+                "of the chosen parts are read; the others are ignored. Anisotropic "
+                "distributions measure phi_h in the surface frame (x = the material's first "
+                "principal direction). Sandford-Robertson F and V use the energy-conserving "
+                "1/G_s. Distributions other than modified-cauchy are normalized (eq 41).") +
+            kHorizonNote + kIndexNote;
+  return {i, [](const ResolvedSpec& r) -> std::unique_ptr<BrdfModel> {
+            Composition c;
+            c.distribution = chosen(r, "distribution", kDistributionChoices);
+            c.fresnel = chosen(r, "fresnel", kFresnelChoices);
+            c.geometry = chosen(r, "geometry", kGeometryChoices);
+            c.volumetric = chosen(r, "volumetric", kVolumetricChoices);
+            c.prefactor = chosen(r, "prefactor", kPrefactorChoices);
+            c.sigma = chosen(r, "sigma", kSigmaChoices);
+            return build_composite(r, c);
+          }};
 }
 
 }  // namespace
 
 std::vector<ModelEntry> lambertian_and_microfacet_entries() {
-  std::vector<ModelEntry> out;
-
-  {
-    ModelInfo lam;
-    lam.name = "lambertian";
-    lam.equation = "eq 31";
-    lam.summary = "perfectly diffuse reflector, f = rho_d / pi";
-    lam.params = {{"rho_d", "1", 0.5, 0.0, 1.0, false, false, "diffuse reflectance (DHR)"}};
-    lam.energy_conserving = true;
-    out.push_back({lam, [](const ResolvedSpec& r) -> std::unique_ptr<BrdfModel> {
-                     return std::make_unique<Lambertian>(*r.info, r.param("rho_d"));
-                   }});
-  }
-
-  {
-    ModelInfo i;
-    i.name = "phong";
-    i.equation = "eq 64";
-    i.summary = "Phong lobe around the mirror direction, rho_s (k+2)/(2 pi) cos^k + rho_d/pi";
-    i.params = {rho_s_param(0.5), k_param(50.0), rho_d_param()};
-    i.notes =
-        "The seed writes (w_i . w_s)^k, which with this project's convention (both vectors "
-        "point away from the surface) peaks at backscatter; Phong's lobe is around the mirror "
-        "direction, so the base is mirror(w_i) . w_s = cos(angle from the specular direction), "
-        "clamped at 0 (a negative base with non-integer k would be NaN). Not a microfacet model "
-        "(no Fresnel, no facet distribution). DHR <= rho_s cos(theta_i) + rho_d.";
-    out.push_back({i, [](const ResolvedSpec& r) -> std::unique_ptr<BrdfModel> {
-                     return std::make_unique<Phong>(*r.info, r.param("rho_s"), r.param("k"),
-                                                    r.param("rho_d"));
-                   }});
-  }
-
-  {
-    ModelInfo i;
-    i.name = "blinn-phong";
-    i.equation = "eq 65";
-    i.summary = "Blinn-Phong, rho_s D_c(theta_h) + rho_d/pi";
-    i.params = {rho_s_param(0.1), k_param(50.0), rho_d_param()};
-    i.notes = "D_c is the normalized cosine lobe of eq 42. No Fresnel, no sigma, no G.";
-    Composition c;
-    c.distribution = Distribution::kCosineLobe;
-    c.fresnel = FresnelTerm::kNone;
-    c.geometry = GeometryTerm::kNone;
-    c.sigma = false;
-    out.push_back(composite_entry(i, c));
-  }
-
-  {
-    ModelInfo i;
-    i.name = "ashikhmin-shirley";
-    i.equation = "eq 66";
-    i.summary = "Ashikhmin-Shirley (isotropic), rho_s P_a D_c F + rho_d/pi";
-    i.params = {rho_s_param(1.0), k_param(100.0), rho_d_param(), n_param(), kappa_param()};
-    i.uses_index = true;
-    i.notes = std::string(
-                  "P_a = (k+1)/(4(k+2)) / (cos theta_d max[cos theta_i, cos theta_s]) (eq 60), "
-                  "D_c eq 42 (the seed's shifted exponent). rho_d/pi is added when rho_d is "
-                  "given (default 0), as Ngan's study does. With both directions on the "
-                  "horizon the surface term is 0.") +
-              kIndexNote;
-    Composition c;
-    c.distribution = Distribution::kCosineLobe;
-    c.geometry = GeometryTerm::kNone;
-    c.prefactor = Prefactor::kAshikhminShirley;
-    c.sigma = false;
-    out.push_back(composite_entry(i, c));
-  }
-
-  {
-    ModelInfo i;
-    i.name = "priest";
-    i.equation = "eq 67";
-    i.summary = "Priest microfacet model, rho_s sigma D_g F";
-    i.params = {rho_s_param(1.0),
-                slope_param("sigma_g", 0.07, "Gaussian slope deviation (m = sigma_g sqrt 2)"),
-                n_param(), kappa_param()};
-    i.uses_index = true;
-    i.notes = std::string(
-                  "No geometric attenuation and no diffuse term (eq 67; Table 3.1's rho_d = Y "
-                  "is not used). D_g is eq 44.") +
-              kHorizonNote + kIndexNote;
-    Composition c;
-    c.distribution = Distribution::kGaussian;
-    c.geometry = GeometryTerm::kNone;
-    out.push_back(composite_entry(i, c));
-  }
-
-  {
-    ModelInfo i;
-    i.name = "ward-duer";
-    i.equation = "eq 68";
-    i.summary = "Ward-Duer (isotropic), rho_s sigma D_b cos^4(theta_h) + rho_d/pi";
-    i.params = {rho_s_param(1.0), m_param(), rho_d_param()};
-    i.notes = std::string(
-                  "The full Beckmann D_b with tan(theta_h) as eq 68 writes it; the pre-factor "
-                  "P_w = cos^4(theta_h) (eq 61) cancels its normalization, so the specular "
-                  "part is rho_s exp(-tan^2/m^2) / (4 pi m^2 cos_i cos_s). No Fresnel, no G.") +
-              kHorizonNote;
-    Composition c;
-    c.distribution = Distribution::kBeckmann;
-    c.fresnel = FresnelTerm::kNone;
-    c.geometry = GeometryTerm::kNone;
-    c.prefactor = Prefactor::kWardDuer;
-    out.push_back(composite_entry(i, c));
-  }
-
-  {
-    ModelInfo i;
-    i.name = "torrance-sparrow";
-    i.equation = "eqs 69-71";
-    i.summary = "Torrance-Sparrow, alternate form (eq 71) or original ratio form (eqs 69-70)";
-    i.params = {
-        rho_s_param(1.0),
-        {"c", "1/rad", 10.0, 0.0, 1e6, false, false, "inverse lobe width of exp(-c^2 theta_h^2)"},
-        rho_d_param(),
-        {"B", "1/sr", 1.0, 0.0, 1e12, false, false, "BRDF in the mirror direction (form original)"},
-        n_param(),
-        kappa_param()};
-    i.options = {{"form",
-                  {"alternate", "original"},
-                  "alternate",
-                  "alternate: eq 71, rho_s sigma G_T exp(-c^2 theta_h^2) F + rho_d/pi; "
-                  "original: eqs 69-70 scaled by B"}};
-    i.uses_index = true;
-    i.reciprocal = false;
-    i.notes = std::string(
-                  "form = alternate uses rho_s, c, rho_d; form = original uses rho_s, c, B "
-                  "(B = f_r(w_i, w_i'), so f = B exactly in the mirror direction). The original "
-                  "form is not reciprocal: its normalization rho_s F(theta_i) + cos^2 theta_i "
-                  "depends on theta_i alone, so f(w_i,w_s) != f(w_s,w_i) whenever theta_i != "
-                  "theta_s. G_T (eqs 52-55): eq 53's numerator is taken as sin^2 theta_p and "
-                  "eq 52's root as sqrt(1 - A^2), psi_p from the unfolded eq 54; printed, they "
-                  "give G_T = 2 - sqrt 2 at exact specular instead of 1. So corrected, G_T "
-                  "equals Blinn's G_c (eq 56) identically, and the alternate form is "
-                  "reciprocal.") +
-              kHorizonNote + kIndexNote;
-    out.push_back({i, [](const ResolvedSpec& r) -> std::unique_ptr<BrdfModel> {
-                     if (r.option("form") == "original")
-                       return std::make_unique<TorranceSparrowOriginal>(
-                           *r.info, r.param("rho_s"), r.param("c"), r.param("B"), r.index);
-                     Composition c;
-                     c.distribution = Distribution::kTorranceSparrow;
-                     c.geometry = GeometryTerm::kTorranceSparrow;
-                     return build_composite(r, c);
-                   }});
-  }
-
-  {
-    ModelInfo i;
-    i.name = "cook-torrance";
-    i.equation = "eq 72";
-    i.summary = "Cook-Torrance, 4 rho_s sigma D_b F G_c + rho_d/pi";
-    i.params = {rho_s_param(0.25), m_param(), rho_d_param(), n_param(), kappa_param()};
-    i.uses_index = true;
-    i.notes = std::string(
-                  "Eq 72 with its factor 4 (P = 4): for a narrow lobe the specular DHR is about "
-                  "4 rho_s F(theta_i), hence the default rho_s = 0.25. D_b eq 43, G_c eq 56; "
-                  "sigma G_c is evaluated in closed form near the horizon.") +
-              kHorizonNote + kIndexNote;
-    Composition c;
-    c.prefactor = Prefactor::kFour;
-    out.push_back(composite_entry(i, c));
-  }
-
-  {
-    ModelInfo i;
-    i.name = "cook-torrance-hyper-cauchy";
-    i.equation = "eq 138";
-    i.summary =
-        "Cook-Torrance with the Hyper-Cauchy distribution, rho_s D_h G_c sigma F + rho_d/pi";
-    i.params = {rho_s_param(1.0), s_hc_param(), q_param(), rho_d_param(), n_param(), kappa_param()};
-    i.uses_index = true;
-    i.notes = std::string(
-                  "Eq 138 as printed: no factor 4 (rho_s absorbs constant factors). D_h eq 45 "
-                  "(normalized for q > 1).") +
-              kHorizonNote + kIndexNote;
-    Composition c;
-    c.distribution = Distribution::kHyperCauchy;
-    out.push_back(composite_entry(i, c));
-  }
-
-  {
-    ModelInfo i;
-    i.name = "wellems";
-    i.equation = "Table 3.1 (eq 45)";
-    i.summary = "Wellems, rho_s sigma D_h F G_T + rho_d/pi";
-    i.params = {rho_s_param(1.0), s_hc_param(), q_param(), rho_d_param(), n_param(), kappa_param()};
-    i.uses_index = true;
-    i.notes = std::string(
-                  "Table 3.1's composition: P = 1, Hyper-Cauchy D_h, Torrance-Sparrow G_T, "
-                  "sigma, F, rho_d/pi. G_T (corrected eqs 52-55, see torrance-sparrow) equals "
-                  "G_c identically, so this model has the values of "
-                  "cook-torrance-hyper-cauchy.") +
-              kHorizonNote + kIndexNote;
-    Composition c;
-    c.distribution = Distribution::kHyperCauchy;
-    c.geometry = GeometryTerm::kTorranceSparrow;
-    out.push_back(composite_entry(i, c));
-  }
-
-  {
-    ModelInfo i;
-    i.name = "beard-maxwell";
-    i.equation = "eq 74";
-    i.summary = "modified Beard-Maxwell, rho_s sigma D_bm G_bm F + rho_v V_bm + rho_d";
-    i.params = {
-        rho_s_param(1.0),
-        {"B", "1/sr", 0.1141, 0.0, 1e6, false, false, "modified Cauchy amplitude (eq 46)"},
-        slope_param("s", 0.2051, "modified Cauchy width (slope)"),
-        omega_param(),
-        tau_param(),
-        rho_v_param(),
-        {"rho_d", "1/sr", 0.0, 0.0, 1.0 / kPi, false, false, "diffuse term, added as is (eq 74)"},
-        n_param(),
-        kappa_param()};
-    i.uses_index = true;
-    i.notes = std::string(
-                  "Eq 74 as printed: '+ rho_d' with rho_d in 1/sr (NEF's parameterization; "
-                  "range [0, 1/pi] keeps its DHR <= 1), sigma(theta_i, theta_s), F(theta_d) "
-                  "not divided by F(0), G_bm eq 57 with theta_h, theta_d, Omega, tau in "
-                  "radians, V_bm = 2/(cos_i + cos_s) (eq 58; 0 with both directions on the "
-                  "horizon, where it diverges). D_bm,u is unnormalized; only the product "
-                  "rho_s B enters (a fit should fix one of them). Defaults B, s from Table 3.2 "
-                  "(0886UUUPNT, 3.39 um); Omega, tau illustrative.") +
-              kHorizonNote + kIndexNote;
-    Composition c;
-    c.distribution = Distribution::kModifiedCauchy;
-    c.geometry = GeometryTerm::kBeardMaxwell;
-    c.volumetric = VolumetricTerm::kBeardMaxwell;
-    c.diffuse_over_pi = false;
-    out.push_back(composite_entry(i, c));
-  }
-
-  {
-    ModelInfo i;
-    i.name = "sandford-robertson";
-    i.equation = "eq 73";
-    i.summary = "Sandford-Robertson, P_s D_e + rho_v V_s (Kirchhoff-normalized)";
-    i.params = {rho_v_param(0.1), reflectance("epsilon0", 0.5, "emittance parameter epsilon_0"),
-                b_param(), c_tr_param()};
-    i.options = {{"normalization",
-                  {"energy-conserving", "as-printed"},
-                  "energy-conserving",
-                  "energy-conserving: squared Trowbridge-Reitz D and 1/G_s with the "
-                  "hemispherical mean of F_s = 1, so DHR = 1 - epsilon0 F_s(theta_i); "
-                  "as-printed: eq 48 and eq 40 literally"}};
-    i.reciprocal = false;
-    i.energy_conserving = true;
-    i.notes =
-        "As printed, eq 63's N_e normalizes the squared Trowbridge-Reitz form "
-        "1/(c^2 cos^2 + sin^2)^2 (exactly: checked to 1e-10), not eq 48, and eq 40's 1/G_s "
-        "lacks a factor (1+b), so the literal DHR falls short of 1 - epsilon0 F_s(theta_i). "
-        "The default normalization fixes both. Constraints (Conant): rho_v + epsilon0 <= G_s "
-        "(checked; it keeps the Kirchhoff bracket >= 0). c = 0 (a mirror) is excluded: "
-        "c >= 1e-6. Not reciprocal (N_e and the bracket depend on theta_i). At theta_s = 90 deg "
-        "the surface term, which carries 1/cos theta_s, is 0.";
-    out.push_back(
-        {i, [](const ResolvedSpec& r) -> std::unique_ptr<BrdfModel> {
-           const auto norm = r.option("normalization") == "as-printed"
-                                 ? SandfordRobertsonNormalization::kAsPrinted
-                                 : SandfordRobertsonNormalization::kEnergyConserving;
-           const double rho_v = r.param("rho_v"), eps0 = r.param("epsilon0");
-           const double b = r.param("b");
-           const double Gs = 1.0 / sandford_robertson_inv_Gs(b, norm);
-           if (rho_v + eps0 > Gs) {
-             throw InputError("model 'sandford-robertson': parameters rho_v + epsilon0 = " +
-                              std::to_string(rho_v + eps0) +
-                              " exceed G_s(b = " + std::to_string(b) + ") = " + std::to_string(Gs) +
-                              " (required: 0 <= epsilon0 <= G_s and rho_v <= G_s - epsilon0, "
-                              "so that the surface term stays >= 0)");
-           }
-           return std::make_unique<SandfordRobertson>(*r.info, rho_v, eps0, b, r.param("c"), norm);
-         }});
-  }
-
-  {
-    ModelInfo i;
-    i.name = "cook-torrance-volumetric";
-    i.equation = "eq 75";
-    i.summary =
-        "Cook-Torrance with Beard-Maxwell volumetric term, "
-        "rho_s sigma D_b F G_c + 2 rho_v/(cos_i + cos_s) + rho_d/pi";
-    i.params = {rho_s_param(1.0), m_param(), rho_v_param(),
-                rho_d_param(),    n_param(), kappa_param()};
-    i.uses_index = true;
-    i.notes = std::string("Eq 75 as printed (no factor 4).") + kHorizonNote + kIndexNote;
-    Composition c;
-    c.volumetric = VolumetricTerm::kBeardMaxwell;
-    out.push_back(composite_entry(i, c));
-  }
-
-  {
-    ModelInfo i;
-    i.name = "microfacet";
-    i.equation = "eq 38";
-    i.summary = "free composition rho_s P sigma D F G + rho_v V + rho_d/pi (defaults: eq 75)";
-    i.params = {rho_s_param(1.0),
-                rho_v_param(),
-                rho_d_param(),
-                m_param(),
-                slope_param("sigma_g", 0.07, "Gaussian slope deviation (m = sigma_g sqrt 2)"),
-                k_param(),
-                s_hc_param(),
-                q_param(),
-                c_tr_param(),
-                {"B", "1/sr", 1.0, 0.0, 1e6, false, false, "modified Cauchy amplitude (eq 46)"},
-                slope_param("m_x", 0.1, "anisotropic Beckmann slope along phi_h = 0"),
-                slope_param("m_y", 0.1, "anisotropic Beckmann slope along phi_h = 90 deg"),
-                {"k_x", "1", 100.0, 0.0, 1e12, false, false,
-                 "anisotropic cosine-lobe exponent along phi_h = 0"},
-                {"k_y", "1", 100.0, 0.0, 1e12, false, false,
-                 "anisotropic cosine-lobe exponent along phi_h = 90 deg"},
-                omega_param(),
-                tau_param(),
-                reflectance("R0", 0.04, "Schlick reflectance at normal incidence"),
-                b_param(),
-                n_param(),
-                kappa_param()};
-    i.options = {{"distribution",
-                  {"beckmann", "gaussian", "cosine-lobe", "hyper-cauchy", "trowbridge-reitz",
-                   "modified-cauchy", "beckmann-anisotropic", "cosine-lobe-anisotropic"},
-                  "beckmann",
-                  "D: eq 43 (m), 44 (sigma_g), 42 (k), 45 (s, q), squared eq 48 normalized (c), "
-                  "46 unnormalized (B, s), 49 (m_x, m_y), 50 (k_x, k_y)"},
-                 {"fresnel",
-                  {"exact", "schlick", "sandford-robertson", "none"},
-                  "exact",
-                  "F(theta_d): eqs 19-22 (n, kappa), 39 (R0), 40 energy-conserving (b), or 1"},
-                 {"geometry",
-                  {"cook-torrance", "torrance-sparrow", "beard-maxwell", "none"},
-                  "cook-torrance",
-                  "G: eq 56, eqs 52-55, eq 57 (omega, tau), or 1"},
-                 {"volumetric",
-                  {"beard-maxwell", "sandford-robertson", "none"},
-                  "beard-maxwell",
-                  "V: eq 58, eq 59 energy-conserving (b), or none"},
-                 {"prefactor",
-                  {"1", "4", "ward-duer", "ashikhmin-shirley"},
-                  "1",
-                  "P: 1, 4 (eq 72), cos^4 theta_h (eq 61), or eq 60 (k)"},
-                 {"sigma",
-                  {"cross-section", "none"},
-                  "cross-section",
-                  "include sigma = 1/(4 cos_i cos_s) (eq 37) or not"}};
-    i.uses_index = true;
-    i.notes = std::string(
-                  "The defaults reproduce eq 75 (cook-torrance-volumetric). Only the parameters "
-                  "of the chosen parts are read; the others are ignored. Anisotropic "
-                  "distributions measure phi_h in the surface frame (x = the material's first "
-                  "principal direction). Sandford-Robertson F and V use the energy-conserving "
-                  "1/G_s. Distributions other than modified-cauchy are normalized (eq 41).") +
-              kHorizonNote + kIndexNote;
-    out.push_back({i, [](const ResolvedSpec& r) -> std::unique_ptr<BrdfModel> {
-                     Composition c;
-                     c.distribution = parse_distribution(r.option("distribution"));
-                     c.fresnel = parse_fresnel(r.option("fresnel"));
-                     c.geometry = parse_geometry(r.option("geometry"));
-                     c.volumetric = parse_volumetric(r.option("volumetric"));
-                     c.prefactor = parse_prefactor(r.option("prefactor"));
-                     c.sigma = r.option("sigma") == "cross-section";
-                     return build_composite(r, c);
-                   }});
-  }
-
-  return out;
+  return {lambertian_entry(),
+          phong_entry(),
+          blinn_phong_entry(),
+          ashikhmin_shirley_entry(),
+          priest_entry(),
+          ward_duer_entry(),
+          torrance_sparrow_entry(),
+          cook_torrance_entry(),
+          cook_torrance_hyper_cauchy_entry(),
+          wellems_entry(),
+          beard_maxwell_entry(),
+          sandford_robertson_entry(),
+          cook_torrance_volumetric_entry(),
+          microfacet_entry()};
 }
 
 }  // namespace brdf::phys
