@@ -99,22 +99,14 @@ double percentile(std::vector<float> v, double p) {
   return static_cast<double>(v[k]);
 }
 
-}  // namespace
+// The map's steps: the colour range, the raster (rows shown, enlarged), the frame around it
+// (measured so that nothing is clipped), then each axis, the colour bar and the captions.
 
-std::pair<double, double> write_map_png(const std::string& path, const std::vector<float>& values,
-                                        std::size_t lines, std::size_t samples,
-                                        const MapStyle& style,
-                                        const std::vector<std::uint8_t>* mask) {
-  if (values.size() != lines * samples || lines == 0 || samples == 0)
-    throw std::invalid_argument("write_map_png: values do not match lines x samples");
-  auto masked = [&](std::size_t i) {
-    return (mask && (*mask)[i] != 0) || !std::isfinite(values[i]);
-  };
-  // Colour range.
-  std::vector<float> finite;
-  finite.reserve(values.size());
-  for (std::size_t i = 0; i < values.size(); ++i)
-    if (!masked(i)) finite.push_back(values[i]);
+// Colour range: style.lo/hi, else the 1st-99th percentile of the unmasked values (sequential)
+// or +-the 99.5th percentile of |v| (diverging); never empty.
+std::pair<double, double> colour_range(const std::vector<float>& finite_values,
+                                       const MapStyle& style) {
+  std::vector<float> finite = finite_values;
   double lo = 0, hi = 1;
   if (style.scale == ColorScale::kDiverging) {
     for (float& f : finite) f = std::abs(f);
@@ -128,29 +120,47 @@ std::pair<double, double> write_map_png(const std::string& path, const std::vect
   if (style.lo) lo = *style.lo;
   if (style.hi) hi = *style.hi;
   if (!(hi > lo)) hi = lo + (lo != 0 ? std::abs(lo) * 1e-3 : 1.0);
+  return {lo, hi};
+}
 
-  // Rows shown (every k-th row of a long flight) and the enlargement factor.
-  const std::size_t step = std::max<std::size_t>(1, (lines + style.max_rows - 1) / style.max_rows);
-  const std::size_t rows = (lines + step - 1) / step;
-  const std::size_t line_step =
-      std::max<std::size_t>(1, style.line_step) * step;  // cube lines per row
-  const std::size_t cube_lines = lines * std::max<std::size_t>(1, style.line_step);
-  const int zoom = static_cast<int>(std::clamp<std::size_t>(
-      std::min(640 / std::max<std::size_t>(samples, 1), 640 / std::max<std::size_t>(rows, 1)), 1,
+// Which rows are shown (every step-th row of a long flight), how many cube lines a shown row
+// stands for, the enlargement, and where a sample and a row are drawn (view from above, flight
+// up, left wing left).
+struct MapGrid {
+  std::size_t samples = 0, rows = 0, step = 1, line_step = 1, cube_lines = 0;
+  int zoom = 1;
+  bool flight_up = true, sample0_right_wing = false;
+  int col_of(std::size_t x) const {
+    return static_cast<int>(sample0_right_wing ? samples - 1 - x : x);
+  }
+  int row_of(std::size_t r) const { return static_cast<int>(flight_up ? rows - 1 - r : r); }
+};
+
+MapGrid map_grid(std::size_t lines, std::size_t samples, const MapStyle& style) {
+  MapGrid g;
+  g.samples = samples;
+  g.step = std::max<std::size_t>(1, (lines + style.max_rows - 1) / style.max_rows);
+  g.rows = (lines + g.step - 1) / g.step;
+  g.line_step = std::max<std::size_t>(1, style.line_step) * g.step;  // cube lines per row
+  g.cube_lines = lines * std::max<std::size_t>(1, style.line_step);
+  g.zoom = static_cast<int>(std::clamp<std::size_t>(
+      std::min(640 / std::max<std::size_t>(samples, 1), 640 / std::max<std::size_t>(g.rows, 1)), 1,
       8));
-  // Display position of a sample and a row (view from above, flight up, left wing left).
-  auto col_of = [&](std::size_t x) {
-    return static_cast<int>(style.sample0_right_wing ? samples - 1 - x : x);
-  };
-  auto row_of = [&](std::size_t r) { return static_cast<int>(style.flight_up ? rows - 1 - r : r); };
+  g.flight_up = style.flight_up;
+  g.sample0_right_wing = style.sample0_right_wing;
+  return g;
+}
 
-  cv::Mat u8(static_cast<int>(rows), static_cast<int>(samples), CV_8UC1);
-  cv::Mat grey(static_cast<int>(rows), static_cast<int>(samples), CV_8UC1, cv::Scalar(0));
-  for (std::size_t r = 0; r < rows; ++r)
-    for (std::size_t x = 0; x < samples; ++x) {
-      const std::size_t i = r * step * samples + x;
-      const int dr = row_of(r), dc = col_of(x);
-      if (masked(i)) {
+// The coloured, enlarged raster; masked pixels grey.
+cv::Mat map_raster(const std::vector<float>& values, const std::vector<bool>& masked,
+                   const MapGrid& g, ColorScale scale, double lo, double hi) {
+  cv::Mat u8(static_cast<int>(g.rows), static_cast<int>(g.samples), CV_8UC1);
+  cv::Mat grey(static_cast<int>(g.rows), static_cast<int>(g.samples), CV_8UC1, cv::Scalar(0));
+  for (std::size_t r = 0; r < g.rows; ++r)
+    for (std::size_t x = 0; x < g.samples; ++x) {
+      const std::size_t i = r * g.step * g.samples + x;
+      const int dr = g.row_of(r), dc = g.col_of(x);
+      if (masked[i]) {
         grey.at<unsigned char>(dr, dc) = 1;
         u8.at<unsigned char>(dr, dc) = 0;
         continue;
@@ -158,120 +168,188 @@ std::pair<double, double> write_map_png(const std::string& path, const std::vect
       const double t = std::clamp((static_cast<double>(values[i]) - lo) / (hi - lo), 0.0, 1.0);
       u8.at<unsigned char>(dr, dc) = static_cast<unsigned char>(std::lround(t * 255));
     }
-  cv::Mat colour = colourize(u8, style.scale);
+  cv::Mat colour = colourize(u8, scale);
   colour.setTo(kGrey, grey);
   cv::Mat big;
-  cv::resize(colour, big, cv::Size(), zoom, zoom, cv::INTER_NEAREST);
+  cv::resize(colour, big, cv::Size(), g.zoom, g.zoom, cv::INTER_NEAREST);
+  return big;
+}
 
-  // Layout: title and caption on top; line axis on the left; sample axis below; colour bar
-  // with its units on the right; the note at the bottom. Everything is measured, never clipped.
-  const double f_title = 0.55, f_text = 0.42, f_tick = 0.4;
+// Text sizes and the texts of the frame.
+constexpr double kTitleScale = 0.55, kTextScale = 0.42, kTickScale = 0.4;
+int text_width(const std::string& t, double scale) {
   int baseline = 0;
-  auto width_of = [&](const std::string& t, double f) {
-    return cv::getTextSize(t, kFont, f, 1, &baseline).width;
-  };
+  return cv::getTextSize(t, kFont, scale, 1, &baseline).width;
+}
+
+struct MapTexts {
+  std::string subtitle, along, across;
+  std::vector<std::string> bar_ticks;  // five, lo to hi
+};
+
+MapTexts map_texts(const MapGrid& g, const MapStyle& style, double lo, double hi) {
+  MapTexts t;
   char sub[200];
   std::snprintf(
-      sub, sizeof sub, "%zu samples x %zu lines%s; grey = masked / no value", samples, cube_lines,
-      line_step > 1 ? (", every " + std::to_string(line_step) + "th line shown").c_str() : "");
-  std::vector<std::string> ticks_text;
-  for (int k = 0; k <= 4; ++k) ticks_text.push_back(tick_text(lo + (hi - lo) * k / 4.0, hi - lo));
-  int tick_w = width_of(style.units, f_text);
-  for (const auto& t : ticks_text) tick_w = std::max(tick_w, width_of(t, f_tick) + 8);
-  std::string along =
-      style.flight_up ? "line (along track), flight up" : "line (along track), flight down";
+      sub, sizeof sub, "%zu samples x %zu lines%s; grey = masked / no value", g.samples,
+      g.cube_lines,
+      g.line_step > 1 ? (", every " + std::to_string(g.line_step) + "th line shown").c_str() : "");
+  t.subtitle = sub;
+  for (int k = 0; k <= 4; ++k) t.bar_ticks.push_back(tick_text(lo + (hi - lo) * k / 4.0, hi - lo));
+  t.along = style.flight_up ? "line (along track), flight up" : "line (along track), flight down";
   if (style.heading_deg) {
     char h[64];
     std::snprintf(h, sizeof h, ", heading %.0f deg", *style.heading_deg);
-    along += h;
+    t.along += h;
   }
-  const std::string across = "sample (across track): left wing to right wing";
-  const int margin = 12,
-            line_label_w = std::max(width_of(std::to_string(cube_lines - 1), f_tick), 8) + 8;
-  const int left = margin + 18 + line_label_w + 6;  // rotated axis name, tick labels, ticks
-  const int top = 64, bar_gap = 16, bar_w = 18;
-  const int map_h = big.rows, bar_h = std::max(big.rows, 160);
-  const int bottom = 52 + (style.note.empty() ? 0 : 20);
-  const int W = std::max(
-      {left + big.cols + bar_gap + bar_w + 6 + tick_w + margin,
-       2 * margin + width_of(style.title, f_title), 2 * margin + width_of(sub, f_text),
-       2 * margin + width_of(style.note, f_text), left + width_of(across, f_text) + margin});
-  const int H = top + std::max(bar_h, map_h) + bottom;
-  cv::Mat canvas(H, W, CV_8UC3, kWhite);
-  big.copyTo(canvas(cv::Rect(left, top, big.cols, big.rows)));
-  cv::rectangle(canvas, cv::Rect(left - 1, top - 1, big.cols + 2, big.rows + 2), kAxis, 1);
-  for (const auto& [x, l] : style.marks) {
-    const std::size_t r = l / line_step;
-    if (x >= samples || r >= rows) continue;
-    const cv::Point c(left + col_of(x) * zoom + zoom / 2, top + row_of(r) * zoom + zoom / 2);
-    cv::circle(canvas, c, std::max(5, 2 * zoom), cv::Scalar(0, 200, 0), 2, cv::LINE_AA);
-  }
-  cv::putText(canvas, style.title, cv::Point(margin, 22), kFont, f_title, kBlack, 1, cv::LINE_AA);
-  cv::putText(canvas, sub, cv::Point(margin, 42), kFont, f_text, kAxis, 1, cv::LINE_AA);
+  t.across = "sample (across track): left wing to right wing";
+  return t;
+}
 
-  // Sample axis (below the map).
-  const int ay = top + map_h + 1;
-  for (const std::size_t x : integer_ticks(samples - 1, 4)) {
-    const int cx = left + col_of(x) * zoom + zoom / 2;
+// Layout: title and caption on top; line axis on the left; sample axis below; colour bar with
+// its units on the right; the note at the bottom. Everything is measured, never clipped.
+struct MapFrame {
+  int margin = 12, left = 0, top = 64, bar_gap = 16, bar_w = 18;
+  int map_h = 0, bar_h = 0, width = 0, height = 0;
+};
+
+MapFrame map_frame(const cv::Mat& raster, const MapGrid& g, const MapStyle& style,
+                   const MapTexts& texts) {
+  MapFrame f;
+  int tick_w = text_width(style.units, kTextScale);
+  for (const auto& t : texts.bar_ticks) tick_w = std::max(tick_w, text_width(t, kTickScale) + 8);
+  const int line_label_w =
+      std::max(text_width(std::to_string(g.cube_lines - 1), kTickScale), 8) + 8;
+  f.left = f.margin + 18 + line_label_w + 6;  // rotated axis name, tick labels, ticks
+  f.map_h = raster.rows;
+  f.bar_h = std::max(raster.rows, 160);
+  const int bottom = 52 + (style.note.empty() ? 0 : 20);
+  f.width = std::max({f.left + raster.cols + f.bar_gap + f.bar_w + 6 + tick_w + f.margin,
+                      2 * f.margin + text_width(style.title, kTitleScale),
+                      2 * f.margin + text_width(texts.subtitle, kTextScale),
+                      2 * f.margin + text_width(style.note, kTextScale),
+                      f.left + text_width(texts.across, kTextScale) + f.margin});
+  f.height = f.top + std::max(f.bar_h, f.map_h) + bottom;
+  return f;
+}
+
+// Circles around the marked pixels (e.g. the worst validation errors).
+void draw_marks(cv::Mat& canvas, const MapFrame& f, const MapGrid& g, const MapStyle& style) {
+  for (const auto& [x, l] : style.marks) {
+    const std::size_t r = l / g.line_step;
+    if (x >= g.samples || r >= g.rows) continue;
+    const cv::Point c(f.left + g.col_of(x) * g.zoom + g.zoom / 2,
+                      f.top + g.row_of(r) * g.zoom + g.zoom / 2);
+    cv::circle(canvas, c, std::max(5, 2 * g.zoom), cv::Scalar(0, 200, 0), 2, cv::LINE_AA);
+  }
+}
+
+// Sample axis (below the map).
+void draw_sample_axis(cv::Mat& canvas, const MapFrame& f, const MapGrid& g,
+                      const std::string& across) {
+  const int ay = f.top + f.map_h + 1;
+  for (const std::size_t x : integer_ticks(g.samples - 1, 4)) {
+    const int cx = f.left + g.col_of(x) * g.zoom + g.zoom / 2;
     cv::line(canvas, cv::Point(cx, ay), cv::Point(cx, ay + 4), kAxis, 1);
     const std::string t = std::to_string(x);
-    const int tw = width_of(t, f_tick);
-    const int tx = std::clamp(cx - tw / 2, 2, W - tw - 2);
-    cv::putText(canvas, t, cv::Point(tx, ay + 18), kFont, f_tick, kBlack, 1, cv::LINE_AA);
+    const int tw = text_width(t, kTickScale);
+    const int tx = std::clamp(cx - tw / 2, 2, f.width - tw - 2);
+    cv::putText(canvas, t, cv::Point(tx, ay + 18), kFont, kTickScale, kBlack, 1, cv::LINE_AA);
   }
-  cv::putText(canvas, across, cv::Point(left, ay + 38), kFont, f_text, kBlack, 1, cv::LINE_AA);
+  cv::putText(canvas, across, cv::Point(f.left, ay + 38), kFont, kTextScale, kBlack, 1,
+              cv::LINE_AA);
+}
 
-  // Line axis (left of the map): ticks at round cube line numbers, placed at the shown row that
-  // holds that line (row r shows cube line r * line_step).
-  for (const std::size_t v : integer_ticks((rows - 1) * line_step, 4)) {
-    const double r = static_cast<double>(v) / static_cast<double>(line_step);
-    const double shown = style.flight_up ? static_cast<double>(rows - 1) - r : r;
-    const int cy = top + static_cast<int>(std::lround(shown * zoom)) + zoom / 2;
-    cv::line(canvas, cv::Point(left - 5, cy), cv::Point(left - 1, cy), kAxis, 1);
+// Line axis (left of the map): ticks at round cube line numbers, placed at the shown row that
+// holds that line (row r shows cube line r * line_step); the axis name rotated, with the
+// flight direction arrow beside it.
+void draw_line_axis(cv::Mat& canvas, const MapFrame& f, const MapGrid& g,
+                    const std::string& along) {
+  for (const std::size_t v : integer_ticks((g.rows - 1) * g.line_step, 4)) {
+    const double r = static_cast<double>(v) / static_cast<double>(g.line_step);
+    const double shown = g.flight_up ? static_cast<double>(g.rows - 1) - r : r;
+    const int cy = f.top + static_cast<int>(std::lround(shown * g.zoom)) + g.zoom / 2;
+    cv::line(canvas, cv::Point(f.left - 5, cy), cv::Point(f.left - 1, cy), kAxis, 1);
     const std::string t = std::to_string(v);
-    cv::putText(canvas, t, cv::Point(left - 7 - width_of(t, f_tick), cy + 5), kFont, f_tick, kBlack,
-                1, cv::LINE_AA);
+    cv::putText(canvas, t, cv::Point(f.left - 7 - text_width(t, kTickScale), cy + 5), kFont,
+                kTickScale, kBlack, 1, cv::LINE_AA);
   }
-  {
-    // The axis name, rotated, with the flight direction arrow beside it.
-    cv::Mat label(18, width_of(along, f_text) + 4, CV_8UC3, kWhite);
-    cv::putText(label, along, cv::Point(2, 13), kFont, f_text, kBlack, 1, cv::LINE_AA);
-    cv::Mat rotated;
-    cv::rotate(label, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
-    // A long name on a short map is scaled down rather than clipped.
-    if (rotated.rows > map_h - 22 && map_h > 40) {
-      const double f = static_cast<double>(map_h - 22) / rotated.rows;
-      cv::resize(rotated, rotated, cv::Size(), f, f, cv::INTER_AREA);
-    }
-    const int ry = top + 22 + std::max(0, (map_h - 22 - rotated.rows) / 2);
-    const int rw = std::min(rotated.cols, 18), rh = std::min(rotated.rows, H - ry);
-    rotated(cv::Rect(0, 0, rw, rh)).copyTo(canvas(cv::Rect(margin, ry, rw, rh)));
-    const int ax = margin + 8, a0 = top + 18, a1 = top + 2;
-    cv::arrowedLine(canvas, style.flight_up ? cv::Point(ax, a0) : cv::Point(ax, a1),
-                    style.flight_up ? cv::Point(ax, a1) : cv::Point(ax, a0), kBlack, 1, cv::LINE_AA,
-                    0, 0.4);
+  cv::Mat label(18, text_width(along, kTextScale) + 4, CV_8UC3, kWhite);
+  cv::putText(label, along, cv::Point(2, 13), kFont, kTextScale, kBlack, 1, cv::LINE_AA);
+  cv::Mat rotated;
+  cv::rotate(label, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
+  // A long name on a short map is scaled down rather than clipped.
+  if (rotated.rows > f.map_h - 22 && f.map_h > 40) {
+    const double s = static_cast<double>(f.map_h - 22) / rotated.rows;
+    cv::resize(rotated, rotated, cv::Size(), s, s, cv::INTER_AREA);
   }
-  if (!style.note.empty())
-    cv::putText(canvas, style.note, cv::Point(margin, H - 12), kFont, f_text, kAxis, 1,
-                cv::LINE_AA);
+  const int ry = f.top + 22 + std::max(0, (f.map_h - 22 - rotated.rows) / 2);
+  const int rw = std::min(rotated.cols, 18), rh = std::min(rotated.rows, f.height - ry);
+  rotated(cv::Rect(0, 0, rw, rh)).copyTo(canvas(cv::Rect(f.margin, ry, rw, rh)));
+  const int ax = f.margin + 8, a0 = f.top + 18, a1 = f.top + 2;
+  cv::arrowedLine(canvas, g.flight_up ? cv::Point(ax, a0) : cv::Point(ax, a1),
+                  g.flight_up ? cv::Point(ax, a1) : cv::Point(ax, a0), kBlack, 1, cv::LINE_AA, 0,
+                  0.4);
+}
 
-  // Colour bar, its units above it.
-  const int bx = left + big.cols + bar_gap;
-  cv::Mat ramp(bar_h, 1, CV_8UC1);
-  for (int y = 0; y < bar_h; ++y)
+// Colour bar right of the map, its five ticks and its units above it.
+void draw_colour_bar(cv::Mat& canvas, const MapFrame& f, int raster_cols, const MapStyle& style,
+                     const std::vector<std::string>& ticks) {
+  const int bx = f.left + raster_cols + f.bar_gap;
+  cv::Mat ramp(f.bar_h, 1, CV_8UC1);
+  for (int y = 0; y < f.bar_h; ++y)
     ramp.at<unsigned char>(y) =
-        static_cast<unsigned char>(std::lround(255.0 * (bar_h - 1 - y) / (bar_h - 1)));
+        static_cast<unsigned char>(std::lround(255.0 * (f.bar_h - 1 - y) / (f.bar_h - 1)));
   cv::Mat ramp_c = colourize(ramp, style.scale), ramp_big;
-  cv::resize(ramp_c, ramp_big, cv::Size(bar_w, bar_h), 0, 0, cv::INTER_NEAREST);
-  ramp_big.copyTo(canvas(cv::Rect(bx, top, bar_w, bar_h)));
-  cv::rectangle(canvas, cv::Rect(bx, top, bar_w, bar_h), kAxis, 1);
+  cv::resize(ramp_c, ramp_big, cv::Size(f.bar_w, f.bar_h), 0, 0, cv::INTER_NEAREST);
+  ramp_big.copyTo(canvas(cv::Rect(bx, f.top, f.bar_w, f.bar_h)));
+  cv::rectangle(canvas, cv::Rect(bx, f.top, f.bar_w, f.bar_h), kAxis, 1);
   for (int k = 0; k <= 4; ++k) {
-    const int y = top + bar_h - 1 - static_cast<int>(std::lround((bar_h - 1) * k / 4.0));
-    cv::line(canvas, cv::Point(bx + bar_w, y), cv::Point(bx + bar_w + 4, y), kAxis, 1);
-    cv::putText(canvas, ticks_text[static_cast<std::size_t>(k)], cv::Point(bx + bar_w + 7, y + 5),
-                kFont, f_tick, kBlack, 1, cv::LINE_AA);
+    const int y = f.top + f.bar_h - 1 - static_cast<int>(std::lround((f.bar_h - 1) * k / 4.0));
+    cv::line(canvas, cv::Point(bx + f.bar_w, y), cv::Point(bx + f.bar_w + 4, y), kAxis, 1);
+    cv::putText(canvas, ticks[static_cast<std::size_t>(k)], cv::Point(bx + f.bar_w + 7, y + 5),
+                kFont, kTickScale, kBlack, 1, cv::LINE_AA);
   }
-  cv::putText(canvas, style.units, cv::Point(bx, top - 6), kFont, f_text, kBlack, 1, cv::LINE_AA);
+  cv::putText(canvas, style.units, cv::Point(bx, f.top - 6), kFont, kTextScale, kBlack, 1,
+              cv::LINE_AA);
+}
+
+}  // namespace
+
+std::pair<double, double> write_map_png(const std::string& path, const std::vector<float>& values,
+                                        std::size_t lines, std::size_t samples,
+                                        const MapStyle& style,
+                                        const std::vector<std::uint8_t>* mask) {
+  if (values.size() != lines * samples || lines == 0 || samples == 0)
+    throw std::invalid_argument("write_map_png: values do not match lines x samples");
+  std::vector<bool> masked(values.size());
+  std::vector<float> finite;
+  finite.reserve(values.size());
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    masked[i] = (mask && (*mask)[i] != 0) || !std::isfinite(values[i]);
+    if (!masked[i]) finite.push_back(values[i]);
+  }
+  const auto [lo, hi] = colour_range(finite, style);
+  const MapGrid grid = map_grid(lines, samples, style);
+  const cv::Mat raster = map_raster(values, masked, grid, style.scale, lo, hi);
+  const MapTexts texts = map_texts(grid, style, lo, hi);
+  const MapFrame frame = map_frame(raster, grid, style, texts);
+
+  cv::Mat canvas(frame.height, frame.width, CV_8UC3, kWhite);
+  raster.copyTo(canvas(cv::Rect(frame.left, frame.top, raster.cols, raster.rows)));
+  cv::rectangle(canvas, cv::Rect(frame.left - 1, frame.top - 1, raster.cols + 2, raster.rows + 2),
+                kAxis, 1);
+  draw_marks(canvas, frame, grid, style);
+  cv::putText(canvas, style.title, cv::Point(frame.margin, 22), kFont, kTitleScale, kBlack, 1,
+              cv::LINE_AA);
+  cv::putText(canvas, texts.subtitle, cv::Point(frame.margin, 42), kFont, kTextScale, kAxis, 1,
+              cv::LINE_AA);
+  draw_sample_axis(canvas, frame, grid, texts.across);
+  draw_line_axis(canvas, frame, grid, texts.along);
+  if (!style.note.empty())
+    cv::putText(canvas, style.note, cv::Point(frame.margin, frame.height - 12), kFont, kTextScale,
+                kAxis, 1, cv::LINE_AA);
+  draw_colour_bar(canvas, frame, raster.cols, style, texts.bar_ticks);
   save(path, canvas);
   return {lo, hi};
 }
