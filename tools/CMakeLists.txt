@@ -13,7 +13,7 @@ target_link_libraries(brdf PRIVATE brdf_fit)
 
 # Table subcommands (bake, lut-info, lut-check, bench, keygen): the baker, the runtime, the file
 # format and its signatures.
-target_link_libraries(brdf PRIVATE brdf_bake brdf_runtime brdf_format brdf_signature)
+target_link_libraries(brdf PRIVATE brdf_bake brdf_bench brdf_runtime brdf_format brdf_signature)
 
 # Python bindings (brdf_lwir: pybind11 module and the Dask campaign runner).
 add_subdirectory(python)
