@@ -21,6 +21,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -189,46 +190,48 @@ struct TruthError {
   std::uint64_t n = 0;
 };
 
-int run_demo(int argc, char** argv) {
-  Args args(argc, argv, {"out", "lines", "samples", "bands", "seed"}, {});
-  if (args.help()) {
-    std::fputs(kHelp, stdout);
-    return 0;
-  }
+// The demo's steps, in order: its options, chapter II, the scene written out, the bake, the
+// reference's rho_H interpolant, the flight, the replay with its validation, the comparison
+// with the truth, the report. Each phase's wall and CPU seconds are kept for the last line.
+
+struct DemoOptions {
+  std::size_t lines = 160, samples = 96;
+  long bands = 16;
+  std::uint64_t seed = 20240621;
+  std::optional<std::string> out;
+};
+
+DemoOptions parse_demo_options(const Args& args) {
   const long lines = args.integer("lines", 160), samples = args.integer("samples", 96),
              nbands = args.integer("bands", 16), seed = args.integer("seed", 20240621);
   if (lines < 8 || samples < 16 || nbands < 1 || nbands > 200)
     throw UsageError("--lines >= 8, --samples >= 16 and --bands in 1..200, please");
-  const auto t_start = std::chrono::steady_clock::now();
-  auto elapsed = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  };
-  // Process CPU seconds (all threads): the cost of a phase whatever else the machine runs.
-  auto cpu = [] { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; };
-  const double cpu0 = cpu();
+  DemoOptions o;
+  o.lines = static_cast<std::size_t>(lines);
+  o.samples = static_cast<std::size_t>(samples);
+  o.bands = nbands;
+  o.seed = static_cast<std::uint64_t>(seed);
+  o.out = args.get("out");
+  return o;
+}
 
-  std::printf("== Part 1: seed chapter II ==\n\n");
-  print_chapter_ii();
-  std::fflush(stdout);
-  const double t_part1 = elapsed(), c_part1 = cpu() - cpu0;
+// Wall seconds since the demo started and process CPU seconds (all threads: the cost of a
+// phase whatever else the machine runs).
+struct DemoClock {
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+  double cpu0 = cpu();
+  double elapsed() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  static double cpu() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+};
 
+// The scene (bundled text, written out so that the table's provenance points at real files);
+// returns the scene file's absolute path.
+std::string write_demo_scene(const std::string& out, long nbands,
+                             const host::SyntheticFlightConfig& fc,
+                             const host::FlightGeometrySummary& fg) {
   namespace fs = std::filesystem;
-  const std::string out = args.get("out").value_or(fresh_directory("brdf-demo-out"));
-  fs::create_directories(out + "/scene/materials");
-  std::printf("\n== Part 2: a synthetic flight line, end to end (output in %s) ==\n\n",
-              out.c_str());
-
-  host::SyntheticFlightConfig fc;
-  fc.lines = static_cast<std::size_t>(lines);
-  fc.samples = static_cast<std::size_t>(samples);
-  fc.seed = static_cast<std::uint64_t>(seed);
-  const host::FlightGeometrySummary fg = host::summarize_flight(fc);
-  std::printf(
-      "flight: %zu lines x %zu samples, sun zenith %.2f deg, azimuth %.1f deg; the sun's "
-      "specular point is at sample %zu\n",
-      fc.lines, fc.samples, fg.sun_zenith_deg, fg.sun_azimuth_deg, fg.glint_sample);
-
-  // The scene (bundled text, written out so that the table's provenance points at real files).
   write_text(out + "/scene/materials/polished_nickel.toml", kDemoPolished);
   write_text(out + "/scene/materials/rough_aluminium.toml", kDemoRough);
   write_text(out + "/scene/materials/matte_paint.toml", kDemoPaint);
@@ -250,13 +253,13 @@ int run_demo(int argc, char** argv) {
       fc.attitude_amplitude_deg + 0.3, 0.5 * fc.attitude_amplitude_deg + 0.3);
   const std::string scene_path = fs::absolute(out + "/scene/demo_scene.toml").string();
   write_text(scene_path, scene);
-  const bake::Scene sc = bake::read_scene(scene_path);
+  return scene_path;
+}
 
-  // Bake.
-  const double t_bake0 = elapsed(), c_bake0 = cpu();
+// brdf bake of the scene into OUT/demo.lut, with what it kept and achieved.
+bake::BakeResult bake_demo_table(const bake::Scene& sc, const std::string& lut_path) {
   bake::BakeOptions bo;
-  const bake::BakeResult br = bake::bake(sc, bo);
-  const std::string lut_path = out + "/demo.lut";
+  bake::BakeResult br = bake::bake(sc, bo);
   bake::write_lut(br, sc, lut_path, bo.tool_version);
   std::printf("baked %s in %.1f s: %llu bytes of tables, achieved worst %.3g K, RMS %.3g K (%s)\n",
               lut_path.c_str(), br.seconds,
@@ -265,29 +268,125 @@ int run_demo(int argc, char** argv) {
   for (const auto& m : br.materials)
     std::printf("  %-16s solar: %s; emissivity: %s\n", m.name.c_str(), m.solar.c_str(),
                 m.emissivity.c_str());
+  return br;
+}
 
-  const double t_bake = elapsed() - t_bake0, c_bake = cpu() - c_bake0;
-  const double c_rho0 = cpu();
+// Per material, the recovered temperatures of the products against the flight's truth, for the
+// BRDF correction and (temperature + lambertian_delta) for the Lambertian assumption.
+std::vector<TruthError> errors_against_truth(const std::string& products_dir,
+                                             const host::SyntheticFlight& fl,
+                                             const host::SyntheticFlightConfig& fc,
+                                             std::size_t materials) {
+  std::vector<TruthError> te(materials);
+  host::CubeReader t(products_dir + "/demo_temperature.bil");
+  host::CubeReader d(products_dir + "/demo_lambertian_delta.bil");
+  host::AuxRaster truth(fl.truth, fc.samples, fc.lines, "truth");
+  host::AuxRaster mats(fl.materials, fc.samples, fc.lines, "materials");
+  const std::size_t nb = t.bands(), ns = fc.samples;
+  std::vector<float> temperature_K(ns * nb), lambertian_delta_K(ns * nb);
+  std::vector<double> truth_K, material;
+  for (std::size_t l = 0; l < fc.lines; ++l) {
+    t.read_lines(l, 1, temperature_K);
+    d.read_lines(l, 1, lambertian_delta_K);
+    truth.read_lines(l, 1, truth_K);
+    mats.read_lines(l, 1, material);
+    for (std::size_t x = 0; x < ns; ++x) {
+      TruthError& e = te[static_cast<std::size_t>(material[x])];
+      for (std::size_t b = 0; b < nb; ++b) {
+        const double T = static_cast<double>(temperature_K[x * nb + b]),
+                     D = static_cast<double>(lambertian_delta_K[x * nb + b]);
+        if (!std::isfinite(T) || !std::isfinite(D)) continue;
+        e.sum_sq_brdf += (T - truth_K[x]) * (T - truth_K[x]);
+        e.sum_sq_lamb += (T + D - truth_K[x]) * (T + D - truth_K[x]);
+        e.worst_lamb = std::max(e.worst_lamb, std::abs(T + D - truth_K[x]));
+        ++e.n;
+      }
+    }
+  }
+  return te;
+}
+
+// Prints the comparison with the truth; returns its lines for the report.
+std::vector<std::string> print_truth_comparison(const std::vector<TruthError>& te,
+                                                const bake::Scene& sc, double nedt_K) {
+  std::printf(
+      "\nrecovered temperature against the scene's truth (sensor noise NEdT %.2f K "
+      "included):\n  %-16s %14s %18s %18s\n",
+      nedt_K, "material", "BRDF: RMS (K)", "Lambertian: RMS", "Lambertian: worst");
+  std::vector<std::string> notes;
+  for (std::size_t m = 0; m < te.size(); ++m) {
+    const TruthError& e = te[m];
+    if (e.n == 0) continue;
+    const double rms_brdf_K = std::sqrt(e.sum_sq_brdf / static_cast<double>(e.n)),
+                 rms_lambertian_K = std::sqrt(e.sum_sq_lamb / static_cast<double>(e.n));
+    std::printf("  %-16s %14.3f %18.3f %18.3f\n", sc.materials[m].name.c_str(), rms_brdf_K,
+                rms_lambertian_K, e.worst_lamb);
+    char note[200];
+    std::snprintf(
+        note, sizeof note,
+        "against the truth, %s: BRDF-corrected RMS %.3f K, Lambertian assumption RMS %.3f K "
+        "(worst %.2f K)",
+        sc.materials[m].name.c_str(), rms_brdf_K, rms_lambertian_K, e.worst_lamb);
+    notes.push_back(note);
+  }
+  return notes;
+}
+
+int run_demo(int argc, char** argv) {
+  Args args(argc, argv, {"out", "lines", "samples", "bands", "seed"}, {});
+  if (args.help()) {
+    std::fputs(kHelp, stdout);
+    return 0;
+  }
+  const DemoOptions opt = parse_demo_options(args);
+  const DemoClock clock;
+
+  std::printf("== Part 1: seed chapter II ==\n\n");
+  print_chapter_ii();
+  std::fflush(stdout);
+  const double t_part1 = clock.elapsed(), c_part1 = DemoClock::cpu() - clock.cpu0;
+
+  namespace fs = std::filesystem;
+  const std::string out = opt.out.value_or(fresh_directory("brdf-demo-out"));
+  fs::create_directories(out + "/scene/materials");
+  std::printf("\n== Part 2: a synthetic flight line, end to end (output in %s) ==\n\n",
+              out.c_str());
+
+  host::SyntheticFlightConfig fc;
+  fc.lines = opt.lines;
+  fc.samples = opt.samples;
+  fc.seed = opt.seed;
+  const host::FlightGeometrySummary fg = host::summarize_flight(fc);
+  std::printf(
+      "flight: %zu lines x %zu samples, sun zenith %.2f deg, azimuth %.1f deg; the sun's "
+      "specular point is at sample %zu\n",
+      fc.lines, fc.samples, fg.sun_zenith_deg, fg.sun_azimuth_deg, fg.glint_sample);
+  const std::string scene_path = write_demo_scene(out, opt.bands, fc, fg);
+  const bake::Scene sc = bake::read_scene(scene_path);
+
+  const double t_bake0 = clock.elapsed(), c_bake0 = DemoClock::cpu();
+  const std::string lut_path = out + "/demo.lut";
+  const bake::BakeResult br = bake_demo_table(sc, lut_path);
+  const double t_bake = clock.elapsed() - t_bake0, c_bake = DemoClock::cpu() - c_bake0;
 
   // The reference's rho_H(theta_s) over the table's range, built once for the flight's
   // rendering and the validation (exact HDR integrals at Chebyshev nodes, host/validate.h).
+  const double c_rho0 = DemoClock::cpu();
   const bake::Reference ref(sc);
   const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
   const host::ReferenceRho rho(ref, br.table.theta_s_lo, br.table.theta_s_hi,
                                std::vector<bool>(sc.materials.size(), true), 1e-8, threads);
   std::printf("reference rho_H(theta_s) interpolant: %d nodes, measured error %.2g, %.1f s\n",
               rho.nodes(), rho.measured_error(), rho.seconds());
+  const double c_rho = DemoClock::cpu() - c_rho0;
 
-  const double c_rho = cpu() - c_rho0;
-
-  // The flight.
-  const double c_flight0 = cpu();
+  const double c_flight0 = DemoClock::cpu();
   const host::SyntheticFlight fl = host::write_synthetic_flight(
       out + "/flight", "demo", fc, ref, br.table.theta_s_lo, br.table.theta_s_hi, threads, &rho);
   std::printf("synthetic flight rendered with the reference chain in %.1f s: %s\n", fl.seconds,
               fl.cube.c_str());
   std::fflush(stdout);
-  const double c_flight = cpu() - c_flight0;
+  const double c_flight = DemoClock::cpu() - c_flight0;
 
   // Replay + validation.
   host::ReplayInputs in;
@@ -303,61 +402,15 @@ int run_demo(int argc, char** argv) {
   vo.scene = scene_path;
   vo.rho = &rho;
   host::ReplayStats rs;
-  const double t_validate0 = elapsed(), c_validate0 = cpu();
+  const double t_validate0 = clock.elapsed(), c_validate0 = DemoClock::cpu();
   const host::ValidationResult vr = host::validate(in, ro, vo, &rs);
-  const double t_validate = elapsed() - t_validate0, c_validate = cpu() - c_validate0;
+  const double t_validate = clock.elapsed() - t_validate0,
+               c_validate = DemoClock::cpu() - c_validate0;
   std::fputs(host::format_replay_summary(rs).c_str(), stdout);
   std::fputs(host::format_validation_summary(vr).c_str(), stdout);
 
-  // Against the truth: the BRDF correction and the Lambertian assumption.
-  std::vector<TruthError> te(sc.materials.size());
-  {
-    host::CubeReader t(ro.out_dir + "/demo_temperature.bil");
-    host::CubeReader d(ro.out_dir + "/demo_lambertian_delta.bil");
-    host::AuxRaster truth(fl.truth, fc.samples, fc.lines, "truth");
-    host::AuxRaster mats(fl.materials, fc.samples, fc.lines, "materials");
-    const std::size_t nb = t.bands(), ns = fc.samples;
-    std::vector<float> tv(ns * nb), dv(ns * nb);
-    std::vector<double> tr, mm;
-    for (std::size_t l = 0; l < fc.lines; ++l) {
-      t.read_lines(l, 1, tv);
-      d.read_lines(l, 1, dv);
-      truth.read_lines(l, 1, tr);
-      mats.read_lines(l, 1, mm);
-      for (std::size_t x = 0; x < ns; ++x) {
-        TruthError& e = te[static_cast<std::size_t>(mm[x])];
-        for (std::size_t b = 0; b < nb; ++b) {
-          const double T = static_cast<double>(tv[x * nb + b]),
-                       D = static_cast<double>(dv[x * nb + b]);
-          if (!std::isfinite(T) || !std::isfinite(D)) continue;
-          e.sum_sq_brdf += (T - tr[x]) * (T - tr[x]);
-          e.sum_sq_lamb += (T + D - tr[x]) * (T + D - tr[x]);
-          e.worst_lamb = std::max(e.worst_lamb, std::abs(T + D - tr[x]));
-          ++e.n;
-        }
-      }
-    }
-  }
-  std::printf(
-      "\nrecovered temperature against the scene's truth (sensor noise NEdT %.2f K "
-      "included):\n  %-16s %14s %18s %18s\n",
-      fc.nedt_K, "material", "BRDF: RMS (K)", "Lambertian: RMS", "Lambertian: worst");
-  std::vector<std::string> notes;
-  for (std::size_t m = 0; m < te.size(); ++m) {
-    const TruthError& e = te[m];
-    if (e.n == 0) continue;
-    const double rb = std::sqrt(e.sum_sq_brdf / static_cast<double>(e.n)),
-                 rl = std::sqrt(e.sum_sq_lamb / static_cast<double>(e.n));
-    std::printf("  %-16s %14.3f %18.3f %18.3f\n", sc.materials[m].name.c_str(), rb, rl,
-                e.worst_lamb);
-    char note[200];
-    std::snprintf(
-        note, sizeof note,
-        "against the truth, %s: BRDF-corrected RMS %.3f K, Lambertian assumption RMS %.3f K "
-        "(worst %.2f K)",
-        sc.materials[m].name.c_str(), rb, rl, e.worst_lamb);
-    notes.push_back(note);
-  }
+  const std::vector<std::string> notes = print_truth_comparison(
+      errors_against_truth(ro.out_dir, fl, fc, sc.materials.size()), sc, fc.nedt_K);
   const std::string report = out + "/report.md";
   host::write_report(report, "brdf demo: a synthetic flight line, end to end", in, rs, &vr, notes);
   std::printf(
@@ -368,8 +421,9 @@ int run_demo(int argc, char** argv) {
       "%.1f / %.1f, bake %.1f / %.1f, rho_H interpolant %.1f / %.1f, flight %.1f / %.1f, "
       "replay + validation + pictures %.1f / %.1f (reference chain %.1f s and kernel %.2f s "
       "summed over the worker threads)\n",
-      elapsed(), cpu() - cpu0, threads, t_part1, c_part1, t_bake, c_bake, rho.seconds(), c_rho,
-      fl.seconds, c_flight, t_validate, c_validate, vr.reference_seconds, rs.seconds_kernel);
+      clock.elapsed(), DemoClock::cpu() - clock.cpu0, threads, t_part1, c_part1, t_bake, c_bake,
+      rho.seconds(), c_rho, fl.seconds, c_flight, t_validate, c_validate, vr.reference_seconds,
+      rs.seconds_kernel);
   return vr.passed ? 0 : 1;
 }
 
