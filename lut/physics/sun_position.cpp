@@ -789,6 +789,166 @@ SunPosition sun_position(const UtcTime& time, double latitude_deg, double longit
                                     atmosphere, delta_t_s);
 }
 
+// SPA's steps (Reda & Andreas 2004, sections 3.2-3.15 and A.1), each filling its part of the
+// result from the parts before it. Angles in degrees unless a name says _rad.
+namespace {
+
+// 3.2, eqs. 9-12 with Table A4.2: Earth heliocentric longitude, latitude, radius vector.
+void spa_heliocentric(double jme, SunPosition& out) {
+  const std::span<const PeriodicTerm> l_rows[] = {kL0, kL1, kL2, kL3, kL4, kL5};
+  const std::span<const PeriodicTerm> b_rows[] = {kB0, kB1};
+  const std::span<const PeriodicTerm> r_rows[] = {kR0, kR1, kR2, kR3, kR4};
+  out.heliocentric_longitude_deg = limit_degrees(rad2deg(periodic_series(l_rows, jme)));
+  out.heliocentric_latitude_deg = rad2deg(periodic_series(b_rows, jme));
+  out.earth_sun_distance_au = periodic_series(r_rows, jme);
+}
+
+// 3.4, eqs. 15-23: nutation in longitude and obliquity (deg), JCE in Julian centuries.
+void spa_nutation(double jce, SunPosition& out) {
+  // eqs. 15-19: fundamental arguments (deg).
+  const double x[5] = {
+      // eq. 15: mean elongation of the moon from the sun
+      297.85036 + jce * (445267.111480 + jce * (-0.0019142 + jce / 189474.0)),
+      // eq. 16: mean anomaly of the sun (Earth)
+      357.52772 + jce * (35999.050340 + jce * (-0.0001603 - jce / 300000.0)),
+      // eq. 17: mean anomaly of the moon
+      134.96298 + jce * (477198.867398 + jce * (0.0086972 + jce / 56250.0)),
+      // eq. 18: moon's argument of latitude
+      93.27191 + jce * (483202.017538 + jce * (-0.0036825 + jce / 327270.0)),
+      // eq. 19: longitude of the ascending node of the moon's mean orbit
+      125.04452 + jce * (-1934.136261 + jce * (0.0020708 + jce / 450000.0)),
+  };
+  double sum_psi = 0.0, sum_eps = 0.0;
+  for (const NutationTerm& t : kNutation) {
+    double arg_deg = 0.0;
+    for (int j = 0; j < 5; ++j) arg_deg += x[j] * t.y[j];
+    const double arg = deg2rad(arg_deg);
+    // eq. 20
+    sum_psi += (t.a + t.b * jce) * std::sin(arg);
+    // eq. 21
+    sum_eps += (t.c + t.d * jce) * std::cos(arg);
+  }
+  // eqs. 22-23: table units are 0.0001 arcsec; 36000000 = 3600 * 10000.
+  out.nutation_longitude_deg = sum_psi / 36000000.0;
+  out.nutation_obliquity_deg = sum_eps / 36000000.0;
+}
+
+// 3.5, eqs. 24-25: the true obliquity of the ecliptic (deg). Mean obliquity in arcsec with
+// U = JME / 10 (Laskar 1986, valid for |U| < 1, i.e. 10000 years around J2000.0).
+double spa_true_obliquity_deg(double jme, double nutation_obliquity_deg) {
+  const double u = jme / 10.0;
+  const double eps0_arcsec =
+      84381.448 +
+      u * (-4680.93 +
+           u * (-1.55 +
+                u * (1999.25 +
+                     u * (-51.38 +
+                          u * (-249.67 +
+                               u * (-39.05 + u * (7.12 + u * (27.87 + u * (5.79 + u * 2.45)))))))));
+  return eps0_arcsec / 3600.0 + nutation_obliquity_deg;
+}
+
+// 3.3 and 3.6-3.10, eqs. 13-14 and 26-31: the sun's apparent longitude, the apparent sidereal
+// time at Greenwich, and the geocentric right ascension and declination; returns the
+// declination in radians (the topocentric step's input, unrounded by a degree conversion).
+double spa_geocentric(double julian_day_ut, double jc, SunPosition& out) {
+  // eqs. 13-14: geocentric longitude and latitude of the sun.
+  const double theta_deg = limit_degrees(out.heliocentric_longitude_deg + 180.0);
+  const double beta_deg = -out.heliocentric_latitude_deg;
+  const double dpsi_deg = out.nutation_longitude_deg;
+  // eq. 26: aberration correction (deg), 20.4898 arcsec at 1 au.
+  const double dtau_deg = -20.4898 / (3600.0 * out.earth_sun_distance_au);
+  // eq. 27: apparent sun longitude
+  const double lambda_deg = limit_degrees(theta_deg + dpsi_deg + dtau_deg);
+  out.apparent_longitude_deg = lambda_deg;
+  // eq. 28: mean sidereal time at Greenwich (deg), from JD and JC (UT).
+  const double nu0_deg =
+      limit_degrees(280.46061837 + 360.98564736629 * (julian_day_ut - 2451545.0) +
+                    jc * jc * (0.000387933 - jc / 38710000.0));
+  // eq. 29: apparent sidereal time (equation of the equinoxes)
+  const double eps = deg2rad(out.true_obliquity_deg);
+  out.apparent_sidereal_time_deg = limit_degrees(nu0_deg + dpsi_deg * std::cos(eps));
+  const double lambda = deg2rad(lambda_deg);
+  const double beta = deg2rad(beta_deg);
+  // eq. 30
+  out.right_ascension_deg = limit_degrees(rad2deg(std::atan2(
+      std::sin(lambda) * std::cos(eps) - std::tan(beta) * std::sin(eps), std::cos(lambda))));
+  // eq. 31
+  const double delta_rad = clamped_asin(std::sin(beta) * std::cos(eps) +
+                                        std::cos(beta) * std::sin(eps) * std::sin(lambda));
+  out.declination_deg = rad2deg(delta_rad);
+  return delta_rad;
+}
+
+// 3.11-3.15, eqs. 32-46: hour angle, parallax, topocentric coordinates, zenith (with
+// refraction while the sun's upper limb can be above the refracted horizon) and azimuth.
+void spa_topocentric(double latitude_deg, double longitude_deg, double elevation_m,
+                     const RefractionAtmosphere& atmosphere, double delta, SunPosition& out) {
+  const double alpha_deg = out.right_ascension_deg;
+  // eq. 32: observer local hour angle (longitude east positive).
+  const double H_deg = limit_degrees(out.apparent_sidereal_time_deg + longitude_deg - alpha_deg);
+  out.hour_angle_deg = H_deg;
+  const double H = deg2rad(H_deg);
+  // eq. 33: equatorial horizontal parallax of the sun, 8.794 arcsec at 1 au.
+  const double xi = deg2rad(8.794 / (3600.0 * out.earth_sun_distance_au));
+  const double phi = deg2rad(latitude_deg);
+  // eq. 34: u = atan(0.99664719 tan(phi)), written as atan2 so that the poles (tan = inf)
+  // give u = +-90 deg instead of depending on tan(pi/2) rounding.
+  const double u_rad = std::atan2(kAxisRatio * std::sin(phi), std::cos(phi));
+  // eq. 35
+  const double x_rho = std::cos(u_rad) + elevation_m / kEquatorialRadius_m * std::cos(phi);
+  // eq. 36
+  const double y_rho =
+      kAxisRatio * std::sin(u_rad) + elevation_m / kEquatorialRadius_m * std::sin(phi);
+  const double denom = std::cos(delta) - x_rho * std::sin(xi) * std::cos(H);
+  // eq. 37: parallax in right ascension
+  const double dalpha = std::atan2(-x_rho * std::sin(xi) * std::sin(H), denom);
+  // eq. 39: topocentric declination
+  const double delta_p =
+      std::atan2((std::sin(delta) - y_rho * std::sin(xi)) * std::cos(dalpha), denom);
+  // eq. 38: topocentric right ascension
+  out.topocentric_right_ascension_deg = limit_degrees(alpha_deg + rad2deg(dalpha));
+  out.topocentric_declination_deg = rad2deg(delta_p);
+  // eq. 40: topocentric local hour angle
+  const double Hp = H - dalpha;
+  out.topocentric_hour_angle_deg = limit_degrees(rad2deg(Hp));
+  // eq. 41: topocentric elevation angle without refraction
+  const double e0_deg = rad2deg(clamped_asin(std::sin(phi) * std::sin(delta_p) +
+                                             std::cos(phi) * std::cos(delta_p) * std::cos(Hp)));
+  // eq. 42, applied only while the sun's upper limb can be above the refracted horizon.
+  const double de_deg =
+      e0_deg >= -(kSunRadius_deg + kHorizonRefraction_deg)
+          ? spa_refraction_deg(e0_deg, atmosphere.pressure_hPa, atmosphere.temperature_degC)
+          : 0.0;
+  // eqs. 43-44: zenith = 90 - elevation
+  out.zenith_deg = 90.0 - e0_deg;
+  out.apparent_zenith_deg = 90.0 - (e0_deg + de_deg);
+  // eq. 45: astronomers' azimuth (westward from south), atan2 form defined at the poles.
+  // tan(delta') is bounded: the sun's |delta'| never exceeds 23.5 deg plus parallax.
+  const double gamma =
+      std::atan2(std::sin(Hp), std::cos(Hp) * std::sin(phi) - std::tan(delta_p) * std::cos(phi));
+  // eq. 46: azimuth eastward from north
+  out.azimuth_deg = limit_degrees(rad2deg(gamma) + 180.0);
+}
+
+// Appendix A.1, eqs. A1-A2: the equation of time (min), wrapped into (-20, 20].
+double spa_equation_of_time_min(double jme, const SunPosition& out) {
+  // eq. A1: sun's mean longitude (deg), JME in Julian millennia.
+  const double M_deg = limit_degrees(
+      280.4664567 + jme * (360007.6982779 +
+                           jme * (0.03032028 + jme * (1.0 / 49931.0 +
+                                                      jme * (-1.0 / 15300.0 - jme / 2000000.0)))));
+  // eq. A2: 4 min per degree.
+  const double eps = deg2rad(out.true_obliquity_deg);
+  double eot_min = 4.0 * (M_deg - 0.0057183 - out.right_ascension_deg +
+                          out.nutation_longitude_deg * std::cos(eps));
+  if (eot_min < -20.0) eot_min += 1440.0;
+  if (eot_min > 20.0) eot_min -= 1440.0;
+  return eot_min;
+}
+
+}  // namespace
+
 SunPosition sun_position_at_julian_day(double julian_day_ut, double latitude_deg,
                                        double longitude_deg, double elevation_m,
                                        const RefractionAtmosphere& atmosphere,
@@ -816,152 +976,12 @@ SunPosition sun_position_at_julian_day(double julian_day_ut, double latitude_deg
   const double jce = (jde - 2451545.0) / 36525.0;
   const double jme = jce / 10.0;
 
-  // 3.2, eqs. 9-12 with Table A4.2: Earth heliocentric longitude, latitude, radius vector.
-  const std::span<const PeriodicTerm> l_rows[] = {kL0, kL1, kL2, kL3, kL4, kL5};
-  const std::span<const PeriodicTerm> b_rows[] = {kB0, kB1};
-  const std::span<const PeriodicTerm> r_rows[] = {kR0, kR1, kR2, kR3, kR4};
-  const double L_deg = limit_degrees(rad2deg(periodic_series(l_rows, jme)));
-  const double B_deg = rad2deg(periodic_series(b_rows, jme));
-  const double R_au = periodic_series(r_rows, jme);
-  out.heliocentric_longitude_deg = L_deg;
-  out.heliocentric_latitude_deg = B_deg;
-  out.earth_sun_distance_au = R_au;
-
-  // 3.3, eq. 13-14: geocentric longitude and latitude of the sun.
-  const double theta_deg = limit_degrees(L_deg + 180.0);
-  const double beta_deg = -B_deg;
-
-  // 3.4, eqs. 15-19: fundamental arguments of the nutation (deg), JCE in Julian centuries.
-  const double x[5] = {
-      // eq. 15: mean elongation of the moon from the sun
-      297.85036 + jce * (445267.111480 + jce * (-0.0019142 + jce / 189474.0)),
-      // eq. 16: mean anomaly of the sun (Earth)
-      357.52772 + jce * (35999.050340 + jce * (-0.0001603 - jce / 300000.0)),
-      // eq. 17: mean anomaly of the moon
-      134.96298 + jce * (477198.867398 + jce * (0.0086972 + jce / 56250.0)),
-      // eq. 18: moon's argument of latitude
-      93.27191 + jce * (483202.017538 + jce * (-0.0036825 + jce / 327270.0)),
-      // eq. 19: longitude of the ascending node of the moon's mean orbit
-      125.04452 + jce * (-1934.136261 + jce * (0.0020708 + jce / 450000.0)),
-  };
-  double sum_psi = 0.0, sum_eps = 0.0;
-  for (const NutationTerm& t : kNutation) {
-    double arg_deg = 0.0;
-    for (int j = 0; j < 5; ++j) arg_deg += x[j] * t.y[j];
-    const double arg = deg2rad(arg_deg);
-    // eq. 20
-    sum_psi += (t.a + t.b * jce) * std::sin(arg);
-    // eq. 21
-    sum_eps += (t.c + t.d * jce) * std::cos(arg);
-  }
-  // eqs. 22-23: table units are 0.0001 arcsec; 36000000 = 3600 * 10000.
-  const double dpsi_deg = sum_psi / 36000000.0;
-  const double deps_deg = sum_eps / 36000000.0;
-  out.nutation_longitude_deg = dpsi_deg;
-  out.nutation_obliquity_deg = deps_deg;
-
-  // 3.5, eq. 24: mean obliquity of the ecliptic (arcsec), U = JME / 10 (Laskar 1986, valid
-  // for |U| < 1, i.e. 10000 years around J2000.0).
-  const double u = jme / 10.0;
-  const double eps0_arcsec =
-      84381.448 +
-      u * (-4680.93 +
-           u * (-1.55 +
-                u * (1999.25 +
-                     u * (-51.38 +
-                          u * (-249.67 +
-                               u * (-39.05 + u * (7.12 + u * (27.87 + u * (5.79 + u * 2.45)))))))));
-  // eq. 25: true obliquity
-  const double eps_deg = eps0_arcsec / 3600.0 + deps_deg;
-  out.true_obliquity_deg = eps_deg;
-
-  // 3.6, eq. 26: aberration correction (deg), 20.4898 arcsec at 1 au.
-  const double dtau_deg = -20.4898 / (3600.0 * R_au);
-
-  // 3.7, eq. 27: apparent sun longitude
-  const double lambda_deg = limit_degrees(theta_deg + dpsi_deg + dtau_deg);
-  out.apparent_longitude_deg = lambda_deg;
-
-  // 3.8, eq. 28: mean sidereal time at Greenwich (deg), from JD and JC (UT).
-  const double nu0_deg =
-      limit_degrees(280.46061837 + 360.98564736629 * (julian_day_ut - 2451545.0) +
-                    jc * jc * (0.000387933 - jc / 38710000.0));
-  // eq. 29: apparent sidereal time (equation of the equinoxes)
-  const double eps = deg2rad(eps_deg);
-  const double nu_deg = limit_degrees(nu0_deg + dpsi_deg * std::cos(eps));
-  out.apparent_sidereal_time_deg = nu_deg;
-
-  // 3.9-3.10, eqs. 30-31: geocentric right ascension and declination.
-  const double lambda = deg2rad(lambda_deg);
-  const double beta = deg2rad(beta_deg);
-  // eq. 30
-  const double alpha_deg = limit_degrees(rad2deg(std::atan2(
-      std::sin(lambda) * std::cos(eps) - std::tan(beta) * std::sin(eps), std::cos(lambda))));
-  // eq. 31
-  const double delta = clamped_asin(std::sin(beta) * std::cos(eps) +
-                                    std::cos(beta) * std::sin(eps) * std::sin(lambda));
-  out.right_ascension_deg = alpha_deg;
-  out.declination_deg = rad2deg(delta);
-
-  // 3.11, eq. 32: observer local hour angle (longitude east positive).
-  const double H_deg = limit_degrees(nu_deg + longitude_deg - alpha_deg);
-  out.hour_angle_deg = H_deg;
-  const double H = deg2rad(H_deg);
-
-  // 3.12, eq. 33: equatorial horizontal parallax of the sun, 8.794 arcsec at 1 au.
-  const double xi = deg2rad(8.794 / (3600.0 * R_au));
-  const double phi = deg2rad(latitude_deg);
-  // eq. 34: u = atan(0.99664719 tan(phi)), written as atan2 so that the poles (tan = inf)
-  // give u = +-90 deg instead of depending on tan(pi/2) rounding.
-  const double u_rad = std::atan2(kAxisRatio * std::sin(phi), std::cos(phi));
-  // eq. 35
-  const double x_rho = std::cos(u_rad) + elevation_m / kEquatorialRadius_m * std::cos(phi);
-  // eq. 36
-  const double y_rho =
-      kAxisRatio * std::sin(u_rad) + elevation_m / kEquatorialRadius_m * std::sin(phi);
-  const double denom = std::cos(delta) - x_rho * std::sin(xi) * std::cos(H);
-  // eq. 37: parallax in right ascension
-  const double dalpha = std::atan2(-x_rho * std::sin(xi) * std::sin(H), denom);
-  // eq. 39: topocentric declination
-  const double delta_p =
-      std::atan2((std::sin(delta) - y_rho * std::sin(xi)) * std::cos(dalpha), denom);
-  // eq. 38: topocentric right ascension
-  out.topocentric_right_ascension_deg = limit_degrees(alpha_deg + rad2deg(dalpha));
-  out.topocentric_declination_deg = rad2deg(delta_p);
-
-  // 3.13, eq. 40: topocentric local hour angle
-  const double Hp = H - dalpha;
-  out.topocentric_hour_angle_deg = limit_degrees(rad2deg(Hp));
-
-  // 3.14, eq. 41: topocentric elevation angle without refraction
-  const double e0_deg = rad2deg(clamped_asin(std::sin(phi) * std::sin(delta_p) +
-                                             std::cos(phi) * std::cos(delta_p) * std::cos(Hp)));
-  // eq. 42, applied only while the sun's upper limb can be above the refracted horizon.
-  const double de_deg =
-      e0_deg >= -(kSunRadius_deg + kHorizonRefraction_deg)
-          ? spa_refraction_deg(e0_deg, atmosphere.pressure_hPa, atmosphere.temperature_degC)
-          : 0.0;
-  // eqs. 43-44: zenith = 90 - elevation
-  out.zenith_deg = 90.0 - e0_deg;
-  out.apparent_zenith_deg = 90.0 - (e0_deg + de_deg);
-
-  // 3.15, eq. 45: astronomers' azimuth (westward from south), atan2 form defined at the poles.
-  // tan(delta') is bounded: the sun's |delta'| never exceeds 23.5 deg plus parallax.
-  const double gamma =
-      std::atan2(std::sin(Hp), std::cos(Hp) * std::sin(phi) - std::tan(delta_p) * std::cos(phi));
-  // eq. 46: azimuth eastward from north
-  out.azimuth_deg = limit_degrees(rad2deg(gamma) + 180.0);
-
-  // Appendix A.1, eq. A1: sun's mean longitude (deg), JME in Julian millennia.
-  const double M_deg = limit_degrees(
-      280.4664567 + jme * (360007.6982779 +
-                           jme * (0.03032028 + jme * (1.0 / 49931.0 +
-                                                      jme * (-1.0 / 15300.0 - jme / 2000000.0)))));
-  // eq. A2: equation of time, 4 min per degree, wrapped into (-20, 20] min.
-  double eot_min = 4.0 * (M_deg - 0.0057183 - alpha_deg + dpsi_deg * std::cos(eps));
-  if (eot_min < -20.0) eot_min += 1440.0;
-  if (eot_min > 20.0) eot_min -= 1440.0;
-  out.equation_of_time_min = eot_min;
+  spa_heliocentric(jme, out);
+  spa_nutation(jce, out);
+  out.true_obliquity_deg = spa_true_obliquity_deg(jme, out.nutation_obliquity_deg);
+  const double declination_rad = spa_geocentric(julian_day_ut, jc, out);
+  spa_topocentric(latitude_deg, longitude_deg, elevation_m, atmosphere, declination_rad, out);
+  out.equation_of_time_min = spa_equation_of_time_min(jme, out);
   return out;
 }
 
