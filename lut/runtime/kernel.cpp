@@ -10,6 +10,8 @@
 
 #include "lut/runtime/fast_math.h"
 #include "lut/runtime/kernel_paths.h"
+#define BRDF_LANE_TARGET  // the portable path: the baseline of the target
+#include "lut/runtime/inversion.h"
 
 // Instruction sets. The per-band work (the inversion, the solar term, the emissivity) exists in
 // three versions (kernel_paths.h): plain loops over blocks of bands that the compiler vectorizes
@@ -22,6 +24,94 @@
 // every caller (the firmware, the host replay, the Python module) runs the same one.
 
 namespace brdf::rt {
+
+namespace detail {
+namespace {
+
+// The lanes of the portable inversion (inversion.h): one band, a float, its masks bools; the
+// block loops of invert_block run them kBlock at a time and the compiler vectorizes the loop.
+// Multiply and add stay separate operations (the build does not contract a * b + c: ISO C++
+// mode, -ffp-contract=off). The brightness lookup reads the node pair (T_j, T_j+1) as two
+// adjacent nodes of the band table (bt_nodes_K, padded with one node at its end, so that the
+// last node of the last band has a successor to read; at a band's last node the second value
+// is the next band's first node or the pad, used with fraction 0). Every lane reads its pair
+// (no masked gather), so regather_pairs reads all of them.
+#define BRDF_PORTABLE [[gnu::always_inline]] static
+struct PortableLanes {
+  using F = float;
+  using M = bool;
+  using I = std::uint32_t;
+  struct Bands {
+    float path, inv_tau, tau, down, sun, sat;
+    std::uint32_t first_pos, last_pos, last, offset;
+  };
+  struct Pixel {
+    const float* nodes_K;
+    std::uint32_t shift, rem_mask;
+    float frac_scale, lamb_scale, glint_threshold;
+  };
+  struct Pairs {
+    float t0, t1;
+  };
+  BRDF_PORTABLE Pixel pixel(const InversionArgs& a) {
+    return {a.bt_nodes_K,    a.bt_shift,   (1u << a.bt_shift) - 1u,
+            a.bt_frac_scale, a.lamb_scale, a.glint_threshold};
+  }
+  BRDF_PORTABLE Bands brightness_band(std::uint32_t first, std::uint32_t last, std::uint32_t offset,
+                                      std::uint32_t shift) {
+    return {0, 0, 0, 0, 0, 0, first << shift, last << shift, last, offset};
+  }
+  BRDF_PORTABLE Bands band(const InversionArgs& a, std::uint32_t b) {
+    Bands c = brightness_band(a.bt_first[b], a.bt_last[b], a.bt_offset[b], a.bt_shift);
+    c.path = a.path[b];
+    c.inv_tau = a.inv_tau[b];
+    c.tau = a.tau[b];
+    c.down = a.down[b];
+    c.sun = a.sun[b];
+    c.sat = a.sat[b];
+    return c;
+  }
+  BRDF_PORTABLE F set1(float x) { return x; }
+  BRDF_PORTABLE F sub(F a, F b) { return a - b; }
+  BRDF_PORTABLE F mul(F a, F b) { return a * b; }
+  BRDF_PORTABLE F div(F a, F b) { return a / b; }
+  BRDF_PORTABLE F fmadd(F a, F b, F c) { return a * b + c; }   // two roundings
+  BRDF_PORTABLE F fnmadd(F a, F b, F c) { return c - a * b; }  // two roundings
+  BRDF_PORTABLE M gt(F a, F b) { return a > b; }
+  BRDF_PORTABLE M ge(F a, F b) { return a >= b; }
+  BRDF_PORTABLE M lt(F a, F b) { return a < b; }
+  // Bitwise & (not &&): both sides are evaluated, so the lane stays free of branches (a
+  // comparison that may raise an FP flag is not speculated past a branch).
+  BRDF_PORTABLE M and_(M a, M b) { return a & b; }
+  BRDF_PORTABLE M andnot(M a, M b) { return !a & b; }
+  BRDF_PORTABLE F select(M m, F a, F b) { return m ? a : b; }
+  BRDF_PORTABLE F zero_unless(M m, F a) { return m ? a : 0.0f; }
+  BRDF_PORTABLE I bits(F x) { return std::bit_cast<std::uint32_t>(x); }
+  BRDF_PORTABLE I sub_i(I a, I b) { return a - b; }
+  BRDF_PORTABLE I add_i(I a, I b) { return a + b; }
+  BRDF_PORTABLE I and_i(I a, I b) { return a & b; }
+  BRDF_PORTABLE I min_u(I a, I b) { return a < b ? a : b; }
+  BRDF_PORTABLE M le_u(I a, I b) { return a <= b; }
+  BRDF_PORTABLE I srl(I a, std::uint32_t shift) { return a >> shift; }
+  BRDF_PORTABLE F to_float(I a) { return static_cast<float>(a); }
+  BRDF_PORTABLE I pair_order(I idx) { return idx; }
+  BRDF_PORTABLE Pairs gather_pairs(const Pixel& k, const BtPosition<PortableLanes>& p) {
+    return {k.nodes_K[p.order], k.nodes_K[p.order + 1]};
+  }
+  BRDF_PORTABLE Pairs regather_pairs(const Pixel& k, const BtPosition<PortableLanes>& p,
+                                     const BtPosition<PortableLanes>&, Pairs) {
+    return gather_pairs(k, p);
+  }
+  BRDF_PORTABLE void pair_nodes(const Pairs& p, F* t0, F* t1) {
+    *t0 = p.t0;
+    *t1 = p.t1;
+  }
+  BRDF_PORTABLE I flag_bits(M m, std::uint32_t bit) { return m ? bit : 0u; }
+  BRDF_PORTABLE I or_i(I a, I b) { return a | b; }
+};
+
+}  // namespace
+}  // namespace detail
 
 namespace {
 
@@ -271,9 +361,12 @@ Corrector::Corrector(const CorrectionTable& table, KernelPath path)
   bt_frac_scale_ = std::ldexp(1.0f, -static_cast<int>(bt.segment_shift));
   // Nodes in kelvin: float(raw) is the UQ16.16 value rounded once to float32, and the scaling
   // by 2^-16 is exact, so every lookup gives the same bits as scaling after interpolating.
-  bt_nodes_K_.resize(bt.values.size());
+  // One node more at the end (the last node again): the portable lookup reads the node after
+  // the one it interpolates from, also at the last node of the last band (fraction 0 there).
+  bt_nodes_K_.resize(bt.values.size() + 1, 0.0f);
   for (std::size_t i = 0; i < bt.values.size(); ++i)
     bt_nodes_K_[i] = static_cast<float>(bt.values[i]) * (1.0f / 65536.0f);
+  if (!bt.values.empty()) bt_nodes_K_.back() = bt_nodes_K_[bt.values.size() - 1];
   bt_first_.assign(np, nb > 0 ? bt.first[0] : 0);
   bt_last_.assign(np, nb > 0 ? bt.count[0] - 1 : 0);
   bt_offset_.assign(np, nb > 0 ? bt.offset[0] : 0);
@@ -284,7 +377,7 @@ Corrector::Corrector(const CorrectionTable& table, KernelPath path)
   }
   if (path_kind_ != KernelPath::kPortable) {
     // Per band, the pair (T_j, T_j+1) at every node j, (T_last, T_last) at its last node.
-    bt_pairs_K_.assign(2 * bt_nodes_K_.size(), 0.0f);
+    bt_pairs_K_.assign(2 * bt.values.size(), 0.0f);
     for (std::uint32_t b = 0; b < nb; ++b)
       for (std::uint32_t j = 0; j < bt.count[b]; ++j) {
         const std::size_t i = std::size_t{bt.offset[b]} + j;
@@ -315,40 +408,6 @@ Corrector::Corrector(const CorrectionTable& table, KernelPath path)
 }
 
 namespace {
-
-// Brightness temperature by linear interpolation in radiance within the segment of L's bit
-// pattern (correction_table.h), branch-free so that a loop over bands vectorizes. `nodes_K`
-// holds the bands' nodes in kelvin as float32; (first, last, offset) are the band's. Returns
-// NaN and sets *outside for radiances outside the table.
-// Guard: non-positive, NaN, infinite or subnormal radiances and radiances beyond the table are
-// "outside"; the last node itself is inside. Negative radiances have the sign bit set, so
-// their segment index is far above any table's (and 0 or subnormals far below, since
-// first >= 1 for a table of normal radiances); unsigned wrap-around of seg - first puts every
-// segment below the table above it too: one comparison decides. An outside lane reads node 0
-// (always present) so that the loads stay inside the table.
-// Arithmetic in float32: the nodes are the UQ16.16 values rounded to float, times 2^-16 (exact)
-// (<= 2^-17 K off below 256 K, <= 2^-16 K above), T1 - T0 is exact (Sterbenz), and
-// T0 + frac (T1 - T0) gives T0 at the segment start and T1 at its end exactly: node values
-// come back as the float of the stored value; in between, <= 3e-5 K from the exact
-// interpolant.
-inline float bt_interpolate(const float* nodes_K, std::uint32_t first, std::uint32_t last,
-                            std::uint32_t offset, std::uint32_t shift, float frac_scale,
-                            float radiance, bool* outside) {
-  const std::uint32_t bits = std::bit_cast<std::uint32_t>(radiance);
-  const std::uint32_t j = (bits >> shift) - first;
-  const std::uint32_t rem = bits & ((1u << shift) - 1u);
-  const bool at_last = j == last;
-  const bool inside = (j < last) | (at_last & (rem == 0));
-  *outside = !inside;
-  // The last node is the end of the segment before it (fraction 1).
-  const std::uint32_t j0 = inside ? (at_last ? j - 1 : j) : 0;
-  const float within = static_cast<float>(rem) * frac_scale;  // computed, then selected
-  const float frac = at_last ? 1.0f : within;
-  const float t0 = nodes_K[offset + j0];
-  const float t1 = nodes_K[offset + j0 + 1];
-  const float t = t0 + frac * (t1 - t0);
-  return inside ? t : kNaN;
-}
 
 // c_k(theta_i, p, q), k < RP (RP = the padded rank), tricubic over 4 x 4 x 4 nodes of the
 // padded basis. The 4 q-nodes of a (theta_i, p) pair are 4 consecutive rows of it.
@@ -405,10 +464,17 @@ inline void interpolate_coefficients(const std::int32_t* basis, const Stencil& s
 
 float Corrector::brightness_temperature(std::uint32_t band, float radiance, bool* outside) const {
   bool out = true;
-  const float t = band < bands_
-                      ? bt_interpolate(bt_nodes_K_.data(), bt_first_[band], bt_last_[band],
-                                       bt_offset_[band], bt_shift_, bt_frac_scale_, radiance, &out)
-                      : kNaN;
+  float t = kNaN;
+  if (band < bands_) {
+    const detail::PortableLanes::Pixel k{bt_nodes_K_.data(), bt_shift_, (1u << bt_shift_) - 1u,
+                                         bt_frac_scale_,     0.0f,      0.0f};
+    const detail::PortableLanes::Bands c = detail::PortableLanes::brightness_band(
+        bt_first_[band], bt_last_[band], bt_offset_[band], bt_shift_);
+    const detail::BtPosition<detail::PortableLanes> p =
+        detail::bt_position<detail::PortableLanes>(c, k, radiance);
+    t = detail::bt_interpolate<detail::PortableLanes>(detail::PortableLanes::gather_pairs(k, p), p);
+    out = !p.inside;
+  }
   if (outside != nullptr) *outside = out;
   return t;
 }
@@ -531,71 +597,27 @@ namespace detail {
 
 namespace {
 
-// The inversion of one block of kBlock bands starting at b0, branch-free over its lanes (the
-// float32 arithmetic of eqs 2-3 inverted, validity, the two brightness-table lookups), so that
-// it vectorizes. Lanes j >= live are padding: computed, but add no flag. A saturated or
-// invalid band contributes no glint (its fraction is not known) and gets NaN outputs.
+// The inversion of one block of kBlock bands starting at b0: the formula of inversion.h on one
+// band at a time, in a loop of constant trip count that the compiler vectorizes (if-converted:
+// every lane is branch-free). Lanes j >= live are padding: computed, but add no flag.
 // Radiances lp[0 .. kBlock); outputs to the first `live` values of oe, ot, og, od (through
 // scratch, so that the block's stores cannot alias its inputs). Returns the live lanes' flags.
-[[gnu::always_inline]] inline std::uint32_t invert_block(const InversionArgs& a, std::uint32_t b0,
-                                                         std::uint32_t live, const float* lp,
-                                                         float* oe, float* ot, float* og,
-                                                         float* od) {
-  constexpr float kInf = std::numeric_limits<float>::infinity();
-  // Per-band arrays through local restrict-free pointers: the stores below go to scratch, so
-  // nothing the loop reads can change under it.
-  const float *path = a.path, *inv_tau = a.inv_tau, *tau = a.tau, *down = a.down, *sun = a.sun,
-              *sat = a.sat;
-  const float *ls = a.ls, *eps = a.eps, *nodes = a.bt_nodes_K;
-  const std::uint32_t *bt_first = a.bt_first, *bt_last = a.bt_last, *bt_offset = a.bt_offset;
-  const std::uint32_t bt_shift = a.bt_shift;
-  const float bt_frac_scale = a.bt_frac_scale, lamb_scale = a.lamb_scale,
-              glint_threshold = a.glint_threshold;
+[[gnu::always_inline]] inline std::uint32_t invert_block(const InversionArgs& a,
+                                                         const PortableLanes::Pixel& k,
+                                                         std::uint32_t b0, std::uint32_t live,
+                                                         const float* lp, float* oe, float* ot,
+                                                         float* og, float* od) {
   alignas(32) float e_out[kBlock], t_out_k[kBlock], g_out[kBlock], d_out[kBlock];
   alignas(32) std::uint32_t lane_flags[kBlock];
   for (std::uint32_t j = 0; j < kBlock; ++j) {
     const std::uint32_t b = b0 + j;
-    const float l = lp[j];
-    const float e = eps[b];
-    const float inv_e = 1.0f / e;
-    const float rho = 1.0f - e;
-    const float lq = (l - path[b]) * inv_tau[b];
-    // eq 3 inverted: L_e = L_p' - L_S - rho_H L_down
-    const float le = lq - ls[b] - rho * down[b];
-    const float lb = le * inv_e;
-    // Lambertian treatment with the same rho_H: L_S,lamb = E_sun cos(theta_i) rho_H / pi.
-    const float lbl = lb + (ls[b] - sun[b] * lamb_scale * rho) * inv_e;
-    // Guard: the glint fraction of a zero radiance is 0, not 0/0 (the quotient is computed
-    // for every lane and selected away: a division on one branch only is not if-converted).
-    const float quotient = tau[b] * ls[b] / l;
-    const float g_frac = l > 0.0f ? quotient : 0.0f;
-    // Bitwise & and | (not && and ||): both sides are evaluated, so the lane stays free of
-    // branches (a comparison that may raise an FP flag is not speculated past a branch).
-    const bool finite = (l >= 0.0f) & (l < kInf);  // false for NaN and negative radiances
-    const bool saturated = finite & (l >= sat[b]);
-    const bool valid = finite & !saturated;
-    const bool physical = (le > 0.0f) & (e > 0.0f);
-    bool t_outside = true, l_outside = true;
-    const float t_raw = bt_interpolate(nodes, bt_first[b], bt_last[b], bt_offset[b], bt_shift,
-                                       bt_frac_scale, lb, &t_outside);
-    const float tl = bt_interpolate(nodes, bt_first[b], bt_last[b], bt_offset[b], bt_shift,
-                                    bt_frac_scale, lbl, &l_outside);
-    const float t = physical ? t_raw : kNaN;
-    const bool live_lane = j < live;
-    const bool glint = g_frac > glint_threshold;
-    std::uint32_t f = 0;
-    f |= (live_lane & saturated) ? std::uint32_t{kFlagSaturated} : 0u;
-    f |= (live_lane & !finite) ? std::uint32_t{kFlagInvalidInput} : 0u;
-    f |= (live_lane & valid & glint) ? std::uint32_t{kFlagGlint} : 0u;
-    f |= (live_lane & valid & !physical) ? std::uint32_t{kFlagNonPhysical} : 0u;
-    f |= (live_lane & valid & physical & t_outside) ? std::uint32_t{kFlagTemperatureRange} : 0u;
-    f |= (live_lane & valid & l_outside) ? std::uint32_t{kFlagLambertianRange} : 0u;
-    lane_flags[j] = f;
-    const float delta = tl - t;
-    e_out[j] = valid ? le : kNaN;
-    t_out_k[j] = valid ? t : kNaN;
-    g_out[j] = valid ? g_frac : kNaN;
-    d_out[j] = valid ? delta : kNaN;
+    lane_flags[j] = 0;
+    const LaneOutputs<PortableLanes> r = invert_lanes<PortableLanes>(
+        PortableLanes::band(a, b), k, a.ls[b], a.eps[b], lp[j], j < live, &lane_flags[j]);
+    e_out[j] = r.emission;
+    t_out_k[j] = r.temperature_K;
+    g_out[j] = r.glint;
+    d_out[j] = r.lambertian_delta_K;
   }
   std::uint32_t flags = 0;
   for (std::uint32_t j = 0; j < kBlock; ++j) flags |= lane_flags[j];
@@ -612,17 +634,19 @@ namespace {
 
 std::uint32_t invert_bands_portable(const InversionArgs& a, const float* rad, std::uint32_t nb,
                                     const InversionOutputs& out) {
+  const PortableLanes::Pixel k = PortableLanes::pixel(a);
   std::uint32_t flags = 0;
   // Whole blocks read the radiances in place; the last partial block reads them padded with 0.
   const std::uint32_t whole = nb / kBlock * kBlock;
   for (std::uint32_t b0 = 0; b0 < whole; b0 += kBlock)
-    flags |= invert_block(a, b0, kBlock, rad + b0, out.emission + b0, out.temperature_K + b0,
+    flags |= invert_block(a, k, b0, kBlock, rad + b0, out.emission + b0, out.temperature_K + b0,
                           out.glint + b0, out.lambertian_delta_K + b0);
   if (whole < nb) {
     alignas(32) float lp[kBlock] = {};
     for (std::uint32_t j = 0; j < nb - whole; ++j) lp[j] = rad[whole + j];
-    flags |= invert_block(a, whole, nb - whole, lp, out.emission + whole, out.temperature_K + whole,
-                          out.glint + whole, out.lambertian_delta_K + whole);
+    flags |=
+        invert_block(a, k, whole, nb - whole, lp, out.emission + whole, out.temperature_K + whole,
+                     out.glint + whole, out.lambertian_delta_K + whole);
   }
   return flags;
 }

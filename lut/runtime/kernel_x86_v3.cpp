@@ -13,6 +13,8 @@
 
 #include "lut/runtime/fast_math.h"
 #include "lut/runtime/kernel.h"
+#define BRDF_LANE_TARGET __attribute__((target("avx2,fma")))
+#include "lut/runtime/inversion.h"
 
 namespace brdf::rt::detail {
 
@@ -24,157 +26,138 @@ bool cpu_runs_x86_v3() {
 namespace {
 
 #define BRDF_V3 __attribute__((target("avx2,fma"), always_inline)) inline
-
-// The brightness lookup of bt_interpolate (kernel.cpp) on 8 lanes, in three steps (position,
-// gather, interpolation) so that the Lambertian lookup can reuse the pairs of the emission
-// lookup. Position, with the band constants of BandBlock: pos = bits(L) - bits(first node) is
-// the position in the band's table in units of 2^-shift segments, so that one unsigned
-// comparison, pos <= last_pos, is the whole guard (below the table pos wraps around above it;
-// NaN, infinite, negative and subnormal radiances land outside too; the last node itself is
-// inside). The pair at the last node is (T_last, T_last), so j0 = min(j, last) reads a pair of
-// the band for every lane, outside ones included, and the last node comes back exactly
-// (fraction 0 there). The arithmetic is bt_interpolate's, T0 + frac (T1 - T0) with one FMA.
-struct BtPosition8 {
-  __m256i inside;  // lanes inside the table (all ones)
-  __m256i order;   // index of the segment's node pair, in gather order (to_gather_order)
-  __m256 frac;     // position within the segment, [0, 1)
-};
+#define BRDF_V3_OP __attribute__((target("avx2,fma"), always_inline)) static
 
 // The lane permutation to gather order: lanes {0, 1, 4, 5}, then {2, 3, 6, 7}.
 BRDF_V3 __m256i to_gather_order(__m256i lanes) {
   return _mm256_permutevar8x32_epi32(lanes, _mm256_setr_epi32(0, 1, 4, 5, 2, 3, 6, 7));
 }
 
-BRDF_V3 BtPosition8 bt_position8(const BandBlock& c, __m128i shift, __m256i rem_mask,
-                                 __m256 frac_scale, __m256 radiance) {
-  const __m256i pos =
-      _mm256_sub_epi32(_mm256_castps_si256(radiance),
-                       _mm256_load_si256(reinterpret_cast<const __m256i*>(c.first_pos)));
-  const __m256i last_pos = _mm256_load_si256(reinterpret_cast<const __m256i*>(c.last_pos));
-  const __m256i in =
-      _mm256_cmpeq_epi32(_mm256_min_epu32(pos, last_pos), pos);  // pos <= last_pos, unsigned
-  const __m256i j = _mm256_srl_epi32(pos, shift);
-  const __m256i j0 =
-      _mm256_min_epu32(j, _mm256_load_si256(reinterpret_cast<const __m256i*>(c.last)));
-  const __m256 frac =
-      _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_and_si256(pos, rem_mask)), frac_scale);
-  const __m256i idx =
-      _mm256_add_epi32(_mm256_load_si256(reinterpret_cast<const __m256i*>(c.offset)), j0);
-  return {in, to_gather_order(idx), frac};
-}
-
-// Both nodes of a segment in one 64-bit element: two gathers of 4 pairs (half a: lanes {0, 1,
-// 4, 5}, half b: {2, 3, 6, 7}), so that one in-lane shuffle puts every T0 (and every T1) in
-// lane order.
-struct BtPairs8 {
-  __m256i a, b;
-};
-
-BRDF_V3 BtPairs8 gather_pairs8(const long long* pairs, const BtPosition8& p) {
-  return {_mm256_i32gather_epi64(pairs, _mm256_castsi256_si128(p.order), 8),
-          _mm256_i32gather_epi64(pairs, _mm256_extracti128_si256(p.order, 1), 8)};
-}
-
-// The pairs of `p` in the lanes that are inside its table and need another segment than
-// `known`'s lookup; `known`'s pairs in the others (the same segment, or a lane outside, where
-// the value is selected away). A half with no such lane is not gathered: the Lambertian lookup
+// The lanes of the inversion (inversion.h) on AVX2 + FMA: 8 bands an __m256, a mask as all-ones
+// lanes of an __m256, a * b + c as one FMA. The band constants come by block (BandBlock: one
+// aligned row per quantity); the per-pixel arrays are read whole (padded to kBlock), the
+// radiances and the outputs of a partial block under the mask of its live lanes.
+// Brightness lookup: both nodes of a segment in one 64-bit element (bt_pairs_K), two hardware
+// gathers of 4 pairs (half a: lanes {0, 1, 4, 5}, half b: {2, 3, 6, 7}, the pair indices
+// permuted to that order by pair_order), so that one in-lane shuffle puts every T0 (and every
+// T1) in lane order. The Lambertian lookup (regather_pairs) gathers only the lanes inside its
+// table whose pair differs from the emission lookup's, and skips a half with no such lane: it
 // often lands in the emission lookup's segment, or outside the table (a metal's Lambertian
 // solar term is far larger than its BRDF's off the specular direction).
-BRDF_V3 BtPairs8 regather_pairs8(const long long* pairs, const BtPosition8& p,
-                                 const BtPosition8& known, BtPairs8 known_pairs) {
-  // In gather order: the lanes inside, compared by pair index.
-  const __m256i need =
-      _mm256_andnot_si256(_mm256_cmpeq_epi32(p.order, known.order), to_gather_order(p.inside));
-  const __m128i need_a = _mm256_castsi256_si128(need), need_b = _mm256_extracti128_si256(need, 1);
-  if (!_mm_testz_si128(need_a, need_a))
-    known_pairs.a = _mm256_mask_i32gather_epi64(
-        known_pairs.a, pairs, _mm256_castsi256_si128(p.order), _mm256_cvtepi32_epi64(need_a), 8);
-  if (!_mm_testz_si128(need_b, need_b))
-    known_pairs.b =
-        _mm256_mask_i32gather_epi64(known_pairs.b, pairs, _mm256_extracti128_si256(p.order, 1),
-                                    _mm256_cvtepi32_epi64(need_b), 8);
-  return known_pairs;
-}
+struct X86V3Lanes {
+  static constexpr std::uint32_t kLanes = 8;
+  using F = __m256;
+  using M = __m256;
+  using I = __m256i;
+  struct Bands {
+    __m256 path, inv_tau, tau, down, sun, sat;
+    __m256i first_pos, last_pos, last, offset;
+  };
+  struct Pixel {
+    const long long* pairs;
+    __m128i shift;
+    __m256i rem_mask;
+    __m256 frac_scale, lamb_scale, glint_threshold;
+  };
+  struct Pairs {
+    __m256i a, b;  // gather halves: lanes {0, 1, 4, 5} and {2, 3, 6, 7}
+  };
 
-// T0 + frac (T1 - T0); NaN outside the table.
-BRDF_V3 __m256 bt_interpolate8(const BtPairs8& g, const BtPosition8& p) {
-  const __m256 ga = _mm256_castsi256_ps(g.a), gb = _mm256_castsi256_ps(g.b);
-  const __m256 t0 = _mm256_shuffle_ps(ga, gb, _MM_SHUFFLE(2, 0, 2, 0));
-  const __m256 t1 = _mm256_shuffle_ps(ga, gb, _MM_SHUFFLE(3, 1, 3, 1));
-  const __m256 t = _mm256_fmadd_ps(p.frac, _mm256_sub_ps(t1, t0), t0);
-  return _mm256_blendv_ps(_mm256_set1_ps(__builtin_nanf("")), t, _mm256_castsi256_ps(p.inside));
-}
+  BRDF_V3_OP Pixel pixel(const InversionArgs& a) {
+    return {reinterpret_cast<const long long*>(a.bt_pairs_K),
+            _mm_cvtsi32_si128(static_cast<int>(a.bt_shift)),
+            _mm256_set1_epi32(static_cast<int>((1u << a.bt_shift) - 1u)),
+            _mm256_set1_ps(a.bt_frac_scale),
+            _mm256_set1_ps(a.lamb_scale),
+            _mm256_set1_ps(a.glint_threshold)};
+  }
+  BRDF_V3_OP __m256i load_i(const std::uint32_t* p) {
+    return _mm256_load_si256(reinterpret_cast<const __m256i*>(p));
+  }
+  BRDF_V3_OP Bands load_bands(const InversionArgs& a, std::uint32_t b0, M) {
+    const BandBlock& c = a.blocks[b0 / kBlock];
+    return {_mm256_load_ps(c.path), _mm256_load_ps(c.inv_tau), _mm256_load_ps(c.tau),
+            _mm256_load_ps(c.down), _mm256_load_ps(c.sun),     _mm256_load_ps(c.sat),
+            load_i(c.first_pos),    load_i(c.last_pos),        load_i(c.last),
+            load_i(c.offset)};
+  }
+  BRDF_V3_OP F load_padded(const float* p, M) { return _mm256_load_ps(p); }
+  BRDF_V3_OP F loadu(const float* p) { return _mm256_loadu_ps(p); }
+  BRDF_V3_OP F maskload(const float* p, M live) {
+    return _mm256_maskload_ps(p, _mm256_castps_si256(live));
+  }
+  BRDF_V3_OP void storeu(float* p, F x) { _mm256_storeu_ps(p, x); }
+  BRDF_V3_OP void maskstore(float* p, M live, F x) {
+    _mm256_maskstore_ps(p, _mm256_castps_si256(live), x);
+  }
+  BRDF_V3_OP M all_lanes() { return _mm256_castsi256_ps(_mm256_set1_epi32(-1)); }
+  BRDF_V3_OP M first_lanes(std::uint32_t n) {
+    return _mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_set1_epi32(static_cast<int>(n)),
+                                                  _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
+  }
+  BRDF_V3_OP I zero_i() { return _mm256_setzero_si256(); }
+  // OR of the 8 lanes' words.
+  BRDF_V3_OP std::uint32_t reduce_or(I flags) {
+    __m128i f = _mm_or_si128(_mm256_castsi256_si128(flags), _mm256_extracti128_si256(flags, 1));
+    f = _mm_or_si128(f, _mm_shuffle_epi32(f, _MM_SHUFFLE(1, 0, 3, 2)));
+    f = _mm_or_si128(f, _mm_shuffle_epi32(f, _MM_SHUFFLE(2, 3, 0, 1)));
+    return static_cast<std::uint32_t>(_mm_cvtsi128_si32(f));
+  }
 
-// The flag bit where the mask is set, 0 elsewhere.
-BRDF_V3 __m256i bit(__m256 mask, std::uint32_t flag) {
-  return _mm256_and_si256(_mm256_castps_si256(mask), _mm256_set1_epi32(static_cast<int>(flag)));
-}
-
-// Per-pixel values of the inversion, in registers.
-struct PixelConstants {
-  const long long* pairs;
-  __m128i shift;
-  __m256i rem_mask;
-  __m256 frac_scale, lamb_scale, glint_threshold;
+  BRDF_V3_OP F set1(float x) { return _mm256_set1_ps(x); }
+  BRDF_V3_OP F sub(F a, F b) { return _mm256_sub_ps(a, b); }
+  BRDF_V3_OP F mul(F a, F b) { return _mm256_mul_ps(a, b); }
+  BRDF_V3_OP F div(F a, F b) { return _mm256_div_ps(a, b); }
+  BRDF_V3_OP F fmadd(F a, F b, F c) { return _mm256_fmadd_ps(a, b, c); }
+  BRDF_V3_OP F fnmadd(F a, F b, F c) { return _mm256_fnmadd_ps(a, b, c); }
+  BRDF_V3_OP M gt(F a, F b) { return _mm256_cmp_ps(a, b, _CMP_GT_OQ); }
+  BRDF_V3_OP M ge(F a, F b) { return _mm256_cmp_ps(a, b, _CMP_GE_OQ); }
+  BRDF_V3_OP M lt(F a, F b) { return _mm256_cmp_ps(a, b, _CMP_LT_OQ); }
+  BRDF_V3_OP M and_(M a, M b) { return _mm256_and_ps(a, b); }
+  BRDF_V3_OP M andnot(M a, M b) { return _mm256_andnot_ps(a, b); }
+  BRDF_V3_OP F select(M m, F a, F b) { return _mm256_blendv_ps(b, a, m); }
+  BRDF_V3_OP F zero_unless(M m, F a) { return _mm256_and_ps(a, m); }
+  BRDF_V3_OP I bits(F x) { return _mm256_castps_si256(x); }
+  BRDF_V3_OP I sub_i(I a, I b) { return _mm256_sub_epi32(a, b); }
+  BRDF_V3_OP I add_i(I a, I b) { return _mm256_add_epi32(a, b); }
+  BRDF_V3_OP I and_i(I a, I b) { return _mm256_and_si256(a, b); }
+  BRDF_V3_OP I min_u(I a, I b) { return _mm256_min_epu32(a, b); }
+  BRDF_V3_OP M le_u(I a, I b) {
+    return _mm256_castsi256_ps(_mm256_cmpeq_epi32(_mm256_min_epu32(a, b), a));
+  }
+  BRDF_V3_OP I srl(I a, __m128i shift) { return _mm256_srl_epi32(a, shift); }
+  BRDF_V3_OP F to_float(I a) { return _mm256_cvtepi32_ps(a); }
+  BRDF_V3_OP I pair_order(I idx) { return to_gather_order(idx); }
+  BRDF_V3_OP Pairs gather_pairs(const Pixel& k, const BtPosition<X86V3Lanes>& p) {
+    return {_mm256_i32gather_epi64(k.pairs, _mm256_castsi256_si128(p.order), 8),
+            _mm256_i32gather_epi64(k.pairs, _mm256_extracti128_si256(p.order, 1), 8)};
+  }
+  BRDF_V3_OP Pairs regather_pairs(const Pixel& k, const BtPosition<X86V3Lanes>& p,
+                                  const BtPosition<X86V3Lanes>& known, Pairs known_pairs) {
+    // In gather order: the lanes inside, compared by pair index.
+    const __m256i need = _mm256_andnot_si256(_mm256_cmpeq_epi32(p.order, known.order),
+                                             to_gather_order(_mm256_castps_si256(p.inside)));
+    const __m128i need_a = _mm256_castsi256_si128(need), need_b = _mm256_extracti128_si256(need, 1);
+    if (!_mm_testz_si128(need_a, need_a))
+      known_pairs.a =
+          _mm256_mask_i32gather_epi64(known_pairs.a, k.pairs, _mm256_castsi256_si128(p.order),
+                                      _mm256_cvtepi32_epi64(need_a), 8);
+    if (!_mm_testz_si128(need_b, need_b))
+      known_pairs.b =
+          _mm256_mask_i32gather_epi64(known_pairs.b, k.pairs, _mm256_extracti128_si256(p.order, 1),
+                                      _mm256_cvtepi32_epi64(need_b), 8);
+    return known_pairs;
+  }
+  BRDF_V3_OP void pair_nodes(const Pairs& g, F* t0, F* t1) {
+    const __m256 ga = _mm256_castsi256_ps(g.a), gb = _mm256_castsi256_ps(g.b);
+    *t0 = _mm256_shuffle_ps(ga, gb, _MM_SHUFFLE(2, 0, 2, 0));
+    *t1 = _mm256_shuffle_ps(ga, gb, _MM_SHUFFLE(3, 1, 3, 1));
+  }
+  BRDF_V3_OP I flag_bits(M m, std::uint32_t bit) {
+    return _mm256_and_si256(_mm256_castps_si256(m), _mm256_set1_epi32(static_cast<int>(bit)));
+  }
+  BRDF_V3_OP I or_i(I a, I b) { return _mm256_or_si256(a, b); }
 };
-
-// One block of 8 bands: outputs into *e_out .. *d_out, the lanes' flag bits (PixelFlag, live
-// lanes only) OR-ed into *flags. The float32 formulas and their order are invert_block's
-// (kernel.cpp), a * b + c contracted into one FMA.
-BRDF_V3 void invert_block8(const BandBlock& c, const PixelConstants& k, const float* ls_b,
-                           const float* eps_b, __m256 l, __m256 live, __m256i* flags, __m256* e_out,
-                           __m256* t_out, __m256* g_out, __m256* d_out) {
-  const __m256 nan = _mm256_set1_ps(__builtin_nanf(""));
-  const __m256 zero = _mm256_setzero_ps();
-  const __m256 one = _mm256_set1_ps(1.0f);
-  const __m256 e = _mm256_load_ps(eps_b);
-  const __m256 ls = _mm256_load_ps(ls_b);
-  const __m256 inv_e = _mm256_div_ps(one, e);
-  const __m256 rho = _mm256_sub_ps(one, e);
-  const __m256 lq =
-      _mm256_mul_ps(_mm256_sub_ps(l, _mm256_load_ps(c.path)), _mm256_load_ps(c.inv_tau));
-  // eq 3 inverted: L_e = L_p' - L_S - rho_H L_down
-  const __m256 le = _mm256_fnmadd_ps(rho, _mm256_load_ps(c.down), _mm256_sub_ps(lq, ls));
-  const __m256 lb = _mm256_mul_ps(le, inv_e);
-  // Lambertian treatment with the same rho_H: L_S,lamb = E_sun cos(theta_i) rho_H / pi.
-  const __m256 sun_l = _mm256_mul_ps(_mm256_mul_ps(_mm256_load_ps(c.sun), k.lamb_scale), rho);
-  const __m256 lbl = _mm256_fmadd_ps(_mm256_sub_ps(ls, sun_l), inv_e, lb);
-  // Glint fraction, 0 for a zero radiance (the quotient is selected away there).
-  const __m256 quotient = _mm256_div_ps(_mm256_mul_ps(_mm256_load_ps(c.tau), ls), l);
-  const __m256 g_frac = _mm256_and_ps(quotient, _mm256_cmp_ps(l, zero, _CMP_GT_OQ));
-  // Ordered comparisons: false for NaN.
-  const __m256 finite =
-      _mm256_and_ps(_mm256_cmp_ps(l, zero, _CMP_GE_OQ),
-                    _mm256_cmp_ps(l, _mm256_set1_ps(__builtin_inff()), _CMP_LT_OQ));
-  const __m256 saturated =
-      _mm256_and_ps(finite, _mm256_cmp_ps(l, _mm256_load_ps(c.sat), _CMP_GE_OQ));
-  const __m256 valid = _mm256_andnot_ps(saturated, finite);
-  const __m256 physical =
-      _mm256_and_ps(_mm256_cmp_ps(le, zero, _CMP_GT_OQ), _mm256_cmp_ps(e, zero, _CMP_GT_OQ));
-  const BtPosition8 pt = bt_position8(c, k.shift, k.rem_mask, k.frac_scale, lb);
-  const BtPosition8 pl = bt_position8(c, k.shift, k.rem_mask, k.frac_scale, lbl);
-  const BtPairs8 gt = gather_pairs8(k.pairs, pt);
-  const __m256 t_raw = bt_interpolate8(gt, pt);
-  const __m256 tl = bt_interpolate8(regather_pairs8(k.pairs, pl, pt, gt), pl);
-  const __m256i t_inside = pt.inside, l_inside = pl.inside;
-  const __m256 t = _mm256_blendv_ps(nan, t_raw, physical);
-  const __m256 glint = _mm256_cmp_ps(g_frac, k.glint_threshold, _CMP_GT_OQ);
-  // The lanes' flags as one word each (one accumulator, not one per flag).
-  const __m256 live_valid = _mm256_and_ps(live, valid);
-  const __m256i f0 = _mm256_or_si256(bit(_mm256_and_ps(live, saturated), kFlagSaturated),
-                                     bit(_mm256_andnot_ps(finite, live), kFlagInvalidInput));
-  const __m256i f1 = _mm256_or_si256(bit(_mm256_and_ps(live_valid, glint), kFlagGlint),
-                                     bit(_mm256_andnot_ps(physical, live_valid), kFlagNonPhysical));
-  const __m256i f2 = _mm256_or_si256(
-      bit(_mm256_andnot_ps(_mm256_castsi256_ps(t_inside), _mm256_and_ps(live_valid, physical)),
-          kFlagTemperatureRange),
-      bit(_mm256_andnot_ps(_mm256_castsi256_ps(l_inside), live_valid), kFlagLambertianRange));
-  *flags = _mm256_or_si256(*flags, _mm256_or_si256(f0, _mm256_or_si256(f1, f2)));
-  *e_out = _mm256_blendv_ps(nan, le, valid);
-  *t_out = _mm256_blendv_ps(nan, t, valid);
-  *g_out = _mm256_blendv_ps(nan, g_frac, valid);
-  *d_out = _mm256_blendv_ps(nan, _mm256_sub_ps(tl, t), valid);
-}
 
 // 2^y - floor on 4 lanes: exp2_clamped (fast_math.h) step by step, the final product and the
 // subtraction of the floor as one FMA.
@@ -319,51 +302,7 @@ __attribute__((target("avx2,fma"))) std::uint32_t invert_bands_x86_v3(const Inve
                                                                       const float* radiance,
                                                                       std::uint32_t bands,
                                                                       const InversionOutputs& out) {
-  const BandBlock* const blocks = a.blocks;
-  const float* const ls = a.ls;
-  const float* const eps = a.eps;
-  float* const oe = out.emission;
-  float* const ot = out.temperature_K;
-  float* const og = out.glint;
-  float* const od = out.lambertian_delta_K;
-  const PixelConstants k{reinterpret_cast<const long long*>(a.bt_pairs_K),
-                         _mm_cvtsi32_si128(static_cast<int>(a.bt_shift)),
-                         _mm256_set1_epi32(static_cast<int>((1u << a.bt_shift) - 1u)),
-                         _mm256_set1_ps(a.bt_frac_scale),
-                         _mm256_set1_ps(a.lamb_scale),
-                         _mm256_set1_ps(a.glint_threshold)};
-  __m256i flags = _mm256_setzero_si256();
-  const __m256 all = _mm256_castsi256_ps(_mm256_set1_epi32(-1));
-  __m256 e, t, g, d;
-  const std::uint32_t whole = bands / kBlock;
-  for (std::uint32_t i = 0; i < whole; ++i) {
-    const std::uint32_t b0 = i * kBlock;
-    invert_block8(blocks[i], k, ls + b0, eps + b0, _mm256_loadu_ps(radiance + b0), all, &flags, &e,
-                  &t, &g, &d);
-    _mm256_storeu_ps(oe + b0, e);
-    _mm256_storeu_ps(ot + b0, t);
-    _mm256_storeu_ps(og + b0, g);
-    _mm256_storeu_ps(od + b0, d);
-  }
-  if (whole * kBlock < bands) {
-    // The last partial block: radiances padded with 0 (nothing read beyond the span), outputs
-    // written under the mask of the live lanes.
-    const std::uint32_t b0 = whole * kBlock;
-    const int live_n = static_cast<int>(bands - b0);
-    const __m256i live =
-        _mm256_cmpgt_epi32(_mm256_set1_epi32(live_n), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
-    invert_block8(blocks[whole], k, ls + b0, eps + b0, _mm256_maskload_ps(radiance + b0, live),
-                  _mm256_castsi256_ps(live), &flags, &e, &t, &g, &d);
-    _mm256_maskstore_ps(oe + b0, live, e);
-    _mm256_maskstore_ps(ot + b0, live, t);
-    _mm256_maskstore_ps(og + b0, live, g);
-    _mm256_maskstore_ps(od + b0, live, d);
-  }
-  // OR of the 8 lanes' words.
-  __m128i f = _mm_or_si128(_mm256_castsi256_si128(flags), _mm256_extracti128_si256(flags, 1));
-  f = _mm_or_si128(f, _mm_shuffle_epi32(f, _MM_SHUFFLE(1, 0, 3, 2)));
-  f = _mm_or_si128(f, _mm_shuffle_epi32(f, _MM_SHUFFLE(2, 3, 0, 1)));
-  return static_cast<std::uint32_t>(_mm_cvtsi128_si32(f));
+  return invert_bands_lanes<X86V3Lanes>(a, radiance, bands, out);
 }
 
 }  // namespace brdf::rt::detail
