@@ -14,12 +14,10 @@
 #include <cpl_error.h>
 #include <gdal.h>
 
-#include "lut/physics/errors.h"
+#include "lut/util/input_error.h"
 
 namespace brdf::host {
 namespace {
-
-using phys::InputError;
 
 // GDAL reports through CPLError (printed to stderr by default); the harness reports its own
 // messages, so GDAL's go through this scope and are picked up with CPLGetLastErrorMsg.

@@ -39,7 +39,7 @@ class CubeReader {
     // Counts are converted by the caller (a calibration file): no header gain/offset needed.
     bool external_calibration = false;
   };
-  // `path`: the data file or its .hdr. Throws phys::InputError naming the file for every
+  // `path`: the data file or its .hdr. Throws InputError naming the file for every
   // problem (header, size, GDAL refusal).
   explicit CubeReader(const std::string& path);
   CubeReader(const std::string& path, const Options& options);
@@ -86,7 +86,7 @@ struct RasterSpec {
 
 class RasterWriter {
  public:
-  // Creates the file (and, for ENVI, its header). Throws phys::InputError naming the path.
+  // Creates the file (and, for ENVI, its header). Throws InputError naming the path.
   explicit RasterWriter(RasterSpec spec);
   ~RasterWriter();
   RasterWriter(const RasterWriter&) = delete;

@@ -11,12 +11,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "lut/physics/errors.h"
+#include "lut/util/input_error.h"
 
 namespace brdf::host {
 namespace {
-
-using phys::InputError;
 
 std::string trim(const std::string& s) {
   std::size_t a = 0, b = s.size();

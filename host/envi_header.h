@@ -66,7 +66,7 @@ struct EnviHeader {
   std::vector<std::pair<std::string, int>> key_lines;  // key -> source line
 };
 
-// Reads and validates a header. Throws phys::InputError "FILE:LINE: what" for: a missing
+// Reads and validates a header. Throws InputError "FILE:LINE: what" for: a missing
 // "ENVI" first line, an unterminated brace, a missing required field, a non-integer size, an
 // unsupported interleave or data type code, a wavelength/fwhm list whose length is not `bands`,
 // unknown wavelength units.

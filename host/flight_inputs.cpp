@@ -16,12 +16,10 @@
 #include "firmware/geometry/solar_ephemeris.h"
 #include "host/cube_io.h"
 #include "lut/io/csv.h"
-#include "lut/physics/errors.h"
+#include "lut/util/input_error.h"
 
 namespace brdf::host {
 namespace {
-
-using phys::InputError;
 
 std::vector<LineNav> from_lines_csv(const std::string& path) {
   const io::CsvTable t = io::read_csv(path);

@@ -57,7 +57,7 @@ struct LineNav {
 };
 
 // The sensor model a firmware product header declares (see above), or nullopt when the header
-// has none of its keys. Throws phys::InputError "HEADER:LINE: ..." for a malformed or partial
+// has none of its keys. Throws InputError "HEADER:LINE: ..." for a malformed or partial
 // set of keys.
 struct HeaderSensorModel {
   fw::SensorModelConfig sensor;  // pixels = the header's samples
@@ -67,7 +67,7 @@ std::optional<HeaderSensorModel> sensor_model_from_header(const EnviHeader& head
 // The calibration file a product header names (its path resolved beside the header), or "".
 std::string calibration_from_header(const EnviHeader& header);
 
-// One LineNav per cube line (see above). Throws phys::InputError.
+// One LineNav per cube line (see above). Throws InputError.
 std::vector<LineNav> read_line_nav(const std::string& path, std::size_t cube_lines,
                                    const EnviHeader& cube_header, const std::string& cube_path);
 

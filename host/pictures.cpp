@@ -8,7 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "lut/physics/errors.h"
+#include "lut/util/input_error.h"
 
 namespace brdf::host {
 namespace {
@@ -86,9 +86,9 @@ void save(const std::string& path, const cv::Mat& img) {
   try {
     ok = cv::imwrite(path, img);
   } catch (const cv::Exception& e) {
-    throw phys::InputError(path + ": cannot write the PNG (" + e.what() + ")");
+    throw InputError(path + ": cannot write the PNG (" + e.what() + ")");
   }
-  if (!ok) throw phys::InputError(path + ": cannot write the PNG");
+  if (!ok) throw InputError(path + ": cannot write the PNG");
 }
 
 double percentile(std::vector<float> v, double p) {

@@ -46,7 +46,7 @@ struct MapStyle {
 
 // values: lines * samples, row-major (value of sample x in row l at l * samples + x; row l is
 // cube line l * style.line_step); NaN = no value. mask (same size, optional): non-zero = masked (drawn grey). Throws
-// phys::InputError when the file cannot be written. Returns the colour range used.
+// InputError when the file cannot be written. Returns the colour range used.
 std::pair<double, double> write_map_png(const std::string& path, const std::vector<float>& values,
                                         std::size_t lines, std::size_t samples,
                                         const MapStyle& style,

@@ -20,13 +20,12 @@
 #include "host/pictures.h"
 #include "host/progress.h"
 #include "lut/format/lut_file.h"
-#include "lut/physics/errors.h"
+#include "lut/util/input_error.h"
 #include "lut/runtime/kernel.h"
 
 namespace brdf::host {
 namespace {
 
-using phys::InputError;
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) {

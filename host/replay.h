@@ -29,7 +29,7 @@
 // the Lambertian treatment's T per band) for chosen pixels.
 //
 // Bad input never crashes or shifts the image: header/data mismatches, unsupported types or
-// interleaves, short navigation are refused up front (phys::InputError naming the file); NaN
+// interleaves, short navigation are refused up front (InputError naming the file); NaN
 // or negative radiances are masked per pixel by the kernel (kFlagInvalidInput) and counted,
 // the first few locations reported.
 #include <array>

@@ -18,7 +18,7 @@
 #include "host/flight_inputs.h"
 #include "host/validate.h"
 #include "lut/physics/constants.h"
-#include "lut/physics/errors.h"
+#include "lut/util/input_error.h"
 #include "lut/physics/geometry.h"
 
 namespace brdf::host {
@@ -140,7 +140,7 @@ SyntheticFlight write_synthetic_flight(const std::string& dir, const std::string
   {
     std::mt19937_64 rng(c.seed);
     std::ofstream f(out.nav);
-    if (!f) throw phys::InputError(out.nav + ": cannot write");
+    if (!f) throw InputError(out.nav + ": cannot write");
     f << "# synthetic flight: t_utc_s,lat_deg,lon_deg,height_m,roll_deg,pitch_deg,yaw_deg\n";
     char buf[256];
     fw::ErrorText why;

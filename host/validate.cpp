@@ -21,14 +21,13 @@
 #include "lut/bake/scene.h"
 #include "lut/format/lut_file.h"
 #include "lut/physics/constants.h"
-#include "lut/physics/errors.h"
+#include "lut/util/input_error.h"
 #include "lut/physics/geometry.h"
 #include "lut/runtime/kernel.h"
 
 namespace brdf::host {
 namespace {
 
-using phys::InputError;
 using Clock = std::chrono::steady_clock;
 
 std::map<std::string, std::string> prov_fields(const std::string& lut_path) {
