@@ -65,6 +65,10 @@ option(BRDF_FUZZ_REGRESSIONS "Run the stored fuzz inputs through every parser" O
 if(BRDF_FUZZ_REGRESSIONS)
   brdf_test_suite(fuzz_regression_tests fuzz_regressions brdf_firmware brdf_host brdf_bake brdf_fit
                   brdf_runtime brdf_format brdf_io brdf_physics)
+  # One ctest entry per stored finding (the executable lists the files when it is discovered): a
+  # finding added or removed relinks the suite, so the discovered list follows the folder.
+  file(GLOB_RECURSE BRDF_FUZZ_FINDINGS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/*)
+  set_property(TARGET fuzz_regression_tests APPEND PROPERTY LINK_DEPENDS ${BRDF_FUZZ_FINDINGS})
 endif()
 
 # libFuzzer targets: only in a fuzz build (cmake --preset fuzz; .ci/fuzz.sh).

@@ -446,12 +446,19 @@ void write_bytes(const std::string& path, const char* data, std::size_t n) {
 FaultedFlight::FaultedFlight(const SimulationConfig& config, const FaultRates& rates,
                              const std::string& lut_path, const std::string& out_dir,
                              const std::string& material, PipelineConfig pipeline, bool write_envi)
+    : FaultedFlight(
+          config,
+          make_fault_schedule(config, rates, pipeline.dequeue_timeout, pipeline.watchdog_timeouts),
+          lut_path, out_dir, material, pipeline, write_envi) {}
+
+FaultedFlight::FaultedFlight(const SimulationConfig& config, FaultSchedule schedule,
+                             const std::string& lut_path, const std::string& out_dir,
+                             const std::string& material, PipelineConfig pipeline, bool write_envi)
     : config_(config),
       pipeline_config_(std::move(pipeline)),
       lut_path_(lut_path),
-      out_dir_(out_dir) {
-  schedule_ = make_fault_schedule(config_, rates, pipeline_config_.dequeue_timeout,
-                                  pipeline_config_.watchdog_timeouts);
+      out_dir_(out_dir),
+      schedule_(std::move(schedule)) {
   SimulationConfig fc = config_;
   fc.nav.outages = schedule_.nav_outages;
   flight_ =

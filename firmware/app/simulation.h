@@ -210,6 +210,11 @@ class FaultedFlight {
   FaultedFlight(const SimulationConfig& config, const FaultRates& rates,
                 const std::string& lut_path, const std::string& out_dir,
                 const std::string& material, PipelineConfig pipeline, bool write_envi = true);
+  // The same under a given schedule (soak.h: hand-placed schedules whose faults overlap, which
+  // make_fault_schedule keeps apart); check() holds the counters to what it lists.
+  FaultedFlight(const SimulationConfig& config, FaultSchedule schedule, const std::string& lut_path,
+                const std::string& out_dir, const std::string& material, PipelineConfig pipeline,
+                bool write_envi = true);
   ~FaultedFlight();
 
   bool ok() const { return flight_ != nullptr && flight_->ok(); }

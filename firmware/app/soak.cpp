@@ -44,7 +44,71 @@ struct Totals {
                 lut_swaps = 0, lut_rejected = 0, disk_full_spells = 0, markers = 0;
 };
 
+// Record index of the nav record at (or just before) t_utc_s: records are sent at
+// start - history + i / rate (FakeNavSource; SimulatedFlight's default history is 1 s).
+std::uint64_t nav_record_at(const SimulationConfig& c, double t_utc_s) {
+  const double history_s = c.nav.history_s > 0 ? c.nav.history_s : 1.0;
+  return static_cast<std::uint64_t>(
+      std::floor((t_utc_s - (c.nav.start_utc_s - history_s)) * c.nav.rate_hz));
+}
+
+void add_nav_inside_outage(const SimulationConfig& c, FaultSchedule& s) {
+  const auto first_second = static_cast<std::int64_t>(std::floor(c.nav.start_utc_s));
+  // PPS seconds first+3 .. first+5 missing; the nav outage from 3.4 s to 4.9 s after the
+  // first second's edge.
+  s.plan.pps_outages = {{first_second + 3, first_second + 6}};
+  s.pps_missed_seconds = 3;
+  const double from = static_cast<double>(first_second) + 3.4, to = from + 1.5;
+  s.nav_outages = {{from, to}};
+  const std::uint64_t before = nav_record_at(c, from) - 1;  // the last record sent before
+  const std::uint64_t after = nav_record_at(c, to) + 1;     // the first record sent after
+  const std::uint64_t in_pps = nav_record_at(c, static_cast<double>(first_second) + 3.2);
+  s.plan.corrupt_nav_records = {in_pps, in_pps + 1, before - 1, before, after, after + 1};
+}
+
+void add_table_burst(const SimulationConfig& c, FaultSchedule& s) {
+  const std::uint64_t k = c.lines * 40 / 100, late = c.lines * 85 / 100 - 2;
+  s.lut_events = {{k, 0},     {k + 1, 1}, {k + 2, 0}, {k + 3, 2},
+                  {k + 4, 3}, {k + 5, 0}, {late, 0},  {late + 1, 1}};
+  s.good_lut_events = 4;
+  s.corrupt_lut_events = 4;
+}
+
+std::uint64_t add_disk_full_at_end(const SimulationConfig& c, FaultSchedule& s) {
+  // Write calls: at least one per captured line; 10 calls from 15 calls before the last
+  // captured line's lower bound.
+  const std::uint64_t captured = c.lines - std::min(c.lines, s.plan.lost_frames);
+  s.sink_full = {{captured - 15, 10}};
+  return 10;
+}
+
 }  // namespace
+
+std::vector<OverlapSchedule> overlapping_fault_schedules(const SimulationConfig& c,
+                                                         double frame_rate,
+                                                         std::chrono::milliseconds dequeue_timeout,
+                                                         int watchdog_timeouts) {
+  if (c.lines < 1000) return {};
+  FaultRates frames;
+  frames.frame = frame_rate;
+  const FaultSchedule base = make_fault_schedule(c, frames, dequeue_timeout, watchdog_timeouts);
+  std::vector<OverlapSchedule> out(4);
+  out[0].name = "nav_inside_outage";
+  out[0].schedule = base;
+  add_nav_inside_outage(c, out[0].schedule);
+  out[1].name = "disk_full_at_end";
+  out[1].schedule = base;
+  out[1].disk_full_calls = add_disk_full_at_end(c, out[1].schedule);
+  out[2].name = "table_burst";
+  out[2].schedule = base;
+  add_table_burst(c, out[2].schedule);
+  out[3].name = "everything";
+  out[3].schedule = base;
+  add_nav_inside_outage(c, out[3].schedule);
+  out[3].disk_full_calls = add_disk_full_at_end(c, out[3].schedule);
+  add_table_burst(c, out[3].schedule);
+  return out;
+}
 
 std::string run_soak(const SoakConfig& cfg, std::FILE* progress, bool& ok) {
   ok = false;

@@ -20,11 +20,40 @@
 // Latency: on one thread (the default) it is the processing time of a line, dequeue to
 // written; with three threads at maximum rate the capture runs ahead and it measures the queue
 // backlog instead (brdf-sensor --bench's paced run measures threaded latency).
+#include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <string>
+#include <vector>
+
+#include "firmware/app/simulation.h"
 
 namespace brdf::fw {
+
+// Schedules whose faults overlap. make_fault_schedule keeps the kinds apart so that each count
+// is exact; these put them on top of one another, by hand, over a random schedule of frame
+// faults (the `frame` rate of FaultRates, seed config.seed), and list what they inject so that
+// FaultedFlight::check() holds the counters to it. config.lines >= 1000 (10 s at 100 lines/s).
+//   nav_inside_outage   a nav outage of 1.5 s inside a PPS outage of 3 s, with garbled records
+//                       at its edges (the last two records before it, the first two after) and
+//                       two more inside the PPS outage. A record timed inside a nav outage is
+//                       never sent, so "corruption inside an outage" is corruption up to and
+//                       from its edges and inside the overlapping PPS outage: 6 garbled.
+//   disk_full_at_end    the disk full for 10 write calls ending 5 calls before the last line's
+//                       (the random schedule ends its spells before 90 % of the line).
+//   table_burst         table events on consecutive lines: good, flipped, good, truncated,
+//                       empty, good (3 swaps, 3 refusals) at 40 % of the line, and a second
+//                       burst of good, flipped on the last two lines before 85 %.
+//   everything          all three at once.
+struct OverlapSchedule {
+  std::string name;
+  FaultSchedule schedule;
+  std::uint64_t disk_full_calls = 0;  // write calls refused (the FakeSink windows)
+};
+std::vector<OverlapSchedule> overlapping_fault_schedules(const SimulationConfig& config,
+                                                         double frame_rate,
+                                                         std::chrono::milliseconds dequeue_timeout,
+                                                         int watchdog_timeouts);
 
 struct SoakConfig {
   std::string lut_path;

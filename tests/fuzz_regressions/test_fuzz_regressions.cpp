@@ -4,9 +4,11 @@
 // tests/fuzz/feed_*.h are the ones the libFuzzer targets run, with their properties.
 // Expected: no exception other than the parser's own error, no crash, no broken property; and
 // for seed files named ok-* acceptance, for bad-* a clean refusal (other names: either).
+// Tests: one per target for its seed corpus (at least 3 files each), one per stored finding.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -95,15 +97,62 @@ TEST_P(FuzzInputs, SeedCorpus) {
   for (const auto& p : files) run_file(GetParam(), p);
 }
 
-// Minimized findings (the directory may be empty: no finding for this parser yet).
-TEST_P(FuzzInputs, Regressions) {
-  for (const auto& p : files_in(kFuzzDir / "regressions" / GetParam().name))
-    run_file(GetParam(), p);
-}
-
 INSTANTIATE_TEST_SUITE_P(Parsers, FuzzInputs, ::testing::ValuesIn(kTargets),
                          [](const ::testing::TestParamInfo<Target>& p) {
                            return std::string(p.param.name);
                          });
+
+// Minimized findings: one test per stored finding (tests/fuzz/regressions/TARGET/FILE), so the
+// count of these tests is the count of real findings; a target without any has none (no
+// empty test that passes for it).
+struct Finding {
+  const Target* target;
+  fs::path path;
+};
+
+const Target* target_named(const std::string& name) {
+  for (const Target& t : kTargets)
+    if (name == t.name) return &t;
+  return nullptr;
+}
+
+// Every file under regressions/, whatever its folder: a folder that names no target is kept
+// (with a null target) so that the test for it fails instead of the file being ignored.
+std::vector<Finding> stored_findings() {
+  std::vector<Finding> out;
+  const fs::path root = kFuzzDir / "regressions";
+  if (!fs::is_directory(root)) return out;
+  std::vector<fs::path> dirs;
+  for (const auto& e : fs::directory_iterator(root))
+    if (e.is_directory()) dirs.push_back(e.path());
+  std::sort(dirs.begin(), dirs.end());
+  for (const fs::path& d : dirs)
+    for (const fs::path& p : files_in(d)) out.push_back({target_named(d.filename().string()), p});
+  return out;
+}
+
+std::string test_name_of(const Finding& f) {
+  std::string n = f.path.parent_path().filename().string() + "_" + f.path.filename().string();
+  for (char& c : n)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return n;
+}
+
+// gtest prints the parameter beside the test's name (--gtest_list_tests).
+void PrintTo(const Finding& f, std::ostream* os) { *os << f.path.string(); }
+
+class FuzzFinding : public ::testing::TestWithParam<Finding> {};
+
+TEST_P(FuzzFinding, StaysFixed) {
+  const Finding& f = GetParam();
+  ASSERT_NE(f.target, nullptr) << f.path << ": its folder names no fuzz target";
+  run_file(*f.target, f.path);
+}
+
+INSTANTIATE_TEST_SUITE_P(Regressions, FuzzFinding, ::testing::ValuesIn(stored_findings()),
+                         [](const ::testing::TestParamInfo<Finding>& p) {
+                           return test_name_of(p.param);
+                         });
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(FuzzFinding);
 
 }  // namespace

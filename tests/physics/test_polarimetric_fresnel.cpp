@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <complex>
 #include <random>
 #include <sstream>
@@ -144,8 +145,9 @@ TEST(PolarimetricFresnel, BeamBasesAreRightHandedAndFollowTheNormalLimits) {
 }
 
 TEST(PolarimetricFresnel, AgreesWithIndependent3dJonesCalculusOnRandomGeometries) {
-  // Reference: explicit 3-D fields above. Tolerance 1e-12 of m00 per element, times
-  // conditioning(n) (measured worst: see the recorded property), and the library's Jones matrix
+  // Reference: explicit 3-D fields above. Tolerance 1e-14 of m00 per element (the README's
+  // measured 2e-15 with a margin of 5: both sides round a dozen complex products), times
+  // conditioning(n) (measured worst: printed and recorded), and the library's Jones matrix
   // equals minus the physical one (header).
   std::mt19937_64 rng(20240611);
   double worst = 0.0;
@@ -160,7 +162,7 @@ TEST(PolarimetricFresnel, AgreesWithIndependent3dJonesCalculusOnRandomGeometries
       const double d =
           std::fabs(M.m[static_cast<std::size_t>(e)] - R.m[static_cast<std::size_t>(e)]) / R(0, 0);
       if (conditioning(n) == 1.0) worst = std::max(worst, d);
-      ASSERT_LT(d, 1e-12 * conditioning(n)) << "element " << e << " k " << k;
+      ASSERT_LT(d, 1e-14 * conditioning(n)) << "element " << e << " k " << k;
     }
     const JonesMatrix J = fresnel_jones(g, n);
     const double scale = std::sqrt(2.0 * R(0, 0)) * conditioning(n);
@@ -172,6 +174,10 @@ TEST(PolarimetricFresnel, AgreesWithIndependent3dJonesCalculusOnRandomGeometries
   std::ostringstream os;
   os << worst;
   RecordProperty("worst_relative_deviation", os.str());
+  std::printf(
+      "[ measured ] Fresnel Mueller vs 3-D Jones, 4000 geometries: worst %.2g of m00 "
+      "(bound 1e-14)\n",
+      worst);
 }
 
 TEST(PolarimetricFresnel, AgreesWithIndependentJonesAtTheSingularGeometries) {

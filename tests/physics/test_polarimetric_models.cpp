@@ -35,30 +35,15 @@ ModelSpec spec_of(const std::string& model, std::map<std::string, double> params
   return s;
 }
 
-// resolve_spec for catalogue models; for "hyde" before it is in the catalogue, the same
-// defaults filled in from polarimetric_model_entries() (no range validation needed here).
-ResolvedSpec resolve_any(const ModelSpec& s) {
-  if (find_model(s.model) != nullptr) return resolve_spec(s);
-  static const std::vector<ModelEntry> entries = polarimetric_model_entries();
-  for (const auto& e : entries) {
-    if (e.info.name != s.model) continue;
-    ResolvedSpec r;
-    r.info = &e.info;
-    for (const auto& p : e.info.params) {
-      auto it = s.params.find(p.name);
-      r.params[p.name] = it != s.params.end() ? it->second : p.default_value;
-    }
-    r.index = RefractiveIndex::constant(r.params.at("n"), r.params.at("kappa"));
-    return r;
-  }
-  throw InputError("test: unknown model " + s.model);
-}
+// resolve_spec through the catalogue: every model here, hyde included, must be registered (an
+// unknown model is an InputError, so a model dropped from model_catalogue() fails these tests).
+ResolvedSpec resolve_any(const ModelSpec& s) { return resolve_spec(s); }
 
 std::unique_ptr<BrdfModel> unpolarized_of(const ModelSpec& s) {
-  const ResolvedSpec r = resolve_any(s);
-  if (const ModelEntry* e = find_model(r.info->name)) return e->build(r);
-  static const std::vector<ModelEntry> entries = polarimetric_model_entries();
-  return entries.front().build(r);
+  const ResolvedSpec r = resolve_spec(s);
+  const ModelEntry* e = find_model(r.info->name);
+  if (e == nullptr) throw InputError("test: model " + s.model + " is not in model_catalogue()");
+  return e->build(r);
 }
 
 std::vector<ModelSpec> model_specs() {
@@ -307,8 +292,8 @@ TEST(PolarimetricModels, ConstructionErrorsNameTheProblem) {
                InputError);
 }
 
-TEST(PolarimetricModels, HydeFromAModelFileOnceRegistered) {
-  if (find_model("hyde") == nullptr) GTEST_SKIP() << "'hyde' is not yet in model_catalogue()";
+TEST(PolarimetricModels, HydeFromAModelFileThroughTheCatalogue) {
+  ASSERT_NE(find_model("hyde"), nullptr) << "'hyde' is not in model_catalogue()";
   const auto pol = make_polarimetric_model(spec_of("hyde", {{"sigma_h_um", 0.3}, {"l_um", 5.0}}));
   EXPECT_EQ(pol->name(), "hyde");
   EXPECT_EQ(pol->unpolarized().info().name, "hyde");

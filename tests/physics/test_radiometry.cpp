@@ -111,14 +111,16 @@ TEST(RadiometryPlanck, IntegratesToStefanBoltzmann) {
   }
 }
 
-// Round trip eq 5 o eq 23 over the LWIR/MWIR domain; tolerance 1e-9 K.
+// Round trip eq 5 o eq 23 over the LWIR/MWIR domain; tolerance 1e-11 K: eq 5 inverts eq 23 in
+// closed form, so only rounding remains, a few ulp of T (ulp(6000 K) = 9.1e-13 K; measured
+// 1.8e-12 K), with a margin of 5.
 TEST(RadiometryBrightness, InvertsPlanckToNanoKelvin) {
   double worst = 0.0;
   for (double lambda = 3.0; lambda <= 14.0 + 1e-12; lambda += 0.25) {
     for (double T = 150.0; T <= 6000.0; T *= 1.07) {
       const double back = brightness_temperature(lambda, planck_radiance(lambda, T));
       worst = std::fmax(worst, std::fabs(back - T));
-      ASSERT_NEAR(back, T, 1e-9) << "lambda " << lambda << " um, T " << T << " K";
+      ASSERT_NEAR(back, T, 1e-11) << "lambda " << lambda << " um, T " << T << " K";
     }
   }
   std::printf("[ measured ] worst |BT(L_B(T)) - T| over 3-14 um, 150-6000 K: %.3g K\n", worst);
@@ -264,7 +266,8 @@ TEST(RadiometryBand, NarrowBandTendsToMonochromatic) {
   }
 }
 
-// Band brightness temperature inverts band radiance; tolerance 1e-9 K, 150-6000 K, 3-14 um.
+// Band brightness temperature inverts band radiance, 150-6000 K, 3-14 um; tolerance 2e-10 K:
+// the safeguarded Newton stops once its step is below 1e-10 K (measured 9.6e-11 K), margin 2.
 TEST(RadiometryBand, BrightnessTemperatureInvertsBandRadiance) {
   double worst = 0.0;
   for (double center = 3.0; center <= 14.0; center += 0.5) {
@@ -273,7 +276,7 @@ TEST(RadiometryBand, BrightnessTemperatureInvertsBandRadiance) {
         const SpectralBand band{center, fwhm};
         const double back = band_brightness_temperature(band, band_radiance(band, T));
         worst = std::fmax(worst, std::fabs(back - T));
-        ASSERT_NEAR(back, T, 1e-9) << center << " um, fwhm " << fwhm << ", T " << T;
+        ASSERT_NEAR(back, T, 2e-10) << center << " um, fwhm " << fwhm << ", T " << T;
       }
     }
   }

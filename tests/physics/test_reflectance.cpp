@@ -345,10 +345,11 @@ TEST(Reflectance, ToleranceRequestsAreMet) {
               l.evaluations, def.evaluations, t.evaluations);
 }
 
-// The catalogue's Cook-Torrance (when registered): its DHR is finite, converged and agrees
-// with the brute force; energy is checked only where the model promises it.
+// The catalogue's Cook-Torrance (registered: a missing entry is a failure, not a skip): its DHR
+// is finite, converged and agrees with the brute force; energy is checked only where the model
+// promises it.
 TEST(Reflectance, CatalogueCookTorranceIntegrates) {
-  if (find_model("cook-torrance") == nullptr) GTEST_SKIP() << "cook-torrance not registered";
+  ASSERT_NE(find_model("cook-torrance"), nullptr) << "cook-torrance is not in model_catalogue()";
   ModelSpec spec;
   spec.model = "cook-torrance";
   const auto model = make_model(spec);

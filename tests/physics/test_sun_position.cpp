@@ -3,8 +3,11 @@
 // physical identities. Every tolerance is stated next to its reference.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <iterator>
 #include <limits>
 #include <random>
 #include <string>
@@ -204,9 +207,13 @@ constexpr ErfaCase kErfaCases[] = {
 // clang-format on
 
 TEST(SunPositionErfaReference, ZenithAzimuthAndEquatorialCoordinatesWithin5e4Deg) {
+  double worst_zenith = 0, worst_azimuth = 0;
   for (const ErfaCase& c : kErfaCases) {
     const SunPosition p =
         sun_position(parse_iso8601_utc(c.utc), c.lat_deg, c.lon_deg, c.elev_m, c.delta_t_s);
+    worst_zenith = std::max(worst_zenith, std::fabs(p.zenith_deg - c.zenith_deg));
+    worst_azimuth = std::max(worst_azimuth, std::fabs(angle_diff_deg(p.azimuth_deg, c.azimuth_deg) *
+                                                      sind(c.zenith_deg)));
     EXPECT_NEAR(p.zenith_deg, c.zenith_deg, 5e-4) << c.utc;
     EXPECT_NEAR(angle_diff_deg(p.azimuth_deg, c.azimuth_deg) * sind(c.zenith_deg), 0.0, 5e-4)
         << c.utc;
@@ -215,6 +222,10 @@ TEST(SunPositionErfaReference, ZenithAzimuthAndEquatorialCoordinatesWithin5e4Deg
     EXPECT_LT(separation_deg(p.zenith_deg, p.azimuth_deg, c.zenith_deg, c.azimuth_deg), 5e-4)
         << c.utc;
   }
+  std::printf(
+      "[ measured ] ERFA, %zu cases 1950-2050: worst zenith %.2g deg, on-sky azimuth %.2g "
+      "deg (bound 5e-4)\n",
+      std::size(kErfaCases), worst_zenith, worst_azimuth);
 }
 
 TEST(SunPositionErfaReference, BuiltInDeltaTChangesTheResultByLessThan0p002Deg) {
