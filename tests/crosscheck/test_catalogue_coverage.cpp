@@ -24,6 +24,8 @@
 #include <sstream>
 #include <string>
 
+#include <unistd.h>
+
 #include "lut/physics/geometry.h"
 #include "lut/physics/model.h"
 #include "tests/crosscheck/reference_models.h"
@@ -34,7 +36,7 @@ namespace {
 
 const std::string& eval_help_text() {
   static const std::string help = [] {
-    brdf::testing::Scratch s("coverage_help");
+    brdf::testing::Scratch s("coverage_help_" + std::to_string(::getpid()));  // per process
     const brdf::testing::ToolResult r = s.run("eval --help");
     EXPECT_EQ(r.status, 0) << r.err;
     return r.out;

@@ -23,6 +23,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "lut/fit/merl.h"
 #include "lut/physics/errors.h"
 
@@ -113,8 +115,10 @@ int phi_d_bin(double pd) {
 class MerlLayout : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    path_ = new std::string(
-        (std::filesystem::temp_directory_path() / "brdf_merl_layout.binary").string());
+    // This process's own file (ctest runs the tests in parallel processes).
+    path_ = new std::string((std::filesystem::temp_directory_path() /
+                             ("brdf_merl_layout_" + std::to_string(::getpid()) + ".binary"))
+                                .string());
     write_merl_file(*path_, {{1, 42, 30, 100}});
     brdf_ = new MerlBrdf(read_merl_binary(*path_));
   }
@@ -192,8 +196,9 @@ TEST_F(MerlLayout, BinCentresOverTheGridReadTheirOwnValues) {
 
 // A file one double short of the layout is refused, naming the file.
 TEST(MerlLayoutErrors, ATruncatedFileIsRefused) {
-  const std::string p =
-      (std::filesystem::temp_directory_path() / "brdf_merl_layout_short.binary").string();
+  const std::string p = (std::filesystem::temp_directory_path() /
+                         ("brdf_merl_layout_short_" + std::to_string(::getpid()) + ".binary"))
+                            .string();
   write_merl_file(p, {}, 1);
   try {
     read_merl_binary(p);

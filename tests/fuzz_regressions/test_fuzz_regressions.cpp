@@ -138,8 +138,10 @@ std::string test_name_of(const Finding& f) {
   return n;
 }
 
-// gtest prints the parameter beside the test's name (--gtest_list_tests).
-void PrintTo(const Finding& f, std::ostream* os) { *os << f.path.string(); }
+// gtest prints the parameter beside the test's name (--gtest_list_tests): TARGET/FILE.
+void PrintTo(const Finding& f, std::ostream* os) {
+  *os << (f.path.parent_path().filename() / f.path.filename()).string();
+}
 
 class FuzzFinding : public ::testing::TestWithParam<Finding> {};
 

@@ -14,6 +14,9 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <system_error>
+
+#include <unistd.h>
 
 #include "firmware/drivers/nav_transports.h"
 #include "firmware/geometry/solar_ephemeris.h"
@@ -62,6 +65,15 @@ inline std::string true_atmosphere_block() {
 }
 
 struct ValidationScene {
+  // The folder is this process's own (ctest runs tests in parallel processes) and is removed
+  // at exit.
+  struct Folder {
+    std::string path;
+    ~Folder() {
+      std::error_code ec;
+      if (!path.empty()) std::filesystem::remove_all(path, ec);
+    }
+  } folder;
   std::string dir;         // the scene folder
   std::string scene_path;  // the true scene
   std::string lut_path;    // its table
@@ -89,7 +101,10 @@ inline bake::BakeResult bake_scene_file(const std::string& scene_path, const std
 inline const ValidationScene& validation_scene() {
   static const ValidationScene s = [] {
     ValidationScene v;
-    v.dir = (std::filesystem::temp_directory_path() / "brdf_host_validation_scene").string();
+    v.dir = (std::filesystem::temp_directory_path() /
+             ("brdf_host_validation_scene_" + std::to_string(::getpid())))
+                .string();
+    v.folder.path = v.dir;
     std::filesystem::remove_all(v.dir);
     std::filesystem::create_directories(v.dir + "/materials");
     write_text_file(v.dir + "/materials/paint.toml", "model = \"lambertian\"\nrho_d = 0.08\n");
