@@ -93,3 +93,4 @@ endif()
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME repository_stands_alone
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/.ci/check_standalone.py ${PROJECT_SOURCE_DIR})
+add_subdirectory(site)  # lut/site and `brdf site`: site packs, georeferencing (tests/site/CMakeLists.txt)
