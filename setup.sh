@@ -13,7 +13,7 @@ DEPS=(cmake ninja-build g++ pkg-config
       libgtest-dev libgmock-dev
       libopencv-dev libceres-dev
       libgpiod-dev
-      libgdal-dev gdal-bin python3 python3-spectral
+      libgdal-dev gdal-bin proj-data python3 python3-spectral
       libsodium-dev
       pybind11-dev python3-dev python3-numpy python3-pytest python3-dask python3-distributed python3-xarray)
 

@@ -20,3 +20,4 @@ if(TARGET brdf_bake)
   target_link_libraries(brdf_host PUBLIC brdf_bake)
 endif()
 brdf_warnings(brdf_host)
+target_link_libraries(brdf_host PUBLIC brdf_site)  # site packs (lut/site): `brdf site`, georeferencing
