@@ -416,6 +416,7 @@ std::unique_ptr<SiteReader> SiteReader::open(const std::string& path, std::size_
     r->signed_ = true;
     r->key_id_hex_ = hex8(std::span(b).subspan(8, lut::kKeyIdBytes));
   }
+  r->directory_ = dir;
   r->fd_ = fd.release();
   r->cache_capacity_ = std::max<std::size_t>(cache_tiles, 2);
   if (verify_all_tiles)
@@ -493,6 +494,10 @@ CellAttributes SiteReader::cell(std::uint32_t i, std::uint32_t j) const {
   std::copy_n(tl->horizon.begin() + static_cast<std::ptrdiff_t>(k * grid_.sectors), grid_.sectors,
               c.horizon.begin());
   return c;
+}
+
+void SiteReader::read_bytes(std::uint64_t offset, std::span<std::uint8_t> out) const {
+  pread_exact(fd_, offset, out, path_, "bytes at offset " + std::to_string(offset));
 }
 
 std::uint64_t SiteReader::tile_reads() const {

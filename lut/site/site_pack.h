@@ -156,6 +156,11 @@ class SiteReader {
   // The cell's attributes (i < nx, j < ny).
   CellAttributes cell(std::uint32_t i, std::uint32_t j) const;
 
+  // The container's directory (every section, in file order) and raw reads from the file
+  // (FormatError on an I/O error), for the streamed signature check (lut/site/site_signature.h).
+  const std::vector<lut::SectionInfo>& directory() const { return directory_; }
+  void read_bytes(std::uint64_t offset, std::span<std::uint8_t> out) const;
+
   // Cache statistics.
   std::uint64_t tile_reads() const;
   std::uint64_t cache_hits() const;
@@ -175,6 +180,7 @@ class SiteReader {
   std::string key_id_hex_;
   std::vector<float> bounds_;
   std::vector<lut::SectionInfo> tile_sections_;  // index n = tj * tiles_x + ti
+  std::vector<lut::SectionInfo> directory_;
   std::size_t cache_capacity_ = 16;
   mutable std::mutex mutex_;
   struct Entry {

@@ -250,6 +250,27 @@ TEST(Georef, ARayCrossingTheRidgeStopsAtItsFirstHit) {
   }
 }
 
+// A saddle patch: corners 0 at (i, j) and (i+1, j+1), 10 m at the other two, so along the
+// diagonal the surface is 20 t (1 - t), a 5 m ridge inside the one patch. A level ray from the
+// corner at 3 m meets it at t = (1 - sqrt(1 - 12/20)) / 2 (closed form) before the ridge, not
+// at the root beyond it.
+TEST(Georef, ARidgeInsideOnePatchStopsTheRayBeforeIt) {
+  const SiteGrid g = test_grid();
+  const std::uint32_t i = 150, j = 130;  // cell (150, 130) is at x = 0, y = 0
+  const auto site = open_site("saddle.site", [&](double x, double y) {
+    const long a = std::lround((x - g.x0_m) / g.cell_m), b = std::lround((y - g.y0_m) / g.cell_m);
+    return (a + b) % 2 == 0 ? 400.0 : 410.0;
+  });
+  const double x = g.x0_m + i * g.cell_m, y = g.y0_m + j * g.cell_m;
+  const Vec3 from = point_of_grid(x, y, 403.0);
+  const Vec3 to = point_of_grid(x + 2.0, y + 2.0, 403.0);
+  const GroundHit hit = intersect(*site->reader, ray_between(from, to));
+  ASSERT_EQ(hit.status, HitStatus::kHit);
+  const double t = (1 - std::sqrt(1 - 12.0 / 20.0)) / 2;
+  EXPECT_NEAR(hit.range_m, t * dist(from, to), 1e-3);
+  EXPECT_NEAR(hit.range_m, reference_range(site->content, ray_between(from, to)), 1e-3);
+}
+
 TEST(Georef, AHoleInTheDemEndsTheRayAsNoData) {
   const auto site = open_site("hole.site", plane, [](SiteContent& c) {
     for (std::uint32_t j = 120; j < 140; ++j)

@@ -146,6 +146,47 @@ TEST(SiteBuild, ATiltedPlaneInUtmGivesClosedFormHeightsNormalsSkyViewAndClasses)
   std::remove(path.c_str());
 }
 
+// The same plane over 40 km at 100 m cells: 15 km from the centre the site grid's own meridian
+// convergence (0.16 deg) matters at the tolerance and must be removed too.
+TEST(SiteBuild, AWideTiltedPlaneHasTrueNorthNormalsFarFromTheCentre) {
+  const UtmPlane pl;
+  PlaneFiles f("wide");
+  test::RasterSpec dem{"EPSG:32632", pl.c[0] - 20000, pl.c[1] + 20000, 100.0, 400, 400};
+  test::write_geotiff(f.dem, dem, GDT_Float32, [&](int col, int row) {
+    return pl.height(dem.x0 + (col + 0.5) * 100.0, dem.y_top - (row + 0.5) * 100.0);
+  });
+  test::write_geotiff(f.map, dem, GDT_Byte, [](int, int) { return 10; });
+  write_text(f.classes, "code,material\n10,paint\n");
+  host::SiteBuildOptions o = options(f, 15000);
+  o.horizon_distance_m = 1000;
+  host::SiteBuildReport rep;
+  const SiteContent c = host::build_site(o, rep);
+  const SiteGrid& g = c.grid;
+  ASSERT_EQ(g.cell_m, 100.0);
+  int far = 0;
+  for (std::uint32_t j = 3; j + 3 < g.ny; j += 11)
+    for (std::uint32_t i = 3; i + 3 < g.nx; i += 11) {
+      const std::size_t k = std::size_t{j} * g.nx + i;
+      const double x = g.x0_m + i * g.cell_m, y = g.y0_m + j * g.cell_m;
+      const auto ll = test::ortho_inverse(kLat0, kLon0, x, y);
+      const auto en = test::project("EPSG:32632", ll[0], ll[1]);
+      const auto en_n = test::project("EPSG:32632", ll[0] + 1e-5, ll[1]);
+      const double gamma = std::atan2(en_n[0] - en[0], en_n[1] - en[1]);
+      const auto e0 = test::ecef_of({ll[0], ll[1], 0}),
+                 e1 = test::ecef_of({ll[0] + 1e-5, ll[1], 0});
+      const double k_utm = std::hypot(en_n[0] - en[0], en_n[1] - en[1]) /
+                           std::hypot(e1[0] - e0[0], e1[1] - e0[1], e1[2] - e0[2]);
+      const double ge = k_utm * (0.2 * std::cos(gamma) + 0.1 * std::sin(gamma));
+      const double gn = k_utm * (0.2 * std::sin(gamma) - 0.1 * std::cos(gamma));
+      const double len = std::sqrt(ge * ge + gn * gn + 1);
+      EXPECT_NEAR(c.normal_enu[3 * k], -ge / len, 1e-4) << i << "," << j;
+      EXPECT_NEAR(c.normal_enu[3 * k + 1], -gn / len, 1e-4) << i << "," << j;
+      EXPECT_NEAR(c.height_m[k], pl.height(en[0], en[1]), 5e-3);
+      far += std::hypot(x, y) > 12000 ? 1 : 0;
+    }
+  EXPECT_GT(far, 30);
+}
+
 TEST(SiteBuild, HornNormalsMatchGdaldemSlopeAndAspectOnTheSameDem) {
   const std::string dem = test::temp_path("horn_dem.tif"),
                     slope = test::temp_path("horn_slope.tif"),

@@ -11,6 +11,7 @@
 #include "lut/format/signature.h"
 #include "lut/runtime/correction_table.h"
 #include "lut/site/site_pack.h"
+#include "lut/site/site_signature.h"
 #include "tests/site/site_test_util.h"
 
 namespace brdf::site {
@@ -180,6 +181,44 @@ TEST(SitePack, ASignedPackNamesItsKey) {
   EXPECT_EQ(r->signature_key_id(), key.public_key().id_hex());
   // The container's own verification accepts it (the pack is small enough to load whole).
   EXPECT_NO_THROW(lut::verify_signature(lut::LutFile::read(path), key.public_key()));
+  std::remove(path.c_str());
+}
+
+TEST(SitePack, TheStreamedSignatureCheckAgreesWithTheContainers) {
+  lut::FileWriter w = site_file_writer(varied_content());
+  const auto key = lut::SecretKey::generate();
+  const auto other = lut::SecretKey::generate();
+  lut::sign(w, key);
+  const std::string path = test::temp_path("streamed.site");
+  w.write(path);
+  EXPECT_NO_THROW(verify_site_signature(*SiteReader::open(path), key.public_key()));
+  EXPECT_THROW(verify_site_signature(*SiteReader::open(path), other.public_key()),
+               lut::SignatureError);
+  // A tile altered after signing, its CRC made consistent again: the container accepts the
+  // file, the signature does not (either check).
+  {
+    lut::LutFile f = lut::LutFile::read(path);
+    lut::FileWriter again;
+    for (const auto& s : f.sections()) {
+      const auto b = f.bytes(s.tag);
+      std::vector<std::uint8_t> bytes(b.begin(), b.end());
+      if (s.tag == "T.2") bytes[10] ^= 1;
+      again.add(s.tag, s.type, std::move(bytes));
+    }
+    again.write(path);
+  }
+  EXPECT_THROW(lut::verify_signature(lut::LutFile::read(path), key.public_key()),
+               lut::SignatureError);
+  try {
+    verify_site_signature(*SiteReader::open(path, 4, true), key.public_key());
+    FAIL();
+  } catch (const lut::SignatureError& e) {
+    EXPECT_NE(std::string(e.what()).find("altered after signing"), std::string::npos) << e.what();
+  }
+  // Unsigned.
+  site_file_writer(varied_content()).write(path);
+  EXPECT_THROW(verify_site_signature(*SiteReader::open(path), key.public_key()),
+               lut::SignatureError);
   std::remove(path.c_str());
 }
 
