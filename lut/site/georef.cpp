@@ -34,6 +34,12 @@ class RayImage {
   }
   bool valid_direction() const { return std::isfinite(d_[0] + d_[1] + d_[2]); }
   Vec3 ecef_at(double s) const { return {o_[0] + s * d_[0], o_[1] + s * d_[1], o_[2] + s * d_[2]}; }
+  // dh/ds at distance s: the ellipsoid normal at the point's foot, dotted with the direction.
+  double height_rate(double s) const {
+    const Geodetic g = ecef_to_geodetic(ecef_at(s));
+    const Vec3 up = enu_basis(g.lat_deg, g.lon_deg)[2];
+    return up[0] * d_[0] + up[1] * d_[1] + up[2] * d_[2];
+  }
   PatchPoint at(double s) const {
     const Geodetic g = ecef_to_geodetic(ecef_at(s));
     const auto xy = site_.frame().grid_of(g.lat_deg, g.lon_deg);
@@ -280,6 +286,19 @@ GroundHit intersect(const SiteReader& site, const Ray& ray) {
   double s = 0.0;
   PatchPoint a = image.at(0.0);
   while (s < s_max) {
+    // Above the site, jump to where the ray can first reach its top: the geodetic height is the
+    // signed distance to the ellipsoid, a convex function along a line, so it stays above its
+    // tangent h(s) + h'(s) ds (and a ray rising above the site never comes back).
+    if (a.h > h_top + kCoarseChordError_m) {
+      const double rate = image.height_rate(s);
+      if (!(rate < 0.0)) return out;
+      const double s_jump = s + (a.h - h_top) / -rate;
+      if (s_jump >= s_max) return out;
+      if (s_jump > s) {
+        s = s_jump;
+        a = image.at(s);
+      }
+    }
     const double s_next = std::min(s + kCoarseStep_m, s_max);
     const PatchPoint b = image.at(s_next);
     const bool above = std::min(a.h, b.h) - kCoarseChordError_m > h_top;

@@ -12,7 +12,9 @@
 // L = 100 m (h along the ray is convex in the distance, with second derivative at most
 // 1/R_min). That is the only approximation, stated by kChordError_m and tested.
 //
-// The march. Above the site's height range the ray moves in 1600 m steps (a step is skipped
+// The march. Above the site's height range the ray jumps to where it can first reach the
+// site's maximum height (the geodetic height is the signed distance to the ellipsoid, convex
+// along a line, so it stays above its tangent), then moves in 1600 m steps (a step is skipped
 // when its lower end, less the chord bound 0.05 m, is above the site's maximum height); inside
 // the range it is cut into 100 m chords, each walked tile by tile (a tile is skipped when the
 // chord over it stays above the tile's maximum height), then patch by patch (a 2-D DDA,

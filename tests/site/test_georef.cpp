@@ -114,13 +114,24 @@ TEST(Georef, ATiltedPlaneIsHitExactlyWhereTheRayIsAimed) {
     const Vec3 sensor = point_of_grid(x + off(rng), y + off(rng), 1500 + 1500 * (k % 2));
     const GroundHit hit = intersect(*site->reader, ray_between(sensor, target));
     ASSERT_EQ(hit.status, HitStatus::kHit) << k;
-    // The plane's f32 heights (3e-5 m) and the chord bound (0.2 mm), divided by the sine of the
-    // angle between ray and surface (> 20 deg here): 1 mm.
-    EXPECT_NEAR(hit.range_m, dist(sensor, target), 1e-3) << k;
-    EXPECT_NEAR(hit.x_m, x, 1e-3);
-    EXPECT_NEAR(hit.y_m, y, 1e-3);
-    EXPECT_NEAR(hit.geodetic.height_m, plane(x, y), 1e-3);
-    EXPECT_LT(dist(hit.ecef_m, target), 1e-3);
+    // The chord bound holds for each of x, y and h; the plane's normal moves by at most
+    // (1 + 0.2 + 0.1) times it, plus the f32 heights (3e-5 m), and the hit moves along the ray
+    // by that over the sine of the angle between ray and plane (the plane's normal in ECEF from
+    // three of its points).
+    const Vec3 p0 = point_of_grid(x, y, plane(x, y)), px = point_of_grid(x + 1, y, plane(x + 1, y)),
+               py = point_of_grid(x, y + 1, plane(x, y + 1));
+    const Vec3 u{px[0] - p0[0], px[1] - p0[1], px[2] - p0[2]},
+        v{py[0] - p0[0], py[1] - p0[1], py[2] - p0[2]};
+    const Vec3 n{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    const double range = dist(sensor, target);
+    const double sin_angle =
+        std::fabs(n[0] * (target[0] - sensor[0]) + n[1] * (target[1] - sensor[1]) +
+                  n[2] * (target[2] - sensor[2])) /
+        (std::hypot(n[0], n[1], n[2]) * range);
+    const double tol = (1.3 * kChordError_m + 3e-5) / sin_angle;
+    EXPECT_NEAR(hit.range_m, range, tol) << k << " sin " << sin_angle;
+    EXPECT_LT(dist(hit.ecef_m, target), tol) << k;
+    EXPECT_NEAR(hit.geodetic.height_m, plane(x, y), tol);
   }
 }
 
