@@ -442,6 +442,59 @@ TEST(SiteBuild, Egm96HeightsBecomeEllipsoidalThroughProjsGrid) {
   std::remove(b.c_str());
 }
 
+// --nav: the box around the positions widened by the largest height above the DEM's lowest
+// point (records at 450 m over a DEM whose lowest point is 380 m: 70 m each side), from
+// navigation records and from a lines CSV (only its `line` rows).
+TEST(SiteBuild, TheNavAreaIsTheTrackWidenedByTheHeightAboveTheGround) {
+  const UtmPlane pl;
+  const PlaneFiles f = write_plane(pl, "EPSG:32632", "nav");
+  const std::string records = test::temp_path("nav_records.csv"),
+                    lines = test::temp_path("nav_lines.csv");
+  write_text(records,
+             "# t_utc_s,lat_deg,lon_deg,height_m,roll_deg,pitch_deg,yaw_deg\n"
+             "1700000000.0,47.2995,8.5,450.0,0,0,0\n1700000001.0,47.3005,8.5,450.0,0,0,0\n");
+  write_text(lines,
+             "kind,sequence,last,count,reasons,t_utc_s,time_quality,drift_ppm,since_pps_s,trigger,"
+             "nav_quality,lat_deg,lon_deg,height_m,roll_deg,pitch_deg,yaw_deg,sun_zenith_deg,"
+             "sun_azimuth_deg,masked_pixels,lut_generation\n"
+             "line,0,0,1,0,1700000000,pps_locked,0,0,0,ok,47.2995,8.5,450,0,0,0,40,120,0,1\n"
+             "gap,1,3,3,1,,,,,,,,,,,,,,,,\n"
+             "line,4,4,1,0,1700000001,pps_locked,0,0,0,ok,47.3005,8.5,450,0,0,0,40,120,0,1\n");
+  int n = 0;
+  const std::vector<float> z = test::read_band(f.dem, n, n);
+  const double ground = *std::min_element(z.begin(), z.end());
+  for (const auto& path : {records, lines}) {
+    const auto box = host::nav_area(path, ground);
+    const double margin_m = 450.0 - ground;
+    EXPECT_NEAR((box[3] - 47.3005) * 111000.0, margin_m, 1e-6) << path;
+    EXPECT_NEAR((47.2995 - box[1]) * 111000.0, margin_m, 1e-6);
+    EXPECT_NEAR((box[2] - 8.5) * 111000.0 * std::cos(47.3 * test::kRad), margin_m, 1e-6);
+  }
+  // Through the command, signed: the pack covers that area and names its key.
+  const std::string keybase = test::temp_path("navkey"), out = test::temp_path("nav.site");
+  std::string err;
+  ASSERT_EQ(test::run_command(std::string(BRDF_TOOL_PATH) + " keygen --out " + keybase, err), 0)
+      << err;
+  ASSERT_EQ(run_site("--dem " + f.dem + " --dem-vertical ellipsoid --materials " + f.map +
+                         " --classes " + f.classes + " --nav " + records + " --sign " + keybase +
+                         ".key" + " --out " + out,
+                     err),
+            0)
+      << err;
+  const auto r = SiteReader::open(out);
+  EXPECT_TRUE(r->signed_pack());
+  EXPECT_NEAR(r->grid().lat0_deg, 47.3, 1e-9);
+  EXPECT_NEAR((r->grid().ny - 1) * r->grid().cell_m, 111.2 + 2 * (450.0 - ground), 4.0);
+  write_text(records, "1700000000.0,47.2995,8.5\n");
+  EXPECT_EQ(run_site("--dem " + f.dem + " --dem-vertical ellipsoid --materials " + f.map +
+                         " --classes " + f.classes + " --nav " + records + " --out " + out,
+                     err),
+            2);
+  expect_one_line(err, records + ":1: not a navigation record");
+  for (const auto& p : {records, lines, out, keybase + ".key", keybase + ".pub"})
+    std::remove(p.c_str());
+}
+
 TEST(SiteBuild, APackForMaterialsTheTableLacksIsRefusedWhenTheyMeet) {
   const rt::CorrectionTable t = rt::load_table_file(
       std::string(BRDF_SOURCE_DIR) + "/tests/fuzz/corpus/lut_file/ok-three-materials.lut");
