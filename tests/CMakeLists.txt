@@ -46,6 +46,8 @@ add_test(NAME firmware_soak_short
 # rather than last, so it runs beside the others instead of after them.
 set_tests_properties(firmware_soak_short PROPERTIES LABELS soak TIMEOUT 900 COST 1000)
 brdf_test_suite(fit_tests fit brdf_fit brdf_io brdf_physics)
+# tests/atmosphere: spectral atmosphere files, importers, band integrals, scene and truth check.
+brdf_test_suite(atmosphere_tests atmosphere brdf_bake brdf_runtime brdf_format brdf_io brdf_physics)
 
 # host/: cube I/O, replay, validation, pictures (GDAL, OpenCV; external-client tests).
 brdf_test_suite(host_tests host brdf_host)
