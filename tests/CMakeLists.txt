@@ -48,6 +48,9 @@ set_tests_properties(firmware_soak_short PROPERTIES LABELS soak TIMEOUT 900 COST
 brdf_test_suite(fit_tests fit brdf_fit brdf_io brdf_physics)
 # tests/atmosphere: spectral atmosphere files, importers, band integrals, scene and truth check.
 brdf_test_suite(atmosphere_tests atmosphere brdf_bake brdf_runtime brdf_format brdf_io brdf_physics)
+if(TARGET atmosphere_tests)
+  add_dependencies(atmosphere_tests brdf)
+endif()
 
 # host/: cube I/O, replay, validation, pictures (GDAL, OpenCV; external-client tests).
 brdf_test_suite(host_tests host brdf_host)
