@@ -9,6 +9,8 @@
 #include <set>
 #include <sstream>
 
+#include "lut/bake/atmosphere.h"
+#include "lut/bake/domain.h"
 #include "lut/io/model_toml.h"
 #include "lut/physics/errors.h"
 
@@ -145,6 +147,72 @@ const toml::table* subtable(const toml::table& root, const std::string& key,
     throw InputError(source + ":" + std::to_string(n->source().begin.line) + ": '" + key +
                      "' must be a table");
   return n->as_table();
+}
+
+// [atmosphere] file = ..., [[atmosphere.path]] (one, for now), [[atmosphere.sun]]: reads the
+// files; the per-band values come from them later (apply_atmosphere, lut/bake/atmosphere.h).
+template <class Resolve>
+void read_atmosphere_files(Reader& r, const toml::table& atm, const std::string& source,
+                           const Resolve& resolve, Scene& s) {
+  auto file = r.string("file");
+  const toml::node* paths = r.get("path");
+  const toml::node* suns = r.get("sun");
+  std::optional<std::string> path_file;
+  if (paths != nullptr) {
+    if (!paths->is_array_of_tables())
+      throw InputError(r.at(paths) + "'path' must be [[atmosphere.path]] tables");
+    const toml::array& a = *paths->as_array();
+    if (a.size() > 1)
+      throw InputError(r.at(paths) + std::to_string(a.size()) +
+                       " [[atmosphere.path]] entries: several path zeniths need the per-pixel "
+                       "path zenith of the kernel (not yet available); give one path");
+    Reader p(*a[0].as_table(), source, "atmosphere.path");
+    p.number("path_zenith_deg", 0, 89);
+    p.number("height_m", -1000, 30000);
+    path_file = p.string("file");
+    if (!path_file) throw InputError(p.at(&a[0]) + "missing 'file'");
+    p.finish();
+  }
+  if (file && path_file)
+    throw InputError(r.at(nullptr) + "give 'file' or one [[atmosphere.path]], not both");
+  if (path_file) file = path_file;
+  if (!file) {
+    if (suns != nullptr)
+      throw InputError(r.at(suns) + "[[atmosphere.sun]] goes with a spectral atmosphere file");
+    return;
+  }
+  for (const char* key :
+       {"T_atm_K", "transmission", "path_radiance", "downwelling", "solar_irradiance"})
+    if (atm.get(key) != nullptr)
+      throw InputError(r.at(atm.get(key)) + "'" + key +
+                       "' and a spectral atmosphere file together: give one or the other");
+  s.atmosphere_file = resolve(*file);
+  s.atmosphere =
+      std::make_shared<const io::AtmosphereSpectrum>(io::read_atmosphere_csv(s.atmosphere_file));
+  if (suns == nullptr) return;
+  if (!suns->is_array_of_tables())
+    throw InputError(r.at(suns) + "'sun' must be [[atmosphere.sun]] tables");
+  if (s.atmosphere->sun.present())
+    throw InputError(r.at(suns) + s.atmosphere_file +
+                     " has a solar_irradiance column: give it there or in [[atmosphere.sun]], "
+                     "not both");
+  for (const auto& e : *suns->as_array()) {
+    Reader n(*e.as_table(), source, "atmosphere.sun");
+    SceneSunNode node;
+    const auto z = n.number("zenith_deg", 0, 89.9);
+    const auto f = n.string("file");
+    if (!z || !f) throw InputError(n.at(&e) + "each [[atmosphere.sun]] needs zenith_deg and file");
+    n.finish();
+    node.zenith_deg = *z;
+    node.file = resolve(*f);
+    node.spectrum = std::make_shared<const io::AtmosphereSpectrum>(
+        io::read_atmosphere_csv(node.file, /*solar_only=*/true));
+    if (!s.atmosphere_sun.empty() && !(node.zenith_deg > s.atmosphere_sun.back().zenith_deg))
+      throw InputError(n.at(&e) + "[[atmosphere.sun]] zeniths must increase (" +
+                       fmt(node.zenith_deg) + " after " + fmt(s.atmosphere_sun.back().zenith_deg) +
+                       " deg)");
+    s.atmosphere_sun.push_back(std::move(node));
+  }
 }
 
 }  // namespace
@@ -376,6 +444,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     if (auto v = r.per_band("path_radiance", nb, 0, 1e6)) s.path_radiance = *v;
     if (auto v = r.per_band("downwelling", nb, 0, 1e6)) s.downwelling = *v;
     if (auto v = r.per_band("solar_irradiance", nb, 0, 1e6)) s.solar_irradiance = *v;
+    read_atmosphere_files(r, *atm, source, resolve, s);
     r.finish();
   }
   if (const toml::table* temp = subtable(root, "temperature", source)) {
@@ -432,6 +501,17 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     s.materials.push_back(std::move(m));
   }
   if (s.materials.size() > 255) throw InputError(source + ": more than 255 materials");
+  if (s.atmosphere) {
+    double z_lo = s.sun.zenith_min_deg, z_hi = s.sun.zenith_max_deg;
+    if (s.sun.from_time) {
+      const GeometryDomain d = derive_domain(s);
+      z_lo = d.sun_zenith_min_deg;
+      z_hi = d.sun_zenith_max_deg;
+    }
+    try {
+      apply_atmosphere(s, z_lo, z_hi);
+    } catch (const InputError& e) { throw InputError(source + ": [atmosphere] " + e.what()); }
+  }
   top.finish(
       {"sensor", "sun", "view", "terrain", "atmosphere", "temperature", "budget", "material"});
   return s;

@@ -31,6 +31,10 @@
 //   path_radiance = 0.0            #   a number or one value per band (W m^-2 sr^-1 um^-1)
 //   # downwelling = [...]          #   per band, instead of the shell
 //   # solar_irradiance = [...]     #   per band (W m^-2 um^-1), instead of the blackbody sun
+//   # file = "atm.csv"             #   or a spectral atmosphere file (docs/atmosphere.md),
+//   # [[atmosphere.sun]]           #   relative to this file, optionally with solar
+//   # zenith_deg = 30              #   irradiance files at several sun zeniths; a file and
+//   # file = "sun30.csv"           #   inline values together are an error
 //   [temperature]
 //   object_K = [260, 340]          # object temperatures the budget is measured over
 //   table_K = [200, 420]           # brightness-table coverage (contains object_K)
@@ -48,6 +52,8 @@
 #include <string>
 #include <vector>
 
+#include "lut/io/atmosphere_bands.h"
+#include "lut/io/atmosphere_csv.h"
 #include "lut/physics/model.h"
 #include "lut/physics/radiometry.h"
 
@@ -68,6 +74,13 @@ struct SunSpec {
   double temperature_K = 5800;
 };
 
+// [[atmosphere.sun]]: a file with a solar_irradiance column for one sun zenith.
+struct SceneSunNode {
+  double zenith_deg = 0;
+  std::string file;  // resolved
+  std::shared_ptr<const io::AtmosphereSpectrum> spectrum;
+};
+
 struct Scene {
   std::string source;  // path
   std::string text;    // the scene file's text (provenance)
@@ -80,6 +93,14 @@ struct Scene {
   double T_atm_K = 250;
   std::vector<double> transmission, path_radiance;    // per band (filled in)
   std::vector<double> downwelling, solar_irradiance;  // per band, empty = derived
+  // [atmosphere] file: the spectra (null = inline values) and what the bands took from them
+  // (lut/bake/atmosphere.h fills the four per-band vectors above from them).
+  std::string atmosphere_file;  // resolved
+  std::shared_ptr<const io::AtmosphereSpectrum> atmosphere;
+  std::vector<SceneSunNode> atmosphere_sun;          // by increasing zenith
+  std::vector<io::BandAtmosphere> atmosphere_bands;  // per band
+  double atmosphere_sun_zenith_deg = 0;  // where the sun table was read (mid of the range)
+  double atmosphere_solar_spread = 0;    // largest relative change of a band's solar term
   double object_T_lo_K = 260, object_T_hi_K = 340;
   double table_T_lo_K = 200, table_T_hi_K = 420;
   double budget_bt_K = 0.01, budget_relative_radiance = 1e-3, glint_threshold = 0.1;

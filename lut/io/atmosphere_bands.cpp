@@ -52,8 +52,9 @@ void add_node(BandQuadrature& q, const AtmosphereSpectrum& s, std::size_t seg, d
   q.lambda_um.push_back(lambda);
   q.weight.push_back(w_x * jacobian * phys::band_response(q.band, lambda));
   q.tau.push_back(lerp(s.tau, seg, u));
-  q.path.push_back(per_um(s.path, lerp(s.path.values, seg, u), lambda));
-  q.down.push_back(per_um(s.down, lerp(s.down.values, seg, u), lambda));
+  // A sun file of [[atmosphere.sun]] may have no path or downwelling columns.
+  if (s.path.present()) q.path.push_back(per_um(s.path, lerp(s.path.values, seg, u), lambda));
+  if (s.down.present()) q.down.push_back(per_um(s.down, lerp(s.down.values, seg, u), lambda));
   if (s.sun.present()) q.sun.push_back(per_um(s.sun, lerp(s.sun.values, seg, u), lambda));
 }
 
@@ -155,13 +156,44 @@ namespace {
 
 constexpr int kTemperatureNodes = 33;
 
+// The emission inverted with a constant tau_b at each node T_i of a temperature grid: the band
+// temperature whose L_band is L_i = int R tau L_B(T_i) / tau_b, minus T_i. The errors are small
+// (below a kelvin), so Newton from T_i converges at once: the first step from the node's own
+// L_band and slope, then one correction (its error (delta^2 L''/2L')^2 / ... is below 1e-10 K
+// for |delta| < 2 K; tests/atmosphere compares with band_brightness_temperature).
+struct EmissionGrid {
+  std::vector<double> T, tau_planck, L_band, dL_band;
+};
+
+EmissionGrid emission_grid(const BandQuadrature& q, const std::vector<double>& T) {
+  EmissionGrid g;
+  g.T = T;
+  for (const double t : T) {
+    g.tau_planck.push_back(q.tau_planck(t));
+    g.L_band.push_back(phys::band_radiance(q.band, t));
+    g.dL_band.push_back(phys::band_radiance_dT(q.band, t));
+  }
+  return g;
+}
+
+double recovered_minus_T(const phys::SpectralBand& band, const EmissionGrid& g, std::size_t i,
+                         double tau_b) {
+  const double L = g.tau_planck[i] / tau_b;
+  double delta = (L - g.L_band[i]) / g.dL_band[i];
+  if (!(std::fabs(delta) < 2.0))  // far from the node: the safeguarded inverse
+    return phys::band_brightness_temperature(band, L) - g.T[i];
+  const double T1 = g.T[i] + delta;
+  delta -= (phys::band_radiance(band, T1) - L) / phys::band_radiance_dT(band, T1);
+  return delta;
+}
+
 // Signed emission errors T_recovered - T over the grid, extremes only.
-void emission_error_range(const BandQuadrature& q, double tau_b, const std::vector<double>& T,
-                          const std::vector<double>& tau_planck, double* lo, double* hi) {
+void emission_error_range(const BandQuadrature& q, double tau_b, const EmissionGrid& g, double* lo,
+                          double* hi) {
   *lo = 0.0;
   *hi = 0.0;
-  for (std::size_t i = 0; i < T.size(); ++i) {
-    const double e = phys::band_brightness_temperature(q.band, tau_planck[i] / tau_b) - T[i];
+  for (std::size_t i = 0; i < g.T.size(); ++i) {
+    const double e = recovered_minus_T(q.band, g, i, tau_b);
     *lo = std::min(*lo, e);
     *hi = std::max(*hi, e);
   }
@@ -177,11 +209,9 @@ std::vector<double> temperature_grid(double T_lo_K, double T_hi_K) {
 }  // namespace
 
 double emission_error_K(const BandQuadrature& q, double tau_b, double T_lo_K, double T_hi_K) {
-  const std::vector<double> T = temperature_grid(T_lo_K, T_hi_K);
-  std::vector<double> tp;
-  for (const double t : T) tp.push_back(q.tau_planck(t));
+  const EmissionGrid g = emission_grid(q, temperature_grid(T_lo_K, T_hi_K));
   double lo, hi;
-  emission_error_range(q, tau_b, T, tp, &lo, &hi);
+  emission_error_range(q, tau_b, g, &lo, &hi);
   return std::max(-lo, hi);
 }
 
@@ -189,12 +219,9 @@ BandAtmosphere band_atmosphere(const BandQuadrature& q, double T_lo_K, double T_
                                double T_sun_K) {
   BandAtmosphere a;
   a.path = q.path_radiance();
-  const std::vector<double> T = temperature_grid(T_lo_K, T_hi_K);
-  std::vector<double> tp, g;  // int R tau L_B(T) and its ratio to L_band(T)
-  for (const double t : T) {
-    tp.push_back(q.tau_planck(t));
-    g.push_back(tp.back() / phys::band_radiance(q.band, t));
-  }
+  const EmissionGrid grid = emission_grid(q, temperature_grid(T_lo_K, T_hi_K));
+  std::vector<double> g;  // int R tau L_B(T) / L_band(T)
+  for (std::size_t i = 0; i < grid.T.size(); ++i) g.push_back(grid.tau_planck[i] / grid.L_band[i]);
   const double T_mid = 0.5 * (T_lo_K + T_hi_K);
   a.tau_planck_mid = q.tau_planck(T_mid) / phys::band_radiance(q.band, T_mid);
   if (!(a.tau_planck_mid > 0.0))
@@ -204,16 +231,16 @@ BandAtmosphere band_atmosphere(const BandQuadrature& q, double T_lo_K, double T_
   // with tau_b; bisect for the tau_b where the extremes balance, inside [min g, max g].
   double t_lo = *std::min_element(g.begin(), g.end());
   double t_hi = *std::max_element(g.begin(), g.end());
-  double tau = a.tau_planck_mid;
-  for (int it = 0; it < 60 && t_hi - t_lo > 1e-15 * t_hi; ++it) {
+  double tau = 0.5 * (t_lo + t_hi);
+  for (int it = 0; it < 60 && t_hi - t_lo > 1e-13 * t_hi; ++it) {
     tau = 0.5 * (t_lo + t_hi);
     double lo, hi;
-    emission_error_range(q, tau, T, tp, &lo, &hi);
+    emission_error_range(q, tau, grid, &lo, &hi);
     (hi + lo > 0.0 ? t_lo : t_hi) = tau;
   }
   a.tau = tau;
   double lo, hi;
-  emission_error_range(q, a.tau, T, tp, &lo, &hi);
+  emission_error_range(q, a.tau, grid, &lo, &hi);
   a.emission_error_K = std::max(-lo, hi);
   a.down = q.tau_downwelling() / a.tau;
   a.sun = q.tau_solar(T_sun_K) / a.tau;

@@ -7,6 +7,7 @@
 // Also the same spectra evaluated directly (for the tests' own integrals).
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <random>
 #include <string>
 #include <vector>
@@ -80,5 +81,54 @@ struct SyntheticAtmosphere {
     return out;
   }
 };
+
+// The test's own integral: composite Simpson at `sub` intervals per file interval, in
+// wavenumber, of R(lambda) x(nu) |d lambda / d nu| with x the file's values interpolated
+// linearly in nu (in the file's per-cm^-1 unit) and then converted to per um.
+struct FileSamples {
+  std::vector<double> nu, tau, path, down, sun;  // per cm^-1 values, W m^-2 (sr^-1) / cm^-1
+};
+
+inline FileSamples samples_of(const testing::SyntheticAtmosphere& atm) {
+  FileSamples f;
+  const int n = static_cast<int>(std::lround((atm.nu_hi_cm1 - atm.nu_lo_cm1) / atm.step_cm1));
+  for (int i = 0; i <= n; ++i) {
+    const double nu = atm.nu_lo_cm1 + atm.step_cm1 * i, lam = 1e4 / nu;
+    const double to_cm1 = lam * lam / 1e4;
+    f.nu.push_back(nu);
+    f.tau.push_back(atm.tau(nu));
+    f.path.push_back(atm.path_um(nu) * to_cm1);
+    f.down.push_back(atm.down_um(nu) * to_cm1);
+    f.sun.push_back(atm.sun_um(nu) * to_cm1);
+  }
+  return f;
+}
+
+using Integrand =
+    std::function<double(double nu, double tau, double path_cm1, double down_cm1, double sun_cm1)>;
+
+inline double simpson_band(const FileSamples& f, const phys::SpectralBand& b, const Integrand& g,
+                           int sub = 40) {
+  double num = 0, den = 0;
+  const double nu_a = 1e4 / (b.center_um + 3 * b.fwhm_um),
+               nu_b = 1e4 / (b.center_um - 3 * b.fwhm_um);
+  for (std::size_t i = 0; i + 1 < f.nu.size(); ++i) {
+    if (f.nu[i + 1] < nu_a || f.nu[i] > nu_b) continue;
+    const double h = (f.nu[i + 1] - f.nu[i]) / sub;
+    for (int j = 0; j <= sub; ++j) {
+      const double u = static_cast<double>(j) / sub, nu = f.nu[i] + u * (f.nu[i + 1] - f.nu[i]);
+      const double lerp_tau = f.tau[i] + u * (f.tau[i + 1] - f.tau[i]);
+      const double lp = f.path[i] + u * (f.path[i + 1] - f.path[i]);
+      const double ld = f.down[i] + u * (f.down[i + 1] - f.down[i]);
+      const double ls = f.sun[i] + u * (f.sun[i + 1] - f.sun[i]);
+      const double wj = (j == 0 || j == sub) ? 1.0 : (j % 2 ? 4.0 : 2.0);
+      // R(lambda) d lambda = R (1e4 / nu^2) d nu
+      const double r = phys::band_response(b, 1e4 / nu) * 1e4 / (nu * nu) * wj * h / 3.0;
+      num += r * g(nu, lerp_tau, lp, ld, ls);
+      den += r;
+    }
+  }
+  return num / den;
+}
 
 }  // namespace brdf::testing

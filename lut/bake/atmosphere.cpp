@@ -1,0 +1,150 @@
+#include "lut/bake/atmosphere.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "lut/physics/errors.h"
+
+namespace brdf::bake {
+
+using phys::InputError;
+
+namespace {
+
+std::string num(double v, int digits = 4) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+
+// The band solar integrals int R tau_view E_sun(z) of the sun table at zenith z, linear in z
+// between the nodes (linear interpolation of the spectra commutes with the integral).
+double sun_table_solar(const std::vector<double>& zenith, const std::vector<double>& value,
+                       double z) {
+  if (zenith.size() == 1) return value[0];
+  std::size_t i = 1;
+  while (i + 1 < zenith.size() && zenith[i] < z) ++i;
+  const double u = (z - zenith[i - 1]) / (zenith[i] - zenith[i - 1]);
+  return value[i - 1] + u * (value[i] - value[i - 1]);
+}
+
+// int R tau_view E_sun for a sun file: the view path's tau from the main file's quadrature
+// nodes, E_sun from the sun file interpolated at the same wavelengths.
+double tau_solar_from(const io::BandQuadrature& view, const io::AtmosphereSpectrum& sun,
+                      std::size_t b) {
+  io::band_quadrature(sun, view.band, b);  // throws when the sun file does not cover the band
+  // The product tau_view E_sun at the view file's nodes (the sun file's piecewise-linear column
+  // evaluated there): exact when both files share the grid, a linear interpolation otherwise.
+  double sum = 0.0;
+  for (std::size_t k = 0; k < view.weight.size(); ++k) {
+    const double lambda = view.lambda_um[k];
+    const double x = sun.x_of_wavelength(lambda);
+    std::size_t i =
+        static_cast<std::size_t>(std::upper_bound(sun.x.begin(), sun.x.end(), x) - sun.x.begin());
+    i = std::min(std::max<std::size_t>(i, 1), sun.size() - 1);
+    const double u = (x - sun.x[i - 1]) / (sun.x[i] - sun.x[i - 1]);
+    const double v = sun.sun.values[i - 1] + u * (sun.sun.values[i] - sun.sun.values[i - 1]);
+    sum += view.weight[k] * view.tau[k] * io::per_um(sun.sun, v, lambda);
+  }
+  return sum;
+}
+
+}  // namespace
+
+void apply_atmosphere(Scene& s, double z_lo, double z_hi) {
+  const std::size_t nb = s.bands.size();
+  s.transmission.assign(nb, 1.0);
+  s.path_radiance.assign(nb, 0.0);
+  s.downwelling.assign(nb, 0.0);
+  s.solar_irradiance.assign(nb, 0.0);
+  s.atmosphere_bands.clear();
+  std::vector<double> zen;
+  for (const auto& n : s.atmosphere_sun) zen.push_back(n.zenith_deg);
+  if (!zen.empty() && (z_lo < zen.front() - 1e-9 || z_hi > zen.back() + 1e-9))
+    throw InputError("[[atmosphere.sun]] zeniths " + num(zen.front()) + ".." + num(zen.back()) +
+                     " deg do not cover the scene's sun zenith range " + num(z_lo) + ".." +
+                     num(z_hi) + " deg");
+  const double z_mid = 0.5 * (z_lo + z_hi);
+  s.atmosphere_sun_zenith_deg = z_mid;
+  s.atmosphere_solar_spread = 0.0;
+  for (std::size_t b = 0; b < nb; ++b) {
+    const io::BandQuadrature q = io::band_quadrature(*s.atmosphere, s.bands[b], b);
+    io::BandAtmosphere a;
+    try {
+      a = io::band_atmosphere(q, s.object_T_lo_K, s.object_T_hi_K, s.sun.temperature_K);
+    } catch (const InputError& e) {
+      throw InputError(s.atmosphere_file + ": band " + std::to_string(b) + ": " + e.what());
+    }
+    if (!zen.empty()) {
+      std::vector<double> v;
+      for (const auto& n : s.atmosphere_sun) v.push_back(tau_solar_from(q, *n.spectrum, b));
+      const double mid = sun_table_solar(zen, v, z_mid);
+      a.sun = mid / a.tau;
+      // The spread over the range: the ends and every node inside.
+      std::vector<double> probe = {z_lo, z_hi};
+      for (const double z : zen)
+        if (z > z_lo && z < z_hi) probe.push_back(z);
+      if (mid > 0)
+        for (const double z : probe)
+          s.atmosphere_solar_spread =
+              std::max(s.atmosphere_solar_spread, std::abs(sun_table_solar(zen, v, z) / mid - 1.0));
+    }
+    s.transmission[b] = a.tau;
+    s.path_radiance[b] = a.path;
+    s.downwelling[b] = a.down;
+    s.solar_irradiance[b] = a.sun;
+    s.atmosphere_bands.push_back(a);
+  }
+}
+
+std::string describe_atmosphere(const Scene& s) {
+  if (!s.atmosphere) return "";
+  std::ostringstream os;
+  double worst = 0, tau_lo = 1, tau_hi = 0;
+  std::size_t worst_b = 0;
+  for (std::size_t b = 0; b < s.atmosphere_bands.size(); ++b) {
+    const auto& a = s.atmosphere_bands[b];
+    if (a.emission_error_K > worst) {
+      worst = a.emission_error_K;
+      worst_b = b;
+    }
+    tau_lo = std::min(tau_lo, a.tau);
+    tau_hi = std::max(tau_hi, a.tau);
+  }
+  os << "atmosphere: " << s.atmosphere_file << " (" << s.atmosphere->size()
+     << " spectral samples): band transmission " << num(tau_lo, 3) << ".." << num(tau_hi, 3)
+     << "; path, downwelling and solar terms integrated exactly over each band; the emission's "
+        "one transmission per band (minimax over "
+     << s.object_T_lo_K << ".." << s.object_T_hi_K << " K) leaves up to " << num(worst, 3)
+     << " K (band " << worst_b << ", " << num(s.bands[worst_b].center_um, 5)
+     << " um), which only an atmosphere-weighted band Planck table removes\n";
+  if (!s.atmosphere_sun.empty())
+    os << "  sun: " << s.atmosphere_sun.size() << " solar irradiance files, read at sun zenith "
+       << num(s.atmosphere_sun_zenith_deg) << " deg; over the scene's range a band's solar term "
+       << "changes by up to " << num(100 * s.atmosphere_solar_spread, 3) << " %\n";
+  else if (!s.atmosphere->sun.present())
+    os << "  sun: blackbody at " << s.sun.temperature_K
+       << " K, unattenuated to the ground (the file has no solar_irradiance)\n";
+  return os.str();
+}
+
+AtmosphereTruth::AtmosphereTruth(std::shared_ptr<const io::AtmosphereSpectrum> spectrum,
+                                 const Scene& s)
+    : spectrum_(std::move(spectrum)) {
+  for (std::size_t b = 0; b < s.bands.size(); ++b) {
+    q_.push_back(io::band_quadrature(*spectrum_, s.bands[b], b));
+    path_.push_back(q_.back().path_radiance());
+    tau_down_.push_back(q_.back().tau_downwelling());
+    tau_sun_.push_back(q_.back().tau_solar(s.sun.temperature_K));
+  }
+}
+
+double AtmosphereTruth::radiance(std::size_t b, double cos_f, double rho_H, double T_K) const {
+  // At-sensor band radiance, every atmospheric term at full resolution (eqs 2-3 inside the band).
+  return tau_sun_[b] * cos_f + (1.0 - rho_H) * q_[b].tau_planck(T_K) + rho_H * tau_down_[b] +
+         path_[b];
+}
+
+}  // namespace brdf::bake
