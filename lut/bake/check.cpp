@@ -5,6 +5,7 @@
 #include <random>
 #include <sstream>
 
+#include "lut/bake/atmosphere.h"
 #include "lut/physics/constants.h"
 #include "lut/runtime/kernel.h"
 
@@ -17,7 +18,37 @@ double ErrorStats::rms_bt_K() const {
   return n_samples ? std::sqrt(sum_sq_bt_K / static_cast<double>(n_samples)) : 0.0;
 }
 
+double TruthStats::rms_K() const {
+  return errors_K.empty() ? 0.0 : std::sqrt(sum_sq_K / static_cast<double>(errors_K.size()));
+}
+double TruthStats::reference_rms_K() const {
+  return errors_K.empty() ? 0.0
+                          : std::sqrt(reference_sum_sq_K / static_cast<double>(errors_K.size()));
+}
+double TruthStats::percentile_K(double p) const {
+  if (errors_K.empty()) return 0.0;
+  std::vector<float> e = errors_K;
+  const std::size_t k = std::min(
+      e.size() - 1, static_cast<std::size_t>(std::ceil(p / 100.0 * static_cast<double>(e.size()))) -
+                        (p > 0 ? 1 : 0));
+  std::nth_element(e.begin(), e.begin() + static_cast<std::ptrdiff_t>(k), e.end());
+  return e[k];
+}
+void TruthStats::merge(const TruthStats& o) {
+  if (o.worst_K > worst_K) {
+    worst_K = o.worst_K;
+    worst_T_K = o.worst_T_K;
+    worst_band = o.worst_band;
+    worst_material = o.worst_material;
+  }
+  sum_sq_K += o.sum_sq_K;
+  reference_worst_K = std::max(reference_worst_K, o.reference_worst_K);
+  reference_sum_sq_K += o.reference_sum_sq_K;
+  errors_K.insert(errors_K.end(), o.errors_K.begin(), o.errors_K.end());
+}
+
 void ErrorStats::merge(const ErrorStats& o) {
+  truth.merge(o.truth);
   if (o.worst_bt_K > worst_bt_K) worst = o.worst;
   worst_bt_K = std::max(worst_bt_K, o.worst_bt_K);
   sum_sq_bt_K += o.sum_sq_bt_K;
@@ -84,14 +115,19 @@ ErrorStats measure_material(const Reference& ref, const rt::CorrectionTable& tab
       const phys::ScatterGeometry sg = phys::make_scatter_geometry(wi, ws);
       const double wia[3] = {wi.x, wi.y, wi.z}, wsa[3] = {ws.x, ws.y, ws.z};
       const rt::PixelGeometry pg = rt::prepare_geometry(wia, wsa);
-      std::vector<double> ls(nb);
+      std::vector<double> ls(nb), cos_f(nb, 0.0);
       for (std::size_t b = 0; b < nb; ++b) ls[b] = ref.solar(m, b, sg);
+      if (opt.truth != nullptr && sg.cos_theta_i > 0)
+        for (std::size_t b = 0; b < nb; ++b)
+          cos_f[b] =
+              sg.cos_theta_i * ref.scene().materials[m].model->eval(sg, ref.band(b).band.center_um);
       std::vector<double> temps = {T_lo, T_hi};
       while (static_cast<int>(temps.size()) < std::max(opt.temperatures, 1))
         temps.push_back(T_lo + (T_hi - T_lo) * u01(rng));
       for (const double T : temps) {
         for (std::size_t b = 0; b < nb; ++b)
-          lp[b] = static_cast<float>(ref.forward(b, ls[b], rho[b], T));
+          lp[b] = static_cast<float>(opt.truth ? opt.truth->radiance(b, cos_f[b], rho[b], T)
+                                               : ref.forward(b, ls[b], rho[b], T));
         const std::uint32_t flags =
             corrector.correct_pixel(lp, pg, static_cast<std::uint32_t>(m), {e, t, gl, d});
         if (flags & rt::kFlagOutsideDomain) ++st.n_outside_flags;
@@ -104,6 +140,22 @@ ErrorStats measure_material(const Reference& ref, const rt::CorrectionTable& tab
           if (!std::isfinite(t[b]) || !std::isfinite(e[b])) {
             ++st.n_refused;
             continue;
+          }
+          if (opt.truth != nullptr) {
+            // The table and the band model against the sample's true temperature.
+            const double et = std::abs(static_cast<double>(t[b]) - T);
+            const double er = std::abs(r.temperature_K - T);
+            TruthStats& ts = st.truth;
+            ts.errors_K.push_back(static_cast<float>(et));
+            ts.sum_sq_K += et * et;
+            ts.reference_sum_sq_K += er * er;
+            ts.reference_worst_K = std::max(ts.reference_worst_K, er);
+            if (et > ts.worst_K) {
+              ts.worst_K = et;
+              ts.worst_T_K = T;
+              ts.worst_band = b;
+              ts.worst_material = m;
+            }
           }
           const double err = std::abs(static_cast<double>(t[b]) - r.temperature_K);
           ++st.n_samples;
@@ -159,6 +211,20 @@ std::string describe(const ErrorStats& e) {
        << " K)";
   if (e.n_refused) os << "; " << e.n_refused << " REFUSED";
   if (e.n_outside_flags) os << "; " << e.n_outside_flags << " in-domain pixels flagged outside";
+  return os.str();
+}
+
+std::string describe(const TruthStats& t) {
+  std::ostringstream os;
+  os.precision(3);
+  os << "table vs full-resolution truth: worst " << t.worst_K << " K, rms " << t.rms_K()
+     << " K, 95th percentile " << t.percentile_K(95) << " K over " << t.errors_K.size()
+     << " band samples";
+  if (t.worst_K > 0)
+    os << " (worst at material " << t.worst_material << ", band " << t.worst_band << ", "
+       << t.worst_T_K << " K)";
+  os << "; band model alone (double precision): worst " << t.reference_worst_K << " K, rms "
+     << t.reference_rms_K() << " K";
   return os.str();
 }
 

@@ -21,12 +21,31 @@
 
 namespace brdf::bake {
 
+class AtmosphereTruth;  // lut/bake/atmosphere.h
+
 struct CheckOptions {
   int theta_s_samples = 10;
   int geometries_per_theta_s = 24;
   int temperatures = 3;
   std::uint64_t seed = 1;
   rt::KernelPath path = rt::best_kernel_path();  // the kernel version measured
+  // With a truth: every sample's radiance is the full-resolution at-sensor signal of that file
+  // (instead of the reference chain's forward model), and TruthStats measure the recovered
+  // temperature against the sample's true temperature.
+  const AtmosphereTruth* truth = nullptr;
+};
+
+// Against the full-resolution truth: |T_runtime - T| (the table) and |T_reference - T| (the
+// double-precision band model alone, what the table cannot do better than), in K.
+struct TruthStats {
+  double worst_K = 0, sum_sq_K = 0, reference_worst_K = 0, reference_sum_sq_K = 0;
+  std::vector<float> errors_K;  // every compared band sample (for percentiles)
+  double worst_T_K = 0;         // the sample temperature and band of the worst
+  std::size_t worst_band = 0, worst_material = 0;
+  double rms_K() const;
+  double reference_rms_K() const;
+  double percentile_K(double p) const;  // p in [0, 100]
+  void merge(const TruthStats& o);
 };
 
 struct WorstSample {
@@ -45,6 +64,7 @@ struct ErrorStats {
   long n_refused = 0;             // valid reference, runtime said "no value" (a failure)
   long n_outside_flags = 0;       // in-domain samples the runtime flagged outside (a failure)
   WorstSample worst;
+  TruthStats truth;  // filled when CheckOptions::truth is set
   double rms_bt_K() const;
   void merge(const ErrorStats& o);
 };
@@ -58,5 +78,6 @@ ErrorStats measure_table(const Reference& ref, const rt::CorrectionTable& table,
                          std::vector<ErrorStats>* per_material = nullptr);
 
 std::string describe(const ErrorStats& e);
+std::string describe(const TruthStats& t);
 
 }  // namespace brdf::bake

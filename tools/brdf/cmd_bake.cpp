@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 
+#include "lut/bake/atmosphere.h"
 #include "lut/bake/baker.h"
 #include "lut/bake/scene.h"
 #include "lut/format/errors.h"
@@ -34,6 +35,11 @@ const char* kHelp =
     "\n"
     "Scene file keys: see docs/lut-format.md and examples/scenes/ (strict: unknown keys are\n"
     "errors). Angles in degrees, wavelengths in um, radiance in W m^-2 sr^-1 um^-1, K.\n"
+    "[atmosphere] file = \"atm.csv\" (docs/atmosphere.md; relative to the scene file) takes the\n"
+    "atmosphere at full spectral resolution: per band the path term int R L_path, the\n"
+    "downwelling int R tau L_down and the solar term int R tau E_sun exactly, and one emission\n"
+    "transmission per band (minimax over the object temperatures); the bake then also reports\n"
+    "the table's error against that file's full-resolution truth.\n"
     "  --sign KEY            sign the table with the secret key file KEY (`brdf keygen`;\n"
     "                        mode 0600 required); read before the bake starts\n"
     "  --max-rank N          largest spectral x angular rank tried (default 12, at most 16)\n"
@@ -96,6 +102,16 @@ int run_bake(int argc, char** argv) {
     return 1;
   }
   std::fputs(r.report.c_str(), stdout);
+  if (scene.atmosphere) {
+    // The scene names a spectral atmosphere: the table also against its full-resolution truth.
+    std::fputs(bake::describe_atmosphere(scene).c_str(), stdout);
+    const bake::AtmosphereTruth truth(scene.atmosphere, scene);
+    bake::CheckOptions topt = opt.check;
+    topt.truth = &truth;
+    const bake::ErrorStats t = bake::measure_table(bake::Reference(scene), r.table, topt);
+    std::printf("same-inputs error: %s\natmosphere truth: %s\n", bake::describe(r.error).c_str(),
+                bake::describe(t.truth).c_str());
+  }
   if (key)
     std::printf("wrote %s (signed, key id %s)\n", out.c_str(), key->public_key().id_hex().c_str());
   else

@@ -3,9 +3,12 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 
+#include "lut/bake/atmosphere.h"
 #include "lut/bake/check.h"
 #include "lut/bake/reference.h"
 #include "lut/bake/scene.h"
@@ -22,6 +25,7 @@ namespace {
 const char* kHelp =
     "usage: brdf lut-check S.lut [--scene S.toml] [--json OUT.json] [--seed N]\n"
     "                      [--theta-s N] [--geometries N] [--temperatures N]\n"
+    "                      [--atmosphere-truth ATM.csv]\n"
     "\n"
     "Loads a correction file (full validation) and re-measures its error against the\n"
     "double-precision reference chain on fresh random geometries (seed 2 by default; the bake\n"
@@ -49,6 +53,15 @@ const char* kHelp =
     "                   x86-64-v4 = AVX-512 intrinsics, x86-64-v3 = AVX2 + FMA intrinsics (the\n"
     "                   two give the same bits), or portable; they differ by rounding)\n"
     "  --scene S.toml   the scene to measure against (default: the file's provenance)\n"
+    "  --atmosphere-truth ATM.csv\n"
+    "                   also measure the table against the at-sensor signal integrated at the\n"
+    "                   file's full resolution (docs/atmosphere.md): per band\n"
+    "                   int R [tau (E_sun cos(theta_i) f + (1 - rho_H) L_B(T) + rho_H L_down)\n"
+    "                   + L_path] with every spectrum and Planck's curve inside the band (f and\n"
+    "                   rho_H at the band centre), on the same samples; prints the recovered\n"
+    "                   temperature's error against the true one (worst, RMS, 95th percentile,\n"
+    "                   K) beside the band model's own (double precision) error. The exit\n"
+    "                   status then also says whether that error is within the budget.\n"
     "  --seed N         seed of the fresh samples (default 2)\n"
     "  --theta-s N      fresh view zeniths per material (default 10)\n"
     "  --geometries N   geometries per view zenith (default 24)\n"
@@ -73,7 +86,9 @@ std::string crc_hex(const std::string& s) {
 }
 
 int run_lut_check(int argc, char** argv) {
-  Args args(argc, argv, {"scene", "json", "seed", "theta-s", "geometries", "temperatures"}, {});
+  Args args(argc, argv,
+            {"scene", "json", "seed", "theta-s", "geometries", "temperatures", "atmosphere-truth"},
+            {});
   if (args.help()) {
     std::fputs(kHelp, stdout);
     return 0;
@@ -144,6 +159,18 @@ int run_lut_check(int argc, char** argv) {
   std::printf("%s (budget %.3g K, %.3g relative radiance)\n",
               ok ? "within budget" : "OUTSIDE BUDGET", scene.budget_bt_K,
               scene.budget_relative_radiance);
+  std::optional<bake::TruthStats> truth;
+  if (auto atm = args.get("atmosphere-truth")) {
+    const bake::AtmosphereTruth t(
+        std::make_shared<const io::AtmosphereSpectrum>(io::read_atmosphere_csv(*atm)), scene);
+    bake::CheckOptions topt = opt;
+    topt.truth = &t;
+    truth = bake::measure_table(ref, table, topt).truth;
+    std::printf("atmosphere truth %s: %s\n", atm->c_str(), bake::describe(*truth).c_str());
+    std::printf("%s against the truth (budget %.3g K)\n",
+                truth->worst_K <= scene.budget_bt_K ? "within budget" : "OUTSIDE BUDGET",
+                scene.budget_bt_K);
+  }
   if (auto j = args.get("json")) {
     std::ofstream out(*j);
     if (!out) throw UsageError("cannot write " + *j);
@@ -157,9 +184,21 @@ int run_lut_check(int argc, char** argv) {
         "  \"kernel_path\": \"%s\"\n}\n",
         all.worst_bt_K, all.rms_bt_K(), all.worst_rel_radiance, all.n_samples, all.n_saturated,
         scene.budget_bt_K, scene.budget_relative_radiance, ok ? "true" : "false", kernel_path);
-    out << buf;
+    std::string js = buf;
+    if (truth) {
+      js.erase(js.size() - 3);  // "\n}\n": the object continues with the truth fields
+      std::snprintf(buf, sizeof buf,
+                    ",\n  \"truth_worst_bt_error_K\": %.9g,\n  \"truth_rms_bt_error_K\": %.9g,\n"
+                    "  \"truth_p95_bt_error_K\": %.9g,\n  \"truth_band_model_worst_K\": %.9g,\n"
+                    "  \"truth_n_samples\": %zu\n}\n",
+                    truth->worst_K, truth->rms_K(), truth->percentile_K(95),
+                    truth->reference_worst_K, truth->errors_K.size());
+      js += buf;
+    }
+    out << js;
   }
-  return ok ? 0 : 3;
+  const bool truth_ok = !truth || truth->worst_K <= scene.budget_bt_K;
+  return ok && truth_ok ? 0 : 3;
 }
 
 const Registration reg{
