@@ -23,6 +23,7 @@ brdf_fuzz_target(model_toml brdf_io brdf_physics)
 brdf_fuzz_target(scene_toml brdf_io brdf_physics)
 brdf_fuzz_target(bake_scene brdf_bake brdf_io brdf_physics)
 brdf_fuzz_target(csv brdf_io)
+brdf_fuzz_target(atmosphere_csv brdf_io brdf_physics)
 # The measurement and MERL readers are compiled in from lut/fit alone: the rest of brdf_fit
 # (solver, spec reader) is not needed to parse their files.
 brdf_fuzz_target(measurements_csv brdf_io brdf_physics)

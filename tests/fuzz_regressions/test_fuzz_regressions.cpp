@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/fuzz/feed_atmosphere_csv.h"
 #include "tests/fuzz/feed_bake_scene.h"
 #include "tests/fuzz/feed_csv.h"
 #include "tests/fuzz/feed_envi_cube.h"
@@ -54,6 +55,7 @@ const Target kTargets[] = {
     {"lut_file", brdf::fuzz::feed_lut_file},
     {"nk_yaml", brdf::fuzz::feed_nk_yaml},
     {"fit_spec", brdf::fuzz::feed_fit_spec},
+    {"atmosphere_csv", brdf::fuzz::feed_atmosphere_csv},
 };
 
 std::vector<fs::path> files_in(const fs::path& dir) {
