@@ -133,11 +133,21 @@ std::string describe_atmosphere(const Scene& s) {
 AtmosphereTruth::AtmosphereTruth(std::shared_ptr<const io::AtmosphereSpectrum> spectrum,
                                  const Scene& s)
     : spectrum_(std::move(spectrum)) {
+  std::vector<double> zen;
+  for (const auto& n : s.atmosphere_sun) zen.push_back(n.zenith_deg);
+  const bool sun_table = !spectrum_->sun.present() && !zen.empty();
   for (std::size_t b = 0; b < s.bands.size(); ++b) {
     q_.push_back(io::band_quadrature(*spectrum_, s.bands[b], b));
     path_.push_back(q_.back().path_radiance());
     tau_down_.push_back(q_.back().tau_downwelling());
-    tau_sun_.push_back(q_.back().tau_solar(s.sun.temperature_K));
+    if (sun_table) {
+      // The scene's sun table, at the zenith the table was baked for, through this file's tau.
+      std::vector<double> v;
+      for (const auto& n : s.atmosphere_sun) v.push_back(tau_solar_from(q_.back(), *n.spectrum, b));
+      tau_sun_.push_back(sun_table_solar(zen, v, s.atmosphere_sun_zenith_deg));
+    } else {
+      tau_sun_.push_back(q_.back().tau_solar(s.sun.temperature_K));
+    }
   }
 }
 

@@ -40,7 +40,8 @@ std::string describe_atmosphere(const Scene& scene);
 class AtmosphereTruth {
  public:
   // Throws phys::InputError when the file does not cover a band. The solar term is the file's
-  // solar_irradiance, or the scene's blackbody sun as above.
+  // solar_irradiance; else the scene's [[atmosphere.sun]] table at the zenith it was read at
+  // (through this file's tau); else the scene's blackbody sun as above.
   AtmosphereTruth(std::shared_ptr<const io::AtmosphereSpectrum> spectrum, const Scene& scene);
   const io::AtmosphereSpectrum& spectrum() const { return *spectrum_; }
   // cos_f = cos(theta_i) f (1/sr; 0 with the sun below the facet's horizon).

@@ -106,6 +106,11 @@ TEST(AtmosphereScene, SunTableInterpolatedAtTheMiddleOfTheRange) {
   const io::BandQuadrature q = io::band_quadrature(*s.atmosphere, s.bands[4], 4);
   // tau_b E_sun,b = int R tau 9.
   EXPECT_NEAR(s.transmission[4] * s.solar_irradiance[4], 9.0 * q.mean_tau(), 1e-12);
+  // The truth of the same scene takes the same sun: its solar term (the radiance's slope in
+  // cos(theta_i) f) is int R tau 9.
+  const bake::AtmosphereTruth truth(s.atmosphere, s);
+  EXPECT_NEAR(truth.radiance(4, 1.0, 1.0, 300) - truth.radiance(4, 0.0, 1.0, 300),
+              9.0 * q.mean_tau(), 1e-12);
   // Zeniths that do not cover the scene's range.
   EXPECT_THAT(scene_error(dir, scene_text(table, "[15, 35]")),
               HasSubstr("[[atmosphere.sun]] zeniths 20..40 deg do not cover the scene's sun "
