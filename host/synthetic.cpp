@@ -118,6 +118,164 @@ FlightGeometrySummary summarize_flight(const SyntheticFlightConfig& c) {
   return s;
 }
 
+namespace {
+
+// The flight's steps: the navigation records, the bands' noise, the reference's rho_H, the cube
+// rendered line by line on the worker threads, the three rasters.
+
+// Navigation: written in the record format, then read back so that the geometry is computed
+// from exactly what a replay will read.
+std::vector<LineNav> write_nav_records(const std::string& path, const SyntheticFlightConfig& c) {
+  std::vector<LineNav> nav;
+  std::mt19937_64 rng(c.seed);
+  std::ofstream f(path);
+  if (!f) throw InputError(path + ": cannot write");
+  f << "# synthetic flight: t_utc_s,lat_deg,lon_deg,height_m,roll_deg,pitch_deg,yaw_deg\n";
+  char buf[256];
+  fw::ErrorText why;
+  for (std::size_t l = 0; l < c.lines; ++l) {
+    const fw::NavRecord r = nominal_nav(c, l, rng);
+    const std::size_t n = fw::format_nav_record(r, buf, sizeof buf);
+    std::string line(buf, n);
+    while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
+    fw::NavRecord back;
+    if (fw::parse_nav_record(line, back, why) != fw::Status::kOk)
+      throw std::logic_error(std::string("synthetic nav record does not parse: ") + why.c_str());
+    f << line << "\n";
+    nav.push_back(to_line_nav(back));
+  }
+  return nav;
+}
+
+// Per band: centre, FWHM, and the radiance noise of the NEdT at the mean temperature
+// (emissivity 1).
+struct BandNoise {
+  std::vector<double> wavelength_um, fwhm_um, sigma_W_m2_sr_um;
+};
+BandNoise band_noise(const bake::Reference& ref, const SyntheticFlightConfig& c) {
+  BandNoise n;
+  for (std::size_t b = 0; b < ref.bands(); ++b) {
+    const auto& band = ref.band(b).band;
+    n.wavelength_um.push_back(band.center_um);
+    n.fwhm_um.push_back(band.fwhm_um);
+    n.sigma_W_m2_sr_um.push_back(c.nedt_K * ref.band_radiance_dT(b, c.T_mean_K));
+  }
+  return n;
+}
+
+// The caller's rho_H interpolant when it covers the range and the flight's materials;
+// otherwise one built here into *own.
+const ReferenceRho& flight_rho(const bake::Reference& ref, const SyntheticFlightConfig& c,
+                               double theta_s_lo, double theta_s_hi, unsigned threads,
+                               const ReferenceRho* given_rho, std::optional<ReferenceRho>* own) {
+  std::vector<bool> used(ref.scene().materials.size(), false);
+  for (std::uint32_t m : {c.polished, c.rough, c.paint})
+    if (m < used.size()) used[m] = true;
+  bool reuse = given_rho != nullptr && given_rho->covers(theta_s_lo, theta_s_hi);
+  for (std::size_t m = 0; reuse && m < used.size(); ++m) reuse = !used[m] || given_rho->has(m);
+  if (reuse) return *given_rho;
+  own->emplace(ref, theta_s_lo, theta_s_hi, used, 1e-8, threads);
+  return **own;
+}
+
+// The cube (lines x samples x bands, BIP order in memory), the true temperatures and the
+// materials, rendered with the reference chain; lines shared out to `threads` workers, one noise
+// stream per line so that the cube does not depend on the thread count.
+struct RenderedFlight {
+  std::vector<float> cube, truth;
+  std::vector<std::uint8_t> materials;
+};
+RenderedFlight render_flight(const SyntheticFlightConfig& c, const bake::Reference& ref,
+                             const std::vector<LineNav>& nav, const BandNoise& noise,
+                             const ReferenceRho& rho, std::size_t glint_sample, unsigned threads) {
+  const std::size_t nb = ref.bands(), ns = c.samples, nl = c.lines;
+  fw::SensorModelConfig sc;
+  sc.pixels = static_cast<std::uint32_t>(ns);
+  sc.fov_deg = c.fov_deg;
+  const NavGeometry geo(sc, -1.0);
+  RenderedFlight out;
+  out.cube.resize(nl * ns * nb);
+  out.truth.resize(nl * ns);
+  out.materials.resize(nl * ns);
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    std::vector<double> wi(3 * ns), ws(3 * ns);
+    for (std::size_t l; (l = next.fetch_add(1)) < nl;) {
+      std::mt19937_64 rng(c.seed * 1000003u + l);
+      std::normal_distribution<double> gauss(0.0, 1.0);
+      geo.line(nav[l], nullptr, wi.data(), ws.data());
+      for (std::size_t x = 0; x < ns; ++x) {
+        const std::uint32_t m = material_at(c, l, x, glint_sample);
+        const double T = temperature_at(c, l, x, m);
+        out.materials[l * ns + x] = static_cast<std::uint8_t>(m);
+        out.truth[l * ns + x] = static_cast<float>(T);
+        const phys::Vec3 vi{wi[3 * x], wi[3 * x + 1], std::max(0.0, wi[3 * x + 2])};
+        const phys::Vec3 vs{ws[3 * x], ws[3 * x + 1], ws[3 * x + 2]};
+        const phys::ScatterGeometry g = phys::make_scatter_geometry(vi, vs);
+        const double theta_s = std::atan2(g.sin_theta_s, g.cos_theta_s);
+        for (std::size_t b = 0; b < nb; ++b) {
+          const double ls = wi[3 * x + 2] > 0 ? ref.solar(m, b, g) : 0.0;
+          const double L =
+              ref.forward(b, ls, rho(m, b, theta_s), T) + noise.sigma_W_m2_sr_um[b] * gauss(rng);
+          out.cube[(l * ns + x) * nb + b] = static_cast<float>(L);
+        }
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned i = 0; i < std::max(1u, threads); ++i) pool.emplace_back(work);
+  for (auto& t : pool) t.join();
+  return out;
+}
+
+template <class T>
+void write_raster(const RasterSpec& s, const std::vector<T>& values) {
+  RasterWriter w(s);
+  w.write_lines(0, s.lines, std::span<const T>(values));
+  w.close();
+}
+
+// BASE radiance.bil (f32, BIL), materials.bil (u8), truth_temperature.bil (f32).
+void write_flight_rasters(const std::string& base, const SyntheticFlightConfig& c,
+                          const BandNoise& noise, const RenderedFlight& r, SyntheticFlight* out) {
+  const std::string when = "{synthetic flight line, seed " + std::to_string(c.seed) + "}";
+  RasterSpec s;
+  s.path = base + "radiance.bil";
+  s.interleave = Interleave::kBil;
+  s.samples = c.samples;
+  s.lines = c.lines;
+  s.bands = noise.wavelength_um.size();
+  s.type = EnviDataType::kF32;
+  s.description = "at-sensor radiance, synthetic flight line (brdf demo)";
+  s.units = "W m-2 sr-1 um-1";
+  s.wavelength_um = noise.wavelength_um;
+  s.fwhm_um = noise.fwhm_um;
+  s.extra = {{"source", when}};
+  write_raster(s, r.cube);
+  out->cube = s.path;
+  RasterSpec m = s;
+  m.path = base + "materials.bil";
+  m.bands = 1;
+  m.type = EnviDataType::kU8;
+  m.description = "material index per pixel (scene order)";
+  m.units = "index";
+  m.wavelength_um.clear();
+  m.fwhm_um.clear();
+  m.band_names = {"material"};
+  write_raster(m, r.materials);
+  out->materials = m.path;
+  RasterSpec t = m;
+  t.path = base + "truth_temperature.bil";
+  t.type = EnviDataType::kF32;
+  t.description = "true surface temperature of the synthetic scene";
+  t.units = "K";
+  t.band_names = {"temperature"};
+  write_raster(t, r.truth);
+  out->truth = t.path;
+}
+
+}  // namespace
+
 SyntheticFlight write_synthetic_flight(const std::string& dir, const std::string& prefix,
                                        const SyntheticFlightConfig& c, const bake::Reference& ref,
                                        double theta_s_lo, double theta_s_hi, unsigned threads,
@@ -131,134 +289,13 @@ SyntheticFlight write_synthetic_flight(const std::string& dir, const std::string
   out.glint_sample = sum.glint_sample;
   out.view_zenith_max_deg = sum.view_zenith_max_deg;
   const std::string base = (std::filesystem::path(dir) / prefix).string() + "_";
-  const std::size_t nb = ref.bands(), ns = c.samples, nl = c.lines;
-
-  // Navigation: written in the record format, then read back so that the geometry below is
-  // computed from exactly what a replay will read.
   out.nav = base + "nav.csv";
-  std::vector<LineNav> nav;
-  {
-    std::mt19937_64 rng(c.seed);
-    std::ofstream f(out.nav);
-    if (!f) throw InputError(out.nav + ": cannot write");
-    f << "# synthetic flight: t_utc_s,lat_deg,lon_deg,height_m,roll_deg,pitch_deg,yaw_deg\n";
-    char buf[256];
-    fw::ErrorText why;
-    for (std::size_t l = 0; l < nl; ++l) {
-      const fw::NavRecord r = nominal_nav(c, l, rng);
-      const std::size_t n = fw::format_nav_record(r, buf, sizeof buf);
-      std::string line(buf, n);
-      while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
-      fw::NavRecord back;
-      if (fw::parse_nav_record(line, back, why) != fw::Status::kOk)
-        throw std::logic_error(std::string("synthetic nav record does not parse: ") + why.c_str());
-      f << line << "\n";
-      nav.push_back(to_line_nav(back));
-    }
-  }
-
-  std::vector<phys::SpectralBand> bands;
-  std::vector<double> wl, fwhm, sigma;
-  for (std::size_t b = 0; b < nb; ++b) {
-    const auto& band = ref.band(b).band;
-    wl.push_back(band.center_um);
-    fwhm.push_back(band.fwhm_um);
-    // NEdT -> radiance noise at the mean temperature (emissivity 1).
-    sigma.push_back(c.nedt_K * ref.band_radiance_dT(b, c.T_mean_K));
-  }
-  std::vector<bool> used(ref.scene().materials.size(), false);
-  for (std::uint32_t m : {c.polished, c.rough, c.paint})
-    if (m < used.size()) used[m] = true;
-  bool reuse = given_rho != nullptr && given_rho->covers(theta_s_lo, theta_s_hi);
-  for (std::size_t m = 0; reuse && m < used.size(); ++m) reuse = !used[m] || given_rho->has(m);
+  const std::vector<LineNav> nav = write_nav_records(out.nav, c);
+  const BandNoise noise = band_noise(ref, c);
   std::optional<ReferenceRho> own;
-  if (!reuse) own.emplace(ref, theta_s_lo, theta_s_hi, used, 1e-8, threads);
-  const ReferenceRho& rho = reuse ? *given_rho : *own;
-
-  fw::SensorModelConfig sc;
-  sc.pixels = static_cast<std::uint32_t>(ns);
-  sc.fov_deg = c.fov_deg;
-  const NavGeometry geo(sc, -1.0);
-
-  std::vector<float> cube(nl * ns * nb), truth(nl * ns);
-  std::vector<std::uint8_t> mats(nl * ns);
-  std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    std::vector<double> wi(3 * ns), ws(3 * ns);
-    for (std::size_t l; (l = next.fetch_add(1)) < nl;) {
-      // One noise stream per line: the cube does not depend on the thread count.
-      std::mt19937_64 rng(c.seed * 1000003u + l);
-      std::normal_distribution<double> gauss(0.0, 1.0);
-      geo.line(nav[l], nullptr, wi.data(), ws.data());
-      for (std::size_t x = 0; x < ns; ++x) {
-        const std::uint32_t m = material_at(c, l, x, sum.glint_sample);
-        const double T = temperature_at(c, l, x, m);
-        mats[l * ns + x] = static_cast<std::uint8_t>(m);
-        truth[l * ns + x] = static_cast<float>(T);
-        const phys::Vec3 vi{wi[3 * x], wi[3 * x + 1], std::max(0.0, wi[3 * x + 2])};
-        const phys::Vec3 vs{ws[3 * x], ws[3 * x + 1], ws[3 * x + 2]};
-        const phys::ScatterGeometry g = phys::make_scatter_geometry(vi, vs);
-        const double theta_s = std::atan2(g.sin_theta_s, g.cos_theta_s);
-        for (std::size_t b = 0; b < nb; ++b) {
-          const double ls = wi[3 * x + 2] > 0 ? ref.solar(m, b, g) : 0.0;
-          const double L = ref.forward(b, ls, rho(m, b, theta_s), T) + sigma[b] * gauss(rng);
-          cube[(l * ns + x) * nb + b] = static_cast<float>(L);
-        }
-      }
-    }
-  };
-  {
-    std::vector<std::thread> pool;
-    for (unsigned i = 0; i < std::max(1u, threads); ++i) pool.emplace_back(work);
-    for (auto& t : pool) t.join();
-  }
-
-  const std::string when = "{synthetic flight line, seed " + std::to_string(c.seed) + "}";
-  RasterSpec s;
-  s.path = base + "radiance.bil";
-  s.interleave = Interleave::kBil;
-  s.samples = ns;
-  s.lines = nl;
-  s.bands = nb;
-  s.type = EnviDataType::kF32;
-  s.description = "at-sensor radiance, synthetic flight line (brdf demo)";
-  s.units = "W m-2 sr-1 um-1";
-  s.wavelength_um = wl;
-  s.fwhm_um = fwhm;
-  s.extra = {{"source", when}};
-  {
-    RasterWriter w(s);
-    w.write_lines(0, nl, std::span<const float>(cube));
-    w.close();
-  }
-  out.cube = s.path;
-  RasterSpec m = s;
-  m.path = base + "materials.bil";
-  m.bands = 1;
-  m.type = EnviDataType::kU8;
-  m.description = "material index per pixel (scene order)";
-  m.units = "index";
-  m.wavelength_um.clear();
-  m.fwhm_um.clear();
-  m.band_names = {"material"};
-  {
-    RasterWriter w(m);
-    w.write_lines(0, nl, std::span<const std::uint8_t>(mats));
-    w.close();
-  }
-  out.materials = m.path;
-  RasterSpec t = m;
-  t.path = base + "truth_temperature.bil";
-  t.type = EnviDataType::kF32;
-  t.description = "true surface temperature of the synthetic scene";
-  t.units = "K";
-  t.band_names = {"temperature"};
-  {
-    RasterWriter w(t);
-    w.write_lines(0, nl, std::span<const float>(truth));
-    w.close();
-  }
-  out.truth = t.path;
+  const ReferenceRho& rho = flight_rho(ref, c, theta_s_lo, theta_s_hi, threads, given_rho, &own);
+  const RenderedFlight rendered = render_flight(c, ref, nav, noise, rho, sum.glint_sample, threads);
+  write_flight_rasters(base, c, noise, rendered, &out);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }
