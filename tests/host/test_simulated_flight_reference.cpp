@@ -17,7 +17,10 @@
 // simulated sensor's quantization (counts = round((L - offset) / gain)) expressed in kelvin,
 // gain / (tau eps dB/dT); radiance differences are converted to kelvin by the same factor.
 // Scene: tests/host/validation_scene.h (one flight over the rough metal, one over the grey
-// Lambertian surface).
+// Lambertian surface). Measured (160 band samples each): rendering and truth 1.3e-2 K on the
+// metal (low emissivity: one count is of that order there), 3.1e-3 K on grey; kernel 1.4e-3 K
+// and 1.9e-4 K. With the runtime's emissivities 0.2 % low (shared by the renderer and the
+// kernel) the pipeline's own tests still pass and these fail (rendering 0.1 K, kernel 0.09 K).
 //
 // The sensor model's look vectors are also checked against a closed form for a level flight:
 // pixel p of W with FOV F looks at the across-track angle a_p = atan((p + 0.5 - W/2) 2 tan(F/2)

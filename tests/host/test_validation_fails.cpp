@@ -18,9 +18,11 @@
 //   B(T') = ((L_p - L_path')/tau' - E cos(theta_i) rho'/pi - rho' B(T_atm)) / (1 - rho')
 // (primes: what the table holds), E = Omega_sun B(5800 K), Omega_sun the exact cone; the
 // predicted error T' - T for every Lambertian pixel, and for case 1 also the first-order
-// sensitivity dT = -dL_path / (tau eps dB/dT). Tolerance: 2 % of the predicted error + 0.02 K
-// (the budget 0.01 K of the table itself, and band integration against the monochromatic
-// Planck of this closed form: < 1e-3 relative over a 0.1 um band).
+// sensitivity dT = -dL_path / (tau eps dB/dT). Tolerance: 0.5 % of the predicted error + 0.005 K
+// (the table's own error, measured 0.0014 K, within its 0.01 K budget; band-integrated against
+// the monochromatic Planck of this closed form: < 1e-3 relative over a 0.1 um band). Measured:
+// reported - predicted within 2.3e-4 K (perturbed, another atmosphere) and 6.1e-4 K (swapped,
+// errors up to 21.5 K).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -185,7 +187,7 @@ int expect_closed_form(const ValidationResult& r, Atmosphere table_atm, bool swa
     const double t_ref = lambertian_temperature(wl, w.radiance, cos_i, rho, kTrue);
     const double t_kernel = lambertian_temperature(wl, w.radiance, cos_i, rho_table, table_atm);
     const double predicted = t_kernel - t_ref;
-    EXPECT_NEAR(w.error_K, predicted, 0.02 * std::abs(predicted) + 0.02)
+    EXPECT_NEAR(w.error_K, predicted, 0.005 * std::abs(predicted) + 0.005)
         << w.material << " line " << w.line << " sample " << w.sample << " band " << w.band;
     // The closed form's own temperature is the reference's (band vs monochromatic Planck).
     EXPECT_NEAR(w.T_reference_K, t_ref, 0.05) << w.material << " band " << w.band;
