@@ -9,6 +9,7 @@
 #include <ogr_spatialref.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -18,6 +19,7 @@
 #include <numbers>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "firmware/drivers/nav_source.h"
 #include "host/cube_io.h"
@@ -610,9 +612,9 @@ site::SiteContent build_site(const SiteBuildOptions& o, SiteBuildReport& report)
   const double radius_m = site::kWgs84A_m * std::sqrt(1 - site::kWgs84E2) / (w0 * w0);  // sqrt(M N)
   const double max_d =
       o.horizon_distance_m > 0 ? o.horizon_distance_m : std::hypot(g.nx, g.ny) * g.cell_m;
-  std::vector<double> hz(g.sectors);
   Progress bar("site", g.ny, double(g.nx) * g.sectors, o.progress && stderr_is_terminal());
-  for (std::uint32_t j = 0; j < g.ny; ++j) {
+  // One row of normals, horizons and sky views (rows are independent: computed by workers).
+  auto row = [&](std::uint32_t j, std::vector<double>& hz) {
     for (std::uint32_t i = 0; i < g.nx; ++i) {
       const std::size_t k = std::size_t{j} * g.nx + i;
       const double h0 = h[k];
@@ -634,26 +636,35 @@ site::SiteContent build_site(const SiteBuildOptions& o, SiteBuildReport& report)
         // Direction of azimuth phi (true north) in grid axes.
         const double dx = std::sin(phi) * cg + std::cos(phi) * sg,
                      dy = -std::sin(phi) * sg + std::cos(phi) * cg;
-        double best = std::numeric_limits<double>::quiet_NaN();
+        // The largest tangent of the elevation (monotone in the angle: one atan at the end).
+        double best_tan = -std::numeric_limits<double>::infinity();
         for (double d = g.cell_m; d <= max_d;) {
-          const double hh = bilinear(h, g.nx, g.ny, i + d * dx / g.cell_m, j + d * dy / g.cell_m);
-          if (!std::isnan(hh)) {
-            const double e = std::atan2(hh - h0 - d * d / (2 * radius_m), d);
-            if (!(e <= best)) best = e;
-          } else if (!(i + d * dx / g.cell_m >= 0 && j + d * dy / g.cell_m >= 0 &&
-                       i + d * dx / g.cell_m <= g.nx - 1.0 &&
-                       j + d * dy / g.cell_m <= g.ny - 1.0)) {
-            break;  // left the grid
-          }
+          const double p = i + d * dx / g.cell_m, q = j + d * dy / g.cell_m;
+          if (!(p >= 0 && q >= 0 && p <= g.nx - 1.0 && q <= g.ny - 1.0)) break;  // left the grid
+          const double hh = bilinear(h, g.nx, g.ny, p, q);
+          if (!std::isnan(hh))
+            best_tan = std::max(best_tan, (hh - h0 - d * d / (2 * radius_m)) / d);
           d = d < 8 * g.cell_m ? d + g.cell_m : d * 1.05;
         }
+        const double best =
+            std::isinf(best_tan) ? std::numeric_limits<double>::quiet_NaN() : std::atan(best_tan);
         hz[sk] = best;
         c.horizon_deg[k * g.sectors + sk] = static_cast<float>(best / kDeg);
       }
       c.sky_view[k] = static_cast<float>(sky_view_factor(n_enu, hz));
     }
     bar.advance(1);
-  }
+  };
+  std::atomic<std::uint32_t> next_row{0};
+  auto worker = [&] {
+    std::vector<double> hz(g.sectors);
+    for (std::uint32_t j = next_row++; j < g.ny; j = next_row++) row(j, hz);
+  };
+  const unsigned n_threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < n_threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
   bar.finish();
 
   c.material_names = classes.names;

@@ -20,6 +20,7 @@
 //     terrain (bilinear in the warped DEM) seen from the cell's surface, with the curvature drop
 //     d^2 / 2R (R = sqrt(M N) at the centre) and no refraction, sampled at 1..8 cells, then at
 //     distances growing by 5 % per step out to the grid's edge (or horizon_distance_m).
+//     Rows are computed by one worker per core; the result does not depend on their number.
 //   * Sky view: the cosine-weighted sky-view factor of the facet under those horizons
 //     (the sky above the highest of the terrain horizon, the horizontal and the facet's plane
 //     in each sector, integrated in closed form over elevation), 1 for flat open ground,
