@@ -55,8 +55,11 @@ const char* kHelp =
     "convergence removed; Horn's method, as gdaldem), the material, the terrain horizon per\n"
     "azimuth sector (16 sectors centred on 0, 22.5, ... deg clockwise from true north, with the\n"
     "Earth's curvature drop d^2/2R, no refraction; stored in 90/255 deg steps) and the\n"
-    "cosine-weighted sky-view factor. Rays meet the bilinear surface through the cell-centre\n"
-    "heights. DEM holes (nodata) stay holes: rays reaching one are flagged, never filled.\n"
+    "cosine-weighted sky-view factor (the facet's irradiance from a uniform sky relative to\n"
+    "open flat ground; sky lies above the terrain horizon and above the horizontal: 1 on open\n"
+    "flat ground, (1 + cos slope)/2 on an open slope). Rays meet the bilinear surface through\n"
+    "the cell-centre heights. DEM holes (nodata) stay holes: rays reaching one are flagged,\n"
+    "never filled.\n"
     "Exit status 0; 2 on bad input (one line naming the file and the problem); 1 on a failure\n"
     "to write.\n";
 
