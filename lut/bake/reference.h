@@ -7,6 +7,9 @@
 //   L_down,b = L_band,b(T_atm)                   the seed's blackbody shell (or given per band)
 //   L_S,b = E_sun,b cos(theta_i) f(w_i, w_s, lambda_b)
 //   rho_H,b = HDR(theta_s, lambda_b)             eqs 1, 29 (reflectance.h, adaptive quadrature)
+//                                                plus the model's coherent share (MBK family:
+//                                                exp(-g_s) F(theta_s)), so eps = 1 - rho_H is
+//                                                1 - (HDR_coherent + HDR_incoherent)
 //   L_p = tau_b (L_S,b + (1 - rho_H,b) L_band,b(T_o) + rho_H,b L_down,b) + L_path,b
 // i.e. the material's BRDF and rho_H at the band centre and every Planck term integrated over
 // the band's response. A material property varies by a fraction of a percent across a 0.05 um
@@ -49,6 +52,11 @@ class Reference {
   double band_bt(std::size_t b, double L) const;
 
   // L_S,b = E_sun,b cos(theta_i) f (W m^-2 sr^-1 um^-1); 0 when the sun is below the horizon.
+  // f is the model's eval(), i.e. WITHOUT a coherent delta (MBK family): the reflected image of
+  // the sun's disc, exp(-g_s) F L_sun x (overlap of the pixel's cone with the sun's mirror image
+  // / pixel solid angle), is excluded here and in the table alike, so the two agree; a pixel
+  // whose cone holds the sun's mirror image is not corrected for it (known limitation,
+  // docs/lut-format.md section 8).
   double solar(std::size_t m, std::size_t b, const phys::ScatterGeometry& g) const;
   // rho_H,b(theta_s) by the HDR integral (cached per material, band and theta_s).
   double rho_h(std::size_t m, std::size_t b, double theta_s_rad) const;

@@ -37,17 +37,24 @@ struct OptionInfo {
   std::string description;
 };
 
+// A boolean given for a string option (a key that used to be a flag) stands for one of its
+// choices, e.g. MBK's renormalize = true -> "frozen-g".
+struct BoolOptionAlias {
+  std::string option, if_true, if_false;
+};
+
 struct ModelInfo {
   std::string name;      // kebab case, as in `model = "cook-torrance"`
   std::string equation;  // seed equation reference, e.g. "eq 72"
   std::string summary;   // one line for --help
   std::vector<ParamInfo> params;
-  std::vector<OptionInfo> options;  // string-valued keys
-  std::vector<OptionInfo> flags;    // boolean keys ("true"/"false"), e.g. renormalize
-  bool uses_index = false;          // takes n, kappa (or nk_file)
-  bool reciprocal = true;           // promises f(w_i, w_s) = f(w_s, w_i)
-  bool energy_conserving = false;   // promises DHR <= 1 for parameters in range
-  std::string notes;                // conventions decided where the seed is ambiguous
+  std::vector<OptionInfo> options;            // string-valued keys
+  std::vector<OptionInfo> flags;              // boolean keys ("true"/"false")
+  std::vector<BoolOptionAlias> bool_aliases;  // booleans still read for these options
+  bool uses_index = false;                    // takes n, kappa (or nk_file)
+  bool reciprocal = true;                     // promises f(w_i, w_s) = f(w_s, w_i)
+  bool energy_conserving = false;             // promises DHR <= 1 for parameters in range
+  std::string notes;                          // conventions decided where the seed is ambiguous
 };
 
 // What a model file (TOML) says, before validation.
@@ -86,6 +93,13 @@ class BrdfModel {
   // incidence, or 0 when the model has no lobe (Lambertian). Integrators use it to place nodes;
   // it need not be exact (within a factor of 3 is enough).
   virtual double lobe_width_rad(double wavelength_um, double theta_i_rad) const = 0;
+  // The share of the incident power reflected coherently into the mirror direction at incidence
+  // theta (a delta in the BRDF, not part of eval()): 0 for every model except the MBK family,
+  // exp(-g_s) F(theta) there (wave_optics.h). The delta is symmetric in (w_i, w_s), so the same
+  // function of theta_s is its share of the HDR. dhr()/hdr() of reflectance.h add it.
+  virtual double coherent_reflectance(double /*theta_rad*/, double /*wavelength_um*/) const {
+    return 0.0;
+  }
 };
 
 // Signature of a family's builder: gets a ResolvedSpec for one of its models.

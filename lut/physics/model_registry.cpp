@@ -114,8 +114,23 @@ ResolvedSpec resolve_spec(const ModelSpec& spec) {
         out[o.name] = (it != given.end()) ? it->second : o.default_value;
     }
   };
-  resolve_strings(info.options, spec.options, r.options, "option");
-  resolve_strings(info.flags, spec.flags, r.flags, "flag");
+  // A boolean given for an option with boolean aliases (a key that used to be a flag, e.g.
+  // MBK's renormalize = true/false) is read as the alias it stands for.
+  std::map<std::string, std::string> options = spec.options;
+  std::map<std::string, bool> flags;
+  for (const auto& [name, value] : spec.flags) {
+    const BoolOptionAlias* a = nullptr;
+    for (const auto& q : info.bool_aliases)
+      if (q.option == name) a = &q;
+    if (a == nullptr) {
+      flags[name] = value;
+      continue;
+    }
+    if (options.count(name)) throw InputError(who + ": option '" + name + "' given twice");
+    options[name] = value ? a->if_true : a->if_false;
+  }
+  resolve_strings(info.options, options, r.options, "option");
+  resolve_strings(info.flags, flags, r.flags, "flag");
 
   if (spec.index.has_value()) {
     if (!info.uses_index)

@@ -7,6 +7,7 @@
 #include "lut/physics/constants.h"
 #include "lut/physics/errors.h"
 #include "lut/physics/radiometry.h"
+#include "lut/physics/wave_optics.h"
 
 namespace brdf::phys {
 
@@ -192,6 +193,17 @@ MuellerMatrix fresnel_mueller_facet(double cos_theta_d, std::complex<double> ind
 
 MuellerMatrix fresnel_mueller(const ScatterGeometry& g, std::complex<double> index) {
   return mueller_from_jones(fresnel_jones(g, index));
+}
+
+MuellerMatrix mbk_coherent_mueller(double sigma_s_um, double wavelength_um, double theta_i_rad,
+                                   std::complex<double> index) {
+  const double t = std::clamp(theta_i_rad, 0.0, 0.5 * kPi);
+  const double c = t == 0.5 * kPi ? 0.0 : std::cos(t);
+  const double theta_deg = t * kRadToDeg;
+  const ScatterGeometry mirror = scatter_geometry_deg(theta_deg, 0.0, theta_deg, 180.0);
+  // decision 1: exp(-g_s) x the Fresnel Mueller matrix at specular
+  return std::exp(-mbk_specular_roughness_g(sigma_s_um, wavelength_um, c)) *
+         fresnel_mueller(mirror, index);
 }
 
 MuellerMatrix microfacet_pbrdf(double surface_per_sr, const MuellerMatrix& fresnel,

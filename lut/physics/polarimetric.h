@@ -148,6 +148,13 @@ MuellerMatrix fresnel_mueller_facet(double cos_theta_d, std::complex<double> ind
 // including across the guards of facet_rotation.
 MuellerMatrix fresnel_mueller(const ScatterGeometry& g, std::complex<double> index);
 
+// The coherent (specular-delta) part of the MBK family in polarimetric form (decision 1,
+// wave_optics.h): exp(-g_s) times the Fresnel Mueller matrix of the mirror geometry (w_i at
+// theta_i, phi_i = 0; w_s = mirror(w_i), phi_s = 180 deg), g_s = (4 pi sigma_s cos theta_i /
+// lambda)^2. Dimensionless: the weight of the delta, m00 = exp(-g_s) F(theta_i).
+MuellerMatrix mbk_coherent_mueller(double sigma_s_um, double wavelength_um, double theta_i_rad,
+                                   std::complex<double> index);
+
 // eq 85, the polarimetric microfacet form:
 //   f = S F(w_i, w_s) + rho_v V M_v + (rho_d / pi) M_d,
 // with S = P rho_s sigma G D the scalar surface factor (1/sr, any pre-factor P included), F

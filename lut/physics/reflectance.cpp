@@ -233,9 +233,22 @@ ReflectanceResult hemisphere_integral(const BrdfFunction& f, double lobe_width_r
 
   ReflectanceResult r;
   r.value = outer.value;
+  r.incoherent = outer.value;
   r.error_estimate = outer.error;
   r.evaluations = budget.used;
   r.converged = outer.converged && outer.error <= std::fmax(abs_tol, rel_tol * std::fabs(r.value));
+  return r;
+}
+
+// Adds the closed-form coherent share to an integral of the incoherent BRDF; convergence is
+// judged against the total (the integral's error is the only error).
+ReflectanceResult with_coherent_part(ReflectanceResult r, double coherent,
+                                     const ReflectanceOptions& options) {
+  r.coherent = coherent;
+  r.value = coherent + r.incoherent;
+  const double rel_tol = std::fmax(options.rel_tol, 16.0 * kEps);
+  r.converged =
+      r.converged || r.error_estimate <= std::fmax(options.abs_tol, rel_tol * std::fabs(r.value));
   return r;
 }
 
@@ -257,8 +270,9 @@ ReflectanceResult dhr(const BrdfModel& model, double theta_i_rad, double phi_i_r
                       double wavelength_um, const ReflectanceOptions& options) {
   validate_direction("theta_i", theta_i_rad, phi_i_rad);
   const double width = model.lobe_width_rad(wavelength_um, theta_i_rad);
-  return dhr([&](const ScatterGeometry& g) { return model.eval(g, wavelength_um); }, width,
-             theta_i_rad, phi_i_rad, options);
+  ReflectanceResult r = dhr([&](const ScatterGeometry& g) { return model.eval(g, wavelength_um); },
+                            width, theta_i_rad, phi_i_rad, options);
+  return with_coherent_part(r, model.coherent_reflectance(theta_i_rad, wavelength_um), options);
 }
 
 ReflectanceResult hdr(const BrdfModel& model, double theta_s_rad, double phi_s_rad,
@@ -266,8 +280,10 @@ ReflectanceResult hdr(const BrdfModel& model, double theta_s_rad, double phi_s_r
   validate_direction("theta_s", theta_s_rad, phi_s_rad);
   // The lobe is centred where theta_i = theta_s (specular), so the width at theta_s is used.
   const double width = model.lobe_width_rad(wavelength_um, theta_s_rad);
-  return hdr([&](const ScatterGeometry& g) { return model.eval(g, wavelength_um); }, width,
-             theta_s_rad, phi_s_rad, options);
+  ReflectanceResult r = hdr([&](const ScatterGeometry& g) { return model.eval(g, wavelength_um); },
+                            width, theta_s_rad, phi_s_rad, options);
+  // The delta mirrors w_s to w_i = mirror(w_s): its HDR share is the same function at theta_s.
+  return with_coherent_part(r, model.coherent_reflectance(theta_s_rad, wavelength_um), options);
 }
 
 }  // namespace brdf::phys

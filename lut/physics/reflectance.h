@@ -49,8 +49,10 @@ struct ReflectanceOptions {
 };
 
 struct ReflectanceResult {
-  double value = 0.0;           // reflectance, 1
-  double error_estimate = 0.0;  // estimated absolute error of value
+  double value = 0.0;           // reflectance, 1: coherent + incoherent
+  double coherent = 0.0;        // the model's specular delta, in closed form (0 for most models)
+  double incoherent = 0.0;      // the integral of the BRDF (eq 28 or 29)
+  double error_estimate = 0.0;  // estimated absolute error of value (that of the integral)
   long evaluations = 0;         // BRDF evaluations used
   bool converged = false;       // error_estimate <= max(abs_tol, rel_tol * |value|)
 };
@@ -66,7 +68,9 @@ ReflectanceResult dhr(const BrdfFunction& f, double lobe_width_rad, double theta
 ReflectanceResult hdr(const BrdfFunction& f, double lobe_width_rad, double theta_s_rad,
                       double phi_s_rad, const ReflectanceOptions& options = {});
 
-// The same for a model at one wavelength (lobe width from model.lobe_width_rad).
+// The same for a model at one wavelength (lobe width from model.lobe_width_rad), plus the
+// model's coherent part (BrdfModel::coherent_reflectance: exp(-g_s) F for the MBK family, whose
+// eval() is the incoherent part only): value = coherent + incoherent, the total reflectance.
 ReflectanceResult dhr(const BrdfModel& model, double theta_i_rad, double phi_i_rad,
                       double wavelength_um, const ReflectanceOptions& options = {});
 ReflectanceResult hdr(const BrdfModel& model, double theta_s_rad, double phi_s_rad,

@@ -29,6 +29,7 @@
 // taking F exp(-g0), as energy demands (broad rough lobes: see the energy caveat at K).
 #include <complex>
 #include <cstdint>
+#include <memory>
 
 #include "lut/physics/geometry.h"
 
@@ -245,5 +246,93 @@ double cook_torrance_q_brdf(double rho_s, double m, std::complex<double> index,
 // pi/2 (reached at grazing incidence). Within a factor 3 of the measured half-width (tested).
 double mbk_lobe_width_rad(MbkForm form, const MbkSurface& s, double wavelength_um,
                           double theta_i_rad);
+
+// ---------------------------------------------------------------------------------------------
+// The coherent part and the energy renormalization (DECISION; the default of the MBK family)
+//
+// The MBK family is coherent + incoherent:
+//   f = exp(-g_s) F(theta_i) delta(w_s - mirror(w_i)) / cos(theta_s)  +  K ASF Q / 2,
+// g_s = (4 pi sigma_s cos theta_i / lambda)^2 (eq 110 at specular). The first term is the m = 0
+// term that the series of eqs 109/113 leaves out (the specular beam <rho><rho*> of eq 108); it
+// is a delta, so it has no BRDF value: eval() returns the incoherent part only, and the
+// reflectances (reflectance.h) add the coherent share exp(-g_s) F in closed form.
+//
+// K from energy ("energy", the default): K(theta_i, lambda) is the factor for which the
+// material's lossless reference conductor reflects exactly 1 at that incidence,
+//   exp(-g_s) + K int_{real hemisphere} ASF Q_ref/2 cos(theta_s) dw_s = 1,
+// with the ASF at its actual g (eq 110, varying across the lobe), over real directions only
+// (the evanescent share is redistributed, as eq 114 intends), and Q_ref the polarization
+// factor of eqs 100-104 for the index n~_ref = i |n~| (eps_ref = -|n~|^2: no absorption, F = 1
+// exactly at every angle and polarization; as |n~| -> inf, Q_ref tends to the perfect
+// conductor's Q_pc pointwise).
+// Why not |n~| -> inf itself (DECISION where the brief is ill-posed): Q_pc has the terms
+// sin^2 p / cos^2 theta_s and ((cos p - s_i s_s) / (c_i c_s))^2, so ASF Q_pc/2 cos theta_s dw_s
+// = ASF Q_pc/2 d alpha d beta diverges logarithmically at the horizon (the MBK ASF keeps
+// (c_i + c_s)^2 where Rayleigh-Rice has 4 c_i c_s), and K would be 0. A finite index caps Q at
+// ~|n~|^2 in a band cos theta_s < 1/|n~| (the integral grows like log |n~|), so a conductor of
+// finite |n~| is the reference: the lossless one of the material's own |n~(lambda)|. A real
+// material then reflects less than 1, by roughly its Fresnel factor; a near-lossless conductor
+// reflects 1 (tested).
+// Limits: sigma_s = 0 gives exp(-g_s) = 1 and an incoherent part that vanishes like sigma_s^2
+// while K tends to a finite limit, taken analytically (ASF / (1 - exp(-g_s)) -> the m = 1 term
+// with g / g_s = ((c_i + c_s) / (2 c_i))^2); theta_i = 90 deg gives g_s = 0 and K = 0 (the
+// surface is a mirror at grazing incidence).
+
+// exp(-g_s) F(theta): the share of the incident power in the specular beam (decision 1; the
+// same at theta_s for the HDR, the delta being symmetric).
+double mbk_coherent_reflectance(double sigma_s_um, double wavelength_um, double theta_rad,
+                                std::complex<double> index);
+
+// n~_ref = i |n~| (see above).
+std::complex<double> mbk_lossless_reference_index(std::complex<double> index);
+
+// ASF / (1 - exp(-g_s)) of the form at this geometry (1/sr), with the sigma_s -> 0 limit taken
+// analytically. Requires cos theta_i > 0.
+double mbk_normalized_asf(MbkForm form, const MbkSurface& s, double wavelength_um,
+                          const ScatterGeometry& g);
+
+struct MbkEnergyIntegral {
+  double value = 0;           // int ASF Q_ref/2 cos theta_s dw_s / (1 - exp(-g_s)), 1
+  double error_estimate = 0;  // of value
+  long evaluations = 0;
+  bool converged = false;
+};
+
+// The integral above by the adaptive half-vector quadrature of reflectance.h (the lobe width
+// from mbk_lobe_width_rad), to rel_tol. theta_i in [0, pi/2).
+MbkEnergyIntegral mbk_incoherent_energy(MbkForm form, const MbkSurface& s, double wavelength_um,
+                                        double theta_i_rad, std::complex<double> reference_index,
+                                        double rel_tol = 1e-9);
+
+// K = 1 / mbk_incoherent_energy (0 at theta_i = 90 deg), computed directly (no table).
+double mbk_energy_K(MbkForm form, const MbkSurface& s, double wavelength_um, double theta_i_rad,
+                    std::complex<double> reference_index);
+
+// K_energy(theta_i) at one wavelength, tabulated on demand and interpolated: [0, pi/2] is cut
+// into 6 base panels, built when first needed; a panel holds K at its 9 Chebyshev-Lobatto
+// nodes and is bisected while the 5-node interpolant of the nested subset misses the 4 other
+// nodes by more than 1e-3 (absolute; K is of order 1). The 9-node interpolant is used
+// (barycentric form): measured within 1e-6 of the direct K (tests/physics/
+// test_mbk_energy.cpp). Each K is an integral to 1e-8 relative (mbk_energy_K).
+// Cost (measured, one core): 60-170 nodes per wavelength, 20-100 ms a node for g_s of order 1
+// (5-12 s per wavelength for the whole [0, 90] deg), 1-3 s a node for g_s ~ 600 with a broad
+// lobe (minutes per wavelength: the series has hundreds of terms).
+// Thread-safe: each base panel is built once (std::call_once), reads need no lock.
+class MbkEnergyKTable {
+ public:
+  MbkEnergyKTable(MbkForm form, MbkSurface s, double wavelength_um,
+                  std::complex<double> reference_index);
+  ~MbkEnergyKTable();
+  MbkEnergyKTable(const MbkEnergyKTable&) = delete;
+  MbkEnergyKTable& operator=(const MbkEnergyKTable&) = delete;
+
+  double operator()(double theta_i_rad) const;
+  // K evaluations (integrals) made so far.
+  long nodes_computed() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace brdf::phys

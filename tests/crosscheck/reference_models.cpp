@@ -698,36 +698,106 @@ Real RefModel::microfacet(Real wavelength_um, const RefGeometry& g) const {
   throw std::runtime_error("no reference for model " + m);
 }
 
-Real RefModel::wave_optics(Real wavelength_um, const RefGeometry& g,
-                           const RefGeometry& k_geometry) const {
+Real RefModel::asf(Real wavelength_um, const RefGeometry& g) const {
   const std::string& m = spec_.model;
   const Real sigma_s = p("sigma_s_um"), lc = p("lc_um"), lambda = wavelength_um;
-  // sigma_s = 0: the whole reflection is the specular delta, not part of a BRDF table
-  if (sigma_s == 0) return 0;
   const Real hz = g.hz, eta2 = g.eta_r2();
-  const Real Q = polarization_factor_Q(index_at(lambda), g);
-  Real asf = 0;
   if (m == "mbk") {
     // eq 110
     const Real gg = sq(2 * kPiL * sigma_s / lambda) * hz * hz;
     // nu_xy^2 l_c^2 / 4 = (2 pi eta_r / lambda)^2 l_c^2 / 4 = (pi l_c eta_r / lambda)^2
     const Real c = sq(kPiL * lc / lambda) * eta2;
     // eq 113 (without K)
-    asf = kPiL * lc * lc / (lambda * lambda) * mbk_series(gg, c);
-  } else if (m == "mbk-polished") {
-    // eq 141 / Q: 4 pi^3 l_c^2 sigma_s^2 (cos_i + cos_s)^2 / lambda^4 exp(-(pi l_c eta_r/lambda)^2)
-    asf = 4 * kPiL * kPiL * kPiL * lc * lc * sigma_s * sigma_s * hz * hz / sq(lambda * lambda) *
-          std::exp(-sq(kPiL * lc / lambda) * eta2);
-  } else {
-    // eq 142 / (K Q)
-    asf = lc * lc / (4 * kPiL * sigma_s * sigma_s * hz * hz) *
-          std::exp(-sq(lc / (2 * sigma_s)) * eta2 / (hz * hz));
+    return kPiL * lc * lc / (lambda * lambda) * mbk_series(gg, c);
   }
-  const auto flag = spec_.flag.find("renormalize");
-  const bool renormalize = flag == spec_.flag.end() || flag->second;
-  const Real K = renormalize ? renormalization_K(lambda, k_geometry) : 1;
+  if (m == "mbk-polished")
+    // eq 141 / Q: 4 pi^3 l_c^2 sigma_s^2 (cos_i + cos_s)^2 / lambda^4 exp(-(pi l_c eta_r/lambda)^2)
+    return 4 * kPiL * kPiL * kPiL * lc * lc * sigma_s * sigma_s * hz * hz / sq(lambda * lambda) *
+           std::exp(-sq(kPiL * lc / lambda) * eta2);
+  // eq 142 / (K Q)
+  return lc * lc / (4 * kPiL * sigma_s * sigma_s * hz * hz) *
+         std::exp(-sq(lc / (2 * sigma_s)) * eta2 / (hz * hz));
+}
+
+std::string RefModel::renormalization() const {
+  // docs/physics.md: renormalize = "energy" (default) | "frozen-g" | "none"; the first
+  // release's booleans mean frozen-g (true) and none (false).
+  const auto o = spec_.opt.find("renormalize");
+  if (o != spec_.opt.end()) return o->second;
+  const auto f = spec_.flag.find("renormalize");
+  if (f != spec_.flag.end()) return f->second ? "frozen-g" : "none";
+  return "energy";
+}
+
+Real RefModel::wave_optics(Real wavelength_um, const RefGeometry& g,
+                           const RefGeometry& k_geometry) const {
+  // sigma_s = 0: the whole reflection is the coherent delta, which has no BRDF value
+  if (p("sigma_s_um") == 0) return 0;
+  const Real Q = polarization_factor_Q(index_at(wavelength_um), g);
+  const std::string r = renormalization();
+  Real K = 1;
+  if (r == "frozen-g") K = renormalization_K(wavelength_um, k_geometry);
+  if (r == "energy") K = energy_K(wavelength_um, std::atan2(k_geometry.sin_i, k_geometry.cos_i));
   // BRDF = K x ASF x Q/2 (documented: the ASF equals the BRDF when F = 1 and Q -> 2F)
-  return K * asf * Q / 2;
+  return K * asf(wavelength_um, g) * Q / 2;
+}
+
+Real RefModel::coherent_reflectance(Real wavelength_um, Real theta_i_rad) const {
+  // exp(-g_s) F(theta_i), g_s = (4 pi sigma_s cos theta_i / lambda)^2
+  const Real c = std::cos(theta_i_rad), s = std::sin(theta_i_rad);
+  return std::exp(-sq(4 * kPiL * p("sigma_s_um") * c / wavelength_um)) *
+         fresnel_unpolarized(index_at(wavelength_um), c, s * s);
+}
+
+// Energy K (docs/physics.md): exp(-g_s) + K J = 1, J = the integral over the unit disc of
+// ASF Q_ref/2 d alpha d beta (= int ASF Q_ref/2 cos theta_s d omega_s over real directions),
+// Q_ref of eqs 100-104 for the lossless conductor n_ref = i |n~|. Written independently of
+// lut/physics: a fixed composite 20-node Gauss-Legendre rule in polar coordinates (r, psi)
+// about the specular point (-sin theta_i, 0), psi in [0, pi] doubled by the mirror symmetry,
+// radial panels graded geometrically out of the lobe centre and into the rim (down to 1e-11
+// of the rim distance: Q_ref ~ 1/cos^2 theta_s there).
+Real RefModel::energy_K(Real wavelength_um, Real theta_i_rad) const {
+  const auto key = std::make_pair(wavelength_um, theta_i_rad);
+  const auto hit = energy_k_cache_.find(key);
+  if (hit != energy_k_cache_.end()) return hit->second;
+  const Real lambda = wavelength_um, sigma_s = p("sigma_s_um"), lc = p("lc_um");
+  const Real si = std::sin(theta_i_rad), ci = std::cos(theta_i_rad);
+  const Real gs = sq(4 * kPiL * sigma_s * ci / lambda);
+  const Complex n_ref(0, std::abs(index_at(lambda)));
+  // lobe width in direction cosines, for the grading only
+  Real w = std::sqrt(std::max<Real>(1, gs)) * lambda / (kPiL * lc * std::sqrt(Real(2)));
+  if (spec_.model == "mbk-rough") w = 2 * ci * sigma_s * std::sqrt(Real(2)) / lc;
+  w = std::min<Real>(w, 1);
+  const Real theta_i_deg = theta_i_rad * 180 / kPiL;
+  auto radial = [&](Real psi) {
+    const Real ux = std::cos(psi), uy = std::sin(psi);
+    const Real cu = -si * ux;
+    const Real R = -cu + std::sqrt(cu * cu + ci * ci);
+    std::vector<Real> br{0};
+    for (Real r = w / 8; r < R / 2; r *= 2) br.push_back(r);
+    for (Real d = R / 2; d > 1e-11L * R; d /= 2) br.push_back(R - d);
+    br.push_back(R);
+    Real sum = 0;
+    for (size_t b = 0; b + 1 < br.size(); ++b)
+      sum += gauss_panel(
+          [&](Real r) {
+            const Real x = -si + r * ux, y = r * uy;
+            const Real rho = std::sqrt(x * x + y * y);
+            const Real z = std::sqrt(std::max<Real>(0, 1 - rho * rho));
+            const RefGeometry g = RefGeometry::from_degrees(
+                theta_i_deg, 0, std::atan2(rho, z) * 180 / kPiL, std::atan2(y, x) * 180 / kPiL);
+            return r * asf(lambda, g) * polarization_factor_Q(n_ref, g) / 2;
+          },
+          br[b], br[b + 1]);
+    return sum;
+  };
+  Real J = 0;
+  constexpr int kPsiPanels = 16;
+  for (int k = 0; k < kPsiPanels; ++k)
+    J += 2 * gauss_panel(radial, kPiL * k / kPsiPanels, kPiL * (k + 1) / kPsiPanels);
+  const Real K = -std::expm1(-gs) / J;
+  energy_k_cache_.emplace(key, K);
+  return K;
 }
 
 Real RefModel::renormalization_K(Real wavelength_um, const RefGeometry& g) const {

@@ -129,7 +129,7 @@ struct RefSpec {
   std::string model;
   std::map<std::string, Real> num;         // numeric parameters (all given explicitly)
   std::map<std::string, std::string> opt;  // string options (form, distribution, ...)
-  std::map<std::string, bool> flag;        // renormalize
+  std::map<std::string, bool> flag;        // renormalize (the first release's booleans)
   std::string nk_file;                     // tabulated-nk YAML path, or empty
 };
 
@@ -144,6 +144,10 @@ class RefModel {
   // K for every perturbed row would dominate the run time.
   Real eval(Real wavelength_um, const RefGeometry& g, const RefGeometry& k_geometry) const;
   const RefSpec& spec() const { return spec_; }
+  // MBK family: the coherent share exp(-g_s) F(theta_i) (a delta, not in eval()) and the
+  // energy K (docs/physics.md), computed here independently of lut/physics.
+  Real coherent_reflectance(Real wavelength_um, Real theta_i_rad) const;
+  Real energy_K(Real wavelength_um, Real theta_i_rad) const;
 
  private:
   Real p(const std::string& name) const;
@@ -152,10 +156,13 @@ class RefModel {
   Real microfacet(Real wavelength_um, const RefGeometry& g) const;
   Real wave_optics(Real wavelength_um, const RefGeometry& g, const RefGeometry& k_geometry) const;
   Real renormalization_K(Real wavelength_um, const RefGeometry& g) const;
+  Real asf(Real wavelength_um, const RefGeometry& g) const;  // MBK ASF without K
+  std::string renormalization() const;                       // energy | frozen-g | none
 
   RefSpec spec_;
   std::vector<NkTable> nk_;                                // 0 or 1 entries
   mutable std::map<std::pair<Real, Real>, Real> k_cache_;  // (lambda, theta_i) -> K
+  mutable std::map<std::pair<Real, Real>, Real> energy_k_cache_;
 };
 
 // eq 28: DHR = integral of f cos(theta_s) over the outgoing hemisphere, phi_i = 0, taken in

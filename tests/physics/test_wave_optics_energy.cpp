@@ -278,15 +278,16 @@ ModelSpec spec_of(const std::string& model, std::map<std::string, double> params
 
 TEST(WaveOpticsModels, EntriesEvaluateTheDocumentedFormulas) {
   // Each model's eval equals its formula with K from mbk_renormalization_K (renormalize =
-  // true, the default) or K = 1; to 1e-14 relative.
+  // true, i.e. "frozen-g") or K = 1; to 1e-14 relative. (The default "energy" K:
+  // test_mbk_energy.cpp.)
   const cd n(1.7, 5.0);
   const double lambda = 9.0;
   const std::map<std::string, double> p = {
       {"sigma_s_um", 0.6}, {"lc_um", 15.0}, {"n", 1.7}, {"kappa", 5.0}};
-  const auto mbk = make_model(spec_of("mbk", p));
+  const auto mbk = make_model(spec_of("mbk", p, {{"renormalize", true}}));
   const auto mbk1 = make_model(spec_of("mbk", p, {{"renormalize", false}}));
-  const auto pol = make_model(spec_of("mbk-polished", p));
-  const auto vr = make_model(spec_of("mbk-rough", p));
+  const auto pol = make_model(spec_of("mbk-polished", p, {{"renormalize", true}}));
+  const auto vr = make_model(spec_of("mbk-rough", p, {{"renormalize", true}}));
   const auto ctq = make_model(
       spec_of("cook-torrance-q", {{"rho_s", 0.8}, {"m", 0.25}, {"n", 1.7}, {"kappa", 5.0}}));
   const MbkSurface s{0.6, 15.0};
@@ -336,7 +337,19 @@ TEST(WaveOpticsModels, DefaultsAreFiniteEverywhereIncludingTheHorizon) {
       for (double ps : {0.0, 90.0, 179.0, 180.0})
         gs.push_back(scatter_geometry_deg(ti, 0.0, ts, ps));
   for (const char* name : {"mbk", "mbk-polished", "mbk-rough", "cook-torrance-q"}) {
-    const auto m = make_model(spec_of(name, {}));
+    // The frozen-g K over every geometry; the default energy K (its table) near grazing below.
+    const bool mbk = std::string(name).rfind("mbk", 0) == 0;
+    const auto m = make_model(spec_of(
+        name, {},
+        mbk ? std::map<std::string, bool>{{"renormalize", true}} : std::map<std::string, bool>{}));
+    const auto e = make_model(spec_of(name, {}));
+    for (const auto& g : gs) {
+      if (g.cos_theta_i < 0.26) {  // theta_i >= 75 deg: one panel of the energy table
+        const double f = e->eval(g, 10.6);
+        EXPECT_TRUE(std::isfinite(f)) << name;
+        EXPECT_GE(f, 0.0) << name;
+      }
+    }
     for (const auto& g : gs)
       for (double lambda : {3.39, 10.6}) {
         const double f = m->eval(g, lambda);
@@ -362,7 +375,9 @@ TEST(WaveOpticsModels, LobeWidthIsWithinAFactorThreeOfTheMeasuredHalfWidth) {
        {Case{"mbk", 0.071, 50.0, 10.6, 20.0}, Case{"mbk", 2.5, 25.0, 3.39, 30.0},
         Case{"mbk", 1.0, 20.0, 8.0, 45.0}, Case{"mbk-polished", 0.071, 30.0, 4.4, 10.0},
         Case{"mbk-rough", 25.0, 250.0, 10.0, 40.0}}) {
-    const auto m = make_model(spec_of(c.model, {{"sigma_s_um", c.sigma}, {"lc_um", c.lc}}));
+    // K depends on theta_i only and cannot change a width in theta_s: the cheap recipe.
+    const auto m = make_model(
+        spec_of(c.model, {{"sigma_s_um", c.sigma}, {"lc_um", c.lc}}, {{"renormalize", false}}));
     const double peak = m->eval(scatter_geometry_deg(c.ti, 0.0, c.ti, 180.0), c.lambda);
     double half = 0.0;
     for (double ts = c.ti; ts < 89.9; ts += 0.01) {

@@ -44,7 +44,12 @@ const char* kEvalHelp =
     "M.toml: model = \"<name>\" and parameters by name; unknown keys are errors.\n"
     "\n"
     "--mueller: also the polarimetric BRDF (pBRDF, eq 85) of the same model file, as 16 columns\n"
-    "  m00,m01,...,m33 (row-major Mueller matrix, 1/sr; m00 equals brdf_per_sr).\n";
+    "  m00,m01,...,m33 (row-major Mueller matrix, 1/sr; m00 equals brdf_per_sr).\n"
+    "\n"
+    "Coherent part: the MBK models (mbk, mbk-polished, mbk-rough) are a specular delta\n"
+    "  exp(-g_s) F(theta_i) (g_s = (4 pi sigma_s cos theta_i / lambda)^2) plus an incoherent\n"
+    "  lobe. A delta has no value, so brdf_per_sr is the INCOHERENT part only (a note on stderr\n"
+    "  says so once); `brdf dhr` reports the total and both parts.\n";
 
 // The polarization conventions of --mueller (lut/physics/polarimetric.h), shared by both helps.
 const char* kMuellerConventions =
@@ -118,6 +123,18 @@ void print_catalogue(std::FILE* out) {
   }
 }
 
+// True when the model reflects a coherent delta at some row's wavelength and incidence.
+bool has_coherent_part(const phys::BrdfModel& model, const io::CsvTable& table,
+                       const GeometryColumns& cols) {
+  for (size_t r = 0; r < table.rows.size(); ++r) {
+    const GeometryRow g = cols.read(table, r, /*need_scatter=*/false);
+    if (!g.grazing &&
+        model.coherent_reflectance(g.theta_i_deg * phys::kDegToRad, g.wavelength_um) > 0.0)
+      return true;
+  }
+  return false;
+}
+
 int run_eval(int argc, char** argv) {
   Args args(argc, argv, {"model", "geometry", "out"}, {"mueller"});
   if (args.help()) {
@@ -159,6 +176,12 @@ int run_eval(int argc, char** argv) {
     out.add_row(r, values);
   }
   out.write(args.get("out"));
+  if (has_coherent_part(*model, table, cols))
+    std::fprintf(stderr,
+                 "brdf eval: note: model '%s' also reflects a coherent specular delta exp(-g_s) F "
+                 "that has no BRDF value; brdf_per_sr is its incoherent part only (brdf dhr gives "
+                 "both parts)\n",
+                 model->info().name.c_str());
   if (grazing > 0)
     std::fprintf(stderr,
                  "brdf eval: warning: %zu row(s) with theta_i or theta_s >= 90 deg left empty "
@@ -172,7 +195,12 @@ const char* kDhrHelp =
     "\n"
     "Directional-hemispherical reflectance (eq 28): rho(w_i) = integral of f_r cos(theta_s) over\n"
     "the outgoing hemisphere, for each row's wavelength_um, theta_i_deg, phi_i_deg (theta_s_deg\n"
-    "and phi_s_deg may be absent; they are ignored). Adds a column `dhr` (dimensionless).\n"
+    "and phi_s_deg may be absent; they are ignored). Adds the columns (dimensionless)\n"
+    "  dhr             the total: dhr_coherent + dhr_incoherent\n"
+    "  dhr_coherent    the specular delta's share, in closed form: exp(-g_s) F(theta_i) for\n"
+    "                  the MBK models (g_s = (4 pi sigma_s cos theta_i / lambda)^2), 0 otherwise\n"
+    "  dhr_incoherent  the integral of the BRDF that `brdf eval` gives (eq 28)\n"
+    "The emissivity a bake uses is 1 - the HDR total (eq 29, coherent share included).\n"
     "\n"
     "Accuracy: the integral is taken in half-vector space around the specular direction with an\n"
     "adaptive rule scaled to the model's lobe width, so lobes a fraction of a degree wide with\n"
@@ -203,7 +231,7 @@ int run_dhr(int argc, char** argv) {
   const auto pol = mueller ? polarimetric_model(spec, args.require("model")) : nullptr;
   const io::CsvTable table = io::read_csv(args.require("geometry"));
   const GeometryColumns cols = GeometryColumns::find(table, /*need_scatter=*/false);
-  std::vector<std::string> added{"dhr"};
+  std::vector<std::string> added{"dhr", "dhr_coherent", "dhr_incoherent"};
   if (mueller)
     for (auto& c : mueller_column_names()) added.push_back(c);
   OutputTable out(table, added);
@@ -220,6 +248,8 @@ int run_dhr(int argc, char** argv) {
       const double ti = g.theta_i_deg * phys::kDegToRad, pi = g.phi_i_deg * phys::kDegToRad;
       const phys::ReflectanceResult res = phys::dhr(*model, ti, pi, g.wavelength_um);
       values.push_back(io::format_double(res.value));
+      values.push_back(io::format_double(res.coherent));
+      values.push_back(io::format_double(res.incoherent));
       bool converged = res.converged;
       if (mueller) {
         const phys::MuellerReflectanceResult mr = phys::mueller_dhr(*pol, ti, pi, g.wavelength_um);
