@@ -114,4 +114,26 @@ double signed_in_plane_theta_s_deg(const Measurement& m, double tolerance_deg) {
   return std::numeric_limits<double>::quiet_NaN();
 }
 
+double angle_from_specular_deg(const Measurement& m) {
+  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  const double ti = m.theta_i_deg * kDeg, pi = m.phi_i_deg * kDeg;
+  const double ts = m.theta_s_deg * kDeg, ps = m.phi_s_deg * kDeg;
+  // mirror(w_i) = (-sin ti cos pi, -sin ti sin pi, cos ti)
+  const double mx = -std::sin(ti) * std::cos(pi), my = -std::sin(ti) * std::sin(pi),
+               mz = std::cos(ti);
+  const double sx = std::sin(ts) * std::cos(ps), sy = std::sin(ts) * std::sin(ps),
+               sz = std::cos(ts);
+  const double cx = my * sz - mz * sy, cy = mz * sx - mx * sz, cz = mx * sy - my * sx;
+  return std::atan2(std::sqrt(cx * cx + cy * cy + cz * cz), mx * sx + my * sy + mz * sz) / kDeg;
+}
+
+std::vector<Measurement> exclude_specular_cone(const std::vector<Measurement>& rows,
+                                               double cone_deg, std::size_t* excluded) {
+  std::vector<Measurement> keep;
+  for (const auto& m : rows)
+    if (!(cone_deg > 0.0) || angle_from_specular_deg(m) > cone_deg) keep.push_back(m);
+  if (excluded != nullptr) *excluded = rows.size() - keep.size();
+  return keep;
+}
+
 }  // namespace brdf::fit

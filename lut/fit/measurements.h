@@ -63,4 +63,17 @@ std::vector<double> distinct_wavelengths(const std::vector<Measurement>& rows);
 // incidence by more than `tolerance_deg` in azimuth (theta_s = 0 counts as in-plane).
 double signed_in_plane_theta_s_deg(const Measurement& m, double tolerance_deg = 0.01);
 
+// Angle (deg) between the row's scattered direction and the mirror image of its incident
+// direction (0 at exact specular), from unit vectors (atan2 of the cross and dot products:
+// accurate at 0).
+double angle_from_specular_deg(const Measurement& m);
+
+// Decision 5 (the MBK family's coherent part): a measured scan holds the specular delta
+// exp(-g_s) F convolved with the instrument's aperture, which no BRDF value models (eval() is
+// the incoherent part). Rows whose angle from specular is <= cone_deg are removed; the count
+// removed is returned in *excluded. cone_deg <= 0 keeps every row. The CSV and MERL data carry
+// no aperture, so there is no default cone.
+std::vector<Measurement> exclude_specular_cone(const std::vector<Measurement>& rows,
+                                               double cone_deg, std::size_t* excluded);
+
 }  // namespace brdf::fit

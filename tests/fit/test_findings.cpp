@@ -17,6 +17,13 @@
 namespace brdf::fit {
 namespace {
 
+// The truths below were measured with the first release's K (eq 114, g frozen): kept, the
+// findings concern Cook-Torrance fits to an MBK-shaped lobe, not K.
+phys::ModelSpec frozen_g(phys::ModelSpec s) {
+  s.flags["renormalize"] = true;
+  return s;
+}
+
 phys::ModelSpec spec(const std::string& model, std::map<std::string, double> params) {
   phys::ModelSpec s;
   s.model = model;
@@ -59,10 +66,10 @@ FitResult fit_log(const phys::ModelSpec& base, const std::vector<Measurement>& d
 // against 1.2-1.5 (polished). Required: rough < 0.3 and polished > 4x rough at each wavelength.
 TEST(SeedFindings, CookTorranceFitsVeryRoughWellAndPolishedBadly) {
   for (double w : {3.39, 10.6}) {
-    const auto rough =
-        phys::make_model(spec("mbk", with({{"sigma_s_um", 10.0}, {"lc_um", 100.0}}, kNi)));
-    const auto polished =
-        phys::make_model(spec("mbk", with({{"sigma_s_um", 0.071}, {"lc_um", 50.0}}, kNi)));
+    const auto rough = phys::make_model(
+        frozen_g(spec("mbk", with({{"sigma_s_um", 10.0}, {"lc_um", 100.0}}, kNi))));
+    const auto polished = phys::make_model(
+        frozen_g(spec("mbk", with({{"sigma_s_um", 0.071}, {"lc_um", 50.0}}, kNi))));
     const auto ct = spec("cook-torrance", kNi);
     const FitResult r = fit_log(ct, scan(*rough, w, 1));
     const FitResult p = fit_log(ct, scan(*polished, w, 1));
@@ -87,7 +94,7 @@ TEST(SeedFindings, CookTorranceFitsVeryRoughWellAndPolishedBadly) {
 // at each wavelength, and a larger relative gain at |theta_s| >= 45 deg than at |theta_s| <= 20.
 TEST(SeedFindings, Eq156LowersFitErrorForRoughSurfacesMostAtLargeAngles) {
   const auto truth =
-      phys::make_model(spec("mbk", with({{"sigma_s_um", 10.0}, {"lc_um", 30.0}}, kNi)));
+      phys::make_model(frozen_g(spec("mbk", with({{"sigma_s_um", 10.0}, {"lc_um", 30.0}}, kNi))));
   for (double w : {3.39, 6.4, 10.6}) {
     const auto data = scan(*truth, w, 2, 3e-4);
     const FitResult ct = fit_log(spec("cook-torrance", with({{"rho_d", 0.0}}, kNi)), data);

@@ -59,6 +59,9 @@ TEST(FitRoundTrip, EveryCatalogueModelReproducesItsOwnData) {
     phys::ModelSpec truth = spec(e.info.name, {});
     phys::ModelSpec base = truth;
     if (e.info.uses_index) base.params = truth.params = {{"n", 4.06}, {"kappa", 12.5}};
+    // MBK: K = 1 (the energy K builds its tables anew for every trial model; a round trip
+    // through the solver does not depend on K).
+    if (e.info.name.rfind("mbk", 0) == 0) base.options = truth.options = {{"renormalize", "none"}};
     for (const auto& p : e.info.params) {
       if (p.name == "n" || p.name == "kappa") continue;
       for (double f : {1.3, 0.8}) {

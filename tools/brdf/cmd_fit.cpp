@@ -24,7 +24,8 @@ const char* kFitHelp =
     "                [--metric linear|log] [--loss none|huber|cauchy] [--loss-scale C]\n"
     "                [--seed N] [--starts K] [--max-iterations N] [--no-sigma]\n"
     "                [--fix LIST] [--free LIST] [--start LIST] [--bounds LIST] [--law LIST]\n"
-    "                [--drop-bad] [--min-brdf-per-sr X] [--plot PREFIX]\n"
+    "                [--drop-bad] [--min-brdf-per-sr X] [--exclude-specular-deg A]\n"
+    "                [--plot PREFIX]\n"
     "                [--merl-channel red|green|blue] [--merl-wavelength-um W]\n"
     "                [--merl-theta-i-deg LIST] [--merl-theta-s-step-deg S]\n"
     "\n"
@@ -43,7 +44,12 @@ const char* kFitHelp =
     "  non-positive sigma; f = 0 with the log metric) are listed by line and the fit refuses\n"
     "  to run unless --drop-bad, which drops them and says how many. --min-brdf-per-sr X drops\n"
     "  samples below X (at or under an instrument's noise floor, ~1e-4 1/sr for CASI, the data\n"
-    "  carry no shape information).\n"
+    "  carry no shape information). --exclude-specular-deg A drops the samples within A deg of\n"
+    "  the mirror direction of their incidence: a measured scan holds there the coherent\n"
+    "  specular spike (exp(-g_s) F of the MBK models, convolved with the instrument's aperture),\n"
+    "  which no BRDF value represents (the models' BRDF is the incoherent part). Set A to the\n"
+    "  instrument's aperture half-angle plus its pointing error; the data formats carry no\n"
+    "  aperture, so the default is 0 (nothing dropped).\n"
     "  MERL (*.binary): the in-plane samples of one channel (--merl-channel, default red) at\n"
     "  --merl-theta-i-deg (default 20,40,60) every --merl-theta-s-step-deg (default 1) deg,\n"
     "  nearest bin, tagged with --merl-wavelength-um (default 0.65).\n"
@@ -146,6 +152,7 @@ int run_fit(int argc, char** argv) {
              "bounds",
              "law",
              "min-brdf-per-sr",
+             "exclude-specular-deg",
              "plot",
              "merl-channel",
              "merl-wavelength-um",
@@ -197,6 +204,17 @@ int run_fit(int argc, char** argv) {
     std::fprintf(stderr, "brdf fit: dropped %zu row(s) below --min-brdf-per-sr %g; %zu remain\n",
                  set.rows.size() - keep.size(), floor, keep.size());
     set.rows = keep;
+  }
+  if (args.has("exclude-specular-deg")) {
+    const double cone = args.number("exclude-specular-deg", 0.0);
+    if (!(cone >= 0.0 && cone < 90.0))
+      throw UsageError("--exclude-specular-deg must be in [0, 90) deg");
+    std::size_t excluded = 0;
+    set.rows = fit::exclude_specular_cone(set.rows, cone, &excluded);
+    std::fprintf(stderr,
+                 "brdf fit: dropped %zu row(s) within %g deg of specular (--exclude-specular-deg, "
+                 "the coherent spike); %zu remain\n",
+                 excluded, cone, set.rows.size());
   }
   if (set.rows.empty()) throw phys::InputError(set.source + ": no data rows to fit");
 

@@ -340,7 +340,8 @@ std::shared_ptr<FitOutcome> run_fit(const std::string& data_path, const py::obje
                                     const std::string& fix, const std::string& free_list,
                                     const std::string& start, const std::string& bounds,
                                     const std::string& law, bool drop_bad,
-                                    std::optional<double> min_brdf_per_sr) {
+                                    std::optional<double> min_brdf_per_sr,
+                                    double exclude_specular_deg) {
   std::string csv;
   if (data_path.empty()) csv = columns_csv(columns.cast<py::dict>());
   py::gil_scoped_release release;
@@ -365,6 +366,9 @@ std::shared_ptr<FitOutcome> run_fit(const std::string& data_path, const py::obje
       if (m.brdf_per_sr >= *min_brdf_per_sr) keep.push_back(m);
     set.rows = keep;
   }
+  if (!(exclude_specular_deg >= 0.0 && exclude_specular_deg < 90.0))
+    throw InputError("exclude_specular_deg must be in [0, 90) deg");
+  set.rows = fit::exclude_specular_cone(set.rows, exclude_specular_deg, nullptr);
   if (set.rows.empty()) throw InputError(set.source + ": no data rows to fit");
 
   fit::FitSpec spec = (ends_with(model_arg, ".toml") || std::filesystem::exists(model_arg))
@@ -908,7 +912,8 @@ PYBIND11_MODULE(_brdf, m) {
 
   m.def("_fit", &run_fit, "data_path"_a, "columns"_a, "model"_a, "metric"_a, "loss"_a,
         "loss_scale"_a, "use_sigma"_a, "seed"_a, "starts"_a, "max_iterations"_a, "fix"_a, "free"_a,
-        "start"_a, "bounds"_a, "law"_a, "drop_bad"_a, "min_brdf_per_sr"_a);
+        "start"_a, "bounds"_a, "law"_a, "drop_bad"_a, "min_brdf_per_sr"_a,
+        "exclude_specular_deg"_a = 0.0);
 
   m.def("bake", &run_bake, "scene"_a, "out"_a, py::kw_only(), "max_rank"_a = 12u, "seed"_a = 1u,
         "check_theta_s"_a = 10, "check_geometries"_a = 24, "check_temperatures"_a = 3,

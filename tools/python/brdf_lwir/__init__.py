@@ -57,7 +57,7 @@ def _columns(data):
 
 def fit(data, model, *, metric="log", loss="none", loss_scale=1.0, use_sigma=True, seed=1,
         starts=8, max_iterations=200, fix="", free="", start="", bounds="", law="",
-        drop_bad=False, min_brdf_per_sr=None):
+        drop_bad=False, min_brdf_per_sr=None, exclude_specular_deg=0.0):
     """Fits a catalogue model to measured BRDF samples, all wavelengths jointly (eq 137).
 
     What ``brdf fit --data D --model M`` does, with the same option names and defaults:
@@ -66,7 +66,8 @@ def fit(data, model, *, metric="log", loss="none", loss_scale=1.0, use_sigma=Tru
     or a DataFrame; rows are checked by the CSV reader: "<arrays>:L" is row L - 2).
     ``model`` is a catalogue name or a fit-spec TOML path. ``fix``, ``free``, ``start``,
     ``bounds`` and ``law`` take the command line's list syntax ("m=0.1,rho_d", "m=0.01:1",
-    "m=power"). Bad rows raise InputError unless ``drop_bad``.
+    "m=power"). Bad rows raise InputError unless ``drop_bad``. ``exclude_specular_deg`` drops
+    the samples within that angle of specular (the coherent spike; ``--exclude-specular-deg``).
     Returns a FitResult: .toml, .write(path), .report, .model, .coefficients, .total, ...
     """
     if isinstance(data, (str, _os.PathLike)):
@@ -76,7 +77,8 @@ def fit(data, model, *, metric="log", loss="none", loss_scale=1.0, use_sigma=Tru
     return _brdf._fit(path, columns, _os.fspath(model), metric, loss, float(loss_scale),
                       bool(use_sigma), int(seed), int(starts), int(max_iterations), fix, free,
                       start, bounds, law, bool(drop_bad),
-                      None if min_brdf_per_sr is None else float(min_brdf_per_sr))
+                      None if min_brdf_per_sr is None else float(min_brdf_per_sr),
+                      float(exclude_specular_deg))
 
 
 def load_table(path):
