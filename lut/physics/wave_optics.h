@@ -312,8 +312,8 @@ double mbk_energy_K(MbkForm form, const MbkSurface& s, double wavelength_um, dou
 // into 6 base panels, built when first needed; a panel holds K at its 9 Chebyshev-Lobatto
 // nodes and is bisected while the 5-node interpolant of the nested subset misses the 4 other
 // nodes by more than 1e-3 (absolute; K is of order 1). The 9-node interpolant is used
-// (barycentric form): measured within 1e-6 of the direct K (tests/physics/
-// test_mbk_energy.cpp). Each K is an integral to 1e-8 relative (mbk_energy_K).
+// (barycentric form): within 2e-6 of the direct K, absolute (tests/physics/
+// test_mbk_energy.cpp; 8.9e-7 measured where K = 0.156, mbk-polished at 80 deg). Each K is an integral to 1e-8 relative (mbk_energy_K).
 // Cost (measured, one core): 60-170 nodes per wavelength, 20-100 ms a node for g_s of order 1
 // (5-12 s per wavelength for the whole [0, 90] deg), 1-3 s a node for g_s ~ 600 with a broad
 // lobe (minutes per wavelength: the series has hundreds of terms).

@@ -754,8 +754,8 @@ Real RefModel::coherent_reflectance(Real wavelength_um, Real theta_i_rad) const 
 // Q_ref of eqs 100-104 for the lossless conductor n_ref = i |n~|. Written independently of
 // lut/physics: a fixed composite 20-node Gauss-Legendre rule in polar coordinates (r, psi)
 // about the specular point (-sin theta_i, 0), psi in [0, pi] doubled by the mirror symmetry,
-// radial panels graded geometrically out of the lobe centre and into the rim (down to 1e-11
-// of the rim distance: Q_ref ~ 1/cos^2 theta_s there).
+// radial panels graded geometrically out of the lobe centre and into the rim (down to 1e-8 of
+// the rim distance; Q_ref ~ 1/cos^2 theta_s there, capped at ~|n~|^2 within 1/(2 |n~|^2)).
 Real RefModel::energy_K(Real wavelength_um, Real theta_i_rad) const {
   const auto key = std::make_pair(wavelength_um, theta_i_rad);
   const auto hit = energy_k_cache_.find(key);
@@ -775,7 +775,7 @@ Real RefModel::energy_K(Real wavelength_um, Real theta_i_rad) const {
     const Real R = -cu + std::sqrt(cu * cu + ci * ci);
     std::vector<Real> br{0};
     for (Real r = w / 8; r < R / 2; r *= 2) br.push_back(r);
-    for (Real d = R / 2; d > 1e-11L * R; d /= 2) br.push_back(R - d);
+    for (Real d = R / 2; d > 1e-8L * R; d /= 2) br.push_back(R - d);
     br.push_back(R);
     Real sum = 0;
     for (size_t b = 0; b + 1 < br.size(); ++b)
@@ -792,7 +792,7 @@ Real RefModel::energy_K(Real wavelength_um, Real theta_i_rad) const {
     return sum;
   };
   Real J = 0;
-  constexpr int kPsiPanels = 16;
+  constexpr int kPsiPanels = 8;
   for (int k = 0; k < kPsiPanels; ++k)
     J += 2 * gauss_panel(radial, kPiL * k / kPsiPanels, kPiL * (k + 1) / kPsiPanels);
   const Real K = -std::expm1(-gs) / J;

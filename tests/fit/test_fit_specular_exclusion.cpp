@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <string>
 
@@ -53,7 +54,8 @@ TEST(FitSpecularExclusion, AngleFromSpecularIsExactOnAndOffTheMirror) {
 
 TEST(FitSpecularExclusion, ScanWithTheCoherentSpikeFitsOnlyWhenTheConeIsExcluded) {
   // sigma_s 0.5 um, l_c 20 um at 10.6 um: g_s = 0.26-0.31 at 20-40 deg, so the spike carries
-  // ~0.7 F, peak ~1e4 1/sr against a lobe of ~10 1/sr.
+  // ~0.7 F, peak ~6e3 1/sr against a lobe of ~10 1/sr; the cone, 1.5 deg = 6 aperture sigmas,
+  // leaves exp(-18) of the peak (1e-4 1/sr).
   const std::map<std::string, double> truth_p = {
       {"sigma_s_um", 0.5}, {"lc_um", 20.0}, {"n", 4.06}, {"kappa", 12.5}};
   const auto truth = phys::make_model(mbk_spec(truth_p));
@@ -78,18 +80,26 @@ TEST(FitSpecularExclusion, ScanWithTheCoherentSpikeFitsOnlyWhenTheConeIsExcluded
   opt.starts = 2;
   const phys::ModelSpec base = mbk_spec({{"n", 4.06}, {"kappa", 12.5}});
   std::size_t excluded = 0;
-  const std::vector<Measurement> clean = exclude_specular_cone(data, 1.0, &excluded);
+  const std::vector<Measurement> clean = exclude_specular_cone(data, 1.5, &excluded);
   EXPECT_GT(excluded, 10u);
-  auto value = [](const FitResult& r, const std::string& name) {
+  auto coefficient = [](const FitResult& r, const std::string& name) {
     for (const auto& c : r.coefficients)
-      if (c.parameter == name) return c.value;
-    return std::nan("");
+      if (c.parameter == name) return c;
+    return FittedCoefficient{};
+  };
+  auto value = [&](const FitResult& r, const std::string& name) {
+    return coefficient(r, name).value;
   };
   const FitResult with = fit_model(plan_fit(base, clean), clean, opt);
   const FitResult without = fit_model(plan_fit(base, data), data, opt);
-  // Excluded: the truth within 2% (log-metric bias ~0.4%, noise); kept: far off.
-  EXPECT_NEAR(value(with, "sigma_s_um"), 0.5, 0.01);
-  EXPECT_NEAR(value(with, "lc_um"), 20.0, 0.4);
+  std::printf("excluded: sigma_s %.4f +- %.4f, l_c %.3f +- %.3f, rms %.4f; kept: sigma_s %.4f, "
+              "l_c %.3f, rms %.4f\n",
+              value(with, "sigma_s_um"), coefficient(with, "sigma_s_um").sigma, value(with, "lc_um"),
+              coefficient(with, "lc_um").sigma, with.total.rms_relative,
+              value(without, "sigma_s_um"), value(without, "lc_um"), without.total.rms_relative);
+  // Excluded: the truth within 3 reported sigmas plus the log metric's bias (0.4%); kept: far.
+  EXPECT_NEAR(value(with, "sigma_s_um"), 0.5, 3 * coefficient(with, "sigma_s_um").sigma + 0.002);
+  EXPECT_NEAR(value(with, "lc_um"), 20.0, 3 * coefficient(with, "lc_um").sigma + 0.08);
   EXPECT_GT(std::fabs(value(without, "lc_um") - 20.0) / 20.0 +
                 std::fabs(value(without, "sigma_s_um") - 0.5) / 0.5,
             0.1);
