@@ -92,11 +92,12 @@ TEST(FitSpecularExclusion, ScanWithTheCoherentSpikeFitsOnlyWhenTheConeIsExcluded
   };
   const FitResult with = fit_model(plan_fit(base, clean), clean, opt);
   const FitResult without = fit_model(plan_fit(base, data), data, opt);
-  std::printf("excluded: sigma_s %.4f +- %.4f, l_c %.3f +- %.3f, rms %.4f; kept: sigma_s %.4f, "
-              "l_c %.3f, rms %.4f\n",
-              value(with, "sigma_s_um"), coefficient(with, "sigma_s_um").sigma, value(with, "lc_um"),
-              coefficient(with, "lc_um").sigma, with.total.rms_relative,
-              value(without, "sigma_s_um"), value(without, "lc_um"), without.total.rms_relative);
+  std::printf(
+      "excluded: sigma_s %.4f +- %.4f, l_c %.3f +- %.3f, rms %.4f; kept: sigma_s %.4f, "
+      "l_c %.3f, rms %.4f\n",
+      value(with, "sigma_s_um"), coefficient(with, "sigma_s_um").sigma, value(with, "lc_um"),
+      coefficient(with, "lc_um").sigma, with.total.rms_relative, value(without, "sigma_s_um"),
+      value(without, "lc_um"), without.total.rms_relative);
   // Excluded: the truth within 3 reported sigmas plus the log metric's bias (0.4%); kept: far.
   EXPECT_NEAR(value(with, "sigma_s_um"), 0.5, 3 * coefficient(with, "sigma_s_um").sigma + 0.002);
   EXPECT_NEAR(value(with, "lc_um"), 20.0, 3 * coefficient(with, "lc_um").sigma + 0.08);
