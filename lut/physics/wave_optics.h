@@ -314,9 +314,9 @@ double mbk_energy_K(MbkForm form, const MbkSurface& s, double wavelength_um, dou
 // nodes by more than 1e-3 (absolute; K is of order 1). The 9-node interpolant is used
 // (barycentric form): within 2e-6 of the direct K, absolute (tests/physics/
 // test_mbk_energy.cpp; 8.9e-7 measured where K = 0.156, mbk-polished at 80 deg). Each K is an integral to 1e-8 relative (mbk_energy_K).
-// Cost (measured, one core): 60-170 nodes per wavelength, 20-100 ms a node for g_s of order 1
-// (5-12 s per wavelength for the whole [0, 90] deg), 1-3 s a node for g_s ~ 600 with a broad
-// lobe (minutes per wavelength: the series has hundreds of terms).
+// Cost (measured, one core): 68 nodes and 1.2 s CPU for the whole table of the nickel example
+// (sigma_s 1 um, l_c 20 um, 10 um); 82 nodes and minutes for g_s ~ 600 with a broad lobe
+// (the series has hundreds of terms).
 // Thread-safe: each base panel is built once (std::call_once), reads need no lock.
 class MbkEnergyKTable {
  public:
