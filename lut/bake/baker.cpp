@@ -661,6 +661,10 @@ void write_lut(const BakeResult& r, const Scene& sc, const std::string& path,
     prov << "material." << m << ".model = " << sc.materials[m].model->info().name << "\n";
     prov << "material." << m << ".model_crc32 = " << crc_text(sc.materials[m].model_text) << "\n";
   }
+  if (sc.atmosphere) {
+    prov << "atmosphere_file = " << std::filesystem::absolute(sc.atmosphere_file).string() << "\n";
+    prov << "atmosphere_crc32 = " << crc_text(sc.atmosphere_text) << "\n";
+  }
   prov << "budget_bt_K = " << sc.budget_bt_K << "\n";
   prov << "budget_relative_radiance = " << sc.budget_relative_radiance << "\n";
   prov << "achieved_worst_bt_K = " << r.error.worst_bt_K << "\n";

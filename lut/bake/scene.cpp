@@ -187,8 +187,9 @@ void read_atmosphere_files(Reader& r, const toml::table& atm, const std::string&
       throw InputError(r.at(atm.get(key)) + "'" + key +
                        "' and a spectral atmosphere file together: give one or the other");
   s.atmosphere_file = resolve(*file);
-  s.atmosphere =
-      std::make_shared<const io::AtmosphereSpectrum>(io::read_atmosphere_csv(s.atmosphere_file));
+  s.atmosphere_text = read_text(s.atmosphere_file, "atmosphere file");
+  s.atmosphere = std::make_shared<const io::AtmosphereSpectrum>(
+      io::parse_atmosphere_csv(s.atmosphere_text, s.atmosphere_file));
   if (suns == nullptr) return;
   if (!suns->is_array_of_tables())
     throw InputError(r.at(suns) + "'sun' must be [[atmosphere.sun]] tables");

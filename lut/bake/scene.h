@@ -96,6 +96,7 @@ struct Scene {
   // [atmosphere] file: the spectra (null = inline values) and what the bands took from them
   // (lut/bake/atmosphere.h fills the four per-band vectors above from them).
   std::string atmosphere_file;  // resolved
+  std::string atmosphere_text;  // the file's text (provenance)
   std::shared_ptr<const io::AtmosphereSpectrum> atmosphere;
   std::vector<SceneSunNode> atmosphere_sun;          // by increasing zenith
   std::vector<io::BandAtmosphere> atmosphere_bands;  // per band

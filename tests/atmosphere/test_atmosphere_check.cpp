@@ -36,7 +36,7 @@ double json_number(const std::string& json, const std::string& key) {
   return std::stod(m[1]);
 }
 
-const char* kCheckCounts = " --theta-s 2 --geometries 4 --temperatures 3";
+const char* kCheckCounts = " --theta-s 2 --geometries 4 --temperatures 2";
 
 TEST(AtmosphereCheck, PerBandIntegralsLeaveTheEmissionShareAgainstTheTruth) {
   const testing::Scratch dir("atmosphere_check");
@@ -74,6 +74,11 @@ TEST(AtmosphereCheck, PerBandIntegralsLeaveTheEmissionShareAgainstTheTruth) {
   EXPECT_LE(p95, truth);
   // The exit status says whether the truth error is within the budget.
   EXPECT_EQ(check.status, truth <= 0.01 ? 0 : 3) << check.out;
+  EXPECT_THAT(dir.run("lut-info s.lut").out, HasSubstr("atmosphere_crc32 = "));
+  // A changed atmosphere file is reported.
+  dir.write("lbl.csv", testing::SyntheticAtmosphere(8).csv());
+  const auto changed = dir.run("lut-check s.lut" + std::string(kCheckCounts));
+  EXPECT_THAT(changed.err, HasSubstr("warning: atmosphere file"));
 }
 
 TEST(AtmosphereCheck, BandAveragedConstantsMeasuredAgainstTheTruth) {

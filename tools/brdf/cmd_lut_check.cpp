@@ -118,6 +118,10 @@ int run_lut_check(int argc, char** argv) {
   if (auto it = prov.find("scene_crc32"); it != prov.end() && it->second != crc_hex(scene.text))
     std::fprintf(stderr, "brdf lut-check: warning: %s changed since the bake (crc32 %s, was %s)\n",
                  scene_path.c_str(), crc_hex(scene.text).c_str(), it->second.c_str());
+  if (auto it = prov.find("atmosphere_crc32");
+      it != prov.end() && scene.atmosphere && it->second != crc_hex(scene.atmosphere_text))
+    std::fprintf(stderr, "brdf lut-check: warning: atmosphere file %s changed since the bake\n",
+                 scene.atmosphere_file.c_str());
   if (scene.bands.size() != table.bands())
     throw UsageError(scene_path + " has " + std::to_string(scene.bands.size()) + " bands, " + path +
                      " has " + std::to_string(table.bands()));
