@@ -25,10 +25,12 @@ using ::testing::HasSubstr;
 const std::string kMaterials = std::string(BRDF_SOURCE_DIR) + "/examples/materials/";
 
 // 23 bands 7.8-12.2 um, FWHM 0.1 um: several straddle the synthetic atmosphere's strong lines.
-std::string scene_text(const std::string& atmosphere_table, const std::string& sun = "30") {
-  return "name = \"atm\"\n[sensor]\nband_first_um = 7.8\nband_last_um = 12.2\nband_count = 23\n"
-         "fwhm_um = 0.1\nsaturation_K = 1000\n[sun]\nzenith_deg = " +
-         sun +
+const char* kBands23 = "band_first_um = 7.8\nband_last_um = 12.2\nband_count = 23\n";
+
+std::string scene_text(const std::string& atmosphere_table, const std::string& sun = "30",
+                       const std::string& bands = kBands23) {
+  return "name = \"atm\"\n[sensor]\n" + bands +
+         "fwhm_um = 0.1\nsaturation_K = 1000\n[sun]\nzenith_deg = " + sun +
          "\n[view]\nfov_deg = 20\n[terrain]\ntilt_max_deg = 6\n"
          "[temperature]\nobject_K = [260, 340]\ntable_K = [200, 420]\n" +
          atmosphere_table + "[[material]]\nname = \"polished-aluminium\"\nmodel = \"" + kMaterials +
@@ -177,13 +179,17 @@ double worst_band_model_error_K(const bake::Scene& s, const bake::AtmosphereTrut
   return worst;
 }
 
-TEST(AtmosphereScene, BandAveragesMissTheTruthAndPerBandIntegralsLeaveOnlyTheEmission) {
-  const testing::Scratch dir("atmosphere_scene_measure");
-  const testing::SyntheticAtmosphere atm;
+struct Measured {
+  double averaged_K[2] = {0, 0}, per_band_K[2] = {0, 0}, emission_share_K = 0;
+};
+
+// Band-averaged constants (plain averages of each spectrum over R) and the per-band integrals,
+// each against the full-resolution truth, for polished aluminium at glint and the paint.
+Measured measure(const testing::Scratch& dir, const testing::SyntheticAtmosphere& atm,
+                 const std::string& bands) {
   dir.write("lbl.csv", atm.csv());
-  const bake::Scene exact =
-      bake::read_scene(dir.write("s.toml", scene_text("[atmosphere]\nfile = \"lbl.csv\"\n")));
-  // The band-averaged atmosphere: one plain average per band of each spectrum over R.
+  const bake::Scene exact = bake::read_scene(
+      dir.write("s.toml", scene_text("[atmosphere]\nfile = \"lbl.csv\"\n", "30", bands)));
   std::string tau, path, down, sun;
   for (std::size_t b = 0; b < exact.bands.size(); ++b) {
     const io::BandQuadrature q = io::band_quadrature(*exact.atmosphere, exact.bands[b], b);
@@ -198,27 +204,49 @@ TEST(AtmosphereScene, BandAveragesMissTheTruthAndPerBandIntegralsLeaveOnlyTheEmi
     down += sep + std::string(buf[2]);
     sun += sep + std::string(buf[3]);
   }
-  const bake::Scene averaged = bake::read_scene(
-      dir.write("avg.toml",
-                scene_text("[atmosphere]\ntransmission = [" + tau + "]\npath_radiance = [" + path +
-                           "]\ndownwelling = [" + down + "]\nsolar_irradiance = [" + sun + "]\n")));
+  const bake::Scene averaged = bake::read_scene(dir.write(
+      "avg.toml",
+      scene_text("[atmosphere]\ntransmission = [" + tau + "]\npath_radiance = [" + path +
+                     "]\ndownwelling = [" + down + "]\nsolar_irradiance = [" + sun + "]\n",
+                 "30", bands)));
   const bake::AtmosphereTruth truth(exact.atmosphere, exact);
-  double emission_share = 0;
+  Measured r;
   for (const auto& a : exact.atmosphere_bands)
-    emission_share = std::max(emission_share, a.emission_error_K);
+    r.emission_share_K = std::max(r.emission_share_K, a.emission_error_K);
   const char* names[] = {"polished aluminium at glint", "paint"};
   for (std::size_t m = 0; m < 2; ++m) {
-    const double avg = worst_band_model_error_K(averaged, truth, m);
-    const double per_band = worst_band_model_error_K(exact, truth, m);
+    r.averaged_K[m] = worst_band_model_error_K(averaged, truth, m);
+    r.per_band_K[m] = worst_band_model_error_K(exact, truth, m);
     std::printf(
-        "%s: band-averaged constants %.4g K, per-band integrals %.4g K (emission share "
-        "%.4g K)\n",
-        names[m], avg, per_band, emission_share);
-    EXPECT_GE(avg, 0.1) << names[m];
-    EXPECT_LT(per_band, avg) << names[m];
+        "%zu bands, %s: band-averaged constants %.4g K, per-band integrals %.4g K "
+        "(emission share %.4g K)\n",
+        exact.bands.size(), names[m], r.averaged_K[m], r.per_band_K[m], r.emission_share_K);
+  }
+  return r;
+}
+
+TEST(AtmosphereScene, BandAveragesMissTheTruthAndPerBandIntegralsLeaveOnlyTheEmission) {
+  const testing::Scratch dir("atmosphere_scene_measure");
+  const Measured r = measure(dir, testing::SyntheticAtmosphere(), kBands23);
+  for (std::size_t m = 0; m < 2; ++m) {
+    EXPECT_GE(r.averaged_K[m], 0.1) << m;
+    EXPECT_LT(r.per_band_K[m], r.averaged_K[m]) << m;
     // What the per-band integrals leave is the emission's alone (the grid of the minimax is
     // finer than the three temperatures here, so it bounds them).
-    EXPECT_LE(per_band, emission_share * (1 + 1e-6) + 1e-9) << names[m];
+    EXPECT_LE(r.per_band_K[m], r.emission_share_K * (1 + 1e-6) + 1e-9) << m;
+  }
+}
+
+// The same on the issue's band set (103 bands 7.6-12.3 um, FWHM 0.1 um).
+TEST(AtmosphereScene, BandAveragesOn103Bands) {
+  const testing::Scratch dir("atmosphere_scene_103");
+  testing::SyntheticAtmosphere atm;
+  atm.nu_hi_cm1 = 1400.0;  // the 7.6 um band needs 7.3 um
+  const Measured r =
+      measure(dir, atm, "band_first_um = 7.6\nband_last_um = 12.3\nband_count = 103\n");
+  for (std::size_t m = 0; m < 2; ++m) {
+    EXPECT_GE(r.averaged_K[m], 0.1) << m;
+    EXPECT_LE(r.per_band_K[m], r.emission_share_K * (1 + 1e-6) + 1e-9) << m;
   }
 }
 
