@@ -44,6 +44,7 @@ void TruthStats::merge(const TruthStats& o) {
   sum_sq_K += o.sum_sq_K;
   reference_worst_K = std::max(reference_worst_K, o.reference_worst_K);
   reference_sum_sq_K += o.reference_sum_sq_K;
+  n_reference_undefined += o.n_reference_undefined;
   errors_K.insert(errors_K.end(), o.errors_K.begin(), o.errors_K.end());
 }
 
@@ -148,8 +149,12 @@ ErrorStats measure_material(const Reference& ref, const rt::CorrectionTable& tab
             TruthStats& ts = st.truth;
             ts.errors_K.push_back(static_cast<float>(et));
             ts.sum_sq_K += et * et;
-            ts.reference_sum_sq_K += er * er;
-            ts.reference_worst_K = std::max(ts.reference_worst_K, er);
+            if (std::isfinite(er)) {
+              ts.reference_sum_sq_K += er * er;
+              ts.reference_worst_K = std::max(ts.reference_worst_K, er);
+            } else {
+              ++ts.n_reference_undefined;  // the band model finds no emission (L_e <= 0)
+            }
             if (et > ts.worst_K) {
               ts.worst_K = et;
               ts.worst_T_K = T;
@@ -225,6 +230,8 @@ std::string describe(const TruthStats& t) {
        << t.worst_T_K << " K)";
   os << "; band model alone (double precision): worst " << t.reference_worst_K << " K, rms "
      << t.reference_rms_K() << " K";
+  if (t.n_reference_undefined)
+    os << " (" << t.n_reference_undefined << " samples where it finds no emission)";
   return os.str();
 }
 

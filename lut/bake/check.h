@@ -42,6 +42,7 @@ struct TruthStats {
   std::vector<float> errors_K;  // every compared band sample (for percentiles)
   double worst_T_K = 0;         // the sample temperature and band of the worst
   std::size_t worst_band = 0, worst_material = 0;
+  long n_reference_undefined = 0;  // samples the band model cannot invert (no emission left)
   double rms_K() const;
   double reference_rms_K() const;
   double percentile_K(double p) const;  // p in [0, 100]
