@@ -9,6 +9,10 @@
 //              (10 x the nominal 100 lines/s): latency p50/p99 under that load, and whether any
 //              frame was lost.
 // The capture fake repeats 64 lines rendered once, so it costs a copy and no forward model.
+// With disk_mb_s > 0 every run writes through ThrottledFileIo (drivers/fake_file_io.h) held to
+// that rate, as a board's eMMC or USB disk. With stall_s > 0 a fourth run, `stall`, paces the
+// sensor at the nominal 100 lines/s for stall_s + 4 s, and the disk stops once for stall_s,
+// 1 s into the run: it reports whether anything was lost and the deepest queue.
 #include <cstdint>
 #include <string>
 
@@ -21,6 +25,11 @@ struct BenchConfig {
   std::uint32_t pixels = 384;
   std::uint64_t lines = 3000;
   double paced_rate_hz = 1000.0;
+  std::uint32_t products = 0;  // Product bits (pipeline.h); 0: all
+  std::uint32_t slots = 8;     // line buffers of every run
+  double disk_mb_s = 0;        // throttled sink (MB = 1e6 bytes); 0: unthrottled
+  double stall_s = 0;          // the stall run (0: none)
+  double nominal_rate_hz = 100.0;
 };
 
 // Runs the three measurements; returns one JSON object (or {"status":"invalid",...}).

@@ -19,13 +19,26 @@ const std::vector<OptionSpec>& Options::specs() {
        "radiometric calibration file (gain/offset per pixel-band)"},
       {"out", ".", "output", "directory of the ENVI products"},
       {"prefix", "flight", "output", "file name prefix: PREFIX_NNNN_PRODUCT.bil/.hdr"},
-      {"products", "all", "output",
+      {"products", "raw,flags", "output",
        "comma list of raw,radiance,emission,temperature,glint,"
-       "glint_mask,lambertian_delta,flags,geometry, or all"},
+       "glint_mask,lambertian_delta,flags,geometry, or all. The default keeps what cannot be "
+       "recomputed (raw counts, pixel flags; the lines CSV always): `brdf replay` recomputes the "
+       "rest bit for bit, and all of them at 384 x 103 is 0.9 MB a line, 89 MB/s at 100 lines/s"},
       {"rotate-mb", "4096", "output", "start a new file set beyond this many MB (all products)"},
       {"rotate-seconds", "600", "output", "start a new file set after this many seconds of lines"},
+      {"sync-seconds", "1", "output",
+       "fdatasync the files and rewrite the headers after this many seconds of lines: after a "
+       "power cut at most this much is missing behind a header that describes the data"},
+      {"low-space-mb", "512", "output",
+       "raise the low-space alarm (counted, a low_space marker) when the output file system has "
+       "less than this many MiB free (0: never)"},
       {"threads", "3", "pipeline", "3: capture, correction and output threads; 1: one thread"},
-      {"slots", "8", "pipeline", "line buffers in flight (the bound of every queue)"},
+      {"queue-seconds", "4", "pipeline",
+       "seconds of lines (at --line-rate-hz) held in RAM while the disk or the correction is "
+       "behind: a write stall that long loses nothing"},
+      {"slots", "0", "pipeline",
+       "line buffers in flight, the bound of every queue (0: --queue-seconds x --line-rate-hz, "
+       "at least 8)"},
       {"dequeue-timeout-ms", "100", "pipeline", "wait for a frame before counting a timeout"},
       {"watchdog-timeouts", "5", "pipeline", "consecutive timeouts that restart the stream"},
       {"watchdog-errors", "3", "pipeline", "consecutive DQBUF errors that restart the stream"},
@@ -67,6 +80,12 @@ const std::vector<OptionSpec>& Options::specs() {
       {"bench", "off", "benchmark", "measure lines/s and latency on the fakes, print JSON", true},
       {"bench-lines", "3000", "benchmark", "lines per benchmark run"},
       {"bench-dir", "/dev/shm", "benchmark", "where the benchmark writes (tmpfs)"},
+      {"bench-disk-mb-s", "0", "benchmark",
+       "hold the benchmark's writes to this many MB/s, as a board's disk (0: as fast as the "
+       "bench-dir takes them)"},
+      {"bench-stall-s", "0", "benchmark",
+       "measure a write stall of this many seconds in the paced run at the nominal line rate "
+       "(the disk stops once, 1 s into the run): whether anything was lost"},
       {"help", "off", "general", "this text", true},
       {"version", "off", "general", "print the version", true},
   };

@@ -1,5 +1,7 @@
 #include "firmware/app/sensor_app.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -47,7 +49,14 @@ PipelineConfig pipeline_config(const Options& o) {
   const long long threads = o.integer("threads", 1, 3);
   if (threads != 1 && threads != 3) throw UsageError("--threads: 1 or 3");
   p.threaded = threads == 3;
-  p.slots = static_cast<std::uint32_t>(o.integer("slots", 2, 256));
+  // Line buffers: --queue-seconds of lines at the nominal rate unless --slots says.
+  const long long slots = o.integer("slots", 0, 1 << 20);
+  const double line_rate_hz = o.real("line-rate-hz", 1, 100000);
+  const double queue_s = o.real("queue-seconds", 0, 3600);
+  p.slots = slots > 0 ? static_cast<std::uint32_t>(slots)
+                      : static_cast<std::uint32_t>(
+                            std::max(8.0, std::min(1048576.0, std::ceil(queue_s * line_rate_hz))));
+  if (p.slots < 2) throw UsageError("--slots: at least 2");
   p.dequeue_timeout = std::chrono::milliseconds(o.integer("dequeue-timeout-ms", 1, 60000));
   p.watchdog_timeouts = static_cast<int>(o.integer("watchdog-timeouts", 1, 1000));
   p.watchdog_errors = static_cast<int>(o.integer("watchdog-errors", 1, 1000));
@@ -99,6 +108,8 @@ int run_simulate(const Options& o) {
   c.nav.speed_m_s = o.real("sim-speed-m-s", 0, 1000);
   c.surface_temperature_K = o.real("sim-temperature-k", 200, 400);
   c.delta_t_s = o.real("delta-t-s", -1, 1000);
+  c.sync_seconds = o.real("sync-seconds", 0.01, 3600);
+  c.low_space_bytes = static_cast<std::uint64_t>(o.integer("low-space-mb", 0, 1LL << 30)) << 20;
   PipelineConfig p = pipeline_config(o);
   p.status_stream = nullptr;  // the simulation runs faster than real time
   const SimulationResult r = run_simulation(c, o.text("lut"), o.text("out"), p, o.text("material"));
@@ -114,6 +125,12 @@ int run_bench(const Options& o) {
   b.directory = o.text("bench-dir");
   b.pixels = static_cast<std::uint32_t>(o.integer("width", 1, 8192));
   b.lines = static_cast<std::uint64_t>(o.integer("bench-lines", 10, 10'000'000));
+  const PipelineConfig pc = pipeline_config(o);
+  b.products = pc.products;
+  b.slots = pc.slots;
+  b.nominal_rate_hz = o.real("line-rate-hz", 1, 100000);
+  b.disk_mb_s = o.real("bench-disk-mb-s", 0, 1e5);
+  b.stall_s = o.real("bench-stall-s", 0, 600);
   const std::string json = run_benchmark(b);
   std::printf("%s\n", json.c_str());
   return json.find("\"status\":\"ok\"") != std::string::npos ? 0 : 1;
@@ -134,6 +151,7 @@ int run_board(const Options& o) {
   PipelineConfig pc = pipeline_config(o);
   pc.sensor = sensor_model(o, v.width);
   pc.time.trigger_window_ns = 2 * v.frame_period_ns;
+  pc.frame_period_ns = v.frame_period_ns;
 
   std::unique_ptr<Calibration> cal;
   try {
@@ -199,20 +217,19 @@ int run_board(const Options& o) {
   sc.prefix = o.text("prefix");
   sc.rotate_bytes = static_cast<std::uint64_t>(o.integer("rotate-mb", 1, 1 << 22)) << 20;
   sc.rotate_seconds = o.real("rotate-seconds", 1, 1e6);
+  sc.sync_seconds = o.real("sync-seconds", 0.01, 3600);
+  sc.low_space_bytes = static_cast<std::uint64_t>(o.integer("low-space-mb", 0, 1LL << 30)) << 20;
   // The calibration beside the products (named in every header): a replay of the raw counts
-  // then applies the very gains the board applied.
-  const std::string cal_copy = sc.prefix + "_calibration.cal";
+  // then applies the very gains the board applied. An earlier recording's copy is never
+  // replaced (place_calibration_copy).
   std::error_code ec;
   std::filesystem::create_directories(sc.directory, ec);
-  const std::string cal_dst = sc.directory + "/" + cal_copy;
-  if (!std::filesystem::equivalent(cal_path, cal_dst, ec)) {  // not already the same file
-    ec.clear();
-    std::filesystem::copy_file(cal_path, cal_dst, std::filesystem::copy_options::overwrite_existing,
-                               ec);
-  }
-  if (ec) {
+  std::string cal_copy;
+  try {
+    cal_copy = place_calibration_copy(sc.directory, sc.prefix, cal_path);
+  } catch (const std::exception& e) {
     std::fprintf(stderr, "brdf-sensor: copying %s to %s: %s\n", cal_path.c_str(),
-                 sc.directory.c_str(), ec.message().c_str());
+                 sc.directory.c_str(), e.what());
     return 1;
   }
   pc.header_fields.emplace_back("calibration file", "{" + cal_copy + "}");
@@ -220,6 +237,8 @@ int run_board(const Options& o) {
   Pipeline pipeline(pc, PipelineDevices{source, gpio.get(), nav.get(), sink, clock}, *cal, holder);
   const SignalScope signals(pipeline);
   const PipelineResult r = pipeline.run();
+  if (!sink.recovery_note().empty())
+    std::fprintf(stderr, "brdf-sensor: recovered: %s\n", sink.recovery_note().c_str());
   if (r.status != Status::kOk)
     std::fprintf(stderr, "brdf-sensor: %s (%s)\n", r.message.c_str(), status_name(r.status));
   std::printf("%s\n", pipeline.summary_json(r).c_str());

@@ -385,13 +385,46 @@ SimulatedFlight::SimulatedFlight(const SimulationConfig& config, const std::stri
   EnviSinkConfig sink_config;
   sink_config.directory = out_dir;
   sink_config.prefix = "sim";
+  sink_config.sync_seconds = c.sync_seconds;
+  sink_config.low_space_bytes = c.low_space_bytes;
+  sink_config.io = c.file_io;
   sink_ = std::make_unique<EnviSink>(sink_config);
   // The calibration beside the products (named in every header), so that a replay of the raw
-  // counts applies the very gains and offsets the board applied.
+  // counts applies the very gains and offsets the board applied; an earlier recording's copy
+  // is never replaced (place_calibration_copy).
+  const std::string tmp = out_dir + "/.sim_calibration.tmp";
   try {
     std::filesystem::create_directories(out_dir);
-    response_->calibration.write(out_dir + "/sim_calibration.cal");
+    response_->calibration.write(tmp);
+    calibration_name_ = place_calibration_copy(out_dir, "sim", tmp);
+    std::filesystem::remove(tmp);
   } catch (const std::exception& e) { error_ = out_dir + "/sim_calibration.cal: " + e.what(); }
+}
+
+std::string place_calibration_copy(const std::string& dir, const std::string& prefix,
+                                   const std::string& source) {
+  const auto file_bytes = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::vector<char>((std::istreambuf_iterator<char>(in)),
+                             std::istreambuf_iterator<char>());
+  };
+  const std::vector<char> bytes = file_bytes(source);
+  for (int k = 0; k < 10000; ++k) {
+    const std::string name =
+        prefix + "_calibration" + (k == 0 ? std::string() : "_" + std::to_string(k)) + ".cal";
+    const std::string path = dir + "/" + name;
+    std::error_code ec;
+    if (std::filesystem::exists(path, ec)) {
+      if (std::filesystem::equivalent(source, path, ec) || file_bytes(path) == bytes) return name;
+      continue;  // another calibration, named by an earlier recording: keep it
+    }
+    std::ofstream out(path, std::ios::binary);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.close();
+    if (!out) throw std::runtime_error("cannot write " + path);
+    return name;
+  }
+  throw std::runtime_error(dir + ": no free calibration copy name for " + prefix);
 }
 
 SimulatedFlight::~SimulatedFlight() = default;
@@ -400,8 +433,9 @@ PipelineConfig SimulatedFlight::pipeline_config(PipelineConfig pc) const {
   pc.sensor = config_.sensor;
   pc.delta_t_s = config_.delta_t_s;
   pc.expected_frames = config_.lines;
-  pc.header_fields.emplace_back("calibration file", "{sim_calibration.cal}");
+  pc.header_fields.emplace_back("calibration file", "{" + calibration_name_ + "}");
   pc.time.trigger_window_ns = 2 * config_.frame_period_ns;
+  pc.frame_period_ns = config_.frame_period_ns;
   FakeV4l2Device* device = device_.get();
   pc.end_of_input = [device] { return device->exhausted(); };
   return pc;
@@ -596,6 +630,7 @@ std::vector<std::string> FaultedFlight::check() const {
         break;
       case MarkerKind::kLutSwap: ++swaps; break;
       case MarkerKind::kLutRejected: ++refusals; break;
+      case MarkerKind::kLowSpace: break;
     }
   }
   capture_gaps_whole =

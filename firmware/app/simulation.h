@@ -50,7 +50,18 @@ struct SimulationConfig {
   FakeNavConfig nav;
   SensorModelConfig sensor;
   double delta_t_s = -1.0;
+  // The recording (EnviSinkConfig): sync cadence, low-space alarm, file layer (nullptr: POSIX).
+  double sync_seconds = 1.0;
+  std::uint64_t low_space_bytes = std::uint64_t{512} << 20;
+  FileIo* file_io = nullptr;
 };
+
+// Copies the calibration file `source` beside the products as PREFIX_calibration.cal, or, when
+// that name holds another calibration (an earlier recording's), PREFIX_calibration_K.cal for the
+// first free K; the copy of an identical file is reused. Returns the name (no directory).
+// Throws std::runtime_error when it cannot write.
+std::string place_calibration_copy(const std::string& dir, const std::string& prefix,
+                                   const std::string& source);
 
 // What the fault script will make the pipeline see (the simulation's own bookkeeping).
 struct FaultPlan {
@@ -199,6 +210,7 @@ class SimulatedFlight {
   std::unique_ptr<EnviSink> sink_;
   std::unique_ptr<Pipeline> pipeline_;
   Sink* sink_override_ = nullptr;
+  std::string calibration_name_ = "sim_calibration.cal";
 };
 
 // A simulated flight under a FaultSchedule: the schedule's faults scripted on the fakes, the

@@ -64,6 +64,11 @@ class FakeSink final : public Sink {
   Status write_marker(const Marker& marker) override;
   Status write_line(const LineRecord& record, std::span<const void* const> data) override;
   Status close() override;
+  // Forwarded to the inner sink (none: nothing to do, no events).
+  Status sync() override { return inner_ != nullptr ? inner_->sync() : Status::kOk; }
+  SinkEvents take_events() override {
+    return inner_ != nullptr ? inner_->take_events() : SinkEvents{};
+  }
   const char* last_error() const override { return error_.c_str(); }
 
   const std::vector<FakeSinkLine>& lines() const { return lines_; }

@@ -41,6 +41,7 @@ const char* marker_kind_name(MarkerKind k) {
     case MarkerKind::kLutSwap: return "lut_swap";
     case MarkerKind::kLutRejected: return "lut_rejected";
     case MarkerKind::kStreamRestart: return "stream_restart";
+    case MarkerKind::kLowSpace: return "low_space";
   }
   return "unknown";
 }

@@ -74,18 +74,23 @@ enum class MarkerKind : std::uint8_t {
   kLutSwap,        // table generation `count` in use from line `first` on
   kLutRejected,    // a new table was refused before line `first`; generation `count` stays
   kStreamRestart,  // `count` watchdog restarts of the stream after frame `first`
+  kLowSpace,       // free space fell below the alarm threshold at line `first`: `count` MiB left
 };
 const char* marker_kind_name(MarkerKind k);
 
 // Why frames in a gap were lost (bit set).
 enum GapReason : std::uint32_t {
-  kGapDriverDrop = 1u << 0,  // the sequence jumped: lost before reaching us
-  kGapCorrupt = 1u << 1,     // buffer with the error flag or a short payload
-  kGapIoError = 1u << 2,     // DQBUF failed
-  kGapTimeout = 1u << 3,     // inside a stall that timed out the dequeue
-  kGapRestart = 1u << 4,     // across a stream restart
-  kGapUnknownEnd = 1u << 5,  // after the last frame, at the end of the input
-  kGapWriteError = 1u << 6,  // captured (or a gap marker) but the sink refused the write
+  kGapDriverDrop = 1u << 0,    // the sequence jumped: lost before reaching us
+  kGapCorrupt = 1u << 1,       // buffer with the error flag or a short payload
+  kGapIoError = 1u << 2,       // DQBUF failed
+  kGapTimeout = 1u << 3,       // inside a stall that timed out the dequeue
+  kGapRestart = 1u << 4,       // across a stream restart
+  kGapUnknownEnd = 1u << 5,    // after the last frame, at the end of the input
+  kGapWriteError = 1u << 6,    // captured (or a gap marker) but the sink refused the write
+  kGapSyncLost = 1u << 7,      // written, then lost: the fdatasync (write-back) that was to make
+                               // them durable failed, and the files were cut back to the last one
+  kGapBackPressure = 1u << 8,  // lost while every line buffer waited in a queue (the disk
+                               // or the correction behind): the program could not keep them
 };
 
 struct Marker {
@@ -97,6 +102,21 @@ struct Marker {
   double t_utc_s = 0;         // time of the line that follows (or of the event)
 };
 
+// What happened inside the sink besides accepting or refusing a call (take_events()).
+struct SinkEvents {
+  // Lines the sink had accepted that a failed fdatasync (or an EIO write) took back: the files
+  // were cut to the last durable state. They cover frames [lost_first, lost_last] (lines and
+  // gap markers written since the last good sync); marker rows of other kinds cut with them are
+  // counted in lost_markers.
+  bool lost = false;  // [lost_first, lost_last] is set
+  std::uint64_t lost_lines = 0;
+  std::uint64_t lost_first = 0, lost_last = 0;
+  std::uint64_t lost_markers = 0;
+  // Free space fell below the alarm threshold (reported once per fall).
+  bool low_space = false;
+  std::uint64_t free_bytes = 0;
+};
+
 class Sink {
  public:
   virtual ~Sink() = default;
@@ -104,6 +124,10 @@ class Sink {
   virtual Status write_marker(const Marker& marker) = 0;
   // One line: data[p] points to product p's line (bands x samples, band-major, its type).
   virtual Status write_line(const LineRecord& record, std::span<const void* const> data) = 0;
+  // Makes everything accepted so far durable now (the sink also does it on its own cadence).
+  virtual Status sync() { return Status::kOk; }
+  // Events since the last call (and clears them).
+  virtual SinkEvents take_events() { return {}; }
   // Finishes the current files (headers with the final line count). Idempotent.
   virtual Status close() = 0;
   virtual const char* last_error() const = 0;

@@ -36,6 +36,11 @@ struct Counters {
   std::atomic<std::uint64_t> lines_unwritten{0};  // captured lines the sink refused
   std::atomic<std::uint64_t> write_gaps{0};       // write-gap markers recorded after a refusal
   std::atomic<std::uint64_t> markers_lost{0};     // markers refused with the retry ring full
+                                                  // (or cut back by a failed sync)
+  std::atomic<std::uint64_t> lines_sync_lost{0};  // written, then taken back by a failed sync
+  std::atomic<std::uint64_t> sync_failures{0};    // failed fdatasync / EIO writes in the sink
+  std::atomic<std::uint64_t> low_space_alarms{0};
+  std::atomic<std::uint64_t> backpressure_waits{0};  // capture found no free slot (20 ms waits)
 };
 
 // Latency histogram: 100 logarithmic bins per decade from 1 us to 100 s (bin width 2.3 %),

@@ -74,11 +74,21 @@ struct Pipeline::Slot {
   Marker markers[8];
   std::uint32_t marker_count = 0;
   std::vector<std::uint16_t> counts;
-  std::vector<float> radiance, emission, temperature, glint, delta;
-  std::vector<std::uint8_t> glint_mask;
   std::vector<std::uint32_t> flags;
   std::vector<std::uint16_t> flags16;
-  std::vector<double> geometry;  // 6 bands x width: wi_x, wi_y, wi_z, ws_x, ws_y, ws_z
+  // The other products: the slot's own storage when the product is written, else the
+  // correction stage's one shared line (only that stage touches them, one line at a time), so
+  // a slot holds only what waits for the disk.
+  std::vector<float> own_float[5];
+  std::vector<std::uint8_t> own_mask;
+  std::vector<double> own_geometry;
+  float* radiance = nullptr;
+  float* emission = nullptr;
+  float* temperature = nullptr;
+  float* glint = nullptr;
+  float* delta = nullptr;
+  std::uint8_t* glint_mask = nullptr;
+  double* geometry = nullptr;  // 6 bands x width: wi_x, wi_y, wi_z, ws_x, ws_y, ws_z
 };
 
 struct Pipeline::Queues {
@@ -103,18 +113,32 @@ Pipeline::Pipeline(PipelineConfig config, PipelineDevices devices, const Calibra
                                 std::to_string(width_));
   if (config_.slots < 2) config_.slots = 2;
   const std::size_t n = std::size_t{width_} * bands_;
+  const auto written = [&](Product p) { return (config_.products & (1u << p)) != 0; };
+  const Product float_products[5] = {kProductRadiance, kProductEmission, kProductTemperature,
+                                     kProductGlint, kProductLambertianDelta};
+  for (int k = 0; k < 5; ++k)
+    if (!written(float_products[k])) shared_float_[k].resize(n);
+  if (!written(kProductGlintMask)) shared_mask_.resize(width_);
+  if (!written(kProductGeometry)) shared_geometry_.resize(std::size_t{6} * width_);
   for (std::uint32_t i = 0; i < config_.slots; ++i) {
     auto s = std::make_unique<Slot>();
     s->counts.resize(n);
-    s->radiance.resize(n);
-    s->emission.resize(n);
-    s->temperature.resize(n);
-    s->glint.resize(n);
-    s->delta.resize(n);
-    s->glint_mask.resize(width_);
     s->flags.resize(width_);
     s->flags16.resize(width_);
-    s->geometry.resize(std::size_t{6} * width_);
+    float* floats[5] = {};
+    for (int k = 0; k < 5; ++k) {
+      if (written(float_products[k])) s->own_float[k].resize(n);
+      floats[k] = written(float_products[k]) ? s->own_float[k].data() : shared_float_[k].data();
+    }
+    s->radiance = floats[0];
+    s->emission = floats[1];
+    s->temperature = floats[2];
+    s->glint = floats[3];
+    s->delta = floats[4];
+    if (written(kProductGlintMask)) s->own_mask.resize(width_);
+    s->glint_mask = written(kProductGlintMask) ? s->own_mask.data() : shared_mask_.data();
+    if (written(kProductGeometry)) s->own_geometry.resize(std::size_t{6} * width_);
+    s->geometry = written(kProductGeometry) ? s->own_geometry.data() : shared_geometry_.data();
     slots_.push_back(std::move(s));
   }
   queues_ = std::make_unique<Queues>(slots_.size());
@@ -412,7 +436,7 @@ void Pipeline::correct(Slot& slot) {
   std::fill(slot.flags.begin(), slot.flags.end(), line_flags);
 
   CalibrationStats stats;
-  calibration_.apply(slot.counts.data(), slot.radiance.data(), slot.flags.data(), stats);
+  calibration_.apply(slot.counts.data(), slot.radiance, slot.flags.data(), stats);
   counters_.saturated_samples.fetch_add(stats.saturated_samples, std::memory_order_relaxed);
   counters_.bad_pixel_samples.fetch_add(stats.bad_samples, std::memory_order_relaxed);
 
@@ -433,7 +457,7 @@ void Pipeline::correct(Slot& slot) {
   for (std::size_t x0 = 0; x0 < w; x0 += kPixelTile) {
     const std::size_t n = std::min<std::size_t>(kPixelTile, w - x0);
     for (std::size_t b = 0; b < nb; ++b) {
-      const float* src = slot.radiance.data() + b * w + x0;
+      const float* src = slot.radiance + b * w + x0;
       for (std::size_t p = 0; p < n; ++p) pixel_radiance_[p * nb + b] = src[p];
     }
     for (std::size_t p = 0; p < n; ++p) {
@@ -458,10 +482,10 @@ void Pipeline::correct(Slot& slot) {
       }
     }
     for (std::size_t b = 0; b < nb; ++b) {
-      float* e = slot.emission.data() + b * w + x0;
-      float* t = slot.temperature.data() + b * w + x0;
-      float* gl = slot.glint.data() + b * w + x0;
-      float* d = slot.delta.data() + b * w + x0;
+      float* e = slot.emission + b * w + x0;
+      float* t = slot.temperature + b * w + x0;
+      float* gl = slot.glint + b * w + x0;
+      float* d = slot.delta + b * w + x0;
       for (std::size_t p = 0; p < n; ++p) {
         e[p] = out_emission_[p * nb + b];
         t[p] = out_temperature_[p * nb + b];
@@ -488,14 +512,16 @@ bool Pipeline::write_marker(const Marker& m) {
   return true;
 }
 
-void Pipeline::widen_write_gap(std::uint64_t first, std::uint64_t last) {
+void Pipeline::widen_write_gap(std::uint64_t first, std::uint64_t last, std::uint32_t reasons) {
   if (!write_gap_open_) {
     write_gap_open_ = true;
     write_gap_first_ = first;
     write_gap_last_ = last;
+    write_gap_reasons_ = reasons;
   } else {
     write_gap_first_ = std::min(write_gap_first_, first);
     write_gap_last_ = std::max(write_gap_last_, last);
+    write_gap_reasons_ |= reasons;
   }
 }
 
@@ -503,9 +529,9 @@ void Pipeline::widen_write_gap(std::uint64_t first, std::uint64_t last) {
 // sink takes them.
 void Pipeline::flush_write_gap(double t_utc_s) {
   if (write_gap_open_) {
-    const Marker gap{MarkerKind::kGap, write_gap_first_,
-                     write_gap_last_,  write_gap_last_ - write_gap_first_ + 1,
-                     kGapWriteError,   t_utc_s};
+    const Marker gap{MarkerKind::kGap,   write_gap_first_,
+                     write_gap_last_,    write_gap_last_ - write_gap_first_ + 1,
+                     write_gap_reasons_, t_utc_s};
     if (!write_marker(gap)) return;
     write_gap_open_ = false;
     counters_.write_gaps.fetch_add(1, std::memory_order_relaxed);
@@ -516,6 +542,54 @@ void Pipeline::flush_write_gap(double t_utc_s) {
   retry_count_ -= done;
 }
 
+// What the sink reports besides refusals: lines a failed sync took back (no longer written:
+// a gap of their own reason), and the low-space alarm (counted and marked).
+void Pipeline::take_sink_events(std::uint64_t sequence, double t_utc_s) {
+  const SinkEvents e = dev_.sink.take_events();
+  if (e.lost) {
+    counters_.lines_written.fetch_sub(e.lost_lines, std::memory_order_relaxed);
+    counters_.lines_sync_lost.fetch_add(e.lost_lines, std::memory_order_relaxed);
+    counters_.sync_failures.fetch_add(1, std::memory_order_relaxed);
+    counters_.markers_lost.fetch_add(e.lost_markers, std::memory_order_relaxed);
+    log("sink: a sync failed, frames %llu..%llu (%llu lines) were not made durable: %s",
+        static_cast<unsigned long long>(e.lost_first), static_cast<unsigned long long>(e.lost_last),
+        static_cast<unsigned long long>(e.lost_lines), dev_.sink.last_error());
+    widen_write_gap(e.lost_first, e.lost_last, kGapSyncLost);
+  }
+  if (e.low_space) {
+    counters_.low_space_alarms.fetch_add(1, std::memory_order_relaxed);
+    const std::uint64_t mib = e.free_bytes >> 20;
+    log("sink: low space: %llu MiB left", static_cast<unsigned long long>(mib));
+    const Marker m{MarkerKind::kLowSpace, sequence, sequence, mib, 0, t_utc_s};
+    if (retry_count_ != 0 || !write_marker(m)) {
+      if (retry_count_ < std::size(retry_))
+        retry_[retry_count_++] = m;
+      else
+        counters_.markers_lost.fetch_add(1, std::memory_order_relaxed);
+    }
+  }
+}
+
+// The end of the output: everything durable, what that reports, the last write gap, close.
+void Pipeline::finish_output() {
+  if (dev_.sink.sync() != Status::kOk)
+    counters_.write_errors.fetch_add(1, std::memory_order_relaxed);
+  take_sink_events(next_sequence_, last_t_utc_s_);
+  flush_write_gap(last_t_utc_s_);
+  if (const Status s = dev_.sink.close(); s != Status::kOk) {
+    counters_.write_errors.fetch_add(1, std::memory_order_relaxed);
+    log("sink: close: %s", dev_.sink.last_error());
+  }
+  const SinkEvents late = dev_.sink.take_events();  // lost by the final sync: counted only
+  if (late.lost) {
+    counters_.lines_written.fetch_sub(late.lost_lines, std::memory_order_relaxed);
+    counters_.lines_sync_lost.fetch_add(late.lost_lines, std::memory_order_relaxed);
+    counters_.sync_failures.fetch_add(1, std::memory_order_relaxed);
+    log("sink: the final sync failed: %llu lines not durable",
+        static_cast<unsigned long long>(late.lost_lines));
+  }
+}
+
 void Pipeline::output(Slot& slot) {
   flush_write_gap(slot.has_line ? slot.record.t_utc_s : last_t_utc_s_);
   for (std::uint32_t i = 0; i < slot.marker_count; ++i) {
@@ -523,7 +597,7 @@ void Pipeline::output(Slot& slot) {
     // While earlier markers wait, later ones queue behind them (the CSV stays in order).
     if ((retry_count_ == 0 || m.kind == MarkerKind::kGap) && write_marker(m)) continue;
     if (m.kind == MarkerKind::kGap)
-      widen_write_gap(m.first, m.last);
+      widen_write_gap(m.first, m.last, kGapWriteError);
     else if (retry_count_ < std::size(retry_))
       retry_[retry_count_++] = m;
     else
@@ -531,10 +605,9 @@ void Pipeline::output(Slot& slot) {
   }
   if (!slot.has_line) return;
   product_data_.clear();
-  const void* all[kProductCount] = {
-      slot.counts.data(),      slot.radiance.data(), slot.emission.data(),
-      slot.temperature.data(), slot.glint.data(),    slot.glint_mask.data(),
-      slot.delta.data(),       slot.flags16.data(),  slot.geometry.data()};
+  const void* all[kProductCount] = {slot.counts.data(), slot.radiance,       slot.emission,
+                                    slot.temperature,   slot.glint,          slot.glint_mask,
+                                    slot.delta,         slot.flags16.data(), slot.geometry};
   for (std::uint32_t p = 0; p < kProductCount; ++p)
     if (config_.products & (1u << p)) product_data_.push_back(all[p]);
   const Status s = dev_.sink.write_line(slot.record, product_data_);
@@ -543,10 +616,11 @@ void Pipeline::output(Slot& slot) {
     log("sink: line %llu not written: %s", static_cast<unsigned long long>(slot.record.sequence),
         dev_.sink.last_error());
     counters_.lines_unwritten.fetch_add(1, std::memory_order_relaxed);
-    widen_write_gap(slot.record.sequence, slot.record.sequence);
+    widen_write_gap(slot.record.sequence, slot.record.sequence, kGapWriteError);
   } else {
     counters_.lines_written.fetch_add(1, std::memory_order_relaxed);
   }
+  take_sink_events(slot.record.sequence, slot.record.t_utc_s);
   latency_.record(steady_ns() - slot.captured_steady_ns);
 }
 
@@ -561,9 +635,22 @@ void Pipeline::capture_thread() {
       healthy = want;
     }
     if (slot == nullptr && !queues_->free.pop(slot, kQueueWait)) {
+      // Every slot waits in a queue (the disk or the correction is behind): frames the driver
+      // drops meanwhile are lost to back-pressure, and the gap that shows them says so when
+      // the wait lasted a frame period or more of the device's clock.
+      counters_.backpressure_waits.fetch_add(1, std::memory_order_relaxed);
+      if (!starved_) {
+        starved_ = true;
+        starved_since_ns_ = dev_.clock.monotonic_ns();
+      }
       if (stop_requested()) break;
       drain_sync();
       continue;
+    }
+    if (starved_) {
+      starved_ = false;
+      if (dev_.clock.monotonic_ns() - starved_since_ns_ >= config_.frame_period_ns)
+        pending_reasons_ |= kGapBackPressure;
     }
     const CaptureOutcome o = capture_one(*slot);
     if (o == CaptureOutcome::kLine) {
@@ -601,11 +688,8 @@ void Pipeline::output_thread() {
     output(*slot);
     queues_->free.push(slot, std::chrono::hours(1));
   }
-  flush_write_gap(last_t_utc_s_);
-  if (const Status s = dev_.sink.close(); s != Status::kOk) {
-    counters_.write_errors.fetch_add(1, std::memory_order_relaxed);
-    log("sink: close: %s", dev_.sink.last_error());
-  }
+  finish_output();
+  output_done_.store(true, std::memory_order_release);
 }
 
 void Pipeline::control_tick(std::int64_t& next_status_ns, LatencyHistogram::Snapshot& last,
@@ -734,7 +818,7 @@ PipelineResult Pipeline::run() {
     thread_handles_[1] = correction.native_handle();
     thread_handles_[2] = out.native_handle();
     // The control loop: reloads and status, off the hot path, until the output is done.
-    while (!capture_done_.load(std::memory_order_acquire)) {
+    while (!output_done_.load(std::memory_order_acquire)) {
       control_tick(next_status, last, last_cpu, last_wall);
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
@@ -764,11 +848,7 @@ PipelineResult Pipeline::run() {
       correct(slot);
       output(slot);
     }
-    flush_write_gap(last_t_utc_s_);
-    if (const Status s = dev_.sink.close(); s != Status::kOk) {
-      counters_.write_errors.fetch_add(1, std::memory_order_relaxed);
-      log("sink: close: %s", dev_.sink.last_error());
-    }
+    finish_output();
     capture_done_.store(true);
   }
   result.status = fatal_;
@@ -833,7 +913,9 @@ std::string Pipeline::summary_json(const PipelineResult& result) const {
       "\"lines_nav_degraded\":%llu,\"saturated_samples\":%llu,\"bad_pixel_samples\":%llu,"
       "\"masked_pixels\":%llu,\"glint_pixels\":%llu,\"write_errors\":%llu,"
       "\"markers_written\":%llu,\"lines_unwritten\":%llu,\"write_gaps\":%llu,"
-      "\"markers_lost\":%llu,\"p50_latency_ms\":%.4f,\"p99_latency_ms\":%.4f,"
+      "\"markers_lost\":%llu,\"lines_sync_lost\":%llu,\"sync_failures\":%llu,"
+      "\"low_space_alarms\":%llu,\"backpressure_waits\":%llu,"
+      "\"p50_latency_ms\":%.4f,\"p99_latency_ms\":%.4f,"
       "\"lines_per_s\":%.1f,\"elapsed_s\":%.3f}",
       status_name(result.status), u(c.lines_captured), u(c.lines_written), u(c.gap_lines),
       u(c.gaps), u(c.timeouts), u(c.corrupt_buffers), u(c.dqbuf_errors), u(c.stream_restarts),
@@ -844,6 +926,7 @@ std::string Pipeline::summary_json(const PipelineResult& result) const {
       u(c.nav_corrupt), u(c.nav_rejected), u(c.lines_nav_degraded), u(c.saturated_samples),
       u(c.bad_pixel_samples), u(c.masked_pixels), u(c.glint_pixels), u(c.write_errors),
       u(c.markers_written), u(c.lines_unwritten), u(c.write_gaps), u(c.markers_lost),
+      u(c.lines_sync_lost), u(c.sync_failures), u(c.low_space_alarms), u(c.backpressure_waits),
       snap.percentile_ms(0.5), snap.percentile_ms(0.99), lines_per_s, result.elapsed_s);
   return buf;
 }

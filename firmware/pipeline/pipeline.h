@@ -78,6 +78,7 @@ inline constexpr std::uint32_t kAllProducts = (1u << kProductCount) - 1;
 
 struct PipelineConfig {
   std::uint32_t slots = 8;
+  std::int64_t frame_period_ns = 10'000'000;  // nominal line period
   std::chrono::milliseconds dequeue_timeout{100};
   int watchdog_timeouts = 5;
   int watchdog_errors = 3;
@@ -156,7 +157,9 @@ class Pipeline {
   void output(Slot& slot);
   void add_marker(Slot& slot, const Marker& m);
   bool write_marker(const Marker& m);
-  void widen_write_gap(std::uint64_t first, std::uint64_t last);
+  void widen_write_gap(std::uint64_t first, std::uint64_t last, std::uint32_t reasons);
+  void take_sink_events(std::uint64_t sequence, double t_utc_s);
+  void finish_output();
   void flush_write_gap(double t_utc_s);
   void flush_pending(Slot& slot);
   bool finish_capture(Slot& slot);
@@ -185,6 +188,7 @@ class Pipeline {
   std::atomic<bool> stop_{false};
   std::atomic<bool> reload_signal_{false};
   std::atomic<bool> capture_done_{false};
+  std::atomic<bool> output_done_{false};  // the control loop runs until the output is done
   Status fatal_ = Status::kOk;
   std::string fatal_message_;
 
@@ -202,6 +206,8 @@ class Pipeline {
   bool pps_was_locked_ = false;
   std::uint64_t missed_seconds_seen_ = 0;
   bool nav_ended_ = false;
+  bool starved_ = false;  // capture is waiting for a free slot
+  std::int64_t starved_since_ns_ = 0;
   double last_t_utc_s_ = 0;
 
   // Correction state (one thread).
@@ -211,11 +217,16 @@ class Pipeline {
   static constexpr std::uint32_t kPixelTile = 16;
   std::vector<float> pixel_radiance_, out_emission_, out_temperature_, out_glint_, out_delta_;
   std::vector<double> view_;
+  // The lines of products not written (Slot), shared by every slot.
+  std::vector<float> shared_float_[5];
+  std::vector<std::uint8_t> shared_mask_;
+  std::vector<double> shared_geometry_;
 
   // Output state.
   std::vector<const void*> product_data_;
   bool write_gap_open_ = false;
   std::uint64_t write_gap_first_ = 0, write_gap_last_ = 0;
+  std::uint32_t write_gap_reasons_ = 0;
   Marker retry_[16];
   std::uint32_t retry_count_ = 0;
 

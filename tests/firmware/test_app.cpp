@@ -113,12 +113,56 @@ TEST(App, SimulatePrintsOneJsonObjectWithTheCounters) {
     EXPECT_TRUE(std::regex_search(r.out, std::regex(std::string("\"") + key + "\":[0-9.]+[,}]")))
         << key;
   EXPECT_THAT(r.out, HasSubstr("\"lut_swaps\":1,"));
-  EXPECT_TRUE(std::filesystem::exists(out.file("sim_0000_temperature.hdr")));
+  // The default products: what cannot be recomputed (raw counts, flags; the lines CSV).
+  EXPECT_TRUE(std::filesystem::exists(out.file("sim_0000_raw.hdr")));
+  EXPECT_TRUE(std::filesystem::exists(out.file("sim_0000_flags.hdr")));
+  EXPECT_TRUE(std::filesystem::exists(out.file("sim_0000_lines.csv")));
+  EXPECT_FALSE(std::filesystem::exists(out.file("sim_0000_temperature.hdr")));
   EXPECT_FALSE(std::filesystem::exists(out.file(".offered-corrupt.lut")));
   const AppRun missing =
       run({"--simulate", "10", "--lut", dir.file("none.lut"), "--out", out.path()});
   EXPECT_EQ(missing.status, 1);
   EXPECT_THAT(missing.out, HasSubstr("\"status\":\"invalid\""));
+}
+
+std::string bytes_of(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// A restart on the same output folder (a crash, a brown-out, the operator) continues at the
+// next free set index and leaves the first recording byte for byte as it was. Reference: the
+// first run's files, read before the second run.
+TEST(App, ARestartNeverTouchesTheEarlierRecording) {
+  TempDir dir;
+  const std::string lut = write_table(dir, 6);
+  TempDir out;
+  const std::vector<std::string> args = {
+      "--simulate",   "60", "--lut",      lut,     "--out",      out.path(),
+      "--sim-pixels", "24", "--material", "paint", "--products", "raw,flags,temperature"};
+  ASSERT_EQ(run(args).status, 0);
+  std::map<std::string, std::string> first;
+  for (const auto& e : std::filesystem::directory_iterator(out.path()))
+    first[e.path().filename().string()] = bytes_of(e.path().string());
+  ASSERT_TRUE(first.count("sim_0000_raw.bil"));
+  ASSERT_TRUE(first.count("sim_0000_temperature.hdr"));
+  EXPECT_EQ(read_envi_header(out.file("sim_0000_raw.hdr")).at("lines"), "60");
+  // A second run with another sensor width: another calibration, so another calibration copy.
+  std::vector<std::string> again = args;
+  again[7] = "20";
+  const AppRun r2 = run(again);
+  ASSERT_EQ(r2.status, 0) << r2.err;
+  for (const auto& [name, bytes] : first)
+    EXPECT_EQ(bytes_of(out.file(name)), bytes) << name << " changed";
+  EXPECT_EQ(read_envi_header(out.file("sim_0001_raw.hdr")).at("lines"), "60");
+  EXPECT_EQ(read_envi_header(out.file("sim_0001_raw.hdr")).at("samples"), "20");
+  EXPECT_EQ(read_envi_header(out.file("sim_0001_raw.hdr")).at("calibration file"),
+            "sim_calibration_1.cal");
+  EXPECT_EQ(read_envi_header(out.file("sim_0000_raw.hdr")).at("calibration file"),
+            "sim_calibration.cal");
+  EXPECT_TRUE(std::filesystem::exists(out.file("sim_calibration_1.cal")));
 }
 
 TEST(App, TheBoardPathReportsAMissingDeviceAndExitsOne) {

@@ -213,8 +213,10 @@ TEST(EnviSink, WritesBilWithHeadersAndRotatesByLines) {
   EXPECT_EQ(h1.at("samples"), "3");
   EXPECT_EQ(h1.at("bands"), "2");
   EXPECT_EQ(h1.at("byte order"), "0");
-  EXPECT_EQ(h1.at("frame sequence"), "4,5,105,106");
+  EXPECT_EQ(h1.count("frame sequence"), 0u);  // per-line lists: in the lines CSV only
   EXPECT_EQ(h1.at("gaps"), "100-104");
+  EXPECT_EQ(h1.at("gap count"), "1");
+  EXPECT_EQ(h1.at("lines csv"), "t_0001_lines.csv");
   EXPECT_EQ(h1.at("gap lines"), "5");
   EXPECT_EQ(h1.at("wavelength"), "8.000000,9.000000");
   EXPECT_EQ(h1.at("band names"), "temperature 8.0000 um,temperature 9.0000 um");

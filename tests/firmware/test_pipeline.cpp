@@ -53,6 +53,22 @@ Outputs read_outputs(const TempDir& dir, int set = 0) {
   o.temperature = read_raw<float>(dir.file(std::string(base) + "temperature.bil"));
   o.flags = read_raw<std::uint16_t>(dir.file(std::string(base) + "flags.bil"));
   o.csv = read_lines(dir.file(std::string(base) + "lines.csv"));
+  // The per-line lists live in the lines CSV only (the header's rewrite stays O(1)); gathered
+  // here, from the CSV's line rows, under the names of the header keys they replace.
+  std::string seq, times, quality;
+  for (const std::string& row : o.csv) {
+    if (row.rfind("line,", 0) != 0) continue;
+    std::vector<std::string> c;
+    std::stringstream ss(row);
+    for (std::string f; std::getline(ss, f, ',');) c.push_back(f);
+    const char* sep = seq.empty() ? "" : ",";
+    seq += sep + c[1];
+    times += sep + c[5];
+    quality += std::string(sep) + (c[6] == "pps_locked" ? "0" : c[6] == "holdover" ? "1" : "2");
+  }
+  o.header["frame sequence"] = seq;
+  o.header["line time utc"] = times;
+  o.header["time quality"] = quality;
   return o;
 }
 
