@@ -61,6 +61,18 @@ const std::vector<OptionSpec>& Options::specs() {
       {"gpio-chip", "gpiochip0", "sync", "GPIO chip (name, path, label or number)"},
       {"trigger-line", "0", "sync", "frame trigger input line offset"},
       {"pps-line", "1", "sync", "GPS PPS input line offset"},
+      {"trigger-eof-delay-us", "1000", "sync",
+       "time from a frame's trigger edge to its buffer timestamp when the driver stamps the end "
+       "of the frame (V4L2_BUF_FLAG_TSTAMP_SRC_EOF, the default): integration plus readout"},
+      {"trigger-soe-delay-us", "0", "sync",
+       "time from the trigger edge to the buffer timestamp when the driver stamps the start of "
+       "exposure (V4L2_BUF_FLAG_TSTAMP_SRC_SOE)"},
+      {"trigger-window-us", "0", "sync",
+       "a frame pairs with the trigger edge within +- this of where its stamp puts it, under "
+       "half a line period (0: a quarter period); no edge there: the line is unmatched "
+       "(counted, trigger = 0 in the lines CSV) and timed from its stamp"},
+      {"integration-us", "0", "sync",
+       "integration (exposure) time: the line time is its middle, the edge + half of it"},
       {"healthy-line", "2", "sync", "\"LUT loaded / healthy\" output line offset"},
       {"nav", "none", "nav",
        "navigation input: file:PATH (file or named pipe), udp:PORT "

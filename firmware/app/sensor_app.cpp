@@ -150,7 +150,17 @@ int run_board(const Options& o) {
   const std::string lut_path = o.text("lut");
   PipelineConfig pc = pipeline_config(o);
   pc.sensor = sensor_model(o, v.width);
-  pc.time.trigger_window_ns = 2 * v.frame_period_ns;
+  const double window_us = o.real("trigger-window-us", 0, 1e7);
+  pc.time.trigger_window_ns =
+      window_us > 0 ? static_cast<std::int64_t>(window_us * 1e3) : v.frame_period_ns / 4;
+  if (2 * pc.time.trigger_window_ns >= v.frame_period_ns)
+    throw UsageError("--trigger-window-us: must be under half the line period (" +
+                     std::to_string(v.frame_period_ns / 2000) + " us)");
+  pc.time.trigger_eof_delay_ns =
+      static_cast<std::int64_t>(o.real("trigger-eof-delay-us", 0, 1e7) * 1e3);
+  pc.time.trigger_soe_delay_ns =
+      static_cast<std::int64_t>(o.real("trigger-soe-delay-us", -1e7, 1e7) * 1e3);
+  pc.time.integration_ns = static_cast<std::int64_t>(o.real("integration-us", 0, 1e7) * 1e3);
   pc.frame_period_ns = v.frame_period_ns;
 
   std::unique_ptr<Calibration> cal;

@@ -363,6 +363,7 @@ SimulatedFlight::SimulatedFlight(const SimulationConfig& config, const std::stri
   sync_config.trigger_period_ns = c.frame_period_ns;
   sync_config.pps_outages = std::move(pps_outages);
   sync_config.pps_history_s = 2;  // the receiver was locked before the line began
+  sync_config.missing_triggers = c.missing_triggers;
   sync_ = std::make_unique<FakeSyncLines>(*clock_, sync_config);
   sensor_ = std::make_unique<SensorModel>(c.sensor);
   scene_ = std::make_unique<SceneSimulator>(lut, *response_, *sensor_, *nav_, *clock_, c);
@@ -372,6 +373,10 @@ SimulatedFlight::SimulatedFlight(const SimulationConfig& config, const std::stri
   dev_config.height = bands;
   dev_config.frame_period_ns = c.frame_period_ns;
   dev_config.frame_limit = c.lines;
+  dev_config.sequence_mode = c.sequence_mode;
+  dev_config.timestamp_soe = c.timestamp_soe;
+  dev_config.soe_lead_ns = c.trigger_lead_ns;
+  dev_config.monotonic_timestamps = c.driver_timestamps;
   SceneSimulator* scene = scene_.get();
   device_ = std::make_unique<FakeV4l2Device>(
       *clock_, dev_config,
@@ -434,7 +439,10 @@ PipelineConfig SimulatedFlight::pipeline_config(PipelineConfig pc) const {
   pc.delta_t_s = config_.delta_t_s;
   pc.expected_frames = config_.lines;
   pc.header_fields.emplace_back("calibration file", "{" + calibration_name_ + "}");
-  pc.time.trigger_window_ns = 2 * config_.frame_period_ns;
+  pc.time.trigger_window_ns = config_.frame_period_ns / 4;
+  pc.time.trigger_eof_delay_ns = config_.trigger_lead_ns;
+  pc.time.trigger_soe_delay_ns = 0;
+  pc.time.integration_ns = config_.integration_ns;
   pc.frame_period_ns = config_.frame_period_ns;
   FakeV4l2Device* device = device_.get();
   pc.end_of_input = [device] { return device->exhausted(); };

@@ -50,6 +50,15 @@ struct SimulationConfig {
   FakeNavConfig nav;
   SensorModelConfig sensor;
   double delta_t_s = -1.0;
+  // Driver habits of the fake capture device and the trigger line (tests of the witnesses):
+  // how the buffer's sequence is counted, end-of-frame or start-of-exposure stamps (an SOE
+  // stamp is the trigger edge itself: soe_lead_ns = trigger_lead_ns), trigger edges missing,
+  // and the integration time (the line time is its middle).
+  SequenceMode sequence_mode = SequenceMode::kCounter;
+  bool timestamp_soe = false;
+  bool driver_timestamps = true;
+  std::vector<std::int64_t> missing_triggers;
+  std::int64_t integration_ns = 0;
   // The recording (EnviSinkConfig): sync cadence, low-space alarm, file layer (nullptr: POSIX).
   double sync_seconds = 1.0;
   std::uint64_t low_space_bytes = std::uint64_t{512} << 20;

@@ -1,5 +1,6 @@
 #include "firmware/drivers/fake_sync_lines.h"
 
+#include <algorithm>
 #include <cstring>
 
 namespace brdf::fw {
@@ -31,6 +32,9 @@ void FakeSyncLines::skip_outages() {
 }
 
 Status FakeSyncLines::wait_event(std::chrono::nanoseconds timeout, SyncEvent& event) {
+  while (std::find(config_.missing_triggers.begin(), config_.missing_triggers.end(),
+                   next_trigger_k_) != config_.missing_triggers.end())
+    ++next_trigger_k_;
   if (inject_times_ > 0) {
     --inject_times_;
     error_.set("fake gpio: wait_event: %s (errno %d)", std::strerror(inject_errno_), inject_errno_);

@@ -31,6 +31,8 @@ struct FakeSyncConfig {
   // in the kernel's event queue of lines requested before streaming began.
   std::int64_t pps_history_s = 0;
   std::vector<PpsOutage> pps_outages;
+  // Trigger edges k that never come (a missed edge on the line), in increasing order.
+  std::vector<std::int64_t> missing_triggers;
 };
 
 class FakeSyncLines final : public SyncLines {

@@ -72,7 +72,11 @@ const ScriptedFault* FakeV4l2Device::fault_for(std::uint64_t frame) {
 bool FakeV4l2Device::sensor_frame() {
   const std::uint64_t k = next_frame_++;
   ++stats_.frames_elapsed;
-  const std::uint32_t raw = raw_sequence_++;
+  // The counter value this frame gets, per the driver's habit (sequence_mode).
+  const std::uint32_t raw =
+      config_.sequence_mode == SequenceMode::kStuck           ? config_.first_raw_sequence
+      : config_.sequence_mode == SequenceMode::kDeliveredOnly ? raw_sequence_
+                                                              : raw_sequence_++;
   const ScriptedFault* f = fault_for(k);
   // A scripted loss covers sensor frames [frame, frame + count), whatever the stream does
   // meanwhile: a silent sensor stays silent across a restart.
@@ -96,8 +100,9 @@ bool FakeV4l2Device::sensor_frame() {
     // A recognisable default: every pixel holds the frame number's low 15 bits.
     std::fill_n(pixels, sizeimage() / 2, static_cast<std::uint16_t>(k & 0x7FFF));
   }
+  if (config_.sequence_mode == SequenceMode::kDeliveredOnly) ++raw_sequence_;
   b.raw_sequence = raw;
-  b.timestamp_ns = frame_time_ns(k);
+  b.timestamp_ns = frame_time_ns(k) - (config_.timestamp_soe ? config_.soe_lead_ns : 0);
   b.bytesused = sizeimage();
   b.flags = 0;
   b.frame = k;
@@ -278,8 +283,11 @@ int FakeV4l2Device::ioctl(int fd, unsigned long request, void* arg) {
       b.state = BufState::kDequeued;
       buf->index = static_cast<std::uint32_t>(index);
       buf->bytesused = b.bytesused;
-      buf->flags = b.flags | (config_.monotonic_timestamps ? V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC
-                                                           : V4L2_BUF_FLAG_TIMESTAMP_UNKNOWN);
+      buf->flags =
+          b.flags |
+          (config_.monotonic_timestamps ? V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC
+                                        : V4L2_BUF_FLAG_TIMESTAMP_UNKNOWN) |
+          (config_.timestamp_soe ? V4L2_BUF_FLAG_TSTAMP_SRC_SOE : V4L2_BUF_FLAG_TSTAMP_SRC_EOF);
       buf->field = V4L2_FIELD_NONE;
       buf->timestamp.tv_sec = static_cast<time_t>(b.timestamp_ns / kNsPerSecond);
       buf->timestamp.tv_usec = static_cast<suseconds_t>((b.timestamp_ns % kNsPerSecond) / 1000);

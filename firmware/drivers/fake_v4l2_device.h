@@ -46,6 +46,13 @@ struct ScriptedFault {
   int err = 5;              // errno for kDqbufError (EIO)
 };
 
+// How the driver fills v4l2_buffer.sequence (real drivers differ).
+enum class SequenceMode : std::uint8_t {
+  kCounter,        // counts every sensor frame, delivered or dropped (vb2 drivers)
+  kStuck,          // always first_raw_sequence (a driver that never sets it)
+  kDeliveredOnly,  // counts only the buffers it fills (drops leave no jump)
+};
+
 struct FakeV4l2Config {
   std::uint32_t width = 384;
   std::uint32_t height = 103;
@@ -57,6 +64,11 @@ struct FakeV4l2Config {
   std::uint32_t first_raw_sequence = 0;           // the driver counter's value at STREAMON
   std::uint32_t capabilities = 0x84000001;        // DEVICE_CAPS | STREAMING | VIDEO_CAPTURE
   bool monotonic_timestamps = true;
+  SequenceMode sequence_mode = SequenceMode::kCounter;
+  // Stamps at the start of exposure (V4L2_BUF_FLAG_TSTAMP_SRC_SOE), soe_lead_ns before the
+  // frame's end-of-frame instant; false: end-of-frame stamps (V4L2_BUF_FLAG_TSTAMP_SRC_EOF).
+  bool timestamp_soe = false;
+  std::int64_t soe_lead_ns = 0;
 };
 
 // Fills frame `frame` (band b, pixel x at pixels[b * stride_px + x]).

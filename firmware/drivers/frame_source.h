@@ -31,6 +31,12 @@ struct Frame {
   // the stream is 0. A jump means frames were lost before they reached us.
   std::uint64_t sequence = 0;
   std::int64_t timestamp_ns = 0;  // CLOCK_MONOTONIC, from the buffer
+  // The driver stamped the buffer (V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC); false: stamped on
+  // arrival, which says nothing about when the frame was taken.
+  bool timestamp_from_driver = true;
+  // The stamp is the start of the exposure (V4L2_BUF_FLAG_TSTAMP_SRC_SOE); false: the end of
+  // the frame (V4L2_BUF_FLAG_TSTAMP_SRC_EOF, the default).
+  bool timestamp_soe = false;
   std::uint32_t bytesused = 0;
   int buffer_index = -1;
 };

@@ -91,6 +91,8 @@ enum GapReason : std::uint32_t {
                                // them durable failed, and the files were cut back to the last one
   kGapBackPressure = 1u << 8,  // lost while every line buffer waited in a queue (the disk
                                // or the correction behind): the program could not keep them
+  kGapTimestampWitness = 1u << 9,  // the buffer timestamps show more frames than the counter
+  kGapTriggerWitness = 1u << 10,   // the trigger edges show more frames than the counter
 };
 
 struct Marker {

@@ -280,7 +280,9 @@ Status V4l2FrameSource::dequeue(std::chrono::milliseconds timeout, Frame& frame)
     queued_[buf.index] = false;
 
     std::int64_t ts = 0;
-    if ((buf.flags & V4L2_BUF_FLAG_TIMESTAMP_MASK) == V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC)
+    const bool driver_stamp =
+        (buf.flags & V4L2_BUF_FLAG_TIMESTAMP_MASK) == V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC;
+    if (driver_stamp)
       ts = static_cast<std::int64_t>(buf.timestamp.tv_sec) * kNsPerSecond +
            static_cast<std::int64_t>(buf.timestamp.tv_usec) * 1000;
     else
@@ -289,6 +291,9 @@ Status V4l2FrameSource::dequeue(std::chrono::milliseconds timeout, Frame& frame)
     frame = Frame{};
     frame.sequence = next_sequence(buf.sequence, ts);
     frame.timestamp_ns = ts;
+    frame.timestamp_from_driver = driver_stamp;
+    frame.timestamp_soe =
+        (buf.flags & V4L2_BUF_FLAG_TSTAMP_SRC_MASK) == V4L2_BUF_FLAG_TSTAMP_SRC_SOE;
     frame.bytesused = buf.bytesused;
     frame.buffer_index = static_cast<int>(buf.index);
 

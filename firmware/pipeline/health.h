@@ -11,15 +11,19 @@ namespace brdf::fw {
 struct Counters {
   std::atomic<std::uint64_t> lines_captured{0};  // good frames taken from the source
   std::atomic<std::uint64_t> lines_corrected{0};
-  std::atomic<std::uint64_t> lines_written{0};    // lines the sink accepted
-  std::atomic<std::uint64_t> gaps{0};             // gap markers (missing sequence ranges)
-  std::atomic<std::uint64_t> gap_lines{0};        // frames inside those ranges
-  std::atomic<std::uint64_t> timeouts{0};         // dequeue waits that expired
-  std::atomic<std::uint64_t> corrupt_buffers{0};  // error flag or short/oversized payload
-  std::atomic<std::uint64_t> dqbuf_errors{0};     // DQBUF failed (EIO, POLLERR)
-  std::atomic<std::uint64_t> stream_restarts{0};  // watchdog restarts
-  std::atomic<std::uint64_t> sequence_errors{0};  // frames not after the previous one
-  std::atomic<std::uint64_t> pps_lost{0};         // locked -> holdover/free-run transitions
+  std::atomic<std::uint64_t> lines_written{0};            // lines the sink accepted
+  std::atomic<std::uint64_t> gaps{0};                     // gap markers (missing sequence ranges)
+  std::atomic<std::uint64_t> gap_lines{0};                // frames inside those ranges
+  std::atomic<std::uint64_t> timeouts{0};                 // dequeue waits that expired
+  std::atomic<std::uint64_t> corrupt_buffers{0};          // error flag or short/oversized payload
+  std::atomic<std::uint64_t> dqbuf_errors{0};             // DQBUF failed (EIO, POLLERR)
+  std::atomic<std::uint64_t> stream_restarts{0};          // watchdog restarts
+  std::atomic<std::uint64_t> sequence_errors{0};          // duplicates: no counter step, no time
+  std::atomic<std::uint64_t> sequence_disagreements{0};   // timestamps/trigger saw more frames
+  std::atomic<std::uint64_t> sequence_stuck{0};           // ... and the counter did not move
+  std::atomic<std::uint64_t> lines_trigger_unmatched{0};  // no trigger edge in the window
+  std::atomic<std::uint64_t> trigger_edges_unpaired{0};   // edges no frame came for
+  std::atomic<std::uint64_t> pps_lost{0};                 // locked -> holdover/free-run transitions
   std::atomic<std::uint64_t> pps_missed_seconds{0};
   std::atomic<std::uint64_t> lines_not_pps_locked{0};
   std::atomic<std::uint64_t> gpio_errors{0};

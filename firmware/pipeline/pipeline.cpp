@@ -303,11 +303,14 @@ Pipeline::CaptureOutcome Pipeline::capture_one(Slot& slot) {
   }
   consecutive_timeouts_ = consecutive_errors_ = 0;
 
-  if (f.sequence < next_sequence_) {
+  // Numbering from every witness (the counter, the buffer timestamps, the trigger edges).
+  drain_sync();
+  FrameNumber num;
+  if (!number_frame(f, num)) {
     counters_.sequence_errors.fetch_add(1, std::memory_order_relaxed);
-    log("capture: frame %llu after frame %llu: out of order, dropped",
+    log("capture: frame %llu after frame %llu with no time between: a duplicate, dropped",
         static_cast<unsigned long long>(f.sequence),
-        static_cast<unsigned long long>(next_sequence_ - 1));
+        static_cast<unsigned long long>(last_counter_));
     dev_.frames.requeue(f);
     return CaptureOutcome::kNothing;
   }
@@ -322,20 +325,18 @@ Pipeline::CaptureOutcome Pipeline::capture_one(Slot& slot) {
     log("capture: %s", dev_.frames.last_error());
   }
 
-  // Time: trigger edge and PPS up to now, then the exposure instant.
-  drain_sync();
-  std::int64_t exposure_ns = f.timestamp_ns;
-  const bool matched = time_.exposure_time(f.timestamp_ns, exposure_ns);
+  const std::int64_t exposure_ns = num.line_ns;
+  const bool matched = num.matched;
   const TimeStamp ts = time_.stamp(exposure_ns);
 
   // Markers, in stream order: timeouts and restarts, then the gap they explain.
   flush_pending(slot);
   for (std::uint32_t i = 0; i < slot.marker_count; ++i) slot.markers[i].t_utc_s = ts.t_utc_s;
-  if (f.sequence > next_sequence_) {
-    const std::uint64_t missing = f.sequence - next_sequence_;
-    std::uint32_t reasons = pending_reasons_;
+  if (num.sequence > next_sequence_) {
+    const std::uint64_t missing = num.sequence - next_sequence_;
+    std::uint32_t reasons = pending_reasons_ | num.witnesses;
     if (missing > explained_losses_) reasons |= kGapDriverDrop;
-    add_marker(slot, Marker{MarkerKind::kGap, next_sequence_, f.sequence - 1, missing, reasons,
+    add_marker(slot, Marker{MarkerKind::kGap, next_sequence_, num.sequence - 1, missing, reasons,
                             ts.t_utc_s});
     counters_.gaps.fetch_add(1, std::memory_order_relaxed);
     counters_.gap_lines.fetch_add(missing, std::memory_order_relaxed);
@@ -343,15 +344,15 @@ Pipeline::CaptureOutcome Pipeline::capture_one(Slot& slot) {
   const bool locked = ts.quality == TimeQuality::kPpsLocked;
   if (pps_was_locked_ && !locked) {
     counters_.pps_lost.fetch_add(1, std::memory_order_relaxed);
-    add_marker(slot, Marker{MarkerKind::kPpsLost, f.sequence, f.sequence, 0, 0, ts.t_utc_s});
-    log("time: PPS lock lost at frame %llu (%s)", static_cast<unsigned long long>(f.sequence),
+    add_marker(slot, Marker{MarkerKind::kPpsLost, num.sequence, num.sequence, 0, 0, ts.t_utc_s});
+    log("time: PPS lock lost at frame %llu (%s)", static_cast<unsigned long long>(num.sequence),
         time_quality_name(ts.quality));
   } else if (!pps_was_locked_ && locked && counters_.pps_lost.load() > 0) {
     const std::uint64_t missed = time_.pps_missed_seconds() - missed_seconds_seen_;
     add_marker(slot,
-               Marker{MarkerKind::kPpsRegained, f.sequence, f.sequence, missed, 0, ts.t_utc_s});
+               Marker{MarkerKind::kPpsRegained, num.sequence, num.sequence, missed, 0, ts.t_utc_s});
     log("time: PPS lock regained at frame %llu after %llu missed seconds",
-        static_cast<unsigned long long>(f.sequence), static_cast<unsigned long long>(missed));
+        static_cast<unsigned long long>(num.sequence), static_cast<unsigned long long>(missed));
   }
   if (locked) missed_seconds_seen_ = time_.pps_missed_seconds();
   counters_.pps_missed_seconds.store(time_.pps_missed_seconds(), std::memory_order_relaxed);
@@ -365,7 +366,7 @@ Pipeline::CaptureOutcome Pipeline::capture_one(Slot& slot) {
 
   LineRecord& r = slot.record;
   r = LineRecord{};
-  r.sequence = f.sequence;
+  r.sequence = num.sequence;
   r.monotonic_ns = exposure_ns;
   r.t_utc_s = ts.t_utc_s;
   r.time_quality = ts.quality;
@@ -382,8 +383,8 @@ Pipeline::CaptureOutcome Pipeline::capture_one(Slot& slot) {
   slot.has_line = true;
   slot.captured_steady_ns = steady_ns();
 
-  next_sequence_ = f.sequence + 1;
-  last_good_sequence_ = f.sequence;
+  next_sequence_ = num.sequence + 1;
+  last_good_sequence_ = num.sequence;
   last_t_utc_s_ = ts.t_utc_s;
   pending_reasons_ = 0;
   explained_losses_ = 0;
@@ -408,6 +409,52 @@ bool Pipeline::finish_capture(Slot& slot) {
   dev_.frames.stop();
   if (dev_.sync != nullptr) dev_.sync->set_healthy(false);
   return slot.marker_count > 0;
+}
+
+// The frame's number from three witnesses of how many frames passed since the last good one:
+// the driver's counter (f.sequence, unwrapped and re-based by the source), the buffer
+// timestamps at the nominal period (only when the driver stamped them), and the trigger edges
+// paired with frames by count (TimeKeeper::match_trigger). The largest wins: a counter that is
+// stuck at one value or counts only delivered buffers cannot hide a drop; the gap says which
+// witness saw it. No step at all (same counter, no time, no edge): a duplicate.
+bool Pipeline::number_frame(const Frame& f, FrameNumber& out) {
+  const std::int64_t delay =
+      f.timestamp_soe ? config_.time.trigger_soe_delay_ns : config_.time.trigger_eof_delay_ns;
+  const std::int64_t expected_edge_ns = f.timestamp_ns - delay;
+  const TriggerMatch tm = time_.match_trigger(expected_edge_ns);
+  out = FrameNumber{};
+  out.matched = tm.matched;
+  out.line_ns = (tm.matched ? tm.edge_ns : expected_edge_ns) + config_.time.integration_ns / 2;
+  if (dev_.sync != nullptr && time_.trigger_edges() > 0 && !tm.matched)
+    counters_.lines_trigger_unmatched.fetch_add(1, std::memory_order_relaxed);
+  std::uint64_t step = 1, by_counter = 0, by_time = 0, by_trigger = 0;
+  if (have_frame_) {
+    by_counter = f.sequence > last_counter_ ? f.sequence - last_counter_ : 0;
+    if (f.timestamp_from_driver && last_from_driver_ && config_.frame_period_ns > 0 &&
+        f.timestamp_ns > last_timestamp_ns_)
+      by_time = static_cast<std::uint64_t>(
+          std::llround(static_cast<double>(f.timestamp_ns - last_timestamp_ns_) /
+                       static_cast<double>(config_.frame_period_ns)));
+    if (tm.matched && last_matched_) by_trigger = tm.edge_index - last_edge_index_;
+    step = std::max({by_counter, by_time, by_trigger});
+    if (step == 0) return false;
+    if (by_counter < step) {
+      counters_.sequence_disagreements.fetch_add(1, std::memory_order_relaxed);
+      if (by_counter == 0) counters_.sequence_stuck.fetch_add(1, std::memory_order_relaxed);
+      if (by_time == step) out.witnesses |= kGapTimestampWitness;
+      if (by_trigger == step) out.witnesses |= kGapTriggerWitness;
+    }
+  }
+  if (tm.matched && tm.edges_skipped > 0)
+    counters_.trigger_edges_unpaired.fetch_add(tm.edges_skipped, std::memory_order_relaxed);
+  out.sequence = have_frame_ ? last_good_sequence_ + step : f.sequence;
+  have_frame_ = true;
+  last_counter_ = f.sequence;
+  last_timestamp_ns_ = f.timestamp_ns;
+  last_from_driver_ = f.timestamp_from_driver;
+  last_matched_ = tm.matched;
+  if (tm.matched) last_edge_index_ = tm.edge_index;
+  return true;
 }
 
 void Pipeline::correct(Slot& slot) {
@@ -915,6 +962,8 @@ std::string Pipeline::summary_json(const PipelineResult& result) const {
       "\"markers_written\":%llu,\"lines_unwritten\":%llu,\"write_gaps\":%llu,"
       "\"markers_lost\":%llu,\"lines_sync_lost\":%llu,\"sync_failures\":%llu,"
       "\"low_space_alarms\":%llu,\"backpressure_waits\":%llu,"
+      "\"sequence_disagreements\":%llu,\"sequence_stuck\":%llu,"
+      "\"lines_trigger_unmatched\":%llu,\"trigger_edges_unpaired\":%llu,"
       "\"p50_latency_ms\":%.4f,\"p99_latency_ms\":%.4f,"
       "\"lines_per_s\":%.1f,\"elapsed_s\":%.3f}",
       status_name(result.status), u(c.lines_captured), u(c.lines_written), u(c.gap_lines),
@@ -927,7 +976,9 @@ std::string Pipeline::summary_json(const PipelineResult& result) const {
       u(c.bad_pixel_samples), u(c.masked_pixels), u(c.glint_pixels), u(c.write_errors),
       u(c.markers_written), u(c.lines_unwritten), u(c.write_gaps), u(c.markers_lost),
       u(c.lines_sync_lost), u(c.sync_failures), u(c.low_space_alarms), u(c.backpressure_waits),
-      snap.percentile_ms(0.5), snap.percentile_ms(0.99), lines_per_s, result.elapsed_s);
+      u(c.sequence_disagreements), u(c.sequence_stuck), u(c.lines_trigger_unmatched),
+      u(c.trigger_edges_unpaired), snap.percentile_ms(0.5), snap.percentile_ms(0.99), lines_per_s,
+      result.elapsed_s);
   return buf;
 }
 

@@ -152,6 +152,13 @@ class Pipeline {
  private:
   enum class CaptureOutcome { kLine, kNothing, kEnd, kFatal };
 
+  struct FrameNumber {
+    std::uint64_t sequence = 0;
+    std::uint32_t witnesses = 0;  // kGapTimestampWitness / kGapTriggerWitness when they won
+    bool matched = false;         // paired with a trigger edge
+    std::int64_t line_ns = 0;     // middle of the integration, CLOCK_MONOTONIC
+  };
+  bool number_frame(const Frame& f, FrameNumber& out);
   CaptureOutcome capture_one(Slot& slot);
   void correct(Slot& slot);
   void output(Slot& slot);
@@ -206,6 +213,12 @@ class Pipeline {
   bool pps_was_locked_ = false;
   std::uint64_t missed_seconds_seen_ = 0;
   bool nav_ended_ = false;
+  bool have_frame_ = false;  // the witnesses' state at the last good frame
+  std::uint64_t last_counter_ = 0;
+  std::int64_t last_timestamp_ns_ = 0;
+  bool last_from_driver_ = false;
+  bool last_matched_ = false;
+  std::uint64_t last_edge_index_ = 0;
   bool starved_ = false;  // capture is waiting for a free slot
   std::int64_t starved_since_ns_ = 0;
   double last_t_utc_s_ = 0;

@@ -1,5 +1,6 @@
 #include "firmware/pipeline/time_keeper.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace brdf::fw {
@@ -9,9 +10,8 @@ TimeKeeper::TimeKeeper(const Clock& clock, TimeKeeperConfig config)
 
 void TimeKeeper::on_event(const SyncEvent& e) {
   if (e.source == SyncSource::kFrameTrigger) {
+    triggers_[trigger_edges_ % triggers_.size()] = e.timestamp_ns;  // edge number n + 1 at n
     ++trigger_edges_;
-    triggers_[trigger_next_] = e.timestamp_ns;
-    trigger_next_ = (trigger_next_ + 1) % triggers_.size();
     return;
   }
   // Label the edge with the UTC second the system clock puts it nearest to.
@@ -60,19 +60,26 @@ TimeStamp TimeKeeper::stamp(std::int64_t t) const {
   return s;
 }
 
-bool TimeKeeper::exposure_time(std::int64_t buffer_ns, std::int64_t& exposure_ns) const {
-  bool found = false;
+TriggerMatch TimeKeeper::match_trigger(std::int64_t expected_edge_ns) {
+  TriggerMatch m;
+  const std::uint64_t kept = triggers_.size();
+  const std::uint64_t first = trigger_edges_ > kept ? trigger_edges_ - kept : 0;
   std::int64_t best = 0;
-  const std::size_t n = trigger_edges_ < triggers_.size() ? trigger_edges_ : triggers_.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::int64_t t = triggers_[i];
-    if (t <= buffer_ns && t > buffer_ns - config_.trigger_window_ns && (!found || t > best)) {
-      best = t;
-      found = true;
+  for (std::uint64_t n = std::max(first, paired_index_); n < trigger_edges_; ++n) {
+    const std::int64_t t = triggers_[n % kept];
+    const std::int64_t off = t > expected_edge_ns ? t - expected_edge_ns : expected_edge_ns - t;
+    if (off > config_.trigger_window_ns) continue;
+    if (!m.matched || off < best) {
+      m.matched = true;
+      m.edge_ns = t;
+      m.edge_index = n + 1;
+      best = off;
     }
   }
-  exposure_ns = found ? best : buffer_ns;
-  return found;
+  if (!m.matched) return m;
+  m.edges_skipped = paired_index_ > 0 ? m.edge_index - paired_index_ - 1 : 0;
+  paired_index_ = m.edge_index;
+  return m;
 }
 
 }  // namespace brdf::fw

@@ -12,9 +12,16 @@
 // Edge screening: an edge in the same UTC second as the previous one is a glitch (ignored);
 // an interval whose rate is off by more than max_rate_error_ppm restarts the rate measurement.
 //
-// Frame trigger: edges are kept in a small ring; a frame's exposure instant is the latest
-// trigger edge in (buffer timestamp - trigger_window_ns, buffer timestamp]. No edge there:
-// the buffer timestamp is used and the line says so (trigger_matched = false).
+// Frame trigger: edges are kept in a small ring with their running count. Frames and edges are
+// paired by count inside a latency window: a frame's edge is expected at its buffer timestamp
+// minus the delay from the edge to that stamp (trigger_eof_delay_ns for end-of-frame stamps,
+// the V4L2 default; trigger_soe_delay_ns for V4L2_BUF_FLAG_TSTAMP_SRC_SOE), and is the
+// unpaired edge nearest to that instant within +- trigger_window_ns, which must be under half a
+// frame period (so the neighbouring frame's edge can never pair). Each edge pairs once, in
+// order; the edges passed over between two pairs are frames that never arrived (one witness of
+// a gap, Pipeline::number_frame). No edge in the window: the line is unmatched (counted, and
+// trigger = 0 in its CSV row) and its exposure start is estimated from the stamp. The line time
+// is the middle of the integration: exposure start + integration_ns / 2.
 #include <array>
 #include <cstdint>
 
@@ -28,7 +35,17 @@ struct TimeKeeperConfig {
   std::int64_t lock_window_ns = 1'500'000'000;
   std::int64_t holdover_limit_ns = 60 * kNsPerSecond;
   double max_rate_error_ppm = 500.0;
-  std::int64_t trigger_window_ns = 20'000'000;  // two nominal line periods
+  std::int64_t trigger_window_ns = 2'500'000;     // +- around the expected edge (< period / 2)
+  std::int64_t trigger_eof_delay_ns = 1'000'000;  // edge -> end-of-frame buffer stamp
+  std::int64_t trigger_soe_delay_ns = 0;          // edge -> start-of-exposure buffer stamp
+  std::int64_t integration_ns = 0;                // exposure time (line time: its middle)
+};
+
+struct TriggerMatch {
+  bool matched = false;
+  std::int64_t edge_ns = 0;         // the paired edge
+  std::uint64_t edge_index = 0;     // its running count (1 = the first edge seen)
+  std::uint64_t edges_skipped = 0;  // unpaired edges passed over since the previous pair
 };
 
 struct TimeStamp {
@@ -44,8 +61,8 @@ class TimeKeeper {
 
   void on_event(const SyncEvent& event);
   TimeStamp stamp(std::int64_t monotonic_ns) const;
-  // Exposure instant for a buffer timestamp (see above); true when a trigger edge matched.
-  bool exposure_time(std::int64_t buffer_ns, std::int64_t& exposure_ns) const;
+  // Pairs a frame whose edge is expected at expected_edge_ns (see above) with an edge.
+  TriggerMatch match_trigger(std::int64_t expected_edge_ns);
 
   std::uint64_t pps_edges() const { return pps_edges_; }
   std::uint64_t pps_glitches() const { return pps_glitches_; }
@@ -64,8 +81,8 @@ class TimeKeeper {
   double rate_ns_per_s_ = 1e9;
   std::uint64_t pps_edges_ = 0, pps_glitches_ = 0, pps_rate_rejects_ = 0, pps_missed_seconds_ = 0;
   std::uint64_t trigger_edges_ = 0;
-  std::array<std::int64_t, 16> triggers_{};  // ring of recent trigger edges
-  std::size_t trigger_next_ = 0;
+  std::array<std::int64_t, 32> triggers_{};  // ring of recent trigger edges
+  std::uint64_t paired_index_ = 0;           // running count of the last paired edge
 };
 
 }  // namespace brdf::fw

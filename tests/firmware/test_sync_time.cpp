@@ -115,20 +115,23 @@ TEST(TimeKeeper, CountsMissedSecondsAndIgnoresGlitches) {
   EXPECT_EQ(tk.stamp(clock.monotonic_ns()).quality, TimeQuality::kHoldover);
 }
 
-TEST(TimeKeeper, ExposureIsTheLatestTriggerEdgeBeforeTheBuffer) {
+TEST(TimeKeeper, AFrameIsPairedWithTheEdgeWhereItsStampPutsItNeverANeighbour) {
   FakeClock clock;
   TimeKeeperConfig tc;
-  tc.trigger_window_ns = 20'000'000;
+  tc.trigger_window_ns = 2'500'000;  // a quarter of the 10 ms period
   TimeKeeper tk(clock, tc);
   const std::int64_t t0 = clock.monotonic_ns();
-  for (int k = 0; k < 40; ++k) tk.on_event({SyncSource::kFrameTrigger, true, t0 + k * 10'000'000});
-  std::int64_t exposure = 0;
-  EXPECT_TRUE(tk.exposure_time(t0 + 305'000'000, exposure));
-  EXPECT_EQ(exposure, t0 + 300'000'000);
-  // No edge within the window: the buffer's own stamp, reported as unmatched.
-  EXPECT_FALSE(tk.exposure_time(t0 + 900'000'000, exposure));
-  EXPECT_EQ(exposure, t0 + 900'000'000);
-  EXPECT_EQ(tk.trigger_edges(), 40u);
+  for (int k = 0; k < 40; ++k)
+    if (k != 31) tk.on_event({SyncSource::kFrameTrigger, true, t0 + k * 10'000'000});
+  // Frame 30's edge is expected 5 ms before its end-of-frame stamp.
+  const TriggerMatch m = tk.match_trigger(t0 + 305'000'000 - 5'000'000);
+  EXPECT_TRUE(m.matched);
+  EXPECT_EQ(m.edge_ns, t0 + 300'000'000);
+  // Frame 31's edge never came: the old rule (the latest edge within two periods) paired it
+  // with frame 30's, 10 ms off; now it is unmatched.
+  EXPECT_FALSE(tk.match_trigger(t0 + 310'000'000).matched);
+  EXPECT_FALSE(tk.match_trigger(t0 + 900'000'000).matched);  // no edge at all there
+  EXPECT_EQ(tk.trigger_edges(), 39u);
 }
 
 TEST(GpiodSyncLines, AMissingChipIsNoDeviceWithTheChipNamed) {
