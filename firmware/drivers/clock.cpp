@@ -31,6 +31,13 @@ void FakeClock::set_realtime_pacing(bool on) {
   pace_origin_real_ns_ = read_clock(CLOCK_MONOTONIC);
 }
 
+void FakeClock::catch_up() const {
+  const std::int64_t real =
+      pace_origin_fake_ns_ + (read_clock(CLOCK_MONOTONIC) - pace_origin_real_ns_);
+  std::int64_t now = mono_.load(std::memory_order_relaxed);
+  while (real > now && !mono_.compare_exchange_weak(now, real, std::memory_order_acq_rel)) {}
+}
+
 void FakeClock::sleep_until(std::int64_t deadline_ns) {
   if (paced_) {
     SystemClock real;

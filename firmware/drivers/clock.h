@@ -43,7 +43,12 @@ class FakeClock final : public Clock {
         start_mono_(start_monotonic_ns),
         realtime_at_start_(realtime_at_start_ns) {}
 
-  std::int64_t monotonic_ns() const override { return mono_.load(std::memory_order_acquire); }
+  // With real-time pacing the clock also follows real time (never slower): a program that falls
+  // behind sees the sensor's time go on, as on the board.
+  std::int64_t monotonic_ns() const override {
+    if (paced_) catch_up();
+    return mono_.load(std::memory_order_acquire);
+  }
   // The system clock is assumed disciplined (NTP/GPS): it reads true UTC.
   std::int64_t realtime_ns() const override { return true_utc_ns_at(monotonic_ns()); }
   // Jumps to the deadline; with real-time pacing, first waits until as much real time has
@@ -75,7 +80,8 @@ class FakeClock final : public Clock {
   }
 
  private:
-  std::atomic<std::int64_t> mono_;
+  void catch_up() const;
+  mutable std::atomic<std::int64_t> mono_;
   std::int64_t start_mono_;
   std::int64_t realtime_at_start_;
   double drift_ppm_ = 0.0;

@@ -86,7 +86,9 @@ bool FakeV4l2Device::sensor_frame() {
     ++stats_.scripted_lost;
     return false;
   }
-  if (queued_fifo_.empty()) {
+  // A frame needs a buffer queued before its time: one given back later (the application was
+  // behind, with a real-time clock) came too late for it, as on the hardware.
+  if (queued_fifo_.empty() || buffers_[queued_fifo_.front()].queued_at_ns > frame_time_ns(k)) {
     ++stats_.driver_drops;
     return false;
   }
@@ -258,6 +260,7 @@ int FakeV4l2Device::ioctl(int fd, unsigned long request, void* arg) {
       Buffer& b = buffers_[buf->index];
       if (b.state != BufState::kDequeued) return fail(EINVAL);  // already queued
       b.state = BufState::kQueued;
+      b.queued_at_ns = clock_.monotonic_ns();
       queued_fifo_.push_back(buf->index);
       return 0;
     }

@@ -11,8 +11,10 @@
 //    while buffers exist; REQBUFS grants at most max_buffers, is EBUSY while streaming or while
 //    buffers are still mapped, and REQBUFS(0) frees them. mmap needs a QUERYBUF cookie.
 //  * poll: POLLIN when a buffer is done, POLLERR when not streaming or when no buffer is queued.
-//  * the sensor delivers one frame per period from STREAMON; with no buffer queued the frame is
-//    dropped by the "driver" and its sequence number is consumed, as vb2 drivers do.
+//  * the sensor delivers one frame per period from STREAMON; with no buffer queued by the
+//    frame's time (QBUF'ed before it) the frame is dropped by the "driver" and its sequence
+//    number is consumed, as vb2 drivers do: an application behind a real-time clock loses
+//    frames, it does not get them late.
 // Time: poll() moves the Clock to the instant of the next frame (FakeClock jumps there;
 // SystemClock really sleeps, for real-time pacing) or to its deadline.
 //
@@ -135,7 +137,8 @@ class FakeV4l2Device final : public V4l2Api {
     std::uint32_t flags = 0;
     std::int64_t timestamp_ns = 0;
     std::uint64_t frame = 0;
-    int dqbuf_errno = 0;  // DQBUF of this buffer fails with it (scripted)
+    int dqbuf_errno = 0;            // DQBUF of this buffer fails with it (scripted)
+    std::int64_t queued_at_ns = 0;  // when QBUF gave it to the driver
   };
 
   bool take_injected(Call call);
