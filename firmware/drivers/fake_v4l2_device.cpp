@@ -72,7 +72,11 @@ const ScriptedFault* FakeV4l2Device::fault_for(std::uint64_t frame) {
 bool FakeV4l2Device::sensor_frame() {
   const std::uint64_t k = next_frame_++;
   ++stats_.frames_elapsed;
-  const std::uint32_t raw = raw_sequence_++;
+  // The counter value this frame gets, per the driver's habit (sequence_mode).
+  const std::uint32_t raw =
+      config_.sequence_mode == SequenceMode::kStuck           ? config_.first_raw_sequence
+      : config_.sequence_mode == SequenceMode::kDeliveredOnly ? raw_sequence_
+                                                              : raw_sequence_++;
   const ScriptedFault* f = fault_for(k);
   // A scripted loss covers sensor frames [frame, frame + count), whatever the stream does
   // meanwhile: a silent sensor stays silent across a restart.
@@ -82,7 +86,9 @@ bool FakeV4l2Device::sensor_frame() {
     ++stats_.scripted_lost;
     return false;
   }
-  if (queued_fifo_.empty()) {
+  // A frame needs a buffer queued before its time: one given back later (the application was
+  // behind, with a real-time clock) came too late for it, as on the hardware.
+  if (queued_fifo_.empty() || buffers_[queued_fifo_.front()].queued_at_ns > frame_time_ns(k)) {
     ++stats_.driver_drops;
     return false;
   }
@@ -96,8 +102,9 @@ bool FakeV4l2Device::sensor_frame() {
     // A recognisable default: every pixel holds the frame number's low 15 bits.
     std::fill_n(pixels, sizeimage() / 2, static_cast<std::uint16_t>(k & 0x7FFF));
   }
+  if (config_.sequence_mode == SequenceMode::kDeliveredOnly) ++raw_sequence_;
   b.raw_sequence = raw;
-  b.timestamp_ns = frame_time_ns(k);
+  b.timestamp_ns = frame_time_ns(k) - (config_.timestamp_soe ? config_.soe_lead_ns : 0);
   b.bytesused = sizeimage();
   b.flags = 0;
   b.frame = k;
@@ -253,6 +260,7 @@ int FakeV4l2Device::ioctl(int fd, unsigned long request, void* arg) {
       Buffer& b = buffers_[buf->index];
       if (b.state != BufState::kDequeued) return fail(EINVAL);  // already queued
       b.state = BufState::kQueued;
+      b.queued_at_ns = clock_.monotonic_ns();
       queued_fifo_.push_back(buf->index);
       return 0;
     }
@@ -278,8 +286,11 @@ int FakeV4l2Device::ioctl(int fd, unsigned long request, void* arg) {
       b.state = BufState::kDequeued;
       buf->index = static_cast<std::uint32_t>(index);
       buf->bytesused = b.bytesused;
-      buf->flags = b.flags | (config_.monotonic_timestamps ? V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC
-                                                           : V4L2_BUF_FLAG_TIMESTAMP_UNKNOWN);
+      buf->flags =
+          b.flags |
+          (config_.monotonic_timestamps ? V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC
+                                        : V4L2_BUF_FLAG_TIMESTAMP_UNKNOWN) |
+          (config_.timestamp_soe ? V4L2_BUF_FLAG_TSTAMP_SRC_SOE : V4L2_BUF_FLAG_TSTAMP_SRC_EOF);
       buf->field = V4L2_FIELD_NONE;
       buf->timestamp.tv_sec = static_cast<time_t>(b.timestamp_ns / kNsPerSecond);
       buf->timestamp.tv_usec = static_cast<suseconds_t>((b.timestamp_ns % kNsPerSecond) / 1000);

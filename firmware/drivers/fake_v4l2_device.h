@@ -11,8 +11,10 @@
 //    while buffers exist; REQBUFS grants at most max_buffers, is EBUSY while streaming or while
 //    buffers are still mapped, and REQBUFS(0) frees them. mmap needs a QUERYBUF cookie.
 //  * poll: POLLIN when a buffer is done, POLLERR when not streaming or when no buffer is queued.
-//  * the sensor delivers one frame per period from STREAMON; with no buffer queued the frame is
-//    dropped by the "driver" and its sequence number is consumed, as vb2 drivers do.
+//  * the sensor delivers one frame per period from STREAMON; with no buffer queued by the
+//    frame's time (QBUF'ed before it) the frame is dropped by the "driver" and its sequence
+//    number is consumed, as vb2 drivers do: an application behind a real-time clock loses
+//    frames, it does not get them late.
 // Time: poll() moves the Clock to the instant of the next frame (FakeClock jumps there;
 // SystemClock really sleeps, for real-time pacing) or to its deadline.
 //
@@ -46,6 +48,13 @@ struct ScriptedFault {
   int err = 5;              // errno for kDqbufError (EIO)
 };
 
+// How the driver fills v4l2_buffer.sequence (real drivers differ).
+enum class SequenceMode : std::uint8_t {
+  kCounter,        // counts every sensor frame, delivered or dropped (vb2 drivers)
+  kStuck,          // always first_raw_sequence (a driver that never sets it)
+  kDeliveredOnly,  // counts only the buffers it fills (drops leave no jump)
+};
+
 struct FakeV4l2Config {
   std::uint32_t width = 384;
   std::uint32_t height = 103;
@@ -57,6 +66,11 @@ struct FakeV4l2Config {
   std::uint32_t first_raw_sequence = 0;           // the driver counter's value at STREAMON
   std::uint32_t capabilities = 0x84000001;        // DEVICE_CAPS | STREAMING | VIDEO_CAPTURE
   bool monotonic_timestamps = true;
+  SequenceMode sequence_mode = SequenceMode::kCounter;
+  // Stamps at the start of exposure (V4L2_BUF_FLAG_TSTAMP_SRC_SOE), soe_lead_ns before the
+  // frame's end-of-frame instant; false: end-of-frame stamps (V4L2_BUF_FLAG_TSTAMP_SRC_EOF).
+  bool timestamp_soe = false;
+  std::int64_t soe_lead_ns = 0;
 };
 
 // Fills frame `frame` (band b, pixel x at pixels[b * stride_px + x]).
@@ -123,7 +137,8 @@ class FakeV4l2Device final : public V4l2Api {
     std::uint32_t flags = 0;
     std::int64_t timestamp_ns = 0;
     std::uint64_t frame = 0;
-    int dqbuf_errno = 0;  // DQBUF of this buffer fails with it (scripted)
+    int dqbuf_errno = 0;            // DQBUF of this buffer fails with it (scripted)
+    std::int64_t queued_at_ns = 0;  // when QBUF gave it to the driver
   };
 
   bool take_injected(Call call);
