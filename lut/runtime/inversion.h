@@ -156,8 +156,12 @@ BRDF_LANES LaneOutputs<V> invert_lanes(const typename V::Bands& c, const typenam
 // written beyond the spans; V::load_padded reads the padded per-band arrays). Returns the
 // pixel's flags.
 template <class V>
-BRDF_LANES std::uint32_t invert_bands_lanes(const InversionArgs& a, const float* radiance,
-                                            std::uint32_t bands, const InversionOutputs& out) {
+BRDF_LANES std::uint32_t invert_bands_lanes(const InversionArgs& args, const float* radiance,
+                                            std::uint32_t bands, const InversionOutputs& outs) {
+  // Local copies: the vector stores may alias anything (the intrinsics' unaligned types), and
+  // the pointers would be reloaded from the caller's structs after every store.
+  const InversionArgs a = args;
+  const InversionOutputs out = outs;
   const typename V::Pixel k = V::pixel(a);
   typename V::I flags = V::zero_i();
   std::uint32_t b0 = 0;

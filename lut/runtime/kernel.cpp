@@ -17,7 +17,8 @@
 // three versions (kernel_paths.h): plain loops over blocks of bands that the compiler vectorizes
 // for whatever the target offers (SSE2 on any x86-64, NEON on the aarch64 board), AVX2 + FMA
 // intrinsics (kernel_x86_v3.cpp), and the same operations on AVX-512 vectors
-// (kernel_x86_v4.cpp, bit-identical to the AVX2 ones); a Corrector runs the best one the CPU has
+// (kernel_x86_v4.cpp, bit-identical to the AVX2 ones); the inversion of all three is the one of
+// inversion.h, instantiated with each version's lane traits; a Corrector runs the best one the CPU has
 // (best_kernel_path(), decided once from CPUID). They differ only in rounding (FMA contracts
 // a*b+c into one rounding): all are inside the budget the baker measures (with the path of the
 // machine it runs on, which `brdf bake`, `lut-check` and `bench` print), and on one machine

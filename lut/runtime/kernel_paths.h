@@ -1,14 +1,16 @@
 #pragma once
 // Internal to the kernel (kernel.cpp and its instruction-set versions): the per-band work of one
-// pixel (the inversion, the solar term, the emissivity) as functions of plain arrays, written
-// twice, once as portable loops that the compiler vectorizes for any target (SSE2, NEON on the
-// board) and once with AVX2 + FMA intrinsics (x86-64-v3) where the CPU has them: there the
-// brightness lookups are hardware gathers of node pairs (the Lambertian lookup gathers only the
-// lanes that leave the emission lookup's segment and stay inside the table) and each lane's
-// flags one word until the end of the pixel, which the compiler does not find by itself. Both
-// compute the same formulas in the same order (the AVX2 one contracts a * b + c into one FMA),
-// so they differ by rounding only; tests/lut/test_kernel.cpp compares them. Standard library only (the x86 file adds the
-// compiler's <immintrin.h>).
+// pixel (the inversion, the solar term, the emissivity) as functions of plain arrays, in three
+// versions: portable loops that the compiler vectorizes for any target (SSE2, NEON on the
+// board), AVX2 + FMA intrinsics (x86-64-v3) and AVX-512 intrinsics (x86-64-v4) where the CPU
+// has them. The inversion is written once (inversion.h), as templates over a lane type that
+// each version instantiates with its traits: there the x86 brightness lookups are hardware
+// gathers of node pairs (the Lambertian lookup gathers only the lanes that leave the emission
+// lookup's segment and stay inside the table) and each lane's flags one word until the end of
+// the pixel, which the compiler does not find by itself. All compute the same formulas in the
+// same order (the x86 ones contract a * b + c into one FMA where the portable one multiplies
+// and adds), so they differ by rounding only; tests/lut/test_kernel.cpp compares them.
+// Standard library only (the x86 files add the compiler's <immintrin.h>).
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -35,7 +37,8 @@ struct InversionArgs {
   const float *ls, *eps;  // this pixel: L_S and eps_b (32-byte aligned)
   // Brightness tables: per band the segment of the first node, the last node's index
   // (count - 1), the offset of the band's nodes; the nodes in kelvin (float32: the UQ16.16
-  // values times 2^-16, rounded once, see kernel.cpp).
+  // values times 2^-16, rounded once, see kernel.cpp), followed by one padding node (the
+  // portable lookup reads the node after the one it interpolates from).
   const std::uint32_t *bt_first, *bt_last, *bt_offset;
   const float* bt_nodes_K;
   // x86-64-v3 only: the band constants by block. Both x86 paths: per node j of a band the pair

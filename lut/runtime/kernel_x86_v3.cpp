@@ -1,4 +1,5 @@
-// The per-band inversion with AVX2 + FMA intrinsics (x86-64-v3), for CPUs that have them; the
+// The per-band work with AVX2 + FMA intrinsics (x86-64-v3), for CPUs that have them: the
+// inversion (the formula of inversion.h on X86V3Lanes), the solar term and the emissivity; the
 // portable loops in kernel.cpp are the reference it must agree with (kernel_paths.h). Only the
 // functions below carry the target attribute (the translation unit is compiled for the
 // baseline), so nothing else in the program can pick up an AVX2 instruction by accident; the

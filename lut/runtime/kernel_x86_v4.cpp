@@ -1,7 +1,7 @@
 // The per-band inversion and the per-band solar sum with AVX-512 (x86-64-v4: AVX-512 F, BW,
-// DQ, VL), for CPUs that have them: 16 bands a vector for the inversion, 8 doubles a vector for
-// the solar exponent, and mask registers for the validity tests and the partial last block.
-// It computes the x86-64-v3 version's operations (kernel_x86_v3.cpp) in the same order on wider
+// DQ, VL), for CPUs that have them: 16 bands a vector for the inversion (the formula of
+// inversion.h on X86V4Lanes), 8 doubles a vector for the solar exponent, and mask registers for
+// the validity tests and the partial last block. It computes the x86-64-v3 version's operations (kernel_x86_v3.cpp) in the same order on wider
 // vectors (same FMAs, same gathers of node pairs, the same IEEE division), so its outputs are
 // bit-identical to that version's; tests/lut/test_kernel.cpp checks that, and the agreement of
 // both with the portable loops. The solar coefficients (a sum over 64 table rows of at most 16
