@@ -2,10 +2,19 @@ cmake_minimum_required(VERSION 3.25)
 project(brdf_lwir VERSION 0.1.0 LANGUAGES CXX)
 
 # Spectral BRDF correction for airborne LWIR hyperspectral sensing.
-# Layers (a folder is a layer):
+# The version above is the only place it is written: the firmware (firmware/CMakeLists.txt, also
+# in its standalone build) and the baker's provenance (lut/CMakeLists.txt) take it from there.
+# Layers (a folder is a layer; each CMakeLists.txt says what it may link):
 #   lut/physics  double-precision reference physics (std only)
 #   lut/io       readers for model/scene TOML, nk YAML, CSV (physics + toml++ + yaml-cpp)
-#   tools/       the `brdf` command
+#   lut/format   the table file container (std only) and its Ed25519 signatures (libsodium)
+#   lut/runtime  the fixed-point table runtime and per-pixel kernel (std only)
+#   lut/fit      measured-data readers and BRDF fitting (physics + io + Ceres + OpenCV)
+#   lut/bake     scene -> correction tables and their error measurement (+ Eigen)
+#   firmware/    the on-board program brdf-sensor (lut/format, lut/runtime, libgpiod only;
+#                also builds standalone for the board: .ci/cross-aarch64.sh)
+#   host/        the workstation harness: replay, validation, pictures (+ GDAL, OpenCV)
+#   tools/       the `brdf` command (tools/brdf) and the Python module (tools/python)
 #   tests/       GoogleTest suites, run by ctest
 
 set(CMAKE_CXX_STANDARD 20)

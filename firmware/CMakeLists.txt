@@ -15,7 +15,14 @@
 #    firmware and its unit tests, and none of the host-only libraries (.ci/cross-aarch64.sh).
 if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   cmake_minimum_required(VERSION 3.25)
-  project(brdf_firmware VERSION 0.1.0 LANGUAGES CXX)
+  get_filename_component(BRDF_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/.." ABSOLUTE)
+  # The version is written once, in the top-level CMakeLists.txt's project(); read from there.
+  file(STRINGS ${BRDF_ROOT}/CMakeLists.txt _brdf_project REGEX "^project\\(brdf_lwir VERSION ")
+  string(REGEX MATCH "VERSION ([0-9]+\\.[0-9]+\\.[0-9]+)" _brdf_project "${_brdf_project}")
+  if(NOT CMAKE_MATCH_1)
+    message(FATAL_ERROR "no 'project(brdf_lwir VERSION X.Y.Z' in ${BRDF_ROOT}/CMakeLists.txt")
+  endif()
+  project(brdf_firmware VERSION ${CMAKE_MATCH_1} LANGUAGES CXX)
   set(CMAKE_CXX_STANDARD 20)
   set(CMAKE_CXX_STANDARD_REQUIRED ON)
   set(CMAKE_CXX_EXTENSIONS OFF)
@@ -23,36 +30,23 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
     set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
   endif()
-  get_filename_component(BRDF_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/.." ABSOLUTE)
   list(APPEND CMAKE_MODULE_PATH ${BRDF_ROOT}/cmake)
   include(Warnings)
   option(BRDF_BUILD_TESTS "Build the firmware unit tests" ON)
   set(BRDF_FIRMWARE_STANDALONE ON)
-
-  # The two lut/ layers the firmware links, built from their folders (standard library only).
-  file(GLOB BRDF_FORMAT_SOURCES CONFIGURE_DEPENDS ${BRDF_ROOT}/lut/format/*.cpp)
-  list(FILTER BRDF_FORMAT_SOURCES EXCLUDE REGEX "/format/signature\\.cpp$")
-  add_library(brdf_format STATIC ${BRDF_FORMAT_SOURCES})
-  target_include_directories(brdf_format PUBLIC ${BRDF_ROOT})
-  brdf_warnings(brdf_format)
-  # Table signatures (libsodium; Debian: libsodium-dev, docs/security.md).
-  find_package(PkgConfig REQUIRED)
-  pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium>=1.0.18)
-  add_library(brdf_signature STATIC ${BRDF_ROOT}/lut/format/signature.cpp)
-  target_include_directories(brdf_signature PUBLIC ${BRDF_ROOT})
-  target_link_libraries(brdf_signature PUBLIC brdf_format PRIVATE PkgConfig::SODIUM)
-  brdf_warnings(brdf_signature)
-  file(GLOB BRDF_RUNTIME_SOURCES CONFIGURE_DEPENDS ${BRDF_ROOT}/lut/runtime/*.cpp)
-  if(BRDF_RUNTIME_SOURCES)
-    add_library(brdf_runtime STATIC ${BRDF_RUNTIME_SOURCES})
-    target_include_directories(brdf_runtime PUBLIC ${BRDF_ROOT})
-    target_link_libraries(brdf_runtime PUBLIC brdf_format)
-    brdf_warnings(brdf_runtime)
-    brdf_runtime_options(brdf_runtime)  # cmake/Warnings.cmake
-  endif()
 else()
   set(BRDF_ROOT ${PROJECT_SOURCE_DIR})
   set(BRDF_FIRMWARE_STANDALONE OFF)
+endif()
+
+# The two lut/ layers the firmware links (standard library only, and libsodium for the
+# signatures), from their own folders: the product build has added them already (lut/), the
+# standalone build adds them here.
+if(NOT TARGET brdf_format)
+  add_subdirectory(${BRDF_ROOT}/lut/format ${CMAKE_BINARY_DIR}/lut/format)
+endif()
+if(NOT TARGET brdf_runtime)
+  add_subdirectory(${BRDF_ROOT}/lut/runtime ${CMAKE_BINARY_DIR}/lut/runtime)
 endif()
 
 find_package(Threads REQUIRED)
@@ -74,11 +68,12 @@ file(GLOB BRDF_FW_SOURCES CONFIGURE_DEPENDS
 list(FILTER BRDF_FW_SOURCES EXCLUDE REGEX "/app/(main|soak_main)\\.cpp$")
 add_library(brdf_firmware STATIC ${BRDF_FW_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/firmware.cpp)
 target_include_directories(brdf_firmware PUBLIC ${BRDF_ROOT})
-target_link_libraries(brdf_firmware PUBLIC brdf_fw_drivers brdf_format brdf_signature)
-if(TARGET brdf_runtime)
-  target_link_libraries(brdf_firmware PUBLIC brdf_runtime)
-endif()
+target_link_libraries(brdf_firmware PUBLIC brdf_fw_drivers brdf_format brdf_signature
+                      brdf_runtime)
 brdf_warnings(brdf_firmware)
+# `brdf-sensor --version` and every output header: the project VERSION (top-level CMakeLists.txt).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/firmware.cpp PROPERTIES
+                            COMPILE_DEFINITIONS "BRDF_VERSION=\"${PROJECT_VERSION}\"")
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/main.cpp)
   add_executable(brdf-sensor ${CMAKE_CURRENT_SOURCE_DIR}/app/main.cpp)

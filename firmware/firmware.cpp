@@ -3,6 +3,7 @@
 
 namespace brdf::fw {
 
-const char* firmware_version() { return "brdf-sensor 0.1.0"; }
+// BRDF_VERSION: the project VERSION of the top-level CMakeLists.txt (firmware/CMakeLists.txt).
+const char* firmware_version() { return "brdf-sensor " BRDF_VERSION; }
 
 }  // namespace brdf::fw

@@ -2,7 +2,7 @@
 
 namespace brdf::fw {
 
-// "brdf-sensor MAJOR.MINOR.PATCH".
+// "brdf-sensor MAJOR.MINOR.PATCH": the project VERSION of the top-level CMakeLists.txt.
 const char* firmware_version();
 
 }  // namespace brdf::fw

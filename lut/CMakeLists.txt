@@ -13,31 +13,12 @@ target_include_directories(brdf_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(brdf_io PUBLIC brdf_physics PRIVATE tomlplusplus::tomlplusplus yaml-cpp)
 brdf_warnings(brdf_io)
 
-# lut/format: the table file container (standard library only; linked by the firmware).
-file(GLOB BRDF_FORMAT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/format/*.cpp)
-list(FILTER BRDF_FORMAT_SOURCES EXCLUDE REGEX "/format/signature\\.cpp$")
-add_library(brdf_format STATIC ${BRDF_FORMAT_SOURCES})
-target_include_directories(brdf_format PUBLIC ${PROJECT_SOURCE_DIR})
-brdf_warnings(brdf_format)
-
-# lut/format/signature: Ed25519 table signatures and key files (libsodium; linked by the
-# firmware and the tools). docs/security.md.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium>=1.0.18)
-add_library(brdf_signature STATIC ${CMAKE_CURRENT_SOURCE_DIR}/format/signature.cpp)
-target_include_directories(brdf_signature PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(brdf_signature PUBLIC brdf_format PRIVATE PkgConfig::SODIUM)
-brdf_warnings(brdf_signature)
-
-# lut/runtime: fixed-point types, interpolation, the per-pixel correction kernel (standard
-# library only; linked by the firmware). It must never link brdf_physics: checked below and by
-# tests/lut/test_layering.cpp.
-file(GLOB BRDF_RUNTIME_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/runtime/*.cpp)
-add_library(brdf_runtime STATIC ${BRDF_RUNTIME_SOURCES})
-target_include_directories(brdf_runtime PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(brdf_runtime PUBLIC brdf_format)
-brdf_warnings(brdf_runtime)
-brdf_runtime_options(brdf_runtime)  # cmake/Warnings.cmake
+# lut/format (the table file container, standard library only; brdf_signature, its Ed25519
+# signatures, libsodium) and lut/runtime (the fixed-point kernel, standard library only), the
+# layers the firmware links: in their own CMakeLists.txt, which firmware/CMakeLists.txt also
+# adds in its standalone build.
+add_subdirectory(format)
+add_subdirectory(runtime)
 
 # lut/fit: measured-data readers (CSV, MERL), synthetic CASI-like scans, solver-based fitting
 # (Ceres) and residual plots (OpenCV). Physics + io + Ceres + Eigen; used by tools only.
@@ -60,6 +41,10 @@ target_include_directories(brdf_bake PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(brdf_bake PUBLIC brdf_runtime brdf_format brdf_io brdf_physics
                       PRIVATE tomlplusplus::tomlplusplus Eigen3::Eigen)
 brdf_warnings(brdf_bake)
+# The tool version written into every table's provenance ("brdf X.Y.Z"): the project VERSION of
+# the top-level CMakeLists.txt, the one place it is written.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/bake/baker.cpp PROPERTIES
+                            COMPILE_DEFINITIONS "BRDF_VERSION=\"${PROJECT_VERSION}\"")
 
 # Layering: the firmware-facing libraries must not reach the physics, I/O or bake layers.
 foreach(lib brdf_format brdf_runtime)

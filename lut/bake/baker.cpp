@@ -22,6 +22,8 @@
 
 namespace brdf::bake {
 
+std::string product_tool_version() { return "brdf " BRDF_VERSION; }  // lut/CMakeLists.txt
+
 using phys::InputError;
 using phys::kDegToRad;
 using phys::kRadToDeg;

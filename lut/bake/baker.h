@@ -23,12 +23,16 @@
 
 namespace brdf::bake {
 
+// "brdf X.Y.Z": the product's version (the project VERSION of the top-level CMakeLists.txt),
+// written into every table's provenance.
+std::string product_tool_version();
+
 struct BakeOptions {
   std::uint32_t max_rank = 12;
   std::uint64_t max_table_nodes = 300000;  // per material solar table
   CheckOptions check;                      // the end-to-end measurement
   std::ostream* log = nullptr;             // progress lines (stderr in the tool)
-  std::string tool_version = "brdf 0.1.0";
+  std::string tool_version = product_tool_version();
   // Overrides for experiments (bench): 0 = let the search decide.
   std::uint32_t force_bt_shift = 0;
   double share_scale = 1.0;  // multiplies every share (< 1: tighter tables)

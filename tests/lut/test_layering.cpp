@@ -53,9 +53,9 @@ void check_folder(const std::string& folder, const std::set<std::string>& allowe
   EXPECT_GT(files, 0);
 }
 
-// signature.cpp is its own library (brdf_signature, lut/CMakeLists.txt) that links libsodium and
-// reads key files through POSIX; its header, and everything brdf_format is built from, stay
-// standard-only.
+// signature.cpp is its own library (brdf_signature, lut/format/CMakeLists.txt) that links
+// libsodium and reads key files through POSIX; its header, and everything brdf_format is built
+// from, stay standard-only.
 TEST(Layering, FormatIncludesOnlyTheStandardLibrary) {
   check_folder("lut/format", {"lut/format/"},
                {{"signature.cpp", {"sodium.h", "fcntl.h", "sys/stat.h", "unistd.h"}}});
