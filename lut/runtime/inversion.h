@@ -5,7 +5,7 @@
 // of small always-inlined operations on its lanes, and instantiates the templates below with
 // it. Three lane types exist:
 //   * PortableLanes (kernel.cpp): one band, a float; kernel.cpp runs the formula in a loop over
-//     blocks of kBlock bands that the compiler vectorizes (SSE2, NEON on the board);
+//     blocks of kBlock bands written for the compiler's vectorizer (SSE2, NEON on the board);
 //   * X86V3Lanes (kernel_x86_v3.cpp): 8 bands in an __m256, masks as all-ones lanes;
 //   * X86V4Lanes (kernel_x86_v4.cpp): 16 bands in an __m512, masks in __mmask16 registers.
 // Every formula below is evaluated by each lane type in the same order with the same IEEE

@@ -30,7 +30,9 @@ namespace detail {
 namespace {
 
 // The lanes of the portable inversion (inversion.h): one band, a float, its masks bools; the
-// block loops of invert_block run them kBlock at a time and the compiler vectorizes the loop.
+// block loops of invert_block run them kBlock at a time, a branch-free loop of constant trip
+// count written for the vectorizer (measured: GCC 12 at -O2 leaves this loop scalar on x86-64,
+// before this rewrite as after it; objdump of invert_bands_portable).
 // Multiply and add stay separate operations (the build does not contract a * b + c: ISO C++
 // mode, -ffp-contract=off). The brightness lookup reads the node pair (T_j, T_j+1) as two
 // adjacent nodes of the band table (bt_nodes_K, padded with one node at its end, so that the
