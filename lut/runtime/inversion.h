@@ -5,7 +5,7 @@
 // of small always-inlined operations on its lanes, and instantiates the templates below with
 // it. Three lane types exist:
 //   * PortableLanes (kernel.cpp): one band, a float; kernel.cpp runs the formula in a loop over
-//     blocks of kBlock bands that the compiler vectorizes (SSE2, NEON on the board);
+//     blocks of kBlock bands written for the compiler's vectorizer (SSE2, NEON on the board);
 //   * X86V3Lanes (kernel_x86_v3.cpp): 8 bands in an __m256, masks as all-ones lanes;
 //   * X86V4Lanes (kernel_x86_v4.cpp): 16 bands in an __m512, masks in __mmask16 registers.
 // Every formula below is evaluated by each lane type in the same order with the same IEEE
@@ -156,8 +156,12 @@ BRDF_LANES LaneOutputs<V> invert_lanes(const typename V::Bands& c, const typenam
 // written beyond the spans; V::load_padded reads the padded per-band arrays). Returns the
 // pixel's flags.
 template <class V>
-BRDF_LANES std::uint32_t invert_bands_lanes(const InversionArgs& a, const float* radiance,
-                                            std::uint32_t bands, const InversionOutputs& out) {
+BRDF_LANES std::uint32_t invert_bands_lanes(const InversionArgs& args, const float* radiance,
+                                            std::uint32_t bands, const InversionOutputs& outs) {
+  // Local copies: the vector stores may alias anything (the intrinsics' unaligned types), and
+  // the pointers would be reloaded from the caller's structs after every store.
+  const InversionArgs a = args;
+  const InversionOutputs out = outs;
   const typename V::Pixel k = V::pixel(a);
   typename V::I flags = V::zero_i();
   std::uint32_t b0 = 0;
