@@ -15,7 +15,8 @@ target_include_directories(brdf_format PUBLIC ${BRDF_FORMAT_ROOT})
 brdf_warnings(brdf_format)
 
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium>=1.0.18)
+# GLOBAL: the imported target is linked from other folders too (lut/site, firmware/).
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET GLOBAL libsodium>=1.0.18)
 add_library(brdf_signature STATIC ${CMAKE_CURRENT_SOURCE_DIR}/signature.cpp)
 target_include_directories(brdf_signature PUBLIC ${BRDF_FORMAT_ROOT})
 target_link_libraries(brdf_signature PUBLIC brdf_format PRIVATE PkgConfig::SODIUM)
