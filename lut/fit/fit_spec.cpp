@@ -9,11 +9,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "lut/physics/errors.h"
+#include "lut/util/input_error.h"
 
 namespace brdf::fit {
-
-using phys::InputError;
 
 namespace {
 

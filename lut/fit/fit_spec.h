@@ -57,7 +57,7 @@ struct FitSpec {
 // A spec that fits every parameter of the model from automatic starts.
 FitSpec fit_spec_for_model(const std::string& model_name);
 
-// Reads a spec file (TOML). Throws phys::InputError "FILE[:LINE]: ...".
+// Reads a spec file (TOML). Throws InputError "FILE[:LINE]: ...".
 FitSpec read_fit_spec(const std::string& path);
 FitSpec parse_fit_spec(const std::string& text, const std::string& source,
                        const std::string& base_dir);

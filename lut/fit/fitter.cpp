@@ -10,12 +10,10 @@
 
 #include "lut/fit/synth.h"
 #include "lut/physics/constants.h"
-#include "lut/physics/errors.h"
+#include "lut/util/input_error.h"
 #include "lut/physics/geometry.h"
 
 namespace brdf::fit {
-
-using phys::InputError;
 
 // ---------------------------------------------------------------------------------------------
 // Names

@@ -42,7 +42,7 @@ struct MeasurementSet {
 };
 
 // Reads the CSV ("-" = stdin). Structural problems (unreadable file, missing column, field
-// count) throw phys::InputError; row problems go to `bad`.
+// count) throw InputError; row problems go to `bad`.
 MeasurementSet read_measurements_csv(const std::string& path);
 MeasurementSet parse_measurements_csv(const std::string& text, const std::string& source);
 

@@ -8,12 +8,11 @@
 #include <limits>
 
 #include "lut/physics/constants.h"
-#include "lut/physics/errors.h"
+#include "lut/util/input_error.h"
 #include "lut/physics/geometry.h"
 
 namespace brdf::fit {
 
-using phys::InputError;
 using phys::kPi;
 using phys::Vec3;
 

@@ -43,7 +43,7 @@ struct MerlIndex {
   int theta_h = 0, theta_d = 0, phi_d = 0;
 };
 
-// Throws phys::InputError naming the file: unreadable, non-positive or absurd dimensions,
+// Throws InputError naming the file: unreadable, non-positive or absurd dimensions,
 // truncated or longer than the dimensions say.
 MerlBrdf read_merl_binary(const std::string& path);
 void write_merl_binary(const MerlBrdf& brdf, const std::string& path);

@@ -8,7 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "lut/physics/errors.h"
+#include "lut/util/input_error.h"
 #include "lut/physics/geometry.h"
 
 namespace brdf::fit {
@@ -47,7 +47,7 @@ std::vector<std::pair<double, double>> model_curve(const phys::BrdfModel& model,
     try {
       f = model.eval(phys::scatter_geometry_deg(theta_i, 0.0, std::fabs(t), t >= 0 ? 180.0 : 0.0),
                      wavelength_um);
-    } catch (const phys::InputError&) { continue; }
+    } catch (const InputError&) { continue; }
     out.push_back({t, f});
   }
   return out;
@@ -134,12 +134,12 @@ int plot_in_plane_fit(const std::vector<Measurement>& data, const phys::BrdfMode
       fit = model.eval(
           phys::scatter_geometry_deg(m.theta_i_deg, m.phi_i_deg, m.theta_s_deg, m.phi_s_deg),
           m.wavelength_um);
-    } catch (const phys::InputError&) { fit = std::nan(""); }
+    } catch (const InputError&) { fit = std::nan(""); }
     by_theta_i[m.theta_i_deg].push_back({t, m.brdf_per_sr, m.sigma_per_sr, fit});
   }
   if (by_theta_i.empty())
-    throw phys::InputError(path + ": no in-plane data at " + std::to_string(wavelength_um) +
-                           " um to plot");
+    throw InputError(path + ": no in-plane data at " + std::to_string(wavelength_um) +
+                     " um to plot");
   const int panels = static_cast<int>(by_theta_i.size());
   const int cols = std::min(o.columns, panels), rows = (panels + cols - 1) / cols;
   const int header = 34;
@@ -164,9 +164,9 @@ int plot_in_plane_fit(const std::vector<Measurement>& data, const phys::BrdfMode
   try {
     ok = cv::imwrite(path, img, {cv::IMWRITE_PNG_COMPRESSION, 9});
   } catch (const cv::Exception& e) {
-    throw phys::InputError(path + ": cannot write PNG (" + e.what() + ")");
+    throw InputError(path + ": cannot write PNG (" + e.what() + ")");
   }
-  if (!ok) throw phys::InputError(path + ": cannot write PNG");
+  if (!ok) throw InputError(path + ": cannot write PNG");
   return panels;
 }
 

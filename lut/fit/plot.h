@@ -22,7 +22,7 @@ struct PlotOptions {
   int columns = 2;  // panels per row
 };
 
-// Writes one PNG for the data at `wavelength_um`. Throws phys::InputError when the file cannot
+// Writes one PNG for the data at `wavelength_um`. Throws InputError when the file cannot
 // be written or no in-plane data exist at that wavelength. Returns the number of panels.
 int plot_in_plane_fit(const std::vector<Measurement>& data, const phys::BrdfModel& model,
                       double wavelength_um, const std::string& path, const std::string& title,

@@ -69,7 +69,7 @@ struct ScanPlan {
 std::vector<Measurement> scan_geometry(const ScanPlan& plan);
 
 // Evaluates the model on the scan and adds noise per the plan. sigma_per_sr is always filled
-// (also without noise, so fits can weight). phys::InputError from the model propagates.
+// (also without noise, so fits can weight). InputError from the model propagates.
 std::vector<Measurement> synthesize_scan(const phys::BrdfModel& model, const ScanPlan& plan);
 
 // A reproducible random stream (std::mt19937_64 bits; platform-independent transforms).
