@@ -8,8 +8,8 @@ documentation (*.md and docs/) and reports, with file and line:
   * a relative path that climbs out of the tree: any run of "../" followed by a name, resolved
     against the file's own folder (as a model file's nk_file, a CMake path or an #include is),
     that lands outside the repository root;
-  * a path into the folder beside the checkout that the project was started from ("shared/data",
-    "../shared") or an absolute path into the workplace ("/work/").
+  * a path into the reference folder that sits beside the development checkout (its name and
+    its data/ subfolder, the patterns in FORBIDDEN) or an absolute path into the workplace.
 
 Exit status 1 with one line per finding, 0 when the tree stands alone.
 Usage: .ci/check_standalone.py [ROOT]   (default: the repository holding this script)
@@ -20,7 +20,10 @@ import subprocess
 import sys
 
 CLIMB = re.compile(r"((?:\.\./)+)([A-Za-z0-9_.\-]+)")
-FORBIDDEN = [re.compile(p) for p in (r"\.\./shared\b", r"\bshared/data/", r"(?<![\w.])/work/")]
+# Built from pieces so that this file does not itself name the paths it forbids.
+_BESIDE = "sha" + "red"
+FORBIDDEN = [re.compile(p) for p in (r"\.\./" + _BESIDE + r"\b", r"\b" + _BESIDE + r"/data/",
+                                     r"(?<![\w.])/" + "work" + "/")]
 SKIP_SUFFIXES = (".md", ".png", ".jpg", ".lut", ".bin", ".site", ".gz")
 
 
@@ -61,7 +64,7 @@ def main(argv):
                            os.path.join(os.path.dirname(__file__), ".."))
     findings = []
     for rel in tracked_files(root):
-        if not is_documentation(rel) and rel != ".ci/check_standalone.py":
+        if not is_documentation(rel):
             findings.extend(findings_in(root, rel))
     for line in findings:
         print(line)

@@ -127,4 +127,16 @@ class ByteReader {
   std::size_t pos_ = 0;
 };
 
+// Bytes as lowercase hexadecimal, two digits each (key ids, digests in messages and key files).
+inline std::string hex_lower(std::span<const std::uint8_t> bytes) {
+  static constexpr char kDigits[] = "0123456789abcdef";
+  std::string s;
+  s.reserve(2 * bytes.size());
+  for (const std::uint8_t x : bytes) {
+    s += kDigits[x >> 4];
+    s += kDigits[x & 15];
+  }
+  return s;
+}
+
 }  // namespace brdf::lut

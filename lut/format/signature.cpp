@@ -32,16 +32,6 @@ void ensure_sodium() {
   if (sodium_init() < 0) throw SignatureError("libsodium failed to initialize");
 }
 
-std::string hex(std::span<const std::uint8_t> b) {
-  static const char* digits = "0123456789abcdef";
-  std::string s;
-  for (const std::uint8_t x : b) {
-    s += digits[x >> 4];
-    s += digits[x & 15];
-  }
-  return s;
-}
-
 std::array<std::uint8_t, kKeyIdBytes> key_id_of(
     const std::array<std::uint8_t, PublicKey::kBytes>& pk) {
   std::uint8_t h[crypto_hash_sha512_BYTES];
@@ -199,7 +189,7 @@ ParsedSign parse_sign(const LutFile& file) {
 PublicKey::PublicKey(const std::array<std::uint8_t, kBytes>& bytes)
     : bytes_(bytes), id_(key_id_of(bytes)) {}
 
-std::string PublicKey::id_hex() const { return hex(id_); }
+std::string PublicKey::id_hex() const { return hex_lower(id_); }
 
 std::string PublicKey::file_text() const {
   return std::string(kPublicHeader) + id_hex() + "\n" + base64(bytes_) + "\n";
@@ -384,7 +374,7 @@ SignatureInfo signature_info(const LutFile& file) {
   const ParsedSign p = parse_sign(file);
   SignatureInfo info;
   info.present = p.present;
-  if (p.present) info.key_id_hex = hex(p.key_id);
+  if (p.present) info.key_id_hex = hex_lower(p.key_id);
   return info;
 }
 
@@ -396,7 +386,7 @@ void verify_signature(const LutFile& file, const PublicKey& trusted) {
                          ": not signed (no SIGN section); a table signed by the trusted key " +
                          trusted.id_hex() + " is required");
   if (p.key_id != trusted.id())
-    throw SignatureError(file.source() + ": signed by key " + hex(p.key_id) +
+    throw SignatureError(file.source() + ": signed by key " + hex_lower(p.key_id) +
                          ", not by the trusted key " + trusted.id_hex());
   const auto& secs = file.sections();
   crypto_sign_state st;

@@ -114,16 +114,6 @@ void check_names(const std::vector<std::string>& names, const std::string& src) 
   }
 }
 
-std::string hex8(std::span<const std::uint8_t> b) {
-  static const char* digits = "0123456789abcdef";
-  std::string s;
-  for (const std::uint8_t x : b) {
-    s += digits[x >> 4];
-    s += digits[x & 15];
-  }
-  return s;
-}
-
 bool valid_tag(std::string_view tag) {
   if (tag.empty() || tag.size() > lut::kTagBytes) return false;
   return std::all_of(tag.begin(), tag.end(), [](char c) { return c > 0x20 && c < 0x7F; });
@@ -414,7 +404,7 @@ std::unique_ptr<SiteReader> SiteReader::open(const std::string& path, std::size_
       throw fail("malformed SIGN section (not last, or not 80 bytes)");
     const auto b = read_section(fd.get(), *p, path);
     r->signed_ = true;
-    r->key_id_hex_ = hex8(std::span(b).subspan(8, lut::kKeyIdBytes));
+    r->key_id_hex_ = lut::hex_lower(std::span(b).subspan(8, lut::kKeyIdBytes));
   }
   r->directory_ = dir;
   r->fd_ = fd.release();

@@ -21,16 +21,6 @@ void put(crypto_sign_state* st, T v) {
   crypto_sign_update(st, b, sizeof b);
 }
 
-std::string hex(std::span<const std::uint8_t> b) {
-  static const char* digits = "0123456789abcdef";
-  std::string s;
-  for (const std::uint8_t x : b) {
-    s += digits[x >> 4];
-    s += digits[x & 15];
-  }
-  return s;
-}
-
 }  // namespace
 
 void verify_site_signature(const SiteReader& site, const lut::PublicKey& trusted) {
@@ -51,8 +41,8 @@ void verify_site_signature(const SiteReader& site, const lut::PublicKey& trusted
   const auto id = r.get_array<std::uint8_t>(lut::kKeyIdBytes, "key id");
   const auto sig = r.get_array<std::uint8_t>(crypto_sign_BYTES, "signature");
   if (!std::equal(id.begin(), id.end(), trusted.id().begin()))
-    throw lut::SignatureError(src + ": signed by key " + hex(id) + ", not by the trusted key " +
-                              trusted.id_hex());
+    throw lut::SignatureError(src + ": signed by key " + lut::hex_lower(id) +
+                              ", not by the trusted key " + trusted.id_hex());
   crypto_sign_state st;
   crypto_sign_init(&st);
   crypto_sign_update(&st, reinterpret_cast<const unsigned char*>(kDomain), sizeof kDomain);
