@@ -310,119 +310,140 @@ Scene read_scene(const std::string& path) {
   return parse_scene(text, path, dir);
 }
 
-Scene parse_scene(const std::string& text, const std::string& source, const std::string& base_dir) {
-  toml::table root;
+namespace {
+
+// Paths in a scene are relative to the scene file's directory.
+class PathResolver {
+ public:
+  explicit PathResolver(std::string base_dir) : base_dir_(std::move(base_dir)) {}
+  std::string operator()(const std::string& p) const {
+    const std::filesystem::path fp(p);
+    return fp.is_absolute() ? p
+                            : (std::filesystem::path(base_dir_) / fp).lexically_normal().string();
+  }
+
+ private:
+  std::string base_dir_;
+};
+
+toml::table parse_toml(const std::string& text, const std::string& source) {
   try {
-    root = toml::parse(text, source);
+    return toml::parse(text, source);
   } catch (const toml::parse_error& e) {
     throw InputError(source + ":" + std::to_string(e.source().begin.line) + ": " +
                      std::string(e.description()));
   }
-  auto resolve = [&](const std::string& p) {
-    const std::filesystem::path fp(p);
-    return fp.is_absolute() ? p
-                            : (std::filesystem::path(base_dir) / fp).lexically_normal().string();
-  };
-  Scene s;
-  s.source = source;
-  s.text = text;
-  Reader top(root, source, "");
-  s.name = top.string("name").value_or(std::filesystem::path(source).stem().string());
+}
 
-  // [sensor]
+// band_first_um / band_last_um / band_count [/ fwhm_um]: a uniform grid of centres.
+void read_uniform_bands(Reader& r, double first, double last, double count,
+                        std::optional<double> fwhm, Scene& s) {
+  const int n = static_cast<int>(count);
+  if (n != count) throw InputError(r.at(nullptr) + "band_count must be an integer");
+  if (n > 1 && !(last > first))
+    throw InputError(r.at(nullptr) + "band_last_um must exceed band_first_um");
+  const double step = n > 1 ? (last - first) / (n - 1) : 0.0;
+  const double w = fwhm.value_or(step);
+  if (!(w > 0)) throw InputError(r.at(nullptr) + "fwhm_um is needed for a single band");
+  for (int b = 0; b < n; ++b) s.bands.push_back({first + step * b, w});
+}
+
+// bands = [[centre_um, fwhm_um], ...].
+void read_band_list(Reader& r, const toml::array& list, Scene& s) {
+  for (const auto& e : list) {
+    const toml::array* pair = e.as_array();
+    if (pair == nullptr || pair->size() != 2)
+      throw InputError(r.at(&e) + "each band is [centre_um, fwhm_um]");
+    s.bands.push_back({r.as_number(&(*pair)[0], "bands"), r.as_number(&(*pair)[1], "bands")});
+  }
+}
+
+void check_bands(Reader& r, const Scene& s) {
+  if (s.bands.empty() || s.bands.size() > 1024)
+    throw InputError(r.at(nullptr) + std::to_string(s.bands.size()) + " bands (1..1024 supported)");
+  for (const auto& b : s.bands) {
+    try {
+      phys::band_response(b, b.center_um);
+    } catch (const InputError& e) {
+      throw InputError(r.at(nullptr) + "band " + fmt(b.center_um) + " um: " + e.what());
+    }
+  }
+}
+
+// [sensor]: the bands (one of three ways) and the saturation level.
+void read_sensor(const toml::table& root, const std::string& source, const PathResolver& resolve,
+                 Scene& s) {
   const toml::table* sensor = subtable(root, "sensor", source);
   if (sensor == nullptr) throw InputError(source + ": missing [sensor] table");
-  {
-    Reader r(*sensor, source, "sensor");
-    const auto first = r.number("band_first_um", 0, 1000, true);
-    const auto last = r.number("band_last_um", 0, 1000, true);
-    const auto count = r.number("band_count", 1, 1024);
-    const auto fwhm = r.number("fwhm_um", 0, 100);
-    const toml::array* list = r.array("bands");
-    const auto envi = r.string("envi_header");
-    const int ways = (first || last || count ? 1 : 0) + (list ? 1 : 0) + (envi ? 1 : 0);
-    if (ways != 1)
+  Reader r(*sensor, source, "sensor");
+  const auto first = r.number("band_first_um", 0, 1000, true);
+  const auto last = r.number("band_last_um", 0, 1000, true);
+  const auto count = r.number("band_count", 1, 1024);
+  const auto fwhm = r.number("fwhm_um", 0, 100);
+  const toml::array* list = r.array("bands");
+  const auto envi = r.string("envi_header");
+  const int ways = (first || last || count ? 1 : 0) + (list ? 1 : 0) + (envi ? 1 : 0);
+  if (ways != 1)
+    throw InputError(r.at(nullptr) +
+                     "give the bands one way: band_first_um/band_last_um/band_count, "
+                     "bands = [[centre, fwhm], ...], or envi_header");
+  if (first || last || count) {
+    if (!first || !last || !count)
+      throw InputError(r.at(nullptr) + "band_first_um, band_last_um and band_count go together");
+    read_uniform_bands(r, *first, *last, *count, fwhm, s);
+  } else if (list) {
+    if (fwhm)
       throw InputError(r.at(nullptr) +
-                       "give the bands one way: band_first_um/band_last_um/band_count, "
-                       "bands = [[centre, fwhm], ...], or envi_header");
-    if (first || last || count) {
-      if (!first || !last || !count)
-        throw InputError(r.at(nullptr) + "band_first_um, band_last_um and band_count go together");
-      const int n = static_cast<int>(*count);
-      if (n != *count) throw InputError(r.at(nullptr) + "band_count must be an integer");
-      if (n > 1 && !(*last > *first))
-        throw InputError(r.at(nullptr) + "band_last_um must exceed band_first_um");
-      const double step = n > 1 ? (*last - *first) / (n - 1) : 0.0;
-      const double w = fwhm.value_or(step);
-      if (!(w > 0)) throw InputError(r.at(nullptr) + "fwhm_um is needed for a single band");
-      for (int b = 0; b < n; ++b) s.bands.push_back({*first + step * b, w});
-    } else if (list) {
-      if (fwhm)
-        throw InputError(r.at(nullptr) +
-                         "fwhm_um goes with band_first_um/band_last_um, not with bands");
-      for (const auto& e : *list) {
-        const toml::array* pair = e.as_array();
-        if (pair == nullptr || pair->size() != 2)
-          throw InputError(r.at(&e) + "each band is [centre_um, fwhm_um]");
-        s.bands.push_back({r.as_number(&(*pair)[0], "bands"), r.as_number(&(*pair)[1], "bands")});
-      }
-    } else {
-      if (fwhm) throw InputError(r.at(nullptr) + "fwhm_um comes from the ENVI header");
-      s.bands = read_envi_bands(resolve(*envi));
-    }
-    if (s.bands.empty() || s.bands.size() > 1024)
-      throw InputError(r.at(nullptr) + std::to_string(s.bands.size()) +
-                       " bands (1..1024 supported)");
-    for (const auto& b : s.bands) {
-      try {
-        phys::band_response(b, b.center_um);
-      } catch (const InputError& e) {
-        throw InputError(r.at(nullptr) + "band " + fmt(b.center_um) + " um: " + e.what());
-      }
-    }
-    s.saturation_K = r.number("saturation_K", 0, 5000, true);
-    s.saturation_radiance = r.number("saturation_radiance", 0, 1e9, true);
-    if (s.saturation_K && s.saturation_radiance)
-      throw InputError(r.at(nullptr) + "give saturation_K or saturation_radiance, not both");
-    if (!s.saturation_K && !s.saturation_radiance) s.saturation_K = 400.0;
-    r.finish();
+                       "fwhm_um goes with band_first_um/band_last_um, not with bands");
+    read_band_list(r, *list, s);
+  } else {
+    if (fwhm) throw InputError(r.at(nullptr) + "fwhm_um comes from the ENVI header");
+    s.bands = read_envi_bands(resolve(*envi));
   }
-  const std::size_t nb = s.bands.size();
+  check_bands(r, s);
+  s.saturation_K = r.number("saturation_K", 0, 5000, true);
+  s.saturation_radiance = r.number("saturation_radiance", 0, 1e9, true);
+  if (s.saturation_K && s.saturation_radiance)
+    throw InputError(r.at(nullptr) + "give saturation_K or saturation_radiance, not both");
+  if (!s.saturation_K && !s.saturation_radiance) s.saturation_K = 400.0;
+  r.finish();
+}
 
-  // [sun]
+// [sun]: a zenith range, or a UTC time window and a place (the range then comes from SPA).
+void read_sun(const toml::table& root, const std::string& source, Scene& s) {
   const toml::table* sun = subtable(root, "sun", source);
   if (sun == nullptr) throw InputError(source + ": missing [sun] table");
-  {
-    Reader r(*sun, source, "sun");
-    const auto z = r.range("zenith_deg", 0, 90);
-    const auto t0 = r.string("time_start");
-    const auto t1 = r.string("time_end");
-    const auto lat = r.number("latitude_deg", -90, 90);
-    const auto lon = r.number("longitude_deg", -180, 180);
-    const auto elev = r.number("elevation_m", -1000, 20000);
-    s.sun.temperature_K = r.number_or("temperature_K", 5800, 0, 100000, true);
-    if (z && (t0 || t1 || lat || lon || elev))
-      throw InputError(r.at(nullptr) + "give zenith_deg or a time window and place, not both");
-    if (z) {
-      s.sun.zenith_min_deg = z->first;
-      s.sun.zenith_max_deg = z->second;
-      if (!(z->second < 90))
-        throw InputError(r.at(nullptr) + "the sun must be above the horizon (zenith < 90 deg)");
-    } else {
-      if (!t0 || !t1 || !lat || !lon)
-        throw InputError(
-            r.at(nullptr) +
-            "need zenith_deg, or time_start, time_end, latitude_deg and longitude_deg");
-      s.sun.from_time = true;
-      s.sun.time_start = *t0;
-      s.sun.time_end = *t1;
-      s.sun.latitude_deg = *lat;
-      s.sun.longitude_deg = *lon;
-      s.sun.elevation_m = elev.value_or(0.0);
-    }
-    r.finish();
+  Reader r(*sun, source, "sun");
+  const auto z = r.range("zenith_deg", 0, 90);
+  const auto t0 = r.string("time_start");
+  const auto t1 = r.string("time_end");
+  const auto lat = r.number("latitude_deg", -90, 90);
+  const auto lon = r.number("longitude_deg", -180, 180);
+  const auto elev = r.number("elevation_m", -1000, 20000);
+  s.sun.temperature_K = r.number_or("temperature_K", 5800, 0, 100000, true);
+  if (z && (t0 || t1 || lat || lon || elev))
+    throw InputError(r.at(nullptr) + "give zenith_deg or a time window and place, not both");
+  if (z) {
+    s.sun.zenith_min_deg = z->first;
+    s.sun.zenith_max_deg = z->second;
+    if (!(z->second < 90))
+      throw InputError(r.at(nullptr) + "the sun must be above the horizon (zenith < 90 deg)");
+  } else {
+    if (!t0 || !t1 || !lat || !lon)
+      throw InputError(r.at(nullptr) +
+                       "need zenith_deg, or time_start, time_end, latitude_deg and longitude_deg");
+    s.sun.from_time = true;
+    s.sun.time_start = *t0;
+    s.sun.time_end = *t1;
+    s.sun.latitude_deg = *lat;
+    s.sun.longitude_deg = *lon;
+    s.sun.elevation_m = elev.value_or(0.0);
   }
+  r.finish();
+}
 
+// [view] and [terrain]: the attitude limits and the facet tilts.
+void read_view_and_terrain(const toml::table& root, const std::string& source, Scene& s) {
   if (const toml::table* view = subtable(root, "view", source)) {
     Reader r(*view, source, "view");
     s.fov_deg = r.number_or("fov_deg", 0, 0, 170);
@@ -435,19 +456,28 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     s.tilt_max_deg = r.number_or("tilt_max_deg", 0, 0, 80);
     r.finish();
   }
+}
 
+// [atmosphere]: inline per-band values or spectral files (their per-band values come later).
+void read_atmosphere(const toml::table& root, const std::string& source,
+                     const PathResolver& resolve, Scene& s) {
+  const std::size_t nb = s.bands.size();
   s.transmission.assign(nb, 1.0);
   s.path_radiance.assign(nb, 0.0);
-  if (const toml::table* atm = subtable(root, "atmosphere", source)) {
-    Reader r(*atm, source, "atmosphere");
-    s.T_atm_K = r.number_or("T_atm_K", 250, 0, 10000);
-    if (auto v = r.per_band("transmission", nb, 0, 1, true)) s.transmission = *v;
-    if (auto v = r.per_band("path_radiance", nb, 0, 1e6)) s.path_radiance = *v;
-    if (auto v = r.per_band("downwelling", nb, 0, 1e6)) s.downwelling = *v;
-    if (auto v = r.per_band("solar_irradiance", nb, 0, 1e6)) s.solar_irradiance = *v;
-    read_atmosphere_files(r, *atm, source, resolve, s);
-    r.finish();
-  }
+  const toml::table* atm = subtable(root, "atmosphere", source);
+  if (atm == nullptr) return;
+  Reader r(*atm, source, "atmosphere");
+  s.T_atm_K = r.number_or("T_atm_K", 250, 0, 10000);
+  if (auto v = r.per_band("transmission", nb, 0, 1, true)) s.transmission = *v;
+  if (auto v = r.per_band("path_radiance", nb, 0, 1e6)) s.path_radiance = *v;
+  if (auto v = r.per_band("downwelling", nb, 0, 1e6)) s.downwelling = *v;
+  if (auto v = r.per_band("solar_irradiance", nb, 0, 1e6)) s.solar_irradiance = *v;
+  read_atmosphere_files(r, *atm, source, resolve, s);
+  r.finish();
+}
+
+// [temperature] and [budget].
+void read_temperature_and_budget(const toml::table& root, const std::string& source, Scene& s) {
   if (const toml::table* temp = subtable(root, "temperature", source)) {
     Reader r(*temp, source, "temperature");
     if (auto o = r.range("object_K", 1, 5000)) {
@@ -471,48 +501,78 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     s.glint_threshold = r.number_or("glint_threshold", 0.1, 0, 1, true);
     r.finish();
   }
+}
 
+// One [[material]]: its name and model file, loaded and evaluated once at every band centre.
+SceneMaterial read_material(const toml::node& e, const std::string& source,
+                            const PathResolver& resolve, const std::vector<double>& centres,
+                            const Scene& s) {
+  Reader r(*e.as_table(), source, "material");
+  SceneMaterial m;
+  const auto name = r.string("name");
+  const auto model = r.string("model");
+  if (!name || name->empty()) throw InputError(r.at(&e) + "missing 'name'");
+  if (!model)
+    throw InputError(r.at(&e) + "material '" + *name + "': missing 'model' (a model file)");
+  r.finish();
+  for (const auto& other : s.materials)
+    if (other.name == *name) throw InputError(r.at(&e) + "material '" + *name + "' appears twice");
+  m.name = *name;
+  m.model_path = resolve(*model);
+  m.model_text = read_text(m.model_path, "model file");
+  try {
+    m.model = std::shared_ptr<const phys::BrdfModel>(
+        io::make_model(io::read_model_file(m.model_path), centres));
+    for (const double c : centres) m.model->eval(phys::scatter_geometry_deg(30, 0, 20, 180), c);
+  } catch (const InputError& ex) {
+    throw InputError(source + ": material '" + m.name + "': " + ex.what());
+  }
+  return m;
+}
+
+void read_materials(const toml::table& root, const std::string& source, const PathResolver& resolve,
+                    Scene& s) {
   const toml::node* mats = root.get("material");
   if (mats == nullptr || !mats->is_array_of_tables() || mats->as_array()->empty())
     throw InputError(source + ": need at least one [[material]] table");
   std::vector<double> centres;
   for (const auto& b : s.bands) centres.push_back(b.center_um);
-  for (const auto& e : *mats->as_array()) {
-    Reader r(*e.as_table(), source, "material");
-    SceneMaterial m;
-    const auto name = r.string("name");
-    const auto model = r.string("model");
-    if (!name || name->empty()) throw InputError(r.at(&e) + "missing 'name'");
-    if (!model)
-      throw InputError(r.at(&e) + "material '" + *name + "': missing 'model' (a model file)");
-    r.finish();
-    for (const auto& other : s.materials)
-      if (other.name == *name)
-        throw InputError(r.at(&e) + "material '" + *name + "' appears twice");
-    m.name = *name;
-    m.model_path = resolve(*model);
-    m.model_text = read_text(m.model_path, "model file");
-    try {
-      m.model = std::shared_ptr<const phys::BrdfModel>(
-          io::make_model(io::read_model_file(m.model_path), centres));
-      for (const double c : centres) m.model->eval(phys::scatter_geometry_deg(30, 0, 20, 180), c);
-    } catch (const InputError& ex) {
-      throw InputError(source + ": material '" + m.name + "': " + ex.what());
-    }
-    s.materials.push_back(std::move(m));
-  }
+  for (const auto& e : *mats->as_array())
+    s.materials.push_back(read_material(e, source, resolve, centres, s));
   if (s.materials.size() > 255) throw InputError(source + ": more than 255 materials");
-  if (s.atmosphere) {
-    double z_lo = s.sun.zenith_min_deg, z_hi = s.sun.zenith_max_deg;
-    if (s.sun.from_time) {
-      const GeometryDomain d = derive_domain(s);
-      z_lo = d.sun_zenith_min_deg;
-      z_hi = d.sun_zenith_max_deg;
-    }
-    try {
-      apply_atmosphere(s, z_lo, z_hi);
-    } catch (const InputError& e) { throw InputError(source + ": [atmosphere] " + e.what()); }
+}
+
+// The per-band atmosphere from its spectral files, at the scene's sun zenith range.
+void apply_atmosphere_files(const std::string& source, Scene& s) {
+  if (!s.atmosphere) return;
+  double z_lo = s.sun.zenith_min_deg, z_hi = s.sun.zenith_max_deg;
+  if (s.sun.from_time) {
+    const GeometryDomain d = derive_domain(s);
+    z_lo = d.sun_zenith_min_deg;
+    z_hi = d.sun_zenith_max_deg;
   }
+  try {
+    apply_atmosphere(s, z_lo, z_hi);
+  } catch (const InputError& e) { throw InputError(source + ": [atmosphere] " + e.what()); }
+}
+
+}  // namespace
+
+Scene parse_scene(const std::string& text, const std::string& source, const std::string& base_dir) {
+  const toml::table root = parse_toml(text, source);
+  const PathResolver resolve(base_dir);
+  Scene s;
+  s.source = source;
+  s.text = text;
+  Reader top(root, source, "");
+  s.name = top.string("name").value_or(std::filesystem::path(source).stem().string());
+  read_sensor(root, source, resolve, s);
+  read_sun(root, source, s);
+  read_view_and_terrain(root, source, s);
+  read_atmosphere(root, source, resolve, s);
+  read_temperature_and_budget(root, source, s);
+  read_materials(root, source, resolve, s);
+  apply_atmosphere_files(source, s);
   top.finish(
       {"sensor", "sun", "view", "terrain", "atmosphere", "temperature", "budget", "material"});
   return s;
