@@ -38,7 +38,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 file(GLOB BRDF_BAKE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bake/*.cpp)
 add_library(brdf_bake STATIC ${BRDF_BAKE_SOURCES})
 target_include_directories(brdf_bake PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(brdf_bake PUBLIC brdf_runtime brdf_format brdf_io brdf_physics
+target_link_libraries(brdf_bake PUBLIC brdf_runtime brdf_site brdf_format brdf_io brdf_physics
                       PRIVATE tomlplusplus::tomlplusplus Eigen3::Eigen)
 brdf_warnings(brdf_bake)
 # The tool version written into every table's provenance ("brdf X.Y.Z"): the project VERSION of

@@ -667,6 +667,10 @@ void write_lut(const BakeResult& r, const Scene& sc, const std::string& path,
     prov << "atmosphere_file = " << std::filesystem::absolute(sc.atmosphere_file).string() << "\n";
     prov << "atmosphere_crc32 = " << crc_text(sc.atmosphere_text) << "\n";
   }
+  if (sc.site) {
+    prov << "site_file = " << std::filesystem::absolute(sc.site_file).string() << "\n";
+    for (const auto& name : sc.site->absent) prov << "site_absent_material = " << name << "\n";
+  }
   prov << "budget_bt_K = " << sc.budget_bt_K << "\n";
   prov << "budget_relative_radiance = " << sc.budget_relative_radiance << "\n";
   prov << "achieved_worst_bt_K = " << r.error.worst_bt_K << "\n";

@@ -2,6 +2,7 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -11,8 +12,10 @@
 
 #include "lut/bake/atmosphere.h"
 #include "lut/bake/domain.h"
+#include "lut/format/errors.h"
 #include "lut/io/model_toml.h"
 #include "lut/physics/errors.h"
+#include "lut/site/site_pack.h"
 
 namespace brdf::bake {
 
@@ -458,6 +461,54 @@ void read_view_and_terrain(const toml::table& root, const std::string& source, S
   }
 }
 
+// [site] file = "...": the pack's path (read once the materials are known).
+void read_site_file(const toml::table& root, const std::string& source, const PathResolver& resolve,
+                    Scene& s) {
+  const toml::table* site = subtable(root, "site", source);
+  if (site == nullptr) return;
+  Reader r(*site, source, "site");
+  const auto file = r.string("file");
+  if (!file) throw InputError(r.at(nullptr) + "missing 'file' (a site pack, `brdf site`)");
+  r.finish();
+  if (subtable(root, "terrain", source) != nullptr)
+    throw InputError(r.at(nullptr) +
+                     "give [terrain] tilt_max_deg or [site], not both: the site's normals set "
+                     "the facet tilts");
+  s.site_file = resolve(*file);
+}
+
+// The sun's directions over the flight, for the site's incidence ranges.
+SunBox sun_box(const GeometryDomain& d) {
+  SunBox box;
+  box.zenith_lo_deg = d.sun_zenith_min_deg;
+  box.zenith_hi_deg = d.sun_zenith_max_deg;
+  box.any_azimuth = !d.sun_azimuth_known;
+  box.azimuth_lo_deg = d.sun_azimuth_lo_deg;
+  box.azimuth_hi_deg = d.sun_azimuth_hi_deg;
+  return box;
+}
+
+// The per-material domains from the pack; the materials without a cell are dropped.
+void apply_site(const std::string& source, Scene& s) {
+  if (s.site_file.empty()) return;
+  const GeometryDomain flat = derive_domain(s);  // the sun's range and the view bound
+  std::unique_ptr<site::SiteReader> pack;
+  try {
+    pack = site::SiteReader::open(s.site_file);
+  } catch (const lut::FormatError& e) { throw InputError(source + ": [site] " + e.what()); }
+  std::vector<std::string> names;
+  for (const auto& m : s.materials) names.push_back(m.name);
+  auto domain = std::make_shared<SiteDomain>(
+      site_domain(*pack, names, sun_box(flat), flat.view_zenith_max_deg, source));
+  std::vector<SceneMaterial> present;
+  for (auto& m : s.materials)
+    if (std::find(domain->absent.begin(), domain->absent.end(), m.name) == domain->absent.end())
+      present.push_back(std::move(m));
+  s.materials = std::move(present);
+  s.tilt_max_deg = domain->tilt_max_deg;
+  s.site = std::move(domain);
+}
+
 // [atmosphere]: inline per-band values or spectral files (their per-band values come later).
 void read_atmosphere(const toml::table& root, const std::string& source,
                      const PathResolver& resolve, Scene& s) {
@@ -569,12 +620,14 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   read_sensor(root, source, resolve, s);
   read_sun(root, source, s);
   read_view_and_terrain(root, source, s);
+  read_site_file(root, source, resolve, s);
   read_atmosphere(root, source, resolve, s);
   read_temperature_and_budget(root, source, s);
   read_materials(root, source, resolve, s);
   apply_atmosphere_files(source, s);
-  top.finish(
-      {"sensor", "sun", "view", "terrain", "atmosphere", "temperature", "budget", "material"});
+  apply_site(source, s);
+  top.finish({"sensor", "sun", "view", "terrain", "site", "atmosphere", "temperature", "budget",
+              "material"});
   return s;
 }
 

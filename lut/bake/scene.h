@@ -25,6 +25,11 @@
 //   pitch_max_deg = 3
 //   [terrain]
 //   tilt_max_deg = 10              # facet tilts up to this, any azimuth (0 = flat)
+//   # [site]                       # or, instead of [terrain]: a site pack (`brdf site`),
+//   # file = "survey.site"         #   relative to this file; each material's domain then
+//   #                              #   comes from the normals of its cells
+//   #                              #   (lut/bake/site_domain.h), and a material without a
+//   #                              #   cell on the site is not baked
 //   [atmosphere]                   # default: the seed's blackbody shell, tau = 1, L_path = 0
 //   T_atm_K = 250                  #   downwelling shell temperature
 //   transmission = 1.0             #   a number or one value per band
@@ -52,6 +57,7 @@
 #include <string>
 #include <vector>
 
+#include "lut/bake/site_domain.h"
 #include "lut/io/atmosphere_bands.h"
 #include "lut/io/atmosphere_csv.h"
 #include "lut/physics/model.h"
@@ -89,7 +95,11 @@ struct Scene {
   std::optional<double> saturation_K, saturation_radiance;
   SunSpec sun;
   double fov_deg = 0, roll_max_deg = 0, pitch_max_deg = 0;
-  double tilt_max_deg = 0;
+  double tilt_max_deg = 0;  // with a site: the largest tilt of its cells (information)
+  // [site]: the pack's per-material domains (null without a site). `materials` then holds
+  // only the materials that lie on the site, in the scene's order.
+  std::string site_file;  // resolved
+  std::shared_ptr<const SiteDomain> site;
   double T_atm_K = 250;
   std::vector<double> transmission, path_radiance;    // per band (filled in)
   std::vector<double> downwelling, solar_irradiance;  // per band, empty = derived
