@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "host/cube_io.h"
+#include "host/demo_site.h"
 #include "host/flight_inputs.h"
 #include "host/replay.h"
 #include "host/synthetic.h"
@@ -88,11 +89,18 @@ const char* kHelp =
     "2. End to end: writes a scene (three materials: polished nickel, rough aluminium, matte\n"
     "   paint; bands 7.6-12.3 um) and a synthetic flight line (35 N 117 W, 2024-06-21 near noon,\n"
     "   1500 m, heading east, 40 deg FOV, attitude wander and noise, NEdT 0.05 K), bakes the\n"
-    "   scene's correction table (brdf bake), replays the cube through the firmware kernel and\n"
+    "   scene's correction table (brdf bake) for the materials and terrain of a synthetic site\n"
+    "   under the line (site/: a DEM GeoTIFF with a Gaussian hill and a planar pyramid, heights\n"
+    "   above the WGS-84 ellipsoid by construction; a material map with glossy nickel panels on\n"
+    "   the pyramid's sun-facing south face, aluminium roofs, paint and a pond of `none`; the\n"
+    "   classes CSV; the pack made by brdf site's library; pictures of the materials and the\n"
+    "   shaded DEM), so that each material's domain comes from the facets where it lies; then\n"
+    "   replays the cube through the firmware kernel and\n"
     "   validates it against the double-precision reference (brdf validate), then compares the\n"
     "   recovered temperatures with the scene's truth, for the BRDF correction and for the\n"
     "   Lambertian assumption. Everything goes to DIR (default: a fresh ./brdf-demo-out):\n"
-    "   scene/, flight/ (cube, nav, materials, truth), demo.lut, products/ (ENVI products, PNG\n"
+    "   site/, scene/, flight/ (cube, nav, materials, truth), demo.lut, products/ (ENVI products, "
+    "PNG\n"
     "   pictures) and report.md.\n"
     "\n"
     "  --lines N (160)  --samples N (96)  --bands N (16)  --seed S (20240621)\n"
@@ -228,6 +236,23 @@ struct DemoClock {
 
 // The scene (bundled text, written out so that the table's provenance points at real files);
 // returns the scene file's absolute path.
+// The synthetic site under the flight line, centred on the line's middle (site/).
+host::DemoSite write_site_for_flight(const std::string& out,
+                                     const host::SyntheticFlightConfig& fc) {
+  host::DemoSiteConfig sc;
+  // The line runs east from (lat, lon) for lines x period x speed metres.
+  const double along_m = static_cast<double>(fc.lines) * fc.line_period_s * fc.speed_m_s;
+  sc.lat_deg = fc.lat_deg;
+  sc.lon_deg = fc.lon_deg + 0.5 * along_m / (6378137.0 * std::cos(fc.lat_deg * phys::kDegToRad)) *
+                                phys::kRadToDeg;
+  sc.tool_version = bake::product_tool_version();
+  const host::DemoSite site = host::write_demo_site(out + "/site", sc);
+  std::printf("site: %u x %u cells of %.1f m about %.5f N %.5f E (%s) in %.1f s: %s\n",
+              site.report.nx, site.report.ny, site.report.cell_m, site.report.lat0_deg,
+              site.report.lon0_deg, site.report.datum.c_str(), site.seconds, site.pack.c_str());
+  return site;
+}
+
 std::string write_demo_scene(const std::string& out, long nbands,
                              const host::SyntheticFlightConfig& fc,
                              const host::FlightGeometrySummary& fg) {
@@ -243,7 +268,7 @@ std::string write_demo_scene(const std::string& out, long nbands,
       "band_count = %ld\nfwhm_um = 0.1\nsaturation_K = 400\n\n"
       "[sun]\nzenith_deg = [%.3f, %.3f]\n\n"
       "[view]\nfov_deg = %.1f\nroll_max_deg = %.2f\npitch_max_deg = %.2f\n\n"
-      "[terrain]\ntilt_max_deg = 0\n\n"
+      "[site]\nfile = \"../site/demo.site\"\n\n"
       "[temperature]\nobject_K = [280, 325]\ntable_K = [200, 420]\n\n"
       "[budget]\nbt_K = 0.01\nrelative_radiance = 1e-3\nglint_threshold = 0.1\n\n"
       "[[material]]\nname = \"polished-nickel\"\nmodel = \"materials/polished_nickel.toml\"\n\n"
@@ -361,8 +386,10 @@ int run_demo(int argc, char** argv) {
       "flight: %zu lines x %zu samples, sun zenith %.2f deg, azimuth %.1f deg; the sun's "
       "specular point is at sample %zu\n",
       fc.lines, fc.samples, fg.sun_zenith_deg, fg.sun_azimuth_deg, fg.glint_sample);
+  const host::DemoSite site = write_site_for_flight(out, fc);
   const std::string scene_path = write_demo_scene(out, opt.bands, fc, fg);
   const bake::Scene sc = bake::read_scene(scene_path);
+  for (const auto& line : sc.site->lines) std::printf("  %s\n", line.c_str());
 
   const double t_bake0 = clock.elapsed(), c_bake0 = DemoClock::cpu();
   const std::string lut_path = out + "/demo.lut";
@@ -409,13 +436,18 @@ int run_demo(int argc, char** argv) {
   std::fputs(host::format_replay_summary(rs).c_str(), stdout);
   std::fputs(host::format_validation_summary(vr).c_str(), stdout);
 
-  const std::vector<std::string> notes = print_truth_comparison(
+  std::vector<std::string> notes = print_truth_comparison(
       errors_against_truth(ro.out_dir, fl, fc, sc.materials.size()), sc, fc.nedt_K);
+  notes.push_back("site: " + site.pack + " (pictures " + site.material_png + ", " +
+                  site.shaded_dem_png + "); the table's domains from it:");
+  for (const auto& line : sc.site->lines) notes.push_back(line);
   const std::string report = out + "/report.md";
   host::write_report(report, "brdf demo: a synthetic flight line, end to end", in, rs, &vr, notes);
   std::printf(
-      "\nreport: %s\nscene: %s\ntable: %s\nflight: %s/flight/\nproducts and pictures: %s/\n",
-      report.c_str(), scene_path.c_str(), lut_path.c_str(), out.c_str(), ro.out_dir.c_str());
+      "\nreport: %s\nsite and its pictures: %s/site/\nscene: %s\ntable: %s\nflight: "
+      "%s/flight/\nproducts and pictures: %s/\n",
+      report.c_str(), out.c_str(), scene_path.c_str(), lut_path.c_str(), out.c_str(),
+      ro.out_dir.c_str());
   std::printf(
       "demo finished in %.1f s (%.1f s of CPU on %u threads); wall / CPU seconds: chapter II "
       "%.1f / %.1f, bake %.1f / %.1f, rho_H interpolant %.1f / %.1f, flight %.1f / %.1f, "
