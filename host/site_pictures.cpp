@@ -214,4 +214,106 @@ void write_shaded_dem_png(const std::string& path, const site::SiteReader& pack,
   save_png(path, canvas);
 }
 
+SiteGriddedValues grid_pixels_on_site(const site::SiteReader& pack,
+                                      const std::vector<double>& lat_deg,
+                                      const std::vector<double>& lon_deg,
+                                      const std::vector<float>& values, std::uint32_t max_side) {
+  if (lat_deg.size() != lon_deg.size() || lat_deg.size() != values.size())
+    throw InputError("georeferenced map: " + std::to_string(lat_deg.size()) + " latitudes, " +
+                     std::to_string(lon_deg.size()) + " longitudes and " +
+                     std::to_string(values.size()) + " values (one each per pixel)");
+  const site::SiteGrid& g = pack.grid();
+  SiteGriddedValues out;
+  out.picture = site_picture_grid(g, max_side);
+  const std::size_t cells = std::size_t{out.picture.rows} * out.picture.cols;
+  std::vector<double> sum(cells, 0.0);
+  out.count.assign(cells, 0);
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    if (!std::isfinite(lat_deg[k]) || !std::isfinite(lon_deg[k])) {
+      ++out.no_ground_point;
+      continue;
+    }
+    const auto xy = pack.frame().grid_of(lat_deg[k], lon_deg[k]);
+    // The cell whose square holds the point (nearest centre).
+    const double fi = std::floor((xy[0] - g.x0_m) / g.cell_m + 0.5);
+    const double fj = std::floor((xy[1] - g.y0_m) / g.cell_m + 0.5);
+    if (!(fi >= 0 && fj >= 0 && fi < g.nx && fj < g.ny)) {
+      ++out.off_site;
+      continue;
+    }
+    if (!std::isfinite(values[k])) {
+      ++out.no_value;
+      continue;
+    }
+    const auto i = static_cast<std::uint32_t>(fi), j = static_cast<std::uint32_t>(fj);
+    const std::uint32_t col = i / out.picture.step, row = (g.ny - 1 - j) / out.picture.step;
+    const std::size_t c = std::size_t{row} * out.picture.cols + col;
+    sum[c] += static_cast<double>(values[k]);
+    ++out.count[c];
+    ++out.placed;
+  }
+  out.mean.assign(cells, std::numeric_limits<float>::quiet_NaN());
+  for (std::size_t c = 0; c < cells; ++c)
+    if (out.count[c] > 0) out.mean[c] = static_cast<float>(sum[c] / out.count[c]);
+  return out;
+}
+
+std::pair<double, double> write_georeferenced_map_png(const std::string& path,
+                                                      const site::SiteReader& pack,
+                                                      const SiteGriddedValues& values,
+                                                      const MapStyle& style) {
+  const site::SiteGrid& g = pack.grid();
+  const SitePictureGrid& p = values.picture;
+  std::vector<float> finite;
+  for (const float v : values.mean)
+    if (std::isfinite(v)) finite.push_back(v);
+  std::sort(finite.begin(), finite.end());
+  auto at = [&](double q) {
+    return finite.empty()
+               ? 0.0
+               : static_cast<double>(
+                     finite[static_cast<std::size_t>(q * static_cast<double>(finite.size() - 1))]);
+  };
+  const double lo = style.lo.value_or(at(0.01));
+  double hi = style.hi.value_or(at(0.99));
+  if (!(hi > lo)) hi = lo + 1.0;
+  // Background: the shaded DEM in grey, lit from the south-west at 45 deg.
+  cv::Mat r = shaded_dem_raster(pack, p, 225.0, 45.0, true);
+  const int colormap =
+      style.scale == ColorScale::kMagma ? cv::COLORMAP_MAGMA : cv::COLORMAP_INFERNO;
+  cv::Mat ramp(256, 1, CV_8UC1), lut;
+  for (int i = 0; i < 256; ++i) ramp.at<unsigned char>(i) = static_cast<unsigned char>(i);
+  cv::applyColorMap(ramp, lut, colormap);
+  for (std::uint32_t row = 0; row < p.rows; ++row)
+    for (std::uint32_t col = 0; col < p.cols; ++col) {
+      const float v = values.mean[std::size_t{row} * p.cols + col];
+      if (!std::isfinite(v)) continue;
+      const double t = std::clamp((static_cast<double>(v) - lo) / (hi - lo), 0.0, 1.0);
+      r.at<cv::Vec3b>(static_cast<int>(row), static_cast<int>(col)) =
+          lut.at<cv::Vec3b>(static_cast<int>(std::lround(255 * t)));
+    }
+  char caption[300];
+  std::snprintf(caption, sizeof caption,
+                "%llu pixels placed by their ground points (igm), %llu off site, %llu without "
+                "a ground point",
+                static_cast<unsigned long long>(values.placed),
+                static_cast<unsigned long long>(values.off_site),
+                static_cast<unsigned long long>(values.no_ground_point));
+  cv::Point o;
+  cv::Mat canvas = framed(r, g, p, style.title, caption, 130, &o);
+  const int x = canvas.cols - 120, h = std::min(300, r.rows * enlargement(p));
+  for (int k = 0; k < h; ++k) {
+    const int idx = static_cast<int>(std::lround(255.0 * (1.0 - k / std::max(1.0, h - 1.0))));
+    const cv::Vec3b c = lut.at<cv::Vec3b>(idx);
+    cv::line(canvas, {x, o.y + k}, {x + 18, o.y + k}, cv::Scalar(c[0], c[1], c[2]));
+  }
+  char text[64];
+  std::snprintf(text, sizeof text, "%.4g %s", hi, style.units.c_str());
+  cv::putText(canvas, text, {x + 24, o.y + 10}, kFont, 0.4, kText, 1, cv::LINE_AA);
+  std::snprintf(text, sizeof text, "%.4g %s", lo, style.units.c_str());
+  cv::putText(canvas, text, {x + 24, o.y + h}, kFont, 0.4, kText, 1, cv::LINE_AA);
+  save_png(path, canvas);
+  return {lo, hi};
+}
+
 }  // namespace brdf::host
