@@ -39,7 +39,7 @@ else()
   set(BRDF_FIRMWARE_STANDALONE OFF)
 endif()
 
-# The two lut/ layers the firmware links (standard library only, and libsodium for the
+# The lut/ layers the firmware links (standard library only, and libsodium for the
 # signatures), from their own folders: the product build has added them already (lut/), the
 # standalone build adds them here.
 if(NOT TARGET brdf_format)
@@ -47,6 +47,9 @@ if(NOT TARGET brdf_format)
 endif()
 if(NOT TARGET brdf_runtime)
   add_subdirectory(${BRDF_ROOT}/lut/runtime ${CMAKE_BINARY_DIR}/lut/runtime)
+endif()
+if(NOT TARGET brdf_line)
+  add_subdirectory(${BRDF_ROOT}/lut/line ${CMAKE_BINARY_DIR}/lut/line)
 endif()
 
 find_package(Threads REQUIRED)
@@ -69,7 +72,7 @@ list(FILTER BRDF_FW_SOURCES EXCLUDE REGEX "/app/(main|soak_main)\\.cpp$")
 add_library(brdf_firmware STATIC ${BRDF_FW_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/firmware.cpp)
 target_include_directories(brdf_firmware PUBLIC ${BRDF_ROOT})
 target_link_libraries(brdf_firmware PUBLIC brdf_fw_drivers brdf_format brdf_signature
-                      brdf_runtime)
+                      brdf_runtime brdf_line)
 brdf_warnings(brdf_firmware)
 # `brdf-sensor --version` and every output header: the project VERSION (top-level CMakeLists.txt).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/firmware.cpp PROPERTIES
@@ -88,18 +91,18 @@ brdf_warnings(brdf-soak)
 
 # Layering check: the firmware's libraries may link only these.
 function(brdf_firmware_layering target)
-  set(allowed brdf_fw_drivers brdf_firmware brdf_format brdf_signature brdf_runtime
+  set(allowed brdf_fw_drivers brdf_firmware brdf_format brdf_signature brdf_runtime brdf_line
               Threads::Threads PkgConfig::GPIOD PkgConfig::SODIUM)
   get_target_property(libs ${target} LINK_LIBRARIES)
   foreach(lib IN LISTS libs)
     string(REGEX REPLACE "^\\$<LINK_ONLY:(.*)>$" "\\1" lib "${lib}")
     if(NOT lib IN_LIST allowed)
       message(FATAL_ERROR "firmware layering: ${target} links ${lib}; the firmware may link "
-                          "only lut/format, lut/runtime, libgpiod, libsodium and its own libraries")
+                          "only lut/format, lut/runtime, lut/line, libgpiod, libsodium and its own libraries")
     endif()
   endforeach()
 endfunction()
-foreach(t brdf_signature brdf_fw_drivers brdf_firmware brdf-sensor)
+foreach(t brdf_signature brdf_line brdf_fw_drivers brdf_firmware brdf-sensor)
   if(TARGET ${t})
     brdf_firmware_layering(${t})
   endif()

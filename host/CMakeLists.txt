@@ -12,7 +12,7 @@ add_library(brdf_host STATIC ${BRDF_HOST_SOURCES})
 target_include_directories(brdf_host PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(brdf_host SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(brdf_host
-                      PUBLIC brdf_firmware brdf_runtime brdf_format brdf_io brdf_physics
+                      PUBLIC brdf_firmware brdf_line brdf_runtime brdf_format brdf_io brdf_physics
                              Threads::Threads
                       PRIVATE GDAL::GDAL ${OpenCV_LIBS})
 # The reference chain and the baker (lut/bake) for validation and the demo.

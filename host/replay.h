@@ -8,7 +8,8 @@
 // Streaming: the cube is processed in blocks of `block_lines` lines. For each block the main
 // thread reads the cube (GDAL), the optional geometry/normals/materials rasters, then `threads`
 // workers take lines of the block (geometry from navigation is computed per line by the
-// worker), call the kernel per pixel and, when a LineObserver is given (validation), hand it
+// worker), run the per-line correction the board runs (lut/line/line_correction.h: the same
+// code, so board and host cannot drift) and, when a LineObserver is given (validation), hand it
 // each finished line; then the main thread writes the block's products. Memory is bounded by
 // the block: about block_lines * samples * bands * 24 bytes, independent of the cube's length,
 // plus the picture maps (at most MapStyle::max_rows lines are kept: every k-th line of a long

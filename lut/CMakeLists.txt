@@ -19,6 +19,7 @@ brdf_warnings(brdf_io)
 # adds in its standalone build.
 add_subdirectory(format)
 add_subdirectory(runtime)
+add_subdirectory(line)  # lut/line: the per-line correction of the board and the host replay
 
 # lut/fit: measured-data readers (CSV, MERL), synthetic CASI-like scans, solver-based fitting
 # (Ceres) and residual plots (OpenCV). Physics + io + Ceres + Eigen; used by tools only.

@@ -11,6 +11,7 @@
 #include "firmware/pipeline/bounded_queue.h"
 #include "firmware/pipeline/pixel_flags.h"
 #include "firmware/version.h"
+#include "lut/line/line_correction.h"
 
 namespace brdf::fw {
 
@@ -142,11 +143,7 @@ Pipeline::Pipeline(PipelineConfig config, PipelineDevices devices, const Calibra
     slots_.push_back(std::move(s));
   }
   queues_ = std::make_unique<Queues>(slots_.size());
-  pixel_radiance_.resize(std::size_t{kPixelTile} * bands_);
-  out_emission_.resize(std::size_t{kPixelTile} * bands_);
-  out_temperature_.resize(std::size_t{kPixelTile} * bands_);
-  out_glint_.resize(std::size_t{kPixelTile} * bands_);
-  out_delta_.resize(std::size_t{kPixelTile} * bands_);
+  line_ = std::make_unique<line::LineCorrector>(width_, bands_);
   view_.resize(std::size_t{3} * width_);
   product_data_.reserve(kProductCount);
   log_.reserve(kMaxLogLines + 1);
@@ -494,51 +491,30 @@ void Pipeline::correct(Slot& slot) {
   const Vec3d wi = sensor_.to_surface({sun.east, sun.north, sun.up});
   sensor_.view_vectors({rec.roll_deg, rec.pitch_deg, rec.yaw_deg}, view_.data());
 
-  const rt::Corrector& corrector = *lut->corrector;
   const std::uint32_t material = lut->material;
-  const std::size_t w = width_, nb = bands_;
+  const std::size_t w = width_, n = std::size_t{width_} * bands_;
+  line::LineInputs in;
+  in.radiance_W_m2_sr_um = std::span<const float>(slot.radiance, n);
+  in.layout = line::Layout::kBandInterleaved;
+  in.wi = wi.data();
+  in.wi_per_pixel = false;
+  in.ws = view_.data();
+  in.material = std::span<const std::uint32_t>(&material, 1);
+  line_->correct(*lut->corrector, width_, in,
+                 {std::span<float>(slot.emission, n), std::span<float>(slot.temperature, n),
+                  std::span<float>(slot.glint, n), std::span<float>(slot.delta, n),
+                  std::span<std::uint32_t>(slot.flags)});
   std::uint32_t masked = 0, glint = 0;
-  // The line is band-interleaved (value (b, x) at b * w + x), the kernel takes one pixel's bands
-  // contiguous: tiles of kPixelTile pixels are transposed into scratch (reads and writes of the
-  // line stay contiguous runs of the tile's width), corrected pixel by pixel, and transposed back.
-  for (std::size_t x0 = 0; x0 < w; x0 += kPixelTile) {
-    const std::size_t n = std::min<std::size_t>(kPixelTile, w - x0);
-    for (std::size_t b = 0; b < nb; ++b) {
-      const float* src = slot.radiance + b * w + x0;
-      for (std::size_t p = 0; p < n; ++p) pixel_radiance_[p * nb + b] = src[p];
-    }
-    for (std::size_t p = 0; p < n; ++p) {
-      const std::size_t x = x0 + p, o = p * nb;
-      const double* ws = view_.data() + 3 * x;
-      const rt::PixelGeometry g = rt::prepare_geometry(wi.data(), ws);
-      const std::uint32_t f = corrector.correct_pixel(
-          std::span<const float>(pixel_radiance_.data() + o, nb), g, material,
-          {std::span<float>(out_emission_.data() + o, nb),
-           std::span<float>(out_temperature_.data() + o, nb),
-           std::span<float>(out_glint_.data() + o, nb),
-           std::span<float>(out_delta_.data() + o, nb)});
-      const std::uint32_t all = slot.flags[x] | f;
-      slot.flags[x] = all;
-      slot.flags16[x] = static_cast<std::uint16_t>(all & 0xFFFFu);
-      slot.glint_mask[x] = (f & rt::kFlagGlint) != 0 ? 1 : 0;
-      masked += (all & (kMaskingFlags | kFwSaturatedCounts | kFwBadPixel)) != 0 ? 1 : 0;
-      glint += slot.glint_mask[x];
-      for (int k = 0; k < 3; ++k) {
-        slot.geometry[k * w + x] = wi[static_cast<std::size_t>(k)];
-        slot.geometry[(3 + k) * w + x] = ws[k];
-      }
-    }
-    for (std::size_t b = 0; b < nb; ++b) {
-      float* e = slot.emission + b * w + x0;
-      float* t = slot.temperature + b * w + x0;
-      float* gl = slot.glint + b * w + x0;
-      float* d = slot.delta + b * w + x0;
-      for (std::size_t p = 0; p < n; ++p) {
-        e[p] = out_emission_[p * nb + b];
-        t[p] = out_temperature_[p * nb + b];
-        gl[p] = out_glint_[p * nb + b];
-        d[p] = out_delta_[p * nb + b];
-      }
+  for (std::size_t x = 0; x < w; ++x) {
+    const std::uint32_t all = slot.flags[x];
+    slot.flags16[x] = static_cast<std::uint16_t>(all & 0xFFFFu);
+    slot.glint_mask[x] = (all & rt::kFlagGlint) != 0 ? 1 : 0;
+    masked += (all & (kMaskingFlags | kFwSaturatedCounts | kFwBadPixel)) != 0 ? 1 : 0;
+    glint += slot.glint_mask[x];
+    const double* ws = view_.data() + 3 * x;
+    for (int k = 0; k < 3; ++k) {
+      slot.geometry[k * w + x] = wi[static_cast<std::size_t>(k)];
+      slot.geometry[(3 + k) * w + x] = ws[k];
     }
   }
   rec.masked_pixels = masked;

@@ -55,6 +55,10 @@
 #include "firmware/pipeline/nav_interpolator.h"
 #include "firmware/pipeline/time_keeper.h"
 
+namespace brdf::line {
+class LineCorrector;
+}  // namespace brdf::line
+
 namespace brdf::fw {
 
 // Products, in the order the sink writes them (bit i = product i).
@@ -226,9 +230,8 @@ class Pipeline {
   // Correction state (one thread).
   std::uint32_t last_generation_ = 0;
   std::uint64_t last_rejected_ = 0;
-  // Scratch of the correction stage: kPixelTile pixels, each with its bands contiguous.
-  static constexpr std::uint32_t kPixelTile = 16;
-  std::vector<float> pixel_radiance_, out_emission_, out_temperature_, out_glint_, out_delta_;
+  // The per-line correction (lut/line, shared with the host replay) and the line's view vectors.
+  std::unique_ptr<line::LineCorrector> line_;
   std::vector<double> view_;
   // The lines of products not written (Slot), shared by every slot.
   std::vector<float> shared_float_[5];

@@ -4,10 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdlib>
 #include <new>
+#include <vector>
 
 #include "firmware/app/simulation.h"
+#include "lut/line/line_correction.h"
 #include "tests/firmware/firmware_fixture.h"
 
 namespace {
@@ -81,6 +84,32 @@ TEST(HotPath, NoAllocationPerLineOnOneThread) {
 
 TEST(HotPath, NoAllocationPerLineInTheThreadedPipeline) {
   EXPECT_EQ(allocations_between_lines(true, "metal"), 0u);
+}
+
+// The per-line correction alone (lut/line), in both layouts: its buffers are sized once by the
+// constructor, so correcting lines allocates nothing.
+TEST(HotPath, NoAllocationPerLineInTheLineCorrection) {
+  const rt::CorrectionTable table = make_table(16);
+  const rt::Corrector corrector(table);
+  const std::size_t w = 40, nb = 16;
+  std::vector<float> rad(w * nb, 8.0f), e(w * nb), t(w * nb), g(w * nb), d(w * nb);
+  std::vector<double> wi(3 * w), ws(3 * w);
+  for (std::size_t x = 0; x < w; ++x) {
+    wi[3 * x + 2] = 0.9;
+    wi[3 * x] = std::sqrt(1 - 0.81);
+    ws[3 * x + 2] = 1.0;
+  }
+  std::vector<std::uint32_t> material(w, 1), flags(w, 0);
+  line::LineCorrector lc(static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(nb));
+  for (const line::Layout layout :
+       {line::Layout::kBandInterleaved, line::Layout::kPixelInterleaved}) {
+    const line::LineInputs in{rad, layout, wi.data(), true, ws.data(), material};
+    const line::LineOutputs out{e, t, g, d, flags};
+    lc.correct(corrector, static_cast<std::uint32_t>(w), in, out);
+    const std::uint64_t before = g_allocations.load();
+    for (int k = 0; k < 5; ++k) lc.correct(corrector, static_cast<std::uint32_t>(w), in, out);
+    EXPECT_EQ(g_allocations.load() - before, 0u);
+  }
 }
 
 TEST(HotPath, TheCounterSeesAllocations) {

@@ -196,13 +196,11 @@ TEST(App, TheBoardPathReportsAMissingDeviceAndExitsOne) {
   EXPECT_THAT(r.err, HasSubstr("is for 16 x 6, the sensor is 20 x 6"));
 }
 
-TEST(Layering, TheFirmwareIncludesOnlyTheRuntimeTheFormatAndItself) {
-  // DESIGN.md section 9 / STYLE.md item 14: firmware/ links lut/format and lut/runtime only.
-  const std::filesystem::path root = std::filesystem::path(BRDF_SOURCE_DIR) / "firmware";
+// Every #include of the .h/.cpp files under `folder` matches `allowed` and names no host-only
+// layer or library; returns the number of files read.
+int check_includes(const std::string& folder, const std::regex& allowed) {
+  const std::filesystem::path root = std::filesystem::path(BRDF_SOURCE_DIR) / folder;
   const std::regex include("#include\\s*[<\"]([^>\"]+)[>\"]");
-  const std::regex allowed(
-      "^(firmware/|lut/format/|lut/runtime/|gpiod\\.hpp$|linux/|sys/|"
-      "arpa/|netinet/|[a-z_]+\\.h$|[a-z_]+$)");
   int files = 0;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
     if (!entry.is_regular_file()) continue;
@@ -220,7 +218,23 @@ TEST(Layering, TheFirmwareIncludesOnlyTheRuntimeTheFormatAndItself) {
         EXPECT_EQ(header.find(banned), std::string::npos) << entry.path() << " includes " << header;
     }
   }
-  EXPECT_GT(files, 30);
+  return files;
+}
+
+TEST(Layering, TheFirmwareIncludesOnlyTheRuntimeTheFormatAndItself) {
+  // DESIGN.md section 9 / STYLE.md item 14: firmware/ links lut/format, lut/runtime, lut/site
+  // and the per-line correction lut/line only.
+  const std::regex allowed(
+      "^(firmware/|lut/format/|lut/runtime/|lut/site/|lut/line/|gpiod\\.hpp$|linux/|sys/|"
+      "arpa/|netinet/|[a-z_]+\\.h$|[a-z_]+$)");
+  EXPECT_GT(check_includes("firmware", allowed), 30);
+}
+
+TEST(Layering, TheLineCorrectionIncludesOnlyTheRuntimeTheFormatAndTheSite) {
+  // lut/line is linked by the firmware: the standard library, lut/runtime, lut/format and
+  // lut/site only (never firmware/ either: the host links it without the board's drivers).
+  const std::regex allowed("^(lut/format/|lut/runtime/|lut/site/|lut/line/|[a-z_]+$)");
+  EXPECT_GE(check_includes("lut/line", allowed), 2);
 }
 
 }  // namespace
