@@ -656,26 +656,34 @@ std::uint32_t invert_bands_portable(const InversionArgs& a, const float* rad, st
 
 }  // namespace detail
 
-std::uint32_t Corrector::correct_pixel(std::span<const float> rad, const PixelGeometry& g,
-                                       std::uint32_t material, const PixelOutputs& out) const {
+std::uint32_t Corrector::correct_pixel(std::span<const float> rad, const PixelInputs& in,
+                                       const PixelOutputs& out) const {
   const std::uint32_t nb = bands_;
-  if (rad.size() < nb || !spans_ok(out, nb)) return kFlagInvalidInput;
+  const PixelGeometry& g = in.geometry;
+  const std::uint32_t material = in.material;
+  if (rad.size() < nb || !spans_ok(out, nb)) return in.preset_flags | kFlagInvalidInput;
+  if (material == kNoMaterial) {
+    fill_nan(out, nb);
+    return in.preset_flags | kFlagNoMaterial;
+  }
   if (material >= table_.materials.size()) {
     fill_nan(out, nb);
-    return kFlagInvalidInput;
+    return in.preset_flags | kFlagInvalidInput;
   }
   if (g.view_below_horizon) {
     fill_nan(out, nb);
-    return kFlagViewBelowHorizon;
+    return in.preset_flags | kFlagViewBelowHorizon;
   }
-  std::uint32_t flags = 0;
+  std::uint32_t flags = in.preset_flags;
+  if (in.sun_blocked) flags |= kFlagTerrainShadow;
   const double tol = kAxisTolerance;
   const double si = table_.theta_i_hi - table_.theta_i_lo,
                ss = table_.theta_s_hi - table_.theta_s_lo;
+  // theta_i enters only the solar lookup: no domain test for it when that lookup is skipped.
   if (g.sun_below_horizon) {
     flags |= kFlagSunBelowHorizon;
-  } else if (!(g.theta_i_rad >= table_.theta_i_lo - tol * si - 1e-12 &&
-               g.theta_i_rad <= table_.theta_i_hi + tol * si + 1e-12)) {
+  } else if (!in.sun_blocked && !(g.theta_i_rad >= table_.theta_i_lo - tol * si - 1e-12 &&
+                                  g.theta_i_rad <= table_.theta_i_hi + tol * si + 1e-12)) {
     flags |= kFlagOutsideDomain;
   }
   if (!(g.theta_s_rad >= table_.theta_s_lo - tol * ss - 1e-12 &&
@@ -685,10 +693,15 @@ std::uint32_t Corrector::correct_pixel(std::span<const float> rad, const PixelGe
   // Scratch on the stack (no allocation), padded to whole blocks: the solar term and the
   // emissivity per band.
   alignas(64) std::array<float, kMaxBands> ls, eps;
-  solar_block(g, material, ls.data());
+  if (in.sun_blocked)
+    std::fill(ls.begin(), ls.begin() + padded_, 0.0f);
+  else
+    solar_block(g, material, ls.data());
   emissivity_block(g, material, eps.data());
 
-  const float cos_i = g.sun_below_horizon ? 0.0f : static_cast<float>(g.cos_theta_i);
+  // The Lambertian comparison's solar term follows the same sun: none when it is hidden.
+  const float cos_i =
+      g.sun_below_horizon || in.sun_blocked ? 0.0f : static_cast<float>(g.cos_theta_i);
   const detail::InversionArgs args{path_.data(),
                                    inv_tau_.data(),
                                    tau_.data(),

@@ -7,7 +7,8 @@
 //   * radiance_W_m2_sr_um[b]: calibrated at-sensor band radiance L_p (float32, one value per
 //     band, contiguous: band-interleaved-by-pixel);
 //   * PixelGeometry: local sun and view directions (prepare_geometry), computed once per pixel;
-//   * material index into the table's materials.
+//   * material index into the table's materials;
+//   (the last two, with the caller's preset flags and the terrain shadow, in PixelInputs).
 // Outputs per pixel and band (float32, contiguous per pixel), inverting eqs 2-3:
 //   emission[b]      surface-leaving emission L_e = L_p' - L_S - rho_H L_down, with
 //                    L_p' = (L_p - L_path) / tau (W m^-2 sr^-1 um^-1);
@@ -16,7 +17,7 @@
 //   glint[b]         tau L_S / L_p, the fraction of the signal that is reflected sun;
 //   lambertian_delta_K[b]  T_o from the same inversion with a Lambertian BRDF of equal rho_H
 //                    (f = rho_H / pi) minus T_o from the BRDF (NaN when either is undefined).
-// Returned: the pixel's flags (PixelFlag bits, OR over its bands).
+// Returned: the pixel's flags (PixelFlag bits, OR over its bands, and the caller's presets).
 #include <cmath>
 #include <cstdint>
 #include <span>
@@ -37,7 +38,15 @@ enum PixelFlag : std::uint32_t {
   kFlagSunBelowHorizon = 1u << 6,   // sun below the local horizon: L_S = 0 (information)
   kFlagViewBelowHorizon = 1u << 7,  // sensor below the local horizon (facet not visible): NaN
   kFlagGlint = 1u << 8,             // glint fraction above the table's threshold in some band
+  // Bits 9-16 belong to the board and the per-line correction (docs/per-pixel-inputs.md).
+  kFlagNoMaterial = 1u << 17,     // material kNoMaterial (`none`): NaN outputs, no lookup
+  kFlagTerrainShadow = 1u << 18,  // PixelInputs::sun_blocked: the terrain hides the sun, L_S = 0
+  kFlagCoherentGlint = 1u << 19,  // the pixel's cone overlaps the sun's mirror image
 };
+
+// The material index that means "no material here" (a site's `none`): the pixel is not
+// corrected (NaN outputs, kFlagNoMaterial), no table is read.
+inline constexpr std::uint32_t kNoMaterial = 0xFFFFFFFFu;
 
 // Per-pixel geometry in the table's coordinates (see correction_table.h).
 struct PixelGeometry {
@@ -61,6 +70,20 @@ PixelGeometry geometry_from_angles_deg(double theta_i_deg, double theta_s_deg, d
 
 struct PixelOutputs {
   std::span<float> emission, temperature_K, glint, lambertian_delta_K;
+};
+
+// Everything the kernel reads about one pixel besides its radiances (docs/per-pixel-inputs.md),
+// filled once per pixel by whoever knows the pixel (the board's line stage, the host replay).
+struct PixelInputs {
+  PixelGeometry geometry;          // facet frame (site) or the swath's one facet
+  std::uint32_t material = 0;      // table index; kNoMaterial = no correction (NaN, flag)
+  std::uint32_t preset_flags = 0;  // bits the caller already knows (off site, nav
+                                   // extrapolated ...), OR-ed into the result unchanged
+  float path_cos_zenith = 1.0f;    // cos of the ground-to-sensor ray's zenith at the ground
+                                   // point; unused until a table has path-zenith nodes
+  float ground_height_m = 0.0f;    // unused until a table has height nodes
+  bool sun_blocked = false;        // terrain shadow: L_S = 0 (no solar lookup),
+                                   // kFlagTerrainShadow
 };
 
 // Which version of the per-band work (the inversion, the solar term, the emissivity) a Corrector
@@ -91,9 +114,22 @@ class Corrector {
   const CorrectionTable& table() const { return table_; }
 
   // One pixel. Spans must hold bands() values (a shorter span is a programmer error: the
-  // pixel gets kFlagInvalidInput and no output is written).
+  // pixel gets kFlagInvalidInput | in.preset_flags and no output is written).
+  // in.material == kNoMaterial: NaN outputs, kFlagNoMaterial, nothing looked up. An index beyond
+  // the table's materials: NaN outputs, kFlagInvalidInput. in.sun_blocked: the solar term is 0
+  // in every band (its lookup skipped) and kFlagTerrainShadow is set; the rest of the inversion
+  // is unchanged. in.preset_flags are OR-ed into the result in every case.
+  std::uint32_t correct_pixel(std::span<const float> radiance_W_m2_sr_um, const PixelInputs& in,
+                              const PixelOutputs& out) const;
+  // The same with only a geometry and a material (no presets, the sun not blocked): the same
+  // result bit for bit as PixelInputs{g, material}.
   std::uint32_t correct_pixel(std::span<const float> radiance_W_m2_sr_um, const PixelGeometry& g,
-                              std::uint32_t material, const PixelOutputs& out) const;
+                              std::uint32_t material, const PixelOutputs& out) const {
+    PixelInputs in;
+    in.geometry = g;
+    in.material = material;
+    return correct_pixel(radiance_W_m2_sr_um, in, out);
+  }
 
   // Solar reflection term L_S,b of the table at one geometry (for diagnostics and tests).
   void solar_radiance(const PixelGeometry& g, std::uint32_t material, std::span<float> out) const;
