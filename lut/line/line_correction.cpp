@@ -7,12 +7,14 @@
 namespace brdf::line {
 namespace {
 
-const double* pixel_wi(const LineInputs& in, std::size_t x) {
-  return in.wi_per_pixel ? in.wi + 3 * x : in.wi;
-}
-
-std::uint32_t pixel_material(const LineInputs& in, std::size_t x) {
-  return in.material.size() == 1 ? in.material[0] : in.material[x];
+// The kernel's inputs of pixel x besides its radiances.
+rt::PixelInputs pixel_inputs(const LineInputs& in, std::uint32_t preset_flags, std::size_t x) {
+  rt::PixelInputs p;
+  p.geometry = rt::prepare_geometry(in.wi_per_pixel ? in.wi + 3 * x : in.wi, in.ws + 3 * x);
+  p.material = in.material.size() == 1 ? in.material[0] : in.material[x];
+  p.preset_flags = preset_flags;
+  p.sun_blocked = !in.sun_blocked.empty() && in.sun_blocked[x] != 0;
+  return p;
 }
 
 }  // namespace
@@ -34,7 +36,8 @@ void LineCorrector::correct(const rt::Corrector& corrector, std::uint32_t pixels
                     out.temperature_K.size() >= samples && out.glint.size() >= samples &&
                     out.lambertian_delta_K.size() >= samples && out.flags.size() >= pixels &&
                     in.ws != nullptr && in.wi != nullptr &&
-                    (in.material.size() == 1 || in.material.size() >= pixels);
+                    (in.material.size() == 1 || in.material.size() >= pixels) &&
+                    (in.sun_blocked.empty() || in.sun_blocked.size() >= pixels);
   if (!fits)
     throw std::invalid_argument("LineCorrector::correct: " + std::to_string(pixels) + " pixels x " +
                                 std::to_string(bands_) +
@@ -51,11 +54,10 @@ void LineCorrector::correct_bip(const rt::Corrector& corrector, std::uint32_t pi
   const std::size_t nb = bands_;
   for (std::size_t x = 0; x < pixels; ++x) {
     const std::size_t o = x * nb;
-    const rt::PixelGeometry g = rt::prepare_geometry(pixel_wi(in, x), in.ws + 3 * x);
     const rt::PixelOutputs outs{out.emission.subspan(o, nb), out.temperature_K.subspan(o, nb),
                                 out.glint.subspan(o, nb), out.lambertian_delta_K.subspan(o, nb)};
-    out.flags[x] |= corrector.correct_pixel(in.radiance_W_m2_sr_um.subspan(o, nb), g,
-                                            pixel_material(in, x), outs);
+    out.flags[x] = corrector.correct_pixel(in.radiance_W_m2_sr_um.subspan(o, nb),
+                                           pixel_inputs(in, out.flags[x], x), outs);
   }
 }
 
@@ -70,13 +72,12 @@ void LineCorrector::correct_bil(const rt::Corrector& corrector, std::uint32_t pi
     }
     for (std::size_t p = 0; p < n; ++p) {
       const std::size_t x = x0 + p, o = p * nb;
-      const rt::PixelGeometry g = rt::prepare_geometry(pixel_wi(in, x), in.ws + 3 * x);
       const rt::PixelOutputs outs{std::span<float>(tile_emission_.data() + o, nb),
                                   std::span<float>(tile_temperature_.data() + o, nb),
                                   std::span<float>(tile_glint_.data() + o, nb),
                                   std::span<float>(tile_delta_.data() + o, nb)};
-      out.flags[x] |= corrector.correct_pixel(std::span<const float>(tile_radiance_.data() + o, nb),
-                                              g, pixel_material(in, x), outs);
+      out.flags[x] = corrector.correct_pixel(std::span<const float>(tile_radiance_.data() + o, nb),
+                                             pixel_inputs(in, out.flags[x], x), outs);
     }
     for (std::size_t b = 0; b < nb; ++b) {
       float* e = out.emission.data() + b * w + x0;

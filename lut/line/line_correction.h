@@ -15,6 +15,9 @@
 //                     construction, corrected pixel by pixel and transposed back, so reads and
 //                     writes of the line stay contiguous runs of the tile's width;
 //   kPixelInterleaved value (b, x) at x * bands + b (BIP): the kernel reads and writes in place.
+// Per pixel the kernel gets one rt::PixelInputs (docs/per-pixel-inputs.md): the geometry from
+// w_i and w_s, the material, the flags already known (LineOutputs::flags on entry: calibration,
+// navigation, off site, no data) as preset_flags, and the terrain shadow as sun_blocked.
 // No allocation per line: every buffer is sized by the constructor's max_pixels and bands.
 #include <cstddef>
 #include <cstdint>
@@ -35,14 +38,19 @@ struct LineInputs {
   const double* wi = nullptr;  // 3 per pixel, or 3 for the whole line (wi_per_pixel = false)
   bool wi_per_pixel = true;
   const double* ws = nullptr;  // 3 per pixel
-  // Table material index per pixel, or one value for the whole line (size 1).
+  // Table material index per pixel, or one value for the whole line (size 1); rt::kNoMaterial:
+  // no correction (the site's `none`, off site, no data: NaN products, rt::kFlagNoMaterial).
   std::span<const std::uint32_t> material;
+  // Per pixel, nonzero where the terrain hides the sun (L_S = 0, rt::kFlagTerrainShadow); empty:
+  // the sun is seen by every pixel.
+  std::span<const std::uint8_t> sun_blocked;
 };
 
 struct LineOutputs {
   // pixels * bands each, in the inputs' layout.
   std::span<float> emission, temperature_K, glint, lambertian_delta_K;
-  // pixels: in, the flags already known per pixel; out, those OR the kernel's.
+  // pixels: in, the flags already known per pixel (the kernel's preset_flags); out, the
+  // kernel's result (those OR its own).
   std::span<std::uint32_t> flags;
 };
 

@@ -103,7 +103,7 @@ TEST(HotPath, NoAllocationPerLineInTheLineCorrection) {
   line::LineCorrector lc(static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(nb));
   for (const line::Layout layout :
        {line::Layout::kBandInterleaved, line::Layout::kPixelInterleaved}) {
-    const line::LineInputs in{rad, layout, wi.data(), true, ws.data(), material};
+    const line::LineInputs in{rad, layout, wi.data(), true, ws.data(), material, {}};
     const line::LineOutputs out{e, t, g, d, flags};
     lc.correct(corrector, static_cast<std::uint32_t>(w), in, out);
     const std::uint64_t before = g_allocations.load();

@@ -26,10 +26,11 @@ struct TestLine {
   std::vector<double> wi, ws;
   std::vector<std::uint32_t> material;
   std::vector<std::uint32_t> preset;
+  std::vector<std::uint8_t> sun_blocked;  // empty: none
 };
 
 TestLine make_line(std::size_t w, std::size_t nb) {
-  TestLine t{w, nb, {}, {}, {}, {}, {}};
+  TestLine t{w, nb, {}, {}, {}, {}, {}, {}};
   t.bip.resize(w * nb);
   for (std::size_t x = 0; x < w; ++x)
     for (std::size_t b = 0; b < nb; ++b)
@@ -64,13 +65,15 @@ Products reference(const rt::Corrector& c, const TestLine& t) {
   Products p(t);
   for (std::size_t x = 0; x < t.w; ++x) {
     const std::size_t o = x * t.nb;
-    const rt::PixelGeometry g = rt::prepare_geometry(&t.wi[3 * x], &t.ws[3 * x]);
-    p.flags[x] =
-        t.preset[x] |
-        c.correct_pixel(
-            std::span<const float>(&t.bip[o], t.nb), g, t.material[x],
-            {std::span<float>(&p.emission[o], t.nb), std::span<float>(&p.temperature[o], t.nb),
-             std::span<float>(&p.glint[o], t.nb), std::span<float>(&p.delta[o], t.nb)});
+    rt::PixelInputs in;
+    in.geometry = rt::prepare_geometry(&t.wi[3 * x], &t.ws[3 * x]);
+    in.material = t.material[x];
+    in.sun_blocked = !t.sun_blocked.empty() && t.sun_blocked[x] != 0;
+    p.flags[x] = t.preset[x] | c.correct_pixel(std::span<const float>(&t.bip[o], t.nb), in,
+                                               {std::span<float>(&p.emission[o], t.nb),
+                                                std::span<float>(&p.temperature[o], t.nb),
+                                                std::span<float>(&p.glint[o], t.nb),
+                                                std::span<float>(&p.delta[o], t.nb)});
   }
   return p;
 }
@@ -97,7 +100,7 @@ TEST(LineCorrection, PixelInterleavedIsTheKernelPixelByPixel) {
   const TestLine t = make_line(37, 12);  // 37: two full tiles of 16 and a tail of 5
   LineCorrector line(64, 12);
   Products got(t);
-  LineInputs in{t.bip, Layout::kPixelInterleaved, t.wi.data(), true, t.ws.data(), t.material};
+  LineInputs in{t.bip, Layout::kPixelInterleaved, t.wi.data(), true, t.ws.data(), t.material, {}};
   line.correct(corrector, 37, in, got.outputs());
   const Products ref = reference(corrector, t);
   expect_same(ref, got, t, false);
@@ -116,7 +119,7 @@ TEST(LineCorrection, BandInterleavedIsTheKernelPixelByPixel) {
     for (std::size_t b = 0; b < t.nb; ++b) bil[b * t.w + x] = t.bip[x * t.nb + b];
   LineCorrector line(37, 12);
   Products got(t);
-  LineInputs in{bil, Layout::kBandInterleaved, t.wi.data(), true, t.ws.data(), t.material};
+  LineInputs in{bil, Layout::kBandInterleaved, t.wi.data(), true, t.ws.data(), t.material, {}};
   line.correct(corrector, 37, in, got.outputs());
   expect_same(reference(corrector, t), got, t, true);
 }
@@ -134,9 +137,48 @@ TEST(LineCorrection, OneSunAndOneMaterialForTheLine) {
   Products got(t);
   LineInputs in{t.bip,       Layout::kPixelInterleaved,
                 t.wi.data(), false,
-                t.ws.data(), std::span<const std::uint32_t>(&metal, 1)};
+                t.ws.data(), std::span<const std::uint32_t>(&metal, 1),
+                {}};
   line.correct(corrector, 20, in, got.outputs());
   expect_same(reference(corrector, t), got, t, false);
+}
+
+TEST(LineCorrection, SitePixelsReachTheKernel) {
+  // The site's inputs: `none` (rt::kNoMaterial), the terrain shadow and an off-site preset, in
+  // both layouts, against the kernel's PixelInputs filled here.
+  const rt::CorrectionTable table = make_table(12);
+  const rt::Corrector corrector(table);
+  TestLine t = make_line(37, 12);
+  t.sun_blocked.assign(t.w, 0);
+  for (std::size_t x : {2u, 3u, 20u, 36u}) t.sun_blocked[x] = 1;
+  for (std::size_t x : {4u, 17u}) t.material[x] = rt::kNoMaterial;
+  t.preset[30] |= 1u << 16;
+  const Products ref = reference(corrector, t);
+  for (const bool bil : {false, true}) {
+    std::vector<float> rad = t.bip;
+    if (bil)
+      for (std::size_t x = 0; x < t.w; ++x)
+        for (std::size_t b = 0; b < t.nb; ++b) rad[b * t.w + x] = t.bip[x * t.nb + b];
+    LineCorrector line(37, 12);
+    Products got(t);
+    LineInputs in;
+    in.radiance_W_m2_sr_um = rad;
+    in.layout = bil ? Layout::kBandInterleaved : Layout::kPixelInterleaved;
+    in.wi = t.wi.data();
+    in.ws = t.ws.data();
+    in.material = t.material;
+    in.sun_blocked = t.sun_blocked;
+    line.correct(corrector, 37, in, got.outputs());
+    expect_same(ref, got, t, bil);
+    for (std::size_t x : {2u, 3u, 20u, 36u})
+      EXPECT_NE(got.flags[x] & rt::kFlagTerrainShadow, 0u) << x;
+    EXPECT_EQ(got.flags[1] & rt::kFlagTerrainShadow, 0u);
+    for (std::size_t x : {4u, 17u}) {
+      EXPECT_NE(got.flags[x] & rt::kFlagNoMaterial, 0u) << x;
+      EXPECT_TRUE(std::isnan(got.temperature[bil ? x : x * t.nb])) << x;
+    }
+    EXPECT_NE(got.flags[30] & (1u << 16), 0u);
+  }
 }
 
 TEST(LineCorrection, ALineThatDoesNotFitIsRefused) {
@@ -144,7 +186,7 @@ TEST(LineCorrection, ALineThatDoesNotFitIsRefused) {
   const rt::Corrector corrector(table);
   const TestLine t = make_line(20, 8);
   Products got(t);
-  LineInputs in{t.bip, Layout::kPixelInterleaved, t.wi.data(), true, t.ws.data(), t.material};
+  LineInputs in{t.bip, Layout::kPixelInterleaved, t.wi.data(), true, t.ws.data(), t.material, {}};
   LineCorrector narrow(16, 8);
   EXPECT_THROW(narrow.correct(corrector, 20, in, got.outputs()), std::invalid_argument);
   LineCorrector other_bands(20, 9);
