@@ -4,7 +4,8 @@
 #   geometry/  solar ephemeris, sensor view model
 #   pipeline/  capture -> calibrate -> geometry -> correct -> sink, queues, health, LUT swap
 #   app/       the program (config file + flags)
-# Layering: the firmware links lut/format (with its libsodium signature check) and lut/runtime
+# Layering: the firmware links lut/format (with its libsodium signature check), lut/runtime,
+# lut/site and lut/line (the per-line correction shared with the host replay)
 # and its own code only (no physics, Eigen, OpenCV, GDAL, TOML or YAML); brdf_firmware_layering
 # below checks it at configure time.
 #
@@ -47,6 +48,9 @@ if(NOT TARGET brdf_format)
 endif()
 if(NOT TARGET brdf_runtime)
   add_subdirectory(${BRDF_ROOT}/lut/runtime ${CMAKE_BINARY_DIR}/lut/runtime)
+endif()
+if(NOT TARGET brdf_site)
+  add_subdirectory(${BRDF_ROOT}/lut/site ${CMAKE_BINARY_DIR}/lut/site)
 endif()
 if(NOT TARGET brdf_line)
   add_subdirectory(${BRDF_ROOT}/lut/line ${CMAKE_BINARY_DIR}/lut/line)
@@ -92,17 +96,17 @@ brdf_warnings(brdf-soak)
 # Layering check: the firmware's libraries may link only these.
 function(brdf_firmware_layering target)
   set(allowed brdf_fw_drivers brdf_firmware brdf_format brdf_signature brdf_runtime brdf_line
-              Threads::Threads PkgConfig::GPIOD PkgConfig::SODIUM)
+              brdf_site Threads::Threads PkgConfig::GPIOD PkgConfig::SODIUM)
   get_target_property(libs ${target} LINK_LIBRARIES)
   foreach(lib IN LISTS libs)
     string(REGEX REPLACE "^\\$<LINK_ONLY:(.*)>$" "\\1" lib "${lib}")
     if(NOT lib IN_LIST allowed)
       message(FATAL_ERROR "firmware layering: ${target} links ${lib}; the firmware may link "
-                          "only lut/format, lut/runtime, lut/line, libgpiod, libsodium and its own libraries")
+                          "only lut/format, lut/runtime, lut/site, lut/line, libgpiod, libsodium and its own libraries")
     endif()
   endforeach()
 endfunction()
-foreach(t brdf_signature brdf_line brdf_fw_drivers brdf_firmware brdf-sensor)
+foreach(t brdf_signature brdf_site brdf_line brdf_fw_drivers brdf_firmware brdf-sensor)
   if(TARGET ${t})
     brdf_firmware_layering(${t})
   endif()

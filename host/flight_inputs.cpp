@@ -286,33 +286,6 @@ void AuxRaster::read_lines(std::size_t first, std::size_t count, std::vector<dou
 
 // ---------------------------------------------------------------------------------------------
 
-FacetFrame FacetFrame::from_normal_enu(const double n_enu[3]) {
-  FacetFrame f;
-  const double len = std::hypot(n_enu[0], n_enu[1], n_enu[2]);
-  for (int k = 0; k < 3; ++k) f.z[k] = n_enu[k] / len;
-  // x: east projected on the facet (sensor_model.cpp's convention); guard a vertical facet
-  // facing east or west, where east is the normal itself.
-  double x[3] = {1.0 - f.z[0] * f.z[0], -f.z[0] * f.z[1], -f.z[0] * f.z[2]};
-  double lx = std::hypot(x[0], x[1], x[2]);
-  if (lx < 1e-9) {
-    x[0] = 0;
-    x[1] = 1;
-    x[2] = 0;
-    lx = 1;
-  }
-  for (int k = 0; k < 3; ++k) f.x[k] = x[k] / lx;
-  f.y[0] = f.z[1] * f.x[2] - f.z[2] * f.x[1];
-  f.y[1] = f.z[2] * f.x[0] - f.z[0] * f.x[2];
-  f.y[2] = f.z[0] * f.x[1] - f.z[1] * f.x[0];
-  return f;
-}
-
-void FacetFrame::to_surface(const double e[3], double out[3]) const {
-  out[0] = x[0] * e[0] + x[1] * e[1] + x[2] * e[2];
-  out[1] = y[0] * e[0] + y[1] * e[1] + y[2] * e[2];
-  out[2] = z[0] * e[0] + z[1] * e[1] + z[2] * e[2];
-}
-
 namespace {
 fw::SensorModelConfig flat_of(fw::SensorModelConfig c) {
   c.slope_deg = 0;
@@ -347,6 +320,15 @@ void NavGeometry::line(const LineNav& nav, const double* normals_enu, double* wi
     f.to_surface(v, ws + 3 * p);
     f.to_surface(sun_enu, wi + 3 * p);
   }
+}
+
+void NavGeometry::line_enu(const LineNav& nav, double* ws_enu, double sun_enu[3]) const {
+  const fw::SunAngles sun =
+      fw::sun_angles(nav.t_utc_s, nav.lat_deg, nav.lon_deg, nav.height_m, delta_t_s_);
+  flat_.view_vectors({nav.roll_deg, nav.pitch_deg, nav.yaw_deg}, ws_enu);
+  sun_enu[0] = sun.east;
+  sun_enu[1] = sun.north;
+  sun_enu[2] = sun.up;
 }
 
 }  // namespace brdf::host

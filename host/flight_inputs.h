@@ -44,6 +44,7 @@
 #include <vector>
 
 #include "firmware/geometry/sensor_model.h"
+#include "lut/line/facet_frame.h"
 #include "host/envi_header.h"
 
 namespace brdf::host {
@@ -92,12 +93,9 @@ class AuxRaster {
   void* dataset_ = nullptr;
 };
 
-// The local facet frame of a normal given in ENU (the sensor model's convention).
-struct FacetFrame {
-  double x[3], y[3], z[3];
-  static FacetFrame from_normal_enu(const double n_enu[3]);
-  void to_surface(const double enu[3], double out[3]) const;
-};
+// The local facet frame of a normal given in ENU (the sensor model's convention): one
+// implementation with the site's cells (lut/line/facet_frame.h).
+using line::FacetFrame;
 
 // Computes w_i and w_s of every pixel of a line from navigation.
 class NavGeometry {
@@ -107,6 +105,9 @@ class NavGeometry {
   // wi, ws: 3 * pixels values each. normals_enu: 3 * pixels ENU normals or nullptr (the
   // sensor model's facet, flat by default).
   void line(const LineNav& nav, const double* normals_enu, double* wi, double* ws) const;
+  // The flat sensor's w_s of every pixel (3 * pixels) and the sun's direction, both in the ENU
+  // frame of the navigation position (the inputs of the site's georeferencing).
+  void line_enu(const LineNav& nav, double* ws_enu, double sun_enu[3]) const;
   const fw::SensorModel& sensor() const { return sensor_; }
   const fw::SensorModel& flat_sensor() const { return flat_; }
 

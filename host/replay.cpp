@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <sstream>
@@ -21,6 +22,7 @@
 #include "host/progress.h"
 #include "lut/format/lut_file.h"
 #include "lut/line/line_correction.h"
+#include "lut/line/site_line.h"
 #include "lut/util/input_error.h"
 #include "lut/runtime/kernel.h"
 
@@ -104,6 +106,9 @@ struct Candidate {
 struct ThreadState {
   std::vector<double> wi, ws, normals;
   std::unique_ptr<line::LineCorrector> line;
+  line::SiteLine site_line;  // with a site pack
+  line::SiteCounts site_counts;
+  std::vector<double> ws_enu;
   std::uint64_t masked = 0, invalid = 0, saturated = 0, outside = 0, nonphysical = 0, glint = 0;
   std::array<std::uint64_t, 16> flag_counts{};
   std::vector<std::pair<std::pair<std::size_t, std::size_t>, std::string>> invalid_where;
@@ -175,7 +180,13 @@ struct MaterialSource {
 MaterialSource open_materials(const ReplayInputs& in, const rt::CorrectionTable& table,
                               const CubeReader& cube, std::size_t nl, ReplayStats& st) {
   MaterialSource m;
-  if (!in.materials.empty()) {
+  if (!in.site.empty()) {
+    // Each pixel's material is the site cell's (open_site, line by line).
+    if (!in.materials.empty() || !in.material.empty())
+      throw InputError("--site " + in.site +
+                       " gives every pixel its material: --material and --materials do not apply");
+    st.material_note = "per-pixel materials from the site pack " + in.site;
+  } else if (!in.materials.empty()) {
     m.raster = std::make_unique<AuxRaster>(in.materials, cube.samples(), nl, "materials");
     if (m.raster->bands() != 1)
       throw InputError(m.raster->path() + ": a materials raster has 1 band, this one " +
@@ -206,6 +217,8 @@ struct GeometrySource {
   fw::SensorModelConfig sensor;
   double delta_t_s = -1.0;
   std::unique_ptr<NavGeometry> nav_geometry;
+  std::unique_ptr<site::SiteReader> site;
+  std::unique_ptr<line::SiteLineGeometry> site_geometry;
 };
 
 void open_geometry_rasters(const ReplayInputs& in, std::size_t ns, std::size_t nl,
@@ -287,6 +300,24 @@ GeometrySource open_geometry(const ReplayInputs& in, const CubeReader& cube, std
                                          : (declared && declared->sensor.flip_across_track);
   if (!g.nav.empty()) st.heading_deg = mean_heading_deg(g.nav, nl);
   return g;
+}
+
+// The site pack: with navigation only (it replaces the sensor model's one facet and the
+// normals raster); its materials resolved against the table's, or one line naming the missing.
+void open_site(const ReplayInputs& in, const rt::CorrectionTable& table, std::size_t ns,
+               GeometrySource& g, ReplayStats& st) {
+  if (in.site.empty()) return;
+  if (!g.nav_geometry || g.normals)
+    throw InputError("--site " + in.site +
+                     ": needs --nav (not --geometry) and takes the place of --normals");
+  std::vector<std::string> names;
+  for (const auto& m : table.materials) names.push_back(m.name);
+  try {
+    g.site = site::SiteReader::open(in.site, 16, true);
+    g.site_geometry = std::make_unique<line::SiteLineGeometry>(*g.site, names, in.lut,
+                                                               static_cast<std::uint32_t>(ns));
+  } catch (const lut::FormatError& e) { throw InputError(e.what()); }
+  st.geometry_note += "; every pixel georeferenced on the site pack " + in.site;
 }
 
 // Calibration of counts: the one given, else the one the header names (the firmware copies
@@ -425,6 +456,41 @@ std::vector<std::unique_ptr<RasterWriter>> open_product_writers(
   return writers;
 }
 
+// With a site: PREFIX_igm (float64, lat_deg, lon_deg, height_m of each pixel's ground point,
+// WGS-84 ellipsoidal; NaN off site and at DEM holes) and PREFIX_material (uint8, the table's
+// material index; 255 = none, off site, no data), in the products' format and interleave.
+std::vector<std::unique_ptr<RasterWriter>> open_site_writers(
+    const ReplayOptions& opt, const std::string& base, std::size_t ns, std::size_t nl,
+    const std::vector<std::pair<std::string, std::string>>& extra, ReplayStats& st) {
+  std::vector<std::unique_ptr<RasterWriter>> writers;
+  const auto spec = [&](const char* name, std::size_t bands, EnviDataType type,
+                        const char* description, std::vector<std::string> names) {
+    RasterSpec s;
+    s.format = opt.format;
+    s.interleave = opt.interleave;
+    s.path =
+        base + name + (opt.format == RasterFormat::kGeoTiff ? ".tif" : extension(opt.interleave));
+    s.samples = ns;
+    s.lines = nl;
+    s.bands = bands;
+    s.type = type;
+    s.description = std::string(description) + " (brdf replay)";
+    s.band_names = std::move(names);
+    s.extra = extra;
+    return s;
+  };
+  writers.push_back(std::make_unique<RasterWriter>(
+      spec("igm", 3, EnviDataType::kF64,
+           "ground point of each pixel (WGS-84, ellipsoidal height; NaN off site or no data)",
+           {"lat_deg", "lon_deg", "height_m"})));
+  writers.push_back(std::make_unique<RasterWriter>(
+      spec("material", 1, EnviDataType::kU8,
+           "material index of each pixel in the correction table (255 none, off site, no data)",
+           {"material"})));
+  for (const auto& w : writers) st.products.push_back(w->spec().path);
+  return writers;
+}
+
 // Maps kept for pictures: every step-th line.
 Maps allocate_maps(std::size_t ns, std::size_t nl, bool pictures) {
   Maps maps;
@@ -449,9 +515,11 @@ struct BlockBuffers {
   std::vector<std::uint32_t> mat;
   std::vector<double> geo, nrm, matraw;
   std::vector<float> cal_line;
+  std::vector<double> igm;                  // with a site: 3 per pixel (lat, lon, height)
+  std::vector<std::uint8_t> site_material;  // with a site: the table's index, 255 = none
 
   BlockBuffers(std::size_t block, std::size_t ns, std::size_t nb, std::uint32_t material,
-               bool counts_in)
+               bool counts_in, bool site)
       : rad(block * ns * nb),
         emission(rad.size()),
         temperature(rad.size()),
@@ -464,6 +532,10 @@ struct BlockBuffers {
     if (counts_in) {
       counts.resize(block * ns * nb);
       cal_line.resize(ns * nb);
+    }
+    if (site) {
+      igm.resize(3 * block * ns);
+      site_material.resize(block * ns);
     }
   }
 };
@@ -533,8 +605,37 @@ void line_normals_enu(const AuxRaster& normals, const BlockBuffers& buf, std::si
   }
 }
 
+// Over a site: every pixel georeferenced, w_i and w_s in its facet frame (ThreadState), its
+// material, the off-site / no-data presets and the ground points of the igm and material
+// products (line l of the block).
+void site_line_geometry(const ReplayContext& c, BlockBuffers& buf, std::size_t l, std::size_t line,
+                        ThreadState& t) {
+  const std::size_t ns = c.ns;
+  const LineNav& nav = c.geometry.nav[line];
+  double sun_enu[3];
+  c.geometry.nav_geometry->line_enu(nav, t.ws_enu.data(), sun_enu);
+  c.geometry.site_geometry->georeference({nav.lat_deg, nav.lon_deg, nav.height_m}, t.ws_enu.data(),
+                                         sun_enu, t.site_line, t.site_counts);
+  std::copy(t.site_line.wi.begin(), t.site_line.wi.end(), t.wi.begin());
+  std::copy(t.site_line.ws.begin(), t.site_line.ws.end(), t.ws.begin());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t x = 0; x < ns; ++x) {
+    const std::size_t p = l * ns + x;
+    buf.mat[p] = t.site_line.material[x];
+    buf.flags[p] |= t.site_line.preset_flags[x];
+    const site::GroundHit& hit = t.site_line.hits[x];
+    const bool on = hit.status == site::HitStatus::kHit;
+    buf.igm[3 * p] = on ? hit.geodetic.lat_deg : nan;
+    buf.igm[3 * p + 1] = on ? hit.geodetic.lon_deg : nan;
+    buf.igm[3 * p + 2] = on ? hit.geodetic.height_m : nan;
+    buf.site_material[p] = t.site_line.material[x] == rt::kNoMaterial
+                               ? site::kMaterialNone
+                               : static_cast<std::uint8_t>(t.site_line.material[x]);
+  }
+}
+
 // w_i and w_s of every pixel of line l of the block (line = first + l), in ThreadState.
-void line_geometry(const ReplayContext& c, const BlockBuffers& buf, std::size_t l, std::size_t line,
+void line_geometry(const ReplayContext& c, BlockBuffers& buf, std::size_t l, std::size_t line,
                    ThreadState& t) {
   const std::size_t ns = c.ns;
   if (c.geometry.geometry) {
@@ -543,6 +644,10 @@ void line_geometry(const ReplayContext& c, const BlockBuffers& buf, std::size_t 
         t.wi[3 * x + k] = buf.geo[(l * ns + x) * 6 + k];
         t.ws[3 * x + k] = buf.geo[(l * ns + x) * 6 + 3 + k];
       }
+    return;
+  }
+  if (c.geometry.site_geometry) {
+    site_line_geometry(c, buf, l, line, t);
     return;
   }
   const double* n_enu = nullptr;
@@ -575,6 +680,7 @@ void correct_line(const ReplayContext& c, BlockBuffers& buf, std::size_t l, std:
   in.wi = t.wi.data();
   in.ws = t.ws.data();
   in.material = std::span<const std::uint32_t>(&buf.mat[p0], ns);
+  if (c.geometry.site_geometry) in.sun_blocked = t.site_line.sun_blocked;
   t.line->correct(
       c.corrector, static_cast<std::uint32_t>(ns), in,
       {std::span<float>(&buf.emission[o0], n), std::span<float>(&buf.temperature[o0], n),
@@ -773,9 +879,13 @@ void write_block(std::vector<std::unique_ptr<RasterWriter>>& writers, std::size_
 }
 
 std::vector<ThreadState> make_thread_states(unsigned threads, std::size_t ns, std::size_t nb,
-                                            const ReplayOptions& opt) {
+                                            const ReplayOptions& opt, const GeometrySource& g) {
   std::vector<ThreadState> ts(threads);
   for (auto& t : ts) {
+    if (g.site_geometry) {
+      t.site_line = g.site_geometry->make_line();
+      t.ws_enu.resize(3 * ns);
+    }
     t.wi.resize(3 * ns);
     t.ws.resize(3 * ns);
     t.normals.resize(3 * ns);
@@ -813,6 +923,11 @@ Spectra merge_thread_states(const std::vector<ThreadState>& ts, std::size_t n_ch
     st.glint_pixels += t.glint;
     for (std::size_t k = 0; k < 16; ++k) st.flag_counts[k] += t.flag_counts[k];
     st.seconds_kernel += t.kernel_s;
+    st.site_hits += t.site_counts.hits;
+    st.off_site_pixels += t.site_counts.off_site;
+    st.no_data_pixels += t.site_counts.no_data;
+    st.no_material_pixels += t.site_counts.no_material;
+    st.shadowed_pixels += t.site_counts.shadowed;
     invalid_where.insert(invalid_where.end(), t.invalid_where.begin(), t.invalid_where.end());
     if (t.max_glint.score > sp.max_glint.score) sp.max_glint = t.max_glint;
     for (std::size_t i = 0; i < sp.chosen.size(); ++i)
@@ -911,7 +1026,7 @@ ReplayStats replay(const ReplayInputs& in, const ReplayOptions& opt, LineObserve
   const rt::Corrector corrector(table);
   for (const auto& m : table.materials) st.material_names.push_back(m.name);
   const MaterialSource materials = open_materials(in, table, *cube, nl, st);
-  const GeometrySource geometry = open_geometry(in, *cube, nl, st);
+  GeometrySource geometry = open_geometry(in, *cube, nl, st);
   const std::unique_ptr<fw::Calibration> calibration = open_calibration(in, *cube, st);
 
   std::filesystem::create_directories(opt.out_dir);
@@ -919,15 +1034,21 @@ ReplayStats replay(const ReplayInputs& in, const ReplayOptions& opt, LineObserve
   std::vector<std::unique_ptr<RasterWriter>> writers = open_product_writers(
       opt, base, ns, nl, table, product_header_fields(in, *cube, nl, geometry, st), st);
   Maps maps = allocate_maps(ns, nl, opt.pictures);
+  open_site(in, table, ns, geometry, st);
+  std::vector<std::unique_ptr<RasterWriter>> site_writers;
+  if (geometry.site_geometry)
+    site_writers = open_site_writers(opt, base, ns, nl,
+                                     product_header_fields(in, *cube, nl, geometry, st), st);
 
   const unsigned threads = worker_count(opt);
   st.threads = threads;
   if (observer) observer->start(threads, table);
-  std::vector<ThreadState> ts = make_thread_states(threads, ns, nb, opt);
+  std::vector<ThreadState> ts = make_thread_states(threads, ns, nb, opt, geometry);
   const ReplayContext context{opt,      observer,          *cube, corrector, materials,
                               geometry, calibration.get(), ns,    nb};
   const std::size_t block = std::max<std::size_t>(1, opt.block_lines);
-  BlockBuffers buf(block, ns, nb, materials.material, calibration != nullptr);
+  BlockBuffers buf(block, ns, nb, materials.material, calibration != nullptr,
+                   geometry.site_geometry != nullptr);
   Progress progress(opt.label, nl, static_cast<double>(ns * nb),
                     opt.progress && stderr_is_terminal());
   for (std::size_t first = 0; first < nl; first += block) {
@@ -938,10 +1059,17 @@ ReplayStats replay(const ReplayInputs& in, const ReplayOptions& opt, LineObserve
     correct_block(context, first, count, buf, maps, ts, progress);
     const auto t_write = Clock::now();
     write_block(writers, first, count, ns, nb, buf);
+    if (!site_writers.empty()) {
+      site_writers[0]->write_lines(first, count,
+                                   std::span<const double>(buf.igm.data(), 3 * count * ns));
+      site_writers[1]->write_lines(
+          first, count, std::span<const std::uint8_t>(buf.site_material.data(), count * ns));
+    }
     st.seconds_write += seconds_since(t_write);
   }
   progress.finish();
   for (auto& w : writers) w->close();
+  for (auto& w : site_writers) w->close();
 
   const Spectra spectra = merge_thread_states(ts, opt.spectrum_pixels.size(), st);
   if (opt.pictures) {
@@ -1043,6 +1171,17 @@ std::string format_replay_summary(const ReplayStats& s) {
                 static_cast<unsigned long long>(s.nonphysical_pixels),
                 static_cast<unsigned long long>(s.glint_pixels));
   o << buf;
+  if (s.site_hits + s.off_site_pixels + s.no_data_pixels > 0) {
+    std::snprintf(buf, sizeof buf,
+                  "site: %llu pixels on the terrain (material none %llu, terrain shadow %llu), "
+                  "off site %llu, DEM hole %llu\n",
+                  static_cast<unsigned long long>(s.site_hits),
+                  static_cast<unsigned long long>(s.no_material_pixels),
+                  static_cast<unsigned long long>(s.shadowed_pixels),
+                  static_cast<unsigned long long>(s.off_site_pixels),
+                  static_cast<unsigned long long>(s.no_data_pixels));
+    o << buf;
+  }
   for (const auto& w : s.first_invalid) o << "  masked (invalid input): " << w << "\n";
   for (const auto& w : s.warnings) o << "warning: " << w << "\n";
   for (const auto& p : s.products) o << "product: " << p << "\n";

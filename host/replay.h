@@ -49,14 +49,18 @@
 namespace brdf::host {
 
 struct ReplayInputs {
-  std::string cube;         // radiance (float) or counts cube: data file or .hdr
-  std::string lut;          // correction table file
-  std::string nav;          // navigation file (see flight_inputs.h); or
-  std::string geometry;     // the firmware's 6-band geometry product (exact inputs)
-  std::string normals;      // optional normals raster
-  std::string materials;    // optional material index raster
-  std::string material;     // the whole cube's material: a name or an index in the table
-                            // (default: the header's "lut material", else the only material)
+  std::string cube;       // radiance (float) or counts cube: data file or .hdr
+  std::string lut;        // correction table file
+  std::string nav;        // navigation file (see flight_inputs.h); or
+  std::string geometry;   // the firmware's 6-band geometry product (exact inputs)
+  std::string normals;    // optional normals raster
+  std::string materials;  // optional material index raster
+  std::string material;   // the whole cube's material: a name or an index in the table
+                          // (default: the header's "lut material", else the only material)
+  // Optional site pack (brdf site; docs/site.md), with --nav: every pixel georeferenced on the
+  // terrain, its facet frame from the cell's normal, its material from the pack (resolved
+  // against the table by name), the terrain shadow; PREFIX_igm and PREFIX_material written.
+  std::string site;
   std::string calibration;  // counts cubes: the firmware's calibration file (per pixel-band
                             // gain/offset, bad elements); default: the header's
                             // "calibration file", else its data gain/offset values
@@ -119,7 +123,10 @@ struct ReplayStats {
   std::uint64_t glint_pixels = 0;
   std::uint64_t saturated_samples = 0;
   std::array<std::uint64_t, 16> flag_counts{};  // pixels with flag bit i
-  std::vector<std::string> first_invalid;       // "line L sample X band B: value"
+  // With a site pack: pixels by the look ray's fate (lut/line/site_line.h).
+  std::uint64_t site_hits = 0, off_site_pixels = 0, no_data_pixels = 0, no_material_pixels = 0,
+                shadowed_pixels = 0;
+  std::vector<std::string> first_invalid;  // "line L sample X band B: value"
   double seconds_total = 0, seconds_kernel = 0, seconds_read = 0, seconds_write = 0;
   double kernel_samples_per_s = 0;  // pixel-band samples / kernel CPU seconds, per core
   double total_samples_per_s = 0;   // pixel-band samples / wall seconds, end to end

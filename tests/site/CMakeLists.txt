@@ -2,7 +2,7 @@
 # terrain written as GeoTIFF through GDAL, checked against closed forms, an independent
 # geodesy, PROJ and gdaldem.
 find_package(GDAL CONFIG REQUIRED)
-brdf_test_suite(site_tests . brdf_site_signature brdf_site brdf_host brdf_runtime brdf_signature brdf_format GDAL::GDAL)
+brdf_test_suite(site_tests . brdf_line brdf_site_signature brdf_site brdf_host brdf_runtime brdf_signature brdf_format GDAL::GDAL)
 if(TARGET site_tests)
   add_dependencies(site_tests brdf)
 endif()

@@ -38,6 +38,13 @@ const char* kReplayOptionsHelp =
     "  --normals N       optional per-pixel normals: 3 bands (east, north, up) or 2 bands\n"
     "                    (slope_deg, aspect_deg, e.g. from `gdaldem slope` / `gdaldem aspect`)\n"
     "  --materials M     optional per-pixel material index raster (1 integer band)\n"
+    "  --site SITE.site  with --nav: a site pack (brdf site): every pixel georeferenced on the\n"
+    "                    terrain, w_i and w_s in its own facet frame, its material from the\n"
+    "                    pack (by name: a pack naming a material the table lacks is refused),\n"
+    "                    the terrain shadow (L_S = 0); off-site and DEM-hole pixels get NaN\n"
+    "                    products (flag bits 16 and 20); writes PREFIX_igm (lat_deg, lon_deg,\n"
+    "                    height_m, float64, WGS-84 ellipsoidal) and PREFIX_material (uint8,\n"
+    "                    255 = none)\n"
     "  --material NAME   the cube's material (name or index in the table; default: the header's\n"
     "                    'lut material', else the table's only material)\n"
     "  --calibration CAL counts cubes: the firmware's calibration file (per pixel-band gain,\n"
@@ -78,10 +85,10 @@ const char* kHelp =
 }  // namespace
 
 std::set<std::string> replay_value_options() {
-  return {"cube",     "lut",         "nav",     "geometry",  "normals",    "materials",
-          "material", "calibration", "fov",     "boresight", "slope",      "aspect",
-          "delta-t",  "out",         "prefix",  "format",    "interleave", "spectrum",
-          "report",   "block-lines", "threads", "lines",     "compare"};
+  return {"cube",     "lut",      "nav",         "geometry", "normals",   "materials",
+          "site",     "material", "calibration", "fov",      "boresight", "slope",
+          "aspect",   "delta-t",  "out",         "prefix",   "format",    "interleave",
+          "spectrum", "report",   "block-lines", "threads",  "lines",     "compare"};
 }
 std::set<std::string> replay_flag_options() {
   return {"flip-across-track", "geotiff", "no-pictures", "no-progress"};
@@ -96,6 +103,7 @@ ReplaySetup replay_setup(const Args& a) {
   in.geometry = a.get("geometry").value_or("");
   in.normals = a.get("normals").value_or("");
   in.materials = a.get("materials").value_or("");
+  in.site = a.get("site").value_or("");
   in.material = a.get("material").value_or("");
   in.calibration = a.get("calibration").value_or("");
   in.sensor.fov_deg = a.number("fov", 40.0);
