@@ -69,13 +69,14 @@ void SiteLineGeometry::georeference(const site::Geodetic& position, const double
                                     const double sun_enu[3], SiteLine& out,
                                     SiteCounts& counts) const {
   const site::Vec3 origin = site::geodetic_to_ecef(position);
+  const site::RayOrigin start = site::ray_origin(site_, origin);  // shared by the line's rays
   const auto basis = site::enu_basis(position.lat_deg, position.lon_deg);
   const site::Vec3 sun_ecef = enu_to_ecef_dir(basis, sun_enu);
   for (std::size_t p = 0; p < pixels_; ++p) {
     const site::Vec3 ws_ecef = enu_to_ecef_dir(basis, ws_enu + 3 * p);
     const site::Ray ray{origin, {-ws_ecef[0], -ws_ecef[1], -ws_ecef[2]}};
     site::GroundHit& hit = out.hits[p];
-    hit = site::intersect(site_, ray);
+    hit = site::intersect(site_, ray, start);
     double* wi = &out.wi[3 * p];
     double* ws = &out.ws[3 * p];
     out.sun_blocked[p] = 0;

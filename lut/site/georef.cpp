@@ -37,9 +37,9 @@ class RayImage {
   // dh/ds at distance s: the ellipsoid normal at the point's foot, dotted with the direction.
   double height_rate(double s) const {
     const Geodetic g = ecef_to_geodetic(ecef_at(s));
-    const Vec3 up = enu_basis(g.lat_deg, g.lon_deg)[2];
-    return up[0] * d_[0] + up[1] * d_[1] + up[2] * d_[2];
+    return rate_along(enu_basis(g.lat_deg, g.lon_deg)[2]);
   }
+  double rate_along(const Vec3& up) const { return up[0] * d_[0] + up[1] * d_[1] + up[2] * d_[2]; }
   PatchPoint at(double s) const {
     const Geodetic g = ecef_to_geodetic(ecef_at(s));
     const auto xy = site_.frame().grid_of(g.lat_deg, g.lon_deg);
@@ -168,28 +168,65 @@ bool terrain_shadowed(const CellAttributes& cell, double sun_azimuth_deg,
   return sun_elevation_deg < decode_horizon(cell.horizon[k]);
 }
 
+namespace {
+
+// Every point of the site's volume lies within r of its centre C: a ray from O can reach it only
+// before s_max = |O - C| + r.
+double farthest_reach_m(const SiteReader& site, const Vec3& o) {
+  const SiteGrid& g = site.grid();
+  const double p_hi = g.nx - 1.0, q_hi = g.ny - 1.0;
+  const double h_top = static_cast<double>(site.height_max_m());
+  const double h_bottom = static_cast<double>(site.height_min_m());
+  const double half_x = 0.5 * p_hi * g.cell_m, half_y = 0.5 * q_hi * g.cell_m;
+  const double half_diag = std::hypot(half_x, half_y);
+  const auto centre_ll = site.frame().geodetic_of_grid(g.x0_m + half_x, g.y0_m + half_y);
+  const double h_mid = 0.5 * (h_bottom + h_top);
+  const Vec3 centre = geodetic_to_ecef({centre_ll[0], centre_ll[1], h_mid});
+  const double r =
+      half_diag + 0.5 * (h_top - h_bottom) + half_diag * half_diag / kMinCurvatureRadius_m + 10.0;
+  return std::hypot(o[0] - centre[0], o[1] - centre[1], o[2] - centre[2]) + r;
+}
+
+GroundHit intersect_impl(const SiteReader& site, const Ray& ray, const RayOrigin* origin);
+
+}  // namespace
+
+RayOrigin ray_origin(const SiteReader& site, const Vec3& origin_ecef_m) {
+  RayOrigin o;
+  o.ecef_m = origin_ecef_m;
+  // As RayImage::at(0) and height_rate(0): the same conversions of the same point.
+  const Geodetic g = ecef_to_geodetic(origin_ecef_m);
+  const auto xy = site.frame().grid_of(g.lat_deg, g.lon_deg);
+  const SiteGrid& grid = site.grid();
+  o.p = (xy[0] - grid.x0_m) / grid.cell_m;
+  o.q = (xy[1] - grid.y0_m) / grid.cell_m;
+  o.h_m = g.height_m;
+  o.up = enu_basis(g.lat_deg, g.lon_deg)[2];
+  o.s_max_m = farthest_reach_m(site, origin_ecef_m);
+  return o;
+}
+
 GroundHit intersect(const SiteReader& site, const Ray& ray) {
+  return intersect_impl(site, ray, nullptr);
+}
+
+GroundHit intersect(const SiteReader& site, const Ray& ray, const RayOrigin& origin) {
+  return intersect_impl(site, ray, &origin);
+}
+
+namespace {
+
+GroundHit intersect_impl(const SiteReader& site, const Ray& ray, const RayOrigin* origin) {
   GroundHit out;
   const RayImage image(site, ray);
   if (!image.valid_direction()) return out;
   const SiteGrid& g = site.grid();
   const double p_hi = g.nx - 1.0, q_hi = g.ny - 1.0;
   const double h_top = static_cast<double>(site.height_max_m());
-  const double h_bottom = static_cast<double>(site.height_min_m());
   const long tiles_x = g.tiles_x(), tiles_y = g.tiles_y();
   const double t_cells = g.tile_cells;
 
-  // Every point of the site's volume lies within r of its centre C: the ray can reach it only
-  // before s_max = |O - C| + r.
-  const double half_x = 0.5 * p_hi * g.cell_m, half_y = 0.5 * q_hi * g.cell_m;
-  const double half_diag = std::hypot(half_x, half_y);
-  const auto centre_ll = site.frame().geodetic_of_grid(g.x0_m + half_x, g.y0_m + half_y);
-  const double h_mid = 0.5 * (h_bottom + h_top);
-  const Vec3 centre = geodetic_to_ecef({centre_ll[0], centre_ll[1], h_mid});
-  const Vec3 o = ray.origin_ecef_m;
-  const double r =
-      half_diag + 0.5 * (h_top - h_bottom) + half_diag * half_diag / kMinCurvatureRadius_m + 10.0;
-  const double s_max = std::hypot(o[0] - centre[0], o[1] - centre[1], o[2] - centre[2]) + r;
+  const double s_max = origin ? origin->s_max_m : farthest_reach_m(site, ray.origin_ecef_m);
 
   auto patch = [&](const Tile& tile, const Chord& c, long i, long j, double ta,
                    double tb) -> std::pair<PatchResult, double> {
@@ -284,13 +321,13 @@ GroundHit intersect(const SiteReader& site, const Ray& ray) {
   };
 
   double s = 0.0;
-  PatchPoint a = image.at(0.0);
+  PatchPoint a = origin ? PatchPoint{origin->p, origin->q, origin->h_m} : image.at(0.0);
   while (s < s_max) {
     // Above the site, jump to where the ray can first reach its top: the geodetic height is the
     // signed distance to the ellipsoid, a convex function along a line, so it stays above its
     // tangent h(s) + h'(s) ds (and a ray rising above the site never comes back).
     if (a.h > h_top + kCoarseChordError_m) {
-      const double rate = image.height_rate(s);
+      const double rate = origin && s == 0.0 ? image.rate_along(origin->up) : image.height_rate(s);
       if (!(rate < 0.0)) return out;
       const double s_jump = s + (a.h - h_top) / -rate;
       if (s_jump >= s_max) return out;
@@ -320,5 +357,7 @@ GroundHit intersect(const SiteReader& site, const Ray& ray) {
   }
   return out;
 }
+
+}  // namespace
 
 }  // namespace brdf::site

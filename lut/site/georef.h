@@ -65,6 +65,21 @@ struct GroundHit {
 // Intersects one ray with the site's terrain.
 GroundHit intersect(const SiteReader& site, const Ray& ray);
 
+// What every ray of a push-broom line shares (line coherence: the rays of a line start at the
+// sensor): the origin mapped once into grid space, the ellipsoid normal there and the farthest
+// distance at which a ray from it can meet the site. intersect(site, ray, origin) with
+// origin = ray_origin(site, ray.origin_ecef_m) gives intersect(site, ray) bit for bit
+// (tests/site/test_georef.cpp), with two of a ray's geodetic conversions and the site bound
+// computed once per line instead of once per ray.
+struct RayOrigin {
+  Vec3 ecef_m{};
+  double p = 0, q = 0, h_m = 0;  // grid space: cell units from cell (0, 0)'s centre, metres
+  Vec3 up{};                     // the ellipsoid normal at the origin's foot (ECEF)
+  double s_max_m = 0;            // beyond this distance no ray from the origin meets the site
+};
+RayOrigin ray_origin(const SiteReader& site, const Vec3& origin_ecef_m);
+GroundHit intersect(const SiteReader& site, const Ray& ray, const RayOrigin& origin);
+
 // The ray from a point in the site's ENU frame along an ENU direction.
 Ray ray_from_enu(const SiteReader& site, const Vec3& origin_enu_m, const Vec3& direction_enu);
 

@@ -6,3 +6,8 @@ brdf_test_suite(site_tests . brdf_line brdf_site_signature brdf_site brdf_host b
 if(TARGET site_tests)
   add_dependencies(site_tests brdf)
 endif()
+
+# The georeferencing benchmark (not a test: it prints timings; docs/site.md gives the command).
+add_executable(site_georef_bench ${CMAKE_CURRENT_SOURCE_DIR}/bench/georef_bench.cpp)
+target_link_libraries(site_georef_bench PRIVATE brdf_site)
+brdf_warnings(site_georef_bench)

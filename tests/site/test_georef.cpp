@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 
 #include "lut/site/georef.h"
@@ -280,6 +281,32 @@ TEST(Georef, ARidgeInsideOnePatchStopsTheRayBeforeIt) {
   const double t = (1 - std::sqrt(1 - 12.0 / 20.0)) / 2;
   EXPECT_NEAR(hit.range_m, t * dist(from, to), 1e-3);
   EXPECT_NEAR(hit.range_m, reference_range(site->content, ray_between(from, to)), 1e-3);
+}
+
+TEST(Georef, TheLinesSharedOriginGivesEveryRaysHitBitForBit) {
+  // intersect(site, ray, ray_origin(...)) against intersect(site, ray) itself, over the hill,
+  // a hole and rays leaving the grid from one sensor position: the same doubles, exactly (the
+  // origin's conversions are the same computations, done once).
+  const auto site = open_site("hill_origin.site", hill, [](SiteContent& c) {
+    for (std::uint32_t j = 20; j < 40; ++j)
+      for (std::uint32_t i = 30; i < 50; ++i) c.height_m[j * c.grid.nx + i] = NAN;
+  });
+  const Vec3 sensor = point_of_grid(40, -30, 1300);
+  const RayOrigin origin = ray_origin(*site->reader, sensor);
+  int statuses[3] = {0, 0, 0};
+  for (int k = 0; k < 200; ++k) {
+    const double x = -420 + 4.3 * k, y = -300 + 3.1 * k;
+    const Ray ray = ray_between(sensor, point_of_grid(x, y, hill(x, y)));
+    const GroundHit a = intersect(*site->reader, ray), b = intersect(*site->reader, ray, origin);
+    ASSERT_EQ(a.status, b.status) << k;
+    ++statuses[static_cast<int>(a.status)];
+    EXPECT_EQ(std::memcmp(&a.range_m, &b.range_m, sizeof(double)), 0) << k;
+    EXPECT_EQ(std::memcmp(&a.geodetic, &b.geodetic, sizeof a.geodetic), 0) << k;
+    EXPECT_EQ(a.cell_i, b.cell_i);
+    EXPECT_EQ(a.cell_j, b.cell_j);
+  }
+  EXPECT_GT(statuses[0], 50);  // hits
+  EXPECT_GT(statuses[1], 10);  // off site
 }
 
 TEST(Georef, AHoleInTheDemEndsTheRayAsNoData) {
