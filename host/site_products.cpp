@@ -31,33 +31,27 @@ RasterSpec product_spec(const std::string& path, std::size_t samples, std::size_
 }  // namespace
 
 SiteLineGeoref::SiteLineGeoref(const site::SiteReader& site, const fw::SensorModelConfig& sensor,
-                               std::vector<std::uint8_t> site_to_table)
-    : site_(site), flat_(flat(sensor)), site_to_table_(std::move(site_to_table)) {
+                               const std::vector<std::string>& table_materials,
+                               const std::string& table_source)
+    : flat_(flat(sensor)),
+      geometry_(site, table_materials, table_source, flat_.pixels()),
+      line_(geometry_.make_line()) {
   ws_.resize(3 * std::size_t{flat_.pixels()});
 }
 
 void SiteLineGeoref::line(const LineNav& nav, std::vector<site::GroundHit>& out) const {
-  out.resize(flat_.pixels());
   flat_.view_vectors({nav.roll_deg, nav.pitch_deg, nav.yaw_deg}, ws_.data());
-  const site::Vec3 origin = site::geodetic_to_ecef({nav.lat_deg, nav.lon_deg, nav.height_m});
-  const auto basis = site::enu_basis(nav.lat_deg, nav.lon_deg);
-  for (std::uint32_t p = 0; p < flat_.pixels(); ++p) {
-    // The look direction -w_s, from the aircraft's local ENU to ECEF.
-    const double e = -ws_[3 * p], n = -ws_[3 * p + 1], u = -ws_[3 * p + 2];
-    site::Ray ray{origin, {}};
-    for (int k = 0; k < 3; ++k)
-      ray.direction_ecef[static_cast<std::size_t>(k)] = e * basis[0][static_cast<std::size_t>(k)] +
-                                                        n * basis[1][static_cast<std::size_t>(k)] +
-                                                        u * basis[2][static_cast<std::size_t>(k)];
-    out[p] = site::intersect(site_, ray);
-  }
+  // The sun does not enter the ground points: the zenith stands in for it.
+  const double sun_enu[3] = {0.0, 0.0, 1.0};
+  line::SiteCounts counts;
+  geometry_.georeference({nav.lat_deg, nav.lon_deg, nav.height_m}, ws_.data(), sun_enu, line_,
+                         counts);
+  out.assign(line_.hits.begin(), line_.hits.end());
 }
 
 std::uint8_t SiteLineGeoref::table_material(const site::GroundHit& hit) const {
-  if (hit.status != site::HitStatus::kHit || hit.cell.material == site::kMaterialNone)
-    return site::kMaterialNone;
-  return hit.cell.material < site_to_table_.size() ? site_to_table_[hit.cell.material]
-                                                   : site::kMaterialNone;
+  const std::uint32_t m = geometry_.table_material(hit);
+  return m == rt::kNoMaterial ? site::kMaterialNone : static_cast<std::uint8_t>(m);
 }
 
 SiteProducts::SiteProducts(const std::string& prefix, std::size_t samples, std::size_t lines)

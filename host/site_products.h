@@ -22,15 +22,19 @@
 #include "firmware/geometry/sensor_model.h"
 #include "host/cube_io.h"
 #include "host/flight_inputs.h"
+#include "lut/line/site_line.h"
 #include "lut/site/georef.h"
 
 namespace brdf::host {
 
+// The ground points of a line through the per-line correction's own georeferencing
+// (lut/line/site_line.h, the board's and the replay's), for the products alone.
 class SiteLineGeoref {
  public:
-  // site_to_table: site::resolve_materials of the pack's names against the table's.
+  // The pack's material names are resolved against the table's (lut::FormatError naming the
+  // missing ones).
   SiteLineGeoref(const site::SiteReader& site, const fw::SensorModelConfig& sensor,
-                 std::vector<std::uint8_t> site_to_table);
+                 const std::vector<std::string>& table_materials, const std::string& table_source);
   std::uint32_t pixels() const { return flat_.pixels(); }
   // The ground hit of every pixel of one line (out is resized to pixels()).
   void line(const LineNav& nav, std::vector<site::GroundHit>& out) const;
@@ -38,9 +42,9 @@ class SiteLineGeoref {
   std::uint8_t table_material(const site::GroundHit& hit) const;
 
  private:
-  const site::SiteReader& site_;
   fw::SensorModel flat_;
-  std::vector<std::uint8_t> site_to_table_;
+  line::SiteLineGeometry geometry_;
+  mutable line::SiteLine line_;
   mutable std::vector<double> ws_;
 };
 

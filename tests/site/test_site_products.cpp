@@ -32,12 +32,12 @@ TEST(SiteProducts, EveryGroundPointIsOnThePlaneAndOnItsLookRay) {
   site_file_writer(c).write(path);
   const auto site = SiteReader::open(path);
   const std::vector<std::string> table = {"nickel", "paint", "aluminium"};
-  const auto map = resolve_materials(site->material_names(), table, path, "t.lut");
 
   fw::SensorModelConfig sensor;
   sensor.pixels = 64;
   sensor.fov_deg = 60;
-  const host::SiteLineGeoref georef(*site, sensor, map);
+  const auto map = resolve_materials(site->material_names(), table, path, "t.lut");
+  const host::SiteLineGeoref georef(*site, sensor, table, "t.lut");
   const fw::SensorModel model(sensor);
   std::vector<double> ws(3 * 64);
   const std::string prefix = test::temp_path("products");
