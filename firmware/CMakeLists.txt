@@ -4,7 +4,8 @@
 #   geometry/  solar ephemeris, sensor view model
 #   pipeline/  capture -> calibrate -> geometry -> correct -> sink, queues, health, LUT swap
 #   app/       the program (config file + flags)
-# Layering: the firmware links lut/format (with its libsodium signature check) and lut/runtime
+# Layering: the firmware links lut/format (with its libsodium signature check), lut/runtime,
+# lut/site and lut/line (the per-line correction shared with the host replay)
 # and its own code only (no physics, Eigen, OpenCV, GDAL, TOML or YAML); brdf_firmware_layering
 # below checks it at configure time.
 #
@@ -39,7 +40,7 @@ else()
   set(BRDF_FIRMWARE_STANDALONE OFF)
 endif()
 
-# The two lut/ layers the firmware links (standard library only, and libsodium for the
+# The lut/ layers the firmware links (standard library only, and libsodium for the
 # signatures), from their own folders: the product build has added them already (lut/), the
 # standalone build adds them here.
 if(NOT TARGET brdf_format)
@@ -47,6 +48,12 @@ if(NOT TARGET brdf_format)
 endif()
 if(NOT TARGET brdf_runtime)
   add_subdirectory(${BRDF_ROOT}/lut/runtime ${CMAKE_BINARY_DIR}/lut/runtime)
+endif()
+if(NOT TARGET brdf_site)
+  add_subdirectory(${BRDF_ROOT}/lut/site ${CMAKE_BINARY_DIR}/lut/site)
+endif()
+if(NOT TARGET brdf_line)
+  add_subdirectory(${BRDF_ROOT}/lut/line ${CMAKE_BINARY_DIR}/lut/line)
 endif()
 
 find_package(Threads REQUIRED)
@@ -69,7 +76,7 @@ list(FILTER BRDF_FW_SOURCES EXCLUDE REGEX "/app/(main|soak_main)\\.cpp$")
 add_library(brdf_firmware STATIC ${BRDF_FW_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/firmware.cpp)
 target_include_directories(brdf_firmware PUBLIC ${BRDF_ROOT})
 target_link_libraries(brdf_firmware PUBLIC brdf_fw_drivers brdf_format brdf_signature
-                      brdf_runtime)
+                      brdf_runtime brdf_line)
 brdf_warnings(brdf_firmware)
 # `brdf-sensor --version` and every output header: the project VERSION (top-level CMakeLists.txt).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/firmware.cpp PROPERTIES
@@ -88,18 +95,18 @@ brdf_warnings(brdf-soak)
 
 # Layering check: the firmware's libraries may link only these.
 function(brdf_firmware_layering target)
-  set(allowed brdf_fw_drivers brdf_firmware brdf_format brdf_signature brdf_runtime
-              Threads::Threads PkgConfig::GPIOD PkgConfig::SODIUM)
+  set(allowed brdf_fw_drivers brdf_firmware brdf_format brdf_signature brdf_runtime brdf_line
+              brdf_site Threads::Threads PkgConfig::GPIOD PkgConfig::SODIUM)
   get_target_property(libs ${target} LINK_LIBRARIES)
   foreach(lib IN LISTS libs)
     string(REGEX REPLACE "^\\$<LINK_ONLY:(.*)>$" "\\1" lib "${lib}")
     if(NOT lib IN_LIST allowed)
       message(FATAL_ERROR "firmware layering: ${target} links ${lib}; the firmware may link "
-                          "only lut/format, lut/runtime, libgpiod, libsodium and its own libraries")
+                          "only lut/format, lut/runtime, lut/site, lut/line, libgpiod, libsodium and its own libraries")
     endif()
   endforeach()
 endfunction()
-foreach(t brdf_signature brdf_fw_drivers brdf_firmware brdf-sensor)
+foreach(t brdf_signature brdf_site brdf_line brdf_fw_drivers brdf_firmware brdf-sensor)
   if(TARGET ${t})
     brdf_firmware_layering(${t})
   endif()
