@@ -77,6 +77,19 @@ const std::vector<OptionSpec>& Options::specs() {
       {"nav", "none", "nav",
        "navigation input: file:PATH (file or named pipe), udp:PORT "
        "(127.0.0.1), - (stdin) or none"},
+      {"nav-rate-hz", "100", "nav",
+       "the navigation unit's record rate (INS: 100-200 Hz): sizes the record ring (0.5 s of "
+       "records) and the default --nav-max-gap-ms"},
+      {"nav-latency-ms", "50", "nav",
+       "how late a record may arrive (INS latency 10-50 ms): the correction of a line waits for "
+       "the first record after the line time until line time + one record period + this"},
+      {"nav-extrapolation-limit-ms", "10", "nav",
+       "a pose extrapolated past the last record by more than this is flagged (flags bit 13, "
+       "nav extrapolated)"},
+      {"nav-max-extrapolation-ms", "100", "nav",
+       "beyond this past the last record the pose is stale (flags bit 11): the last record's"},
+      {"nav-max-gap-ms", "0", "nav",
+       "no interpolation between records further apart: stale (0: 4 record periods)"},
       {"delta-t-s", "-1", "nav", "TT - UT1 in seconds for the sun ephemeris (<0: built in)"},
       {"simulate", nullptr, "simulation", "run N_LINES of a simulated flight on the fake drivers"},
       {"fault-rate", "0", "simulation", "per-frame fault probability of the simulation"},

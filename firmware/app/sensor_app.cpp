@@ -64,6 +64,13 @@ PipelineConfig pipeline_config(const Options& o) {
   p.products = parse_products(o.text("products"), bad);
   if (p.products == 0) throw UsageError("--products: unknown product '" + bad + "'");
   p.delta_t_s = o.real("delta-t-s", -1, 1000);
+  p.nav_rate_hz = o.real("nav-rate-hz", 1, 10000);
+  p.nav_max_latency_s = o.real("nav-latency-ms", 0, 10000) * 1e-3;
+  p.nav_extrapolation_limit_s = o.real("nav-extrapolation-limit-ms", 0, 10000) * 1e-3;
+  p.nav_max_extrapolation_s = o.real("nav-max-extrapolation-ms", 0, 10000) * 1e-3;
+  if (p.nav_extrapolation_limit_s > p.nav_max_extrapolation_s)
+    throw UsageError("--nav-extrapolation-limit-ms: above --nav-max-extrapolation-ms");
+  p.nav_max_gap_s = o.real("nav-max-gap-ms", 0, 60000) * 1e-3;
   const long long period = o.integer("status-period-ms", 0, 3600000);
   p.status_stream = period > 0 ? stderr : nullptr;
   p.status_period = std::chrono::milliseconds(period > 0 ? period : 1000);

@@ -608,8 +608,16 @@ std::vector<std::string> FaultedFlight::check() const {
   expect_eq("markers_lost", n(c.markers_lost), 0);
   expect_eq("gap_lines (frames lost in capture)", n(c.gap_lines), plan.lost_frames);
   expect_eq("gaps", n(c.gaps), plan.expected_gaps);
-  expect_eq("timeouts", n(c.timeouts), plan.expected_timeouts);
-  expect_eq("stream_restarts", n(c.stream_restarts), plan.expected_restarts);
+  // Timeouts and restarts: as the fake driver counted them, and never more than the schedule
+  // gives when every poll starts at the last good frame (a line's navigation join, which waits
+  // for the record after the line time, may start the poll later inside a stall).
+  const FakeV4l2Device::Stats& dev = flight_->device().stats();
+  expect_eq("timeouts (the driver's poll timeouts)", n(c.timeouts), dev.poll_timeouts);
+  expect_eq("timeouts above the schedule's", n(c.timeouts) > plan.expected_timeouts, 0);
+  expect_eq("stream_restarts (the driver's STREAMONs after the first)", n(c.stream_restarts),
+            dev.streamon > 0 ? dev.streamon - 1 : 0);
+  expect_eq("stream_restarts above the schedule's", n(c.stream_restarts) > plan.expected_restarts,
+            0);
   expect_eq("corrupt_buffers", n(c.corrupt_buffers), plan.expected_corrupt);
   expect_eq("dqbuf_errors", n(c.dqbuf_errors), plan.expected_dqbuf_errors);
   expect_eq("sequence_errors", n(c.sequence_errors), 0);

@@ -137,6 +137,7 @@ int FakeV4l2Device::poll(int fd, short /*events*/, int timeout_ms, short* revent
   for (;;) {
     if (next_frame_ >= config_.frame_limit || frame_time_ns(next_frame_) > deadline) {
       clock_.sleep_until(deadline);
+      if (next_frame_ < config_.frame_limit) ++stats_.poll_timeouts;
       return 0;
     }
     if (next_fault_ < faults_.size() && faults_[next_fault_].frame == next_frame_ &&

@@ -115,6 +115,7 @@ class FakeV4l2Device final : public V4l2Api {
     std::uint64_t scripted_lost = 0;     // lost by a scripted drop, stall or DQBUF error
     std::uint64_t streamon = 0;
     std::uint64_t streamoff = 0;
+    std::uint64_t poll_timeouts = 0;  // polls that expired with frames still to come
   };
   const Stats& stats() const { return stats_; }
   bool is_open() const { return open_; }

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -159,7 +160,7 @@ Status UdpNavSource::read(std::chrono::milliseconds timeout, NavRecord& out) {
   }
 }
 
-FakeNavSource::FakeNavSource(const FakeClock& clock, FakeNavConfig config)
+FakeNavSource::FakeNavSource(FakeClock& clock, FakeNavConfig config)
     : clock_(clock), config_(std::move(config)) {}
 
 NavRecord FakeNavSource::truth(double t_utc_s) const {
@@ -182,12 +183,28 @@ NavRecord FakeNavSource::truth(double t_utc_s) const {
   return r;
 }
 
-Status FakeNavSource::read(std::chrono::milliseconds /*timeout*/, NavRecord& out) {
-  const double now_utc_s = static_cast<double>(clock_.true_utc_ns_at(clock_.monotonic_ns())) / 1e9;
+Status FakeNavSource::read(std::chrono::milliseconds timeout, NavRecord& out) {
+  const std::int64_t deadline_ns =
+      clock_.monotonic_ns() + static_cast<std::int64_t>(timeout.count()) * 1'000'000;
   for (;;) {
     const double t =
         config_.start_utc_s - config_.history_s + static_cast<double>(next_) / config_.rate_hz;
-    if (t > now_utc_s) return Status::kTimeout;
+    // Arrival in integer UTC nanoseconds (seconds as doubles resolve only ~0.2 us here).
+    const std::int64_t arrival_utc_ns =
+        std::llround((config_.start_utc_s - config_.history_s) * 1e9) +
+        std::llround(static_cast<double>(next_) * 1e9 / config_.rate_hz + config_.latency_s * 1e9);
+    if (arrival_utc_ns > clock_.true_utc_ns_at(clock_.monotonic_ns())) {
+      // Not arrived yet: wait for it (the clock moves there) within the timeout.
+      if (timeout.count() <= 0) return Status::kTimeout;
+      std::int64_t arrival_ns = clock_.monotonic_at_true_utc_ns(arrival_utc_ns);
+      arrival_ns = std::max(arrival_ns, clock_.monotonic_ns() + 1);  // always moves
+      if (arrival_ns > deadline_ns) {
+        clock_.sleep_until(deadline_ns);
+        return Status::kTimeout;
+      }
+      clock_.sleep_until(arrival_ns);
+      continue;
+    }
     const std::uint64_t index = next_++;
     bool in_outage = false;
     for (const auto& o : config_.outages) in_outage |= t >= o.from_utc_s && t < o.to_utc_s;

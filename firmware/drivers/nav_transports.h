@@ -57,8 +57,9 @@ class UdpNavSource final : public NavSource {
 };
 
 // A simulated navigation unit: a straight, level flight line with a gentle roll oscillation,
-// records at rate_hz of true UTC from start_utc_s - history_s, each available once its time
-// has come on the FakeClock. The default line (34.5 N, 117.25 W, 2024-06-21T19:30Z, heading
+// records at rate_hz of true UTC from start_utc_s - history_s, each available latency_s after
+// its time on the FakeClock (an INS delivers 10-50 ms late). read() with a timeout waits as a
+// real source blocks: it moves the clock to the next record's arrival, or to the timeout. The default line (34.5 N, 117.25 W, 2024-06-21T19:30Z, heading
 // 70 deg) has the sun near 12 deg zenith to the south-south-east, so the specular direction
 // falls in the right half of a 40 deg swath.
 // Records inside an outage are not produced; records listed in corrupt_records come out as
@@ -76,6 +77,7 @@ struct FakeNavConfig {
   double crab_deg = 1.5;  // yaw = heading + crab
   double rate_hz = 50.0;
   double history_s = 0.0;  // records start this long before start_utc_s (already received)
+  double latency_s = 0.0;  // a record arrives this long after its time (late-record mode)
   struct Outage {
     double from_utc_s;
     double to_utc_s;
@@ -86,14 +88,14 @@ struct FakeNavConfig {
 
 class FakeNavSource final : public NavSource {
  public:
-  FakeNavSource(const FakeClock& clock, FakeNavConfig config);
+  FakeNavSource(FakeClock& clock, FakeNavConfig config);
   Status read(std::chrono::milliseconds timeout, NavRecord& out) override;
   const char* last_error() const override { return error_.c_str(); }
   // The trajectory itself, for tests that compare against it.
   NavRecord truth(double t_utc_s) const;
 
  private:
-  const FakeClock& clock_;
+  FakeClock& clock_;
   FakeNavConfig config_;
   std::uint64_t next_ = 0;
   std::size_t next_corrupt_ = 0;

@@ -28,9 +28,12 @@ struct Counters {
   std::atomic<std::uint64_t> lines_not_pps_locked{0};
   std::atomic<std::uint64_t> gpio_errors{0};
   std::atomic<std::uint64_t> nav_records{0};
-  std::atomic<std::uint64_t> nav_corrupt{0};         // malformed records skipped
-  std::atomic<std::uint64_t> nav_rejected{0};        // records not after the previous one
-  std::atomic<std::uint64_t> lines_nav_degraded{0};  // stale or absent nav
+  std::atomic<std::uint64_t> nav_corrupt{0};             // malformed records skipped
+  std::atomic<std::uint64_t> nav_rejected{0};            // records not after the previous one
+  std::atomic<std::uint64_t> lines_nav_degraded{0};      // stale or absent nav
+  std::atomic<std::uint64_t> lines_nav_extrapolated{0};  // beyond the limit (kFwNavExtrapolated)
+  std::atomic<std::uint64_t> nav_waits{0};               // lines that waited for the next record
+  std::atomic<std::uint64_t> nav_wait_timeouts{0};       // ... and it did not come in time
   std::atomic<std::uint64_t> saturated_samples{0};
   std::atomic<std::uint64_t> bad_pixel_samples{0};
   std::atomic<std::uint64_t> masked_pixels{0};  // pixels with a masking flag

@@ -1,16 +1,29 @@
 #include "firmware/pipeline/nav_interpolator.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace brdf::fw {
 
+std::size_t nav_ring_capacity(double record_rate_hz, double history_s) {
+  const double n = std::ceil(record_rate_hz * history_s);
+  if (!(n > static_cast<double>(NavInterpolator::kMinRecords))) return NavInterpolator::kMinRecords;
+  return n < 1e6 ? static_cast<std::size_t>(n) : std::size_t{1000000};
+}
+
+NavInterpolator::NavInterpolator(std::size_t capacity_records, double max_extrapolation_s,
+                                 double max_gap_s)
+    : max_extrapolation_s_(max_extrapolation_s),
+      max_gap_s_(max_gap_s),
+      ring_(std::max(capacity_records, std::size_t{2})) {}
+
 bool NavInterpolator::push(const NavRecord& r) {
   if (size_ > 0 && !(r.t_utc_s > get(size_ - 1).t_utc_s)) return false;
-  if (size_ == kCapacity) {
+  if (size_ == ring_.size()) {
     ring_[head_] = r;
-    head_ = (head_ + 1) % kCapacity;
+    head_ = (head_ + 1) % ring_.size();
   } else {
-    ring_[(head_ + size_) % kCapacity] = r;
+    ring_[(head_ + size_) % ring_.size()] = r;
     ++size_;
   }
   return true;
@@ -41,8 +54,11 @@ NavSample NavInterpolator::at(double t) const {
       const NavRecord& prev = get(size_ - 2);
       if (last.t_utc_s - prev.t_utc_s <= max_gap_s_) {
         const double f = (t - prev.t_utc_s) / (last.t_utc_s - prev.t_utc_s);
-        return blend(prev, last, f,
-                     t == last.t_utc_s ? NavQuality::kInterpolated : NavQuality::kExtrapolated);
+        NavSample s =
+            blend(prev, last, f,
+                  t == last.t_utc_s ? NavQuality::kInterpolated : NavQuality::kExtrapolated);
+        s.beyond_last_s = t - last.t_utc_s;
+        return s;
       }
     }
     return blend(last, last, 0.0,

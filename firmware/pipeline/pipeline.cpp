@@ -76,6 +76,7 @@ struct Pipeline::Slot {
   std::vector<std::uint16_t> counts;
   std::vector<std::uint32_t> flags;
   std::vector<std::uint16_t> flags16;
+  std::uint32_t board_flags = 0;  // line flags of the capture and nav join (bits 13, 14)
   // The other products: the slot's own storage when the product is written, else the
   // correction stage's one shared line (only that stage touches them, one line at a time), so
   // a slot holds only what waits for the disk.
@@ -91,6 +92,19 @@ struct Pipeline::Slot {
   double* geometry = nullptr;  // 6 bands x width: wi_x, wi_y, wi_z, ws_x, ws_y, ws_z
 };
 
+namespace {
+// The record ring holds this much of the INS's records: reading stops at the first record after
+// the line time, so it needs only the bracketing pair and what a burst delivers at once.
+constexpr double kNavHistory_s = 0.5;
+// Records read for one line at most (a file that starts long before the lines is consumed
+// over several lines instead of stalling one).
+constexpr int kMaxNavReadsPerLine = 4096;
+
+double nav_max_gap_s(const PipelineConfig& c) {
+  return c.nav_max_gap_s > 0 ? c.nav_max_gap_s : 4.0 / c.nav_rate_hz;
+}
+}  // namespace
+
 struct Pipeline::Queues {
   explicit Queues(std::size_t n) : free(n), work(n + 1), out(n + 1) {}
   BoundedQueue<Slot*> free, work, out;
@@ -104,7 +118,8 @@ Pipeline::Pipeline(PipelineConfig config, PipelineDevices devices, const Calibra
       lut_(lut),
       sensor_(config_.sensor),
       time_(dev_.clock, config_.time),
-      nav_(config_.nav_max_extrapolation_s, config_.nav_max_gap_s) {
+      nav_(nav_ring_capacity(config_.nav_rate_hz, kNavHistory_s), config_.nav_max_extrapolation_s,
+           nav_max_gap_s(config_)) {
   width_ = calibration_.pixels();
   bands_ = calibration_.bands();
   if (sensor_.pixels() != width_)
@@ -217,13 +232,19 @@ void Pipeline::drain_sync() {
   }
 }
 
-void Pipeline::drain_nav(double t_utc_s) {
+// Reads records until the first one after t_utc_s, waiting for it until deadline_ns on the
+// monotonic clock (the source's read blocks; a fake moves its clock), then gives up: the line
+// is extrapolated or stale. Corrupt records are skipped and counted.
+void Pipeline::read_nav_until(double t_utc_s, std::int64_t deadline_ns) {
   if (dev_.nav == nullptr || nav_ended_) return;
   NavRecord r;
-  // Read ahead no further than one second past the line: a file holds the whole flight, and
-  // the interpolator keeps only the latest records.
-  for (int i = 0; i < 256 && !(nav_.size() > 0 && nav_.latest_time() > t_utc_s + 1.0); ++i) {
-    const Status s = dev_.nav->read(std::chrono::milliseconds{0}, r);
+  bool waited = false;  // looked once and found nothing: then reads block for the time left
+  for (int i = 0; i < kMaxNavReadsPerLine; ++i) {
+    if (nav_.size() > 0 && nav_.latest_time() > t_utc_s) return;
+    const std::int64_t left_ns = deadline_ns - dev_.clock.monotonic_ns();
+    const std::chrono::milliseconds wait{waited && left_ns > 0 ? (left_ns + 999'999) / 1'000'000
+                                                               : 0};
+    const Status s = dev_.nav->read(wait, r);
     if (s == Status::kOk) {
       counters_.nav_records.fetch_add(1, std::memory_order_relaxed);
       if (!nav_.push(r)) counters_.nav_rejected.fetch_add(1, std::memory_order_relaxed);
@@ -235,11 +256,60 @@ void Pipeline::drain_nav(double t_utc_s) {
       log("nav: end of input after %llu records",
           static_cast<unsigned long long>(counters_.nav_records.load()));
       return;
+    } else if (s == Status::kTimeout || s == Status::kWouldBlock) {
+      if (dev_.clock.monotonic_ns() >= deadline_ns) {
+        counters_.nav_wait_timeouts.fetch_add(1, std::memory_order_relaxed);
+        return;
+      }
+      if (!waited) counters_.nav_waits.fetch_add(1, std::memory_order_relaxed);
+      waited = true;
     } else {
-      if (s != Status::kTimeout && s != Status::kWouldBlock) log("nav: %s", dev_.nav->last_error());
+      log("nav: %s", dev_.nav->last_error());
       return;
     }
   }
+}
+
+// The line's pose, joined in the correction stage: the records up to the first one after the
+// line time (waited for at most one record period + nav_max_latency_s after the line time),
+// interpolated at the line time. Extrapolated beyond nav_extrapolation_limit_s: flagged
+// (kFwNavExtrapolated); stale or absent: flagged kFwNavStale by the correction.
+void Pipeline::join_nav(Slot& slot) {
+  LineRecord& r = slot.record;
+  const double wait_s = 1.0 / config_.nav_rate_hz + config_.nav_max_latency_s;
+  read_nav_until(r.t_utc_s, r.monotonic_ns + static_cast<std::int64_t>(std::llround(wait_s * 1e9)));
+  const NavSample nav = nav_.at(r.t_utc_s);
+  if (nav.quality == NavQuality::kStale || nav.quality == NavQuality::kNone)
+    counters_.lines_nav_degraded.fetch_add(1, std::memory_order_relaxed);
+  if (nav.quality == NavQuality::kExtrapolated &&
+      nav.beyond_last_s > config_.nav_extrapolation_limit_s) {
+    slot.board_flags |= kFwNavExtrapolated;
+    counters_.lines_nav_extrapolated.fetch_add(1, std::memory_order_relaxed);
+  }
+  r.nav_quality = nav.quality;
+  r.lat_deg = nav.lat_deg;
+  r.lon_deg = nav.lon_deg;
+  r.height_m = nav.height_m;
+  r.roll_deg = static_cast<float>(nav.roll_deg);
+  r.pitch_deg = static_cast<float>(nav.pitch_deg);
+  r.yaw_deg = static_cast<float>(nav.yaw_deg);
+}
+
+// The line flags only the board knows (nav extrapolated, trigger unmatched), on every pixel.
+void Pipeline::merge_board_flags(Slot& slot) {
+  if (slot.board_flags == 0) return;
+  for (std::size_t x = 0; x < width_; ++x) {
+    slot.flags[x] |= slot.board_flags;
+    slot.flags16[x] = static_cast<std::uint16_t>(slot.flags[x] & 0xFFFFu);
+  }
+}
+
+// The correction stage of one slot: the nav join, the per-line correction, the board's flags.
+void Pipeline::correct_line(Slot& slot) {
+  if (!slot.has_line) return;
+  join_nav(slot);
+  correct(slot);
+  merge_board_flags(slot);
 }
 
 Pipeline::CaptureOutcome Pipeline::capture_one(Slot& slot) {
@@ -359,11 +429,6 @@ Pipeline::CaptureOutcome Pipeline::capture_one(Slot& slot) {
   pps_was_locked_ = locked;
   if (!locked) counters_.lines_not_pps_locked.fetch_add(1, std::memory_order_relaxed);
 
-  drain_nav(ts.t_utc_s);
-  const NavSample nav = nav_.at(ts.t_utc_s);
-  if (nav.quality == NavQuality::kStale || nav.quality == NavQuality::kNone)
-    counters_.lines_nav_degraded.fetch_add(1, std::memory_order_relaxed);
-
   LineRecord& r = slot.record;
   r = LineRecord{};
   r.sequence = num.sequence;
@@ -373,13 +438,8 @@ Pipeline::CaptureOutcome Pipeline::capture_one(Slot& slot) {
   r.drift_ppm = ts.drift_ppm;
   r.since_pps_s = ts.since_pps_s;
   r.trigger_matched = matched;
-  r.nav_quality = nav.quality;
-  r.lat_deg = nav.lat_deg;
-  r.lon_deg = nav.lon_deg;
-  r.height_m = nav.height_m;
-  r.roll_deg = static_cast<float>(nav.roll_deg);
-  r.pitch_deg = static_cast<float>(nav.pitch_deg);
-  r.yaw_deg = static_cast<float>(nav.yaw_deg);
+  r.nav_quality = NavQuality::kNone;  // joined in the correction stage (join_nav)
+  slot.board_flags = num.unmatched ? kFwTriggerUnmatched : 0u;
   slot.has_line = true;
   slot.captured_steady_ns = steady_ns();
 
@@ -425,8 +485,8 @@ bool Pipeline::number_frame(const Frame& f, FrameNumber& out) {
   out = FrameNumber{};
   out.matched = tm.matched;
   out.line_ns = (tm.matched ? tm.edge_ns : expected_edge_ns) + config_.time.integration_ns / 2;
-  if (dev_.sync != nullptr && time_.trigger_edges() > 0 && !tm.matched)
-    counters_.lines_trigger_unmatched.fetch_add(1, std::memory_order_relaxed);
+  out.unmatched = dev_.sync != nullptr && time_.trigger_edges() > 0 && !tm.matched;
+  if (out.unmatched) counters_.lines_trigger_unmatched.fetch_add(1, std::memory_order_relaxed);
   std::uint64_t step = 1, by_counter = 0, by_time = 0, by_trigger = 0;
   if (have_frame_) {
     by_counter = f.sequence > last_counter_ ? f.sequence - last_counter_ : 0;
@@ -721,7 +781,7 @@ void Pipeline::correct_thread() {
     Slot* slot = nullptr;
     if (!queues_->work.pop(slot, kQueueWait)) continue;
     if (slot == nullptr) break;
-    correct(*slot);
+    correct_line(*slot);
     queues_->out.push(slot, std::chrono::hours(1));
   }
   queues_->out.push(nullptr, std::chrono::hours(1));
@@ -885,14 +945,14 @@ PipelineResult Pipeline::run() {
       }
       const CaptureOutcome o = capture_one(slot);
       if (o == CaptureOutcome::kLine) {
-        correct(slot);
+        correct_line(slot);
         output(slot);
       } else if (o == CaptureOutcome::kEnd || o == CaptureOutcome::kFatal) {
         break;
       }
     }
     if (finish_capture(slot)) {
-      correct(slot);
+      correct_line(slot);
       output(slot);
     }
     finish_output();
@@ -947,7 +1007,7 @@ std::string Pipeline::summary_json(const PipelineResult& result) const {
   };
   const double lines_per_s =
       result.elapsed_s > 0 ? static_cast<double>(c.lines_written.load()) / result.elapsed_s : 0.0;
-  char buf[2048];
+  char buf[3072];
   std::snprintf(
       buf, sizeof buf,
       "{\"status\":\"%s\",\"lines_captured\":%llu,\"lines_written\":%llu,\"gap_lines\":%llu,"
@@ -957,7 +1017,8 @@ std::string Pipeline::summary_json(const PipelineResult& result) const {
       "llu,"
       "\"pps_missed_seconds\":%llu,\"lines_not_pps_locked\":%llu,\"gpio_errors\":%llu,"
       "\"nav_records\":%llu,\"nav_corrupt\":%llu,\"nav_rejected\":%llu,"
-      "\"lines_nav_degraded\":%llu,\"saturated_samples\":%llu,\"bad_pixel_samples\":%llu,"
+      "\"lines_nav_degraded\":%llu,\"lines_nav_extrapolated\":%llu,\"nav_waits\":%llu,"
+      "\"nav_wait_timeouts\":%llu,\"saturated_samples\":%llu,\"bad_pixel_samples\":%llu,"
       "\"masked_pixels\":%llu,\"glint_pixels\":%llu,\"write_errors\":%llu,"
       "\"markers_written\":%llu,\"lines_unwritten\":%llu,\"write_gaps\":%llu,"
       "\"markers_lost\":%llu,\"lines_sync_lost\":%llu,\"sync_failures\":%llu,"
@@ -972,10 +1033,11 @@ std::string Pipeline::summary_json(const PipelineResult& result) const {
       static_cast<unsigned long long>(lut_.rejected()),
       static_cast<unsigned long long>(lut_.signature_refused()), lut_.generation(), u(c.pps_lost),
       u(c.pps_missed_seconds), u(c.lines_not_pps_locked), u(c.gpio_errors), u(c.nav_records),
-      u(c.nav_corrupt), u(c.nav_rejected), u(c.lines_nav_degraded), u(c.saturated_samples),
-      u(c.bad_pixel_samples), u(c.masked_pixels), u(c.glint_pixels), u(c.write_errors),
-      u(c.markers_written), u(c.lines_unwritten), u(c.write_gaps), u(c.markers_lost),
-      u(c.lines_sync_lost), u(c.sync_failures), u(c.low_space_alarms), u(c.backpressure_waits),
+      u(c.nav_corrupt), u(c.nav_rejected), u(c.lines_nav_degraded), u(c.lines_nav_extrapolated),
+      u(c.nav_waits), u(c.nav_wait_timeouts), u(c.saturated_samples), u(c.bad_pixel_samples),
+      u(c.masked_pixels), u(c.glint_pixels), u(c.write_errors), u(c.markers_written),
+      u(c.lines_unwritten), u(c.write_gaps), u(c.markers_lost), u(c.lines_sync_lost),
+      u(c.sync_failures), u(c.low_space_alarms), u(c.backpressure_waits),
       u(c.sequence_disagreements), u(c.sequence_stuck), u(c.lines_trigger_unmatched),
       u(c.trigger_edges_unpaired), snap.percentile_ms(0.5), snap.percentile_ms(0.99), lines_per_s,
       result.elapsed_s);

@@ -87,9 +87,14 @@ struct PipelineConfig {
   std::uint64_t expected_frames = 0;  // frames the source will deliver in all (0: unknown);
                                       // missing ones at the end become a final gap marker
   std::uint32_t products = kAllProducts;
-  double nav_max_extrapolation_s = 0.1;
-  double nav_max_gap_s = 1.0;
-  double delta_t_s = -1.0;  // TT - UT1 for the ephemeris (< 0: built-in)
+  // Navigation join (correction stage, Pipeline::join_nav):
+  double nav_rate_hz = 100.0;               // the INS's record rate: sizes the record ring (0.5 s)
+  double nav_max_latency_s = 0.05;          // the record after a line time is waited for until
+                                            // line time + one record period + this (monotonic)
+  double nav_extrapolation_limit_s = 0.01;  // extrapolated further: kFwNavExtrapolated
+  double nav_max_extrapolation_s = 0.1;     // further still: stale (kFwNavStale)
+  double nav_max_gap_s = 0.0;  // no interpolation across a wider gap (0: 4 record periods)
+  double delta_t_s = -1.0;     // TT - UT1 for the ephemeris (< 0: built-in)
   TimeKeeperConfig time;
   SensorModelConfig sensor;
   std::FILE* status_stream = nullptr;  // one JSON status line per second (nullptr: none)
@@ -156,6 +161,7 @@ class Pipeline {
     std::uint64_t sequence = 0;
     std::uint32_t witnesses = 0;  // kGapTimestampWitness / kGapTriggerWitness when they won
     bool matched = false;         // paired with a trigger edge
+    bool unmatched = false;       // edges exist but none inside the pairing window (flagged)
     std::int64_t line_ns = 0;     // middle of the integration, CLOCK_MONOTONIC
   };
   bool number_frame(const Frame& f, FrameNumber& out);
@@ -177,7 +183,10 @@ class Pipeline {
   void correct_thread();
   void output_thread();
   void drain_sync();
-  void drain_nav(double t_utc_s);
+  void read_nav_until(double t_utc_s, std::int64_t deadline_ns);
+  void join_nav(Slot& slot);
+  void merge_board_flags(Slot& slot);
+  void correct_line(Slot& slot);
 
   PipelineConfig config_;
   PipelineDevices dev_;
@@ -212,7 +221,6 @@ class Pipeline {
   TimeQuality last_quality_ = TimeQuality::kFreeRun;
   bool pps_was_locked_ = false;
   std::uint64_t missed_seconds_seen_ = 0;
-  bool nav_ended_ = false;
   bool have_frame_ = false;  // the witnesses' state at the last good frame
   std::uint64_t last_counter_ = 0;
   std::int64_t last_timestamp_ns_ = 0;
@@ -224,6 +232,7 @@ class Pipeline {
   double last_t_utc_s_ = 0;
 
   // Correction state (one thread).
+  bool nav_ended_ = false;
   std::uint32_t last_generation_ = 0;
   std::uint64_t last_rejected_ = 0;
   // Scratch of the correction stage: kPixelTile pixels, each with its bands contiguous.

@@ -1,15 +1,17 @@
 #pragma once
 // Per-pixel flags written to the `flags` product (uint16): the correction kernel's bits
-// (lut/runtime/kernel.h, bits 0-8) and the firmware's own (bits 9-12).
+// (lut/runtime/kernel.h, bits 0-8) and the firmware's own (bits 9-14; docs/per-pixel-inputs.md).
 #include <cstdint>
 
 namespace brdf::fw {
 
 enum FirmwareFlag : std::uint32_t {
-  kFwSaturatedCounts = 1u << 9,  // a band read 0xFFFF: radiance +FLT_MAX, corrected NaN
-  kFwBadPixel = 1u << 10,        // some band is a bad detector element (calibration): NaN
-  kFwNavStale = 1u << 11,        // the line's navigation is stale or absent (not within reach)
-  kFwTimeNotLocked = 1u << 12,   // the line's time is in PPS holdover or free-running
+  kFwSaturatedCounts = 1u << 9,    // a band read 0xFFFF: radiance +FLT_MAX, corrected NaN
+  kFwBadPixel = 1u << 10,          // some band is a bad detector element (calibration): NaN
+  kFwNavStale = 1u << 11,          // the line's navigation is stale or absent (not within reach)
+  kFwTimeNotLocked = 1u << 12,     // the line's time is in PPS holdover or free-running
+  kFwNavExtrapolated = 1u << 13,   // the pose is extrapolated beyond nav_extrapolation_limit_s
+  kFwTriggerUnmatched = 1u << 14,  // no trigger edge inside the pairing window
 };
 
 // Bits of a pixel that mean "do not trust these numbers" (the glint bit is information).

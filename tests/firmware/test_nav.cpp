@@ -201,7 +201,7 @@ TEST(FakeNavSource, RecordsComeWhenTheirTimeHasCome) {
 NavRecord rec(double t, double lat, double yaw) { return {t, lat, 10.0, 100.0, 1.0, 2.0, yaw}; }
 
 TEST(NavInterpolator, InterpolatesExtrapolatesAndFlagsStaleness) {
-  NavInterpolator nav(0.1, 1.0);
+  NavInterpolator nav(64, 0.1, 1.0);
   EXPECT_EQ(nav.at(5.0).quality, NavQuality::kNone);
   ASSERT_TRUE(nav.push(rec(10.0, 1.0, 359.0)));
   ASSERT_TRUE(nav.push(rec(10.2, 2.0, 1.0)));
@@ -226,7 +226,7 @@ TEST(NavInterpolator, InterpolatesExtrapolatesAndFlagsStaleness) {
 }
 
 TEST(NavInterpolator, KeepsTheLatestRecordsInItsRing) {
-  NavInterpolator nav;
+  NavInterpolator nav(64, 0.1, 1.0);
   for (int i = 0; i < 200; ++i) ASSERT_TRUE(nav.push(rec(i * 0.02, i, 0.0)));
   EXPECT_EQ(nav.size(), 64u);
   EXPECT_NEAR(nav.latest_time(), 199 * 0.02, 1e-12);

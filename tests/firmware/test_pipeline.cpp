@@ -320,6 +320,10 @@ TEST(Pipeline, PpsLossIsHoldoverWithTheMeasuredDriftThenRelock) {
   const std::string lut = write_table(dir, kBands);
   TempDir out;
   SimulationConfig cfg = small_flight(600);  // 6 s
+  // An INS at 200 Hz: the navigation join of line 398 (3.989 s) waits for the record of
+  // 3.990 s, before the relock edge (at 50 Hz it would wait for 4.000 s, past that edge, and
+  // frame 399 would be timed from it).
+  cfg.nav.rate_hz = 200.0;
   const auto s0 = static_cast<std::int64_t>(cfg.nav.start_utc_s);
   SimulatedFlight flight(cfg, lut, out.path(), "paint", {{s0 + 1, s0 + 4}});
   ASSERT_TRUE(flight.ok());
