@@ -364,6 +364,7 @@ SimulatedFlight::SimulatedFlight(const SimulationConfig& config, const std::stri
   sync_config.pps_outages = std::move(pps_outages);
   sync_config.pps_history_s = 2;  // the receiver was locked before the line began
   sync_config.missing_triggers = c.missing_triggers;
+  sync_config.pps_jitter_ns = c.pps_jitter_ns;
   sync_ = std::make_unique<FakeSyncLines>(*clock_, sync_config);
   sensor_ = std::make_unique<SensorModel>(c.sensor);
   scene_ = std::make_unique<SceneSimulator>(lut, *response_, *sensor_, *nav_, *clock_, c);

@@ -59,6 +59,7 @@ struct SimulationConfig {
   bool driver_timestamps = true;
   std::vector<std::int64_t> missing_triggers;
   std::int64_t integration_ns = 0;
+  std::int64_t pps_jitter_ns = 0;  // FakeSyncConfig::pps_jitter_ns
   // The recording (EnviSinkConfig): sync cadence, low-space alarm, file layer (nullptr: POSIX).
   double sync_seconds = 1.0;
   std::uint64_t low_space_bytes = std::uint64_t{512} << 20;

@@ -18,7 +18,9 @@ FakeSyncLines::FakeSyncLines(FakeClock& clock, FakeSyncConfig config)
 }
 
 std::int64_t FakeSyncLines::pps_time(std::int64_t utc_second) const {
-  return clock_.monotonic_at_true_utc_ns(utc_second * kNsPerSecond) + config_.pps_offset_ns;
+  const std::int64_t jitter = utc_second % 2 == 0 ? config_.pps_jitter_ns : -config_.pps_jitter_ns;
+  return clock_.monotonic_at_true_utc_ns(utc_second * kNsPerSecond) + config_.pps_offset_ns +
+         jitter;
 }
 
 bool FakeSyncLines::in_outage(std::int64_t utc_second) const {

@@ -27,6 +27,9 @@ struct FakeSyncConfig {
   std::int64_t trigger_period_ns = 10'000'000;
   bool pps_enabled = true;
   std::int64_t pps_offset_ns = 0;
+  // A receiver's PPS jitter: the edge of UTC second n comes pps_jitter_ns late for
+  // even n and as much early for odd n (the worst case for a rate from two edges).
+  std::int64_t pps_jitter_ns = 0;
   // Edges from this many seconds before the clock's start are pending at the first look, as
   // in the kernel's event queue of lines requested before streaming began.
   std::int64_t pps_history_s = 0;

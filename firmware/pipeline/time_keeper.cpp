@@ -36,11 +36,45 @@ void TimeKeeper::on_event(const SyncEvent& e) {
       ++pps_rate_rejects_;  // an edge out of place: measure the rate again from here
       have_rate_ = false;
       rate_ns_per_s_ = 1e9;
+      fit_count_ = 0;
     }
   }
   have_pps_ = true;
   pps_ns_ = e.timestamp_ns;
   pps_label_s_ = label;
+  fit_label_s_[fit_next_] = label;
+  fit_edge_ns_[fit_next_] = e.timestamp_ns;
+  fit_next_ = (fit_next_ + 1) % fit_window();
+  fit_count_ = std::min(fit_count_ + 1, fit_window());
+  if (have_rate_ && fit_count_ >= 3) fit_rate();
+}
+
+std::size_t TimeKeeper::fit_window() const {
+  return std::clamp<std::size_t>(config_.rate_fit_edges, 2, kMaxFitEdges);
+}
+
+// Least squares of edge time against label over the ring: the slope is the rate (ns per UTC
+// second), the fitted line at the last label the anchor. Offsets from the newest edge keep the
+// sums exact in doubles.
+void TimeKeeper::fit_rate() {
+  const std::size_t n = fit_count_;
+  double sx = 0, sy = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    sx += static_cast<double>(fit_label_s_[i] - pps_label_s_);
+    sy += static_cast<double>(fit_edge_ns_[i] - pps_ns_);
+  }
+  const double mx = sx / static_cast<double>(n), my = sy / static_cast<double>(n);
+  double sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = static_cast<double>(fit_label_s_[i] - pps_label_s_) - mx;
+    sxx += dx * dx;
+    sxy += dx * (static_cast<double>(fit_edge_ns_[i] - pps_ns_) - my);
+  }
+  if (!(sxx > 0)) return;
+  const double rate = sxy / sxx;
+  if (std::abs((rate - 1e9) / 1e3) > config_.max_rate_error_ppm) return;
+  rate_ns_per_s_ = rate;
+  pps_ns_ += static_cast<std::int64_t>(std::llround(my - rate * mx));  // the line at the label
 }
 
 TimeStamp TimeKeeper::stamp(std::int64_t t) const {

@@ -3,8 +3,12 @@
 //
 // A PPS edge marks a whole UTC second; the system clock (disciplined by the GPS receiver's
 // time messages) only says WHICH second: the label is round(realtime at the edge). Between
-// edges, UTC is carried by the monotonic clock at the rate measured between the last two edges:
-//   utc(t) = label + (t - t_pps) * 1e9 / rate_ns_per_s,   drift_ppm = (rate - 1e9) / 1e3.
+// edges, UTC is carried by the monotonic clock at the rate fitted by least squares to the last
+// rate_fit_edges accepted edges (edge time against label; with 2 edges, their interval), from
+// the fitted time of the last edge, so that a receiver's jitter J moves the rate by about J / 10
+// per second over 8 edges instead of 2 J over two:
+//   utc(t) = label + (t - t_pps_fit) * 1e9 / rate_ns_per_s,   drift_ppm = (rate - 1e9) / 1e3.
+// An interval rejected by the rate screen below restarts the fit.
 // Quality per instant:
 //   kPpsLocked  the last edge is at most lock_window_ns old and a rate has been measured;
 //   kHoldover   the last edge is older, up to holdover_limit_ns: same formula, last rate;
@@ -39,6 +43,7 @@ struct TimeKeeperConfig {
   std::int64_t trigger_eof_delay_ns = 1'000'000;  // edge -> end-of-frame buffer stamp
   std::int64_t trigger_soe_delay_ns = 0;          // edge -> start-of-exposure buffer stamp
   std::int64_t integration_ns = 0;                // exposure time (line time: its middle)
+  std::uint32_t rate_fit_edges = 8;               // edges in the rate fit (2 .. 32)
 };
 
 struct TriggerMatch {
@@ -81,6 +86,12 @@ class TimeKeeper {
   double rate_ns_per_s_ = 1e9;
   std::uint64_t pps_edges_ = 0, pps_glitches_ = 0, pps_rate_rejects_ = 0, pps_missed_seconds_ = 0;
   std::uint64_t trigger_edges_ = 0;
+  static constexpr std::size_t kMaxFitEdges = 32;
+  std::size_t fit_window() const;
+  void fit_rate();
+  // Accepted edges since the rate measurement (re)started: label and time, a ring.
+  std::array<std::int64_t, kMaxFitEdges> fit_label_s_{}, fit_edge_ns_{};
+  std::size_t fit_count_ = 0, fit_next_ = 0;
   std::array<std::int64_t, 32> triggers_{};  // ring of recent trigger edges
   std::uint64_t paired_index_ = 0;           // running count of the last paired edge
 };

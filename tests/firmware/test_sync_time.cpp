@@ -66,6 +66,34 @@ TEST(TimeKeeper, LockedTimeFollowsThePpsAtTheMeasuredRate) {
   EXPECT_EQ(s.since_pps_s, 0.5f);  // local-clock seconds since the edge
 }
 
+// A receiver whose PPS jitters by +-1 us (alternate seconds, the worst case for two edges) on a
+// board whose oscillator runs 20 ppm fast. From the last two edges the rate is off by 2 ppm
+// and UTC half a second after the edge by 2 us; the least-squares fit over 8 edges puts the
+// rate within 0.1 ppm (closed form for this pattern: 4 J / 42 per second) and the time within
+// 0.6 us (J / 3 at the fitted last edge, 0.5 s x the rate error, and the 0.24 us step of a
+// double at 1.7e9 s).
+TEST(TimeKeeper, TheClockRateIsFittedOverSeveralEdgesNotTwo) {
+  FakeClock clock(1000 * kNsPerSecond, kStartUtcNs);
+  clock.set_drift_ppm(20.0);
+  FakeSyncConfig cfg;
+  cfg.trigger_enabled = false;
+  cfg.pps_jitter_ns = 1000;
+  FakeSyncLines lines(clock, cfg);
+  TimeKeeper tk(clock);
+  drain(lines, tk);
+  for (int k = 0; k < 12; ++k) {
+    clock.advance_to(clock.monotonic_at_true_utc_ns(kStartUtcNs + (k + 1) * kNsPerSecond) + 2000);
+    drain(lines, tk);
+  }
+  EXPECT_EQ(tk.pps_edges(), 13u);
+  clock.advance_by(500'000'000);
+  const TimeStamp s = tk.stamp(clock.monotonic_ns());
+  EXPECT_EQ(s.quality, TimeQuality::kPpsLocked);
+  EXPECT_NEAR(s.drift_ppm, 20.0, 0.1);
+  EXPECT_NEAR(s.t_utc_s, static_cast<double>(clock.true_utc_ns_at(clock.monotonic_ns())) / 1e9,
+              0.6e-6);
+}
+
 TEST(TimeKeeper, HoldoverThenFreeRunWhenThePpsStops) {
   FakeClock clock(1000 * kNsPerSecond, kStartUtcNs);
   clock.set_drift_ppm(50.0);
