@@ -33,7 +33,6 @@ Measured measure(const BenchConfig& b, bool threaded, double paced_hz, double st
   c.lines = b.lines;
   c.sensor.pixels = b.pixels;
   c.precomputed_lines = 64;
-  c.nav.rate_hz = 200.0;  // an INS at 200 Hz: a line waits at most 5 ms for the record after it
   if (paced_hz > 0) {
     c.frame_period_ns = static_cast<std::int64_t>(1e9 / paced_hz);
     c.trigger_lead_ns = c.frame_period_ns / 10;
@@ -54,7 +53,6 @@ Measured measure(const BenchConfig& b, bool threaded, double paced_hz, double st
       PipelineConfig pc;
       pc.threaded = threaded;
       pc.slots = b.slots;
-      pc.nav_rate_hz = c.nav.rate_hz;
       if (b.products != 0) pc.products = b.products;
       if (paced_hz > 0) flight.clock().set_realtime_pacing(true);
       const PipelineResult r = flight.run(pc);
