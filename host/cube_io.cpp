@@ -9,6 +9,7 @@
 #include <climits>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <mutex>
 
 #include <cpl_error.h>
@@ -136,6 +137,45 @@ CubeReader::CubeReader(const std::string& path, const Options& options) : option
   }
   if (options_.saturation_count == 0)
     options_.saturation_count = h.data_type == EnviDataType::kU16 ? 65535 : 32767;
+}
+
+std::vector<std::uint32_t> read_flags_product(const std::string& path) {
+  const std::string hdr = header_path_for(path);
+  const EnviHeader h = read_envi_header(hdr);
+  const std::string data = (hdr == path) ? data_path_for(hdr) : path;
+  if (h.bands != 1)
+    throw InputError(hdr + ":" + std::to_string(h.line_of("bands")) +
+                     ": a flags product has 1 band, not " + std::to_string(h.bands));
+  if (h.data_type != EnviDataType::kU16 && h.data_type != EnviDataType::kU32)
+    throw InputError(hdr + ":" + std::to_string(h.line_of("data type")) + ": data type " +
+                     std::to_string(static_cast<int>(h.data_type)) + " (" +
+                     envi_data_type_name(static_cast<int>(h.data_type)) +
+                     ") is not a flags product (uint32: 13; uint16: 12, older recordings)");
+  std::error_code ec;
+  const std::uint64_t have = std::filesystem::file_size(data, ec);
+  const std::uint64_t need = h.header_offset + h.data_bytes();
+  if (ec || have != need)
+    throw InputError(
+        data + ": " + (ec ? std::string("cannot be read") : std::to_string(have) + " bytes") +
+        ", but " + hdr + " (" + describe_size(h) + ") needs " + std::to_string(need) + " bytes");
+  std::ifstream in(data, std::ios::binary);
+  std::vector<std::uint8_t> raw(static_cast<std::size_t>(h.data_bytes()));
+  in.seekg(static_cast<std::streamoff>(h.header_offset));
+  in.read(reinterpret_cast<char*>(raw.data()), static_cast<std::streamsize>(raw.size()));
+  if (!in) throw InputError(data + ": read failed");
+  const std::size_t n = h.samples * h.lines, w = h.sample_bytes();
+  std::vector<std::uint32_t> out(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t v = 0;
+    for (std::size_t k = 0; k < w; ++k) {
+      // Byte k of the value, from its least significant byte (little-endian, byte order 0) or
+      // its most significant one (big-endian, byte order 1).
+      const std::size_t at = i * w + (h.byte_order == 0 ? k : w - 1 - k);
+      v |= std::uint32_t{raw[at]} << (8 * k);
+    }
+    out[i] = v;
+  }
+  return out;
 }
 
 CubeReader::~CubeReader() {

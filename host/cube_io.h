@@ -70,6 +70,14 @@ class CubeReader {
   std::vector<double> raw_;  // one block of samples as read (counts)
 };
 
+// A recorded `flags` product (one band: the board's PREFIX_flags.bil, `brdf replay`'s): uint32
+// (ENVI data type 13, since the flag word grew beyond 16 bits, docs/per-pixel-inputs.md) or
+// uint16 (data type 12, older recordings: bits 0-15, the upper half read as 0), either byte
+// order, any interleave (one band), returned widened to uint32, line after line
+// (out[line * samples + x]). Throws InputError naming the file for another type, more than one
+// band, or a data size that is not the header's.
+std::vector<std::uint32_t> read_flags_product(const std::string& path);
+
 enum class RasterFormat { kEnvi, kGeoTiff };
 
 struct RasterSpec {

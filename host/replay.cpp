@@ -102,7 +102,7 @@ struct Candidate {
 struct ThreadState {
   std::vector<double> wi, ws, normals;
   std::uint64_t masked = 0, invalid = 0, saturated = 0, outside = 0, nonphysical = 0, glint = 0;
-  std::array<std::uint64_t, 16> flag_counts{};
+  std::array<std::uint64_t, 32> flag_counts{};
   std::vector<std::pair<std::pair<std::size_t, std::size_t>, std::string>> invalid_where;
   double kernel_s = 0;
   Candidate max_glint, max_delta;
@@ -309,8 +309,8 @@ ReplayStats replay(const ReplayInputs& in, const ReplayOptions& opt, LineObserve
        EnviDataType::kF32, true},
       {"glint_mask", "glint mask (1 = glint above the table threshold)", "1", EnviDataType::kU8,
        false},
-      {"flags", "pixel flags (lut/runtime/kernel.h bits 0-8, firmware pixel_flags.h bits 9-12)",
-       "bits", EnviDataType::kU16, false},
+      {"flags", "pixel flags (docs/per-pixel-inputs.md: kernel, board and per-line bits)", "bits",
+       EnviDataType::kU32, false},
   };
   std::vector<std::unique_ptr<RasterWriter>> writers;
   for (int copy = 0; copy < (opt.geotiff_too ? 2 : 1); ++copy) {
@@ -380,7 +380,7 @@ ReplayStats replay(const ReplayInputs& in, const ReplayOptions& opt, LineObserve
   std::vector<float> rad(block * ns * nb), emission(rad.size()), temperature(rad.size()),
       glint(rad.size()), delta(rad.size());
   std::vector<std::uint32_t> flags(block * ns);
-  std::vector<std::uint16_t> flags16(block * ns), counts;
+  std::vector<std::uint16_t> counts;
   std::vector<std::uint8_t> gmask(block * ns);
   std::vector<std::uint32_t> mat(block * ns, material);
   std::vector<double> geo, nrm, matraw;
@@ -483,7 +483,6 @@ ReplayStats replay(const ReplayInputs& in, const ReplayOptions& opt, LineObserve
             else if (std::isnan(rad[o + b]))
               fl |= fw::kFwBadPixel;
           }
-          flags16[p] = static_cast<std::uint16_t>(fl & 0xFFFFu);
           gmask[p] = (fl & rt::kFlagGlint) ? 1 : 0;
           const bool is_masked =
               (fl & (fw::kMaskingFlags | fw::kFwSaturatedCounts | fw::kFwBadPixel)) != 0;
@@ -493,7 +492,7 @@ ReplayStats replay(const ReplayInputs& in, const ReplayOptions& opt, LineObserve
           t.outside += (fl & rt::kFlagOutsideDomain) != 0;
           t.nonphysical += (fl & rt::kFlagNonPhysical) != 0;
           t.glint += gmask[p];
-          for (int k = 0; k < 16; ++k) t.flag_counts[static_cast<std::size_t>(k)] += (fl >> k) & 1u;
+          for (int k = 0; k < 32; ++k) t.flag_counts[static_cast<std::size_t>(k)] += (fl >> k) & 1u;
           if ((fl & rt::kFlagInvalidInput) && t.invalid_where.size() < 8) {
             std::string why = "material index " + std::to_string(mat[p]) + " unknown";
             for (std::size_t b = 0; b < nb; ++b)
@@ -598,7 +597,7 @@ ReplayStats replay(const ReplayInputs& in, const ReplayOptions& opt, LineObserve
           wr.write_lines(first, count, std::span<const std::uint8_t>(gmask.data(), count * ns));
           break;
         case 5:
-          wr.write_lines(first, count, std::span<const std::uint16_t>(flags16.data(), count * ns));
+          wr.write_lines(first, count, std::span<const std::uint32_t>(flags.data(), count * ns));
           break;
       }
     }
@@ -618,7 +617,7 @@ ReplayStats replay(const ReplayInputs& in, const ReplayOptions& opt, LineObserve
     st.outside_domain_pixels += t.outside;
     st.nonphysical_pixels += t.nonphysical;
     st.glint_pixels += t.glint;
-    for (std::size_t k = 0; k < 16; ++k) st.flag_counts[k] += t.flag_counts[k];
+    for (std::size_t k = 0; k < 32; ++k) st.flag_counts[k] += t.flag_counts[k];
     st.seconds_kernel += t.kernel_s;
     invalid_where.insert(invalid_where.end(), t.invalid_where.begin(), t.invalid_where.end());
     if (t.max_glint.score > max_glint.score) max_glint = t.max_glint;

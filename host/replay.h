@@ -20,7 +20,7 @@
 //   glint            tau L_S / L_p per band (float32, 1)
 //   lambertian_delta T(Lambertian treatment) - T(BRDF) per band (float32, K)
 //   glint_mask       1 where the glint fraction exceeds the table's threshold (uint8)
-//   flags            pixel flags (uint16): the kernel's bits (lut/runtime/kernel.h) and
+//   flags            pixel flags (uint32, ENVI data type 13): the kernel's bits (lut/runtime/kernel.h) and
 //                    firmware/pipeline/pixel_flags.h's: saturated input (+FLT_MAX or the
 //                    saturation count) -> kFwSaturatedCounts, NaN input (bad element) ->
 //                    kFwBadPixel, the firmware CSV's nav/time quality -> kFwNavStale / kFwTimeNotLocked.
@@ -117,7 +117,7 @@ struct ReplayStats {
   std::uint64_t nonphysical_pixels = 0;
   std::uint64_t glint_pixels = 0;
   std::uint64_t saturated_samples = 0;
-  std::array<std::uint64_t, 16> flag_counts{};  // pixels with flag bit i
+  std::array<std::uint64_t, 32> flag_counts{};  // pixels with flag bit i
   std::vector<std::string> first_invalid;       // "line L sample X band B: value"
   double seconds_total = 0, seconds_kernel = 0, seconds_read = 0, seconds_write = 0;
   double kernel_samples_per_s = 0;  // pixel-band samples / kernel CPU seconds, per core

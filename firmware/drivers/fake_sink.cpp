@@ -138,13 +138,18 @@ void FakeSink::check_line(const LineRecord& r, std::span<const void* const> data
   out.masked_pixels = r.masked_pixels;
   const std::uint32_t w = layout_.samples;
   const std::uint32_t bands = static_cast<std::uint32_t>(layout_.wavelength_um.size());
-  const auto* flags =
-      flags_ >= 0 ? static_cast<const std::uint16_t*>(data[static_cast<std::size_t>(flags_)])
-                  : nullptr;
+  // The flags product as its spec says: uint32 (the pipeline's), uint16 (older layouts).
+  const void* flags = flags_ >= 0 ? data[static_cast<std::size_t>(flags_)] : nullptr;
+  const bool flags32 =
+      flags_ >= 0 && layout_.products[static_cast<std::size_t>(flags_)].type == EnviType::kU32;
+  const auto flag_at = [&](std::uint32_t x) -> std::uint32_t {
+    return flags32 ? static_cast<const std::uint32_t*>(flags)[x]
+                   : static_cast<const std::uint16_t*>(flags)[x];
+  };
   const bool nav_stale = r.nav_quality == NavQuality::kStale || r.nav_quality == NavQuality::kNone;
   if (flags != nullptr && nav_stale)
     for (std::uint32_t x = 0; x < w; ++x)
-      if (!(flags[x] & kFwNavStale)) ++out.nav_stale_flag_missing;
+      if (!(flag_at(x) & kFwNavStale)) ++out.nav_stale_flag_missing;
   if (raw_ < 0) return;
   const auto* raw = static_cast<const std::uint16_t*>(data[static_cast<std::size_t>(raw_)]);
   for (std::uint32_t b = 0; b < bands; ++b) {
@@ -155,7 +160,7 @@ void FakeSink::check_line(const LineRecord& r, std::span<const void* const> data
       if (!saturated && !bad) continue;
       ++masked_samples_seen_;
       const std::uint32_t need = (saturated ? kFwSaturatedCounts : 0u) | (bad ? kFwBadPixel : 0u);
-      bool ok = flags == nullptr || (flags[x] & need) == need;
+      bool ok = flags == nullptr || (flag_at(x) & need) == need;
       const char* what = ok ? nullptr : "pixel flag missing";
       for (int k = 0; k < 5 && ok; ++k) {
         if (floats_[k] < 0) continue;

@@ -7,6 +7,7 @@ std::size_t envi_type_size(EnviType t) {
     case EnviType::kU8: return 1;
     case EnviType::kI16: return 2;
     case EnviType::kU16: return 2;
+    case EnviType::kU32: return 4;
     case EnviType::kF32: return 4;
     case EnviType::kF64: return 8;
   }

@@ -14,7 +14,7 @@
 namespace brdf::fw {
 
 // ENVI "data type" codes.
-enum class EnviType : std::uint8_t { kU8 = 1, kI16 = 2, kF32 = 4, kF64 = 5, kU16 = 12 };
+enum class EnviType : std::uint8_t { kU8 = 1, kI16 = 2, kF32 = 4, kF64 = 5, kU16 = 12, kU32 = 13 };
 std::size_t envi_type_size(EnviType t);
 
 struct ProductSpec {

@@ -36,7 +36,7 @@ constexpr ProductInfo kProducts[kProductCount] = {
     {"glint_mask", "glint mask (1 = glint above the table threshold)", "1", EnviType::kU8},
     {"lambertian_delta", "temperature of the Lambertian treatment minus BRDF-corrected", "K",
      EnviType::kF32},
-    {"flags", "pixel flags (see docs/firmware.md)", "bits", EnviType::kU16},
+    {"flags", "pixel flags (see docs/firmware.md)", "bits", EnviType::kU32},
     {"geometry", "sun and view unit vectors in the surface frame", "1", EnviType::kF64},
 };
 
@@ -74,8 +74,7 @@ struct Pipeline::Slot {
   Marker markers[8];
   std::uint32_t marker_count = 0;
   std::vector<std::uint16_t> counts;
-  std::vector<std::uint32_t> flags;
-  std::vector<std::uint16_t> flags16;
+  std::vector<std::uint32_t> flags;  // the flags product as written (uint32)
   // The other products: the slot's own storage when the product is written, else the
   // correction stage's one shared line (only that stage touches them, one line at a time), so
   // a slot holds only what waits for the disk.
@@ -124,7 +123,6 @@ Pipeline::Pipeline(PipelineConfig config, PipelineDevices devices, const Calibra
     auto s = std::make_unique<Slot>();
     s->counts.resize(n);
     s->flags.resize(width_);
-    s->flags16.resize(width_);
     float* floats[5] = {};
     for (int k = 0; k < 5; ++k) {
       if (written(float_products[k])) s->own_float[k].resize(n);
@@ -519,7 +517,6 @@ void Pipeline::correct(Slot& slot) {
            std::span<float>(out_delta_.data() + o, nb)});
       const std::uint32_t all = slot.flags[x] | f;
       slot.flags[x] = all;
-      slot.flags16[x] = static_cast<std::uint16_t>(all & 0xFFFFu);
       slot.glint_mask[x] = (f & rt::kFlagGlint) != 0 ? 1 : 0;
       masked += (all & (kMaskingFlags | kFwSaturatedCounts | kFwBadPixel)) != 0 ? 1 : 0;
       glint += slot.glint_mask[x];
@@ -652,9 +649,9 @@ void Pipeline::output(Slot& slot) {
   }
   if (!slot.has_line) return;
   product_data_.clear();
-  const void* all[kProductCount] = {slot.counts.data(), slot.radiance,       slot.emission,
-                                    slot.temperature,   slot.glint,          slot.glint_mask,
-                                    slot.delta,         slot.flags16.data(), slot.geometry};
+  const void* all[kProductCount] = {slot.counts.data(), slot.radiance,     slot.emission,
+                                    slot.temperature,   slot.glint,        slot.glint_mask,
+                                    slot.delta,         slot.flags.data(), slot.geometry};
   for (std::uint32_t p = 0; p < kProductCount; ++p)
     if (config_.products & (1u << p)) product_data_.push_back(all[p]);
   const Status s = dev_.sink.write_line(slot.record, product_data_);

@@ -66,7 +66,7 @@ enum Product : std::uint32_t {
   kProductGlint,            // glint fraction tau L_S / L_p per band (float32)
   kProductGlintMask,        // 1 where the table's glint threshold is exceeded (uint8)
   kProductLambertianDelta,  // T(Lambertian treatment) - T(BRDF) per band (float32, K)
-  kProductFlags,            // pixel flags (uint16, pixel_flags.h)
+  kProductFlags,            // pixel flags (uint32, pixel_flags.h)
   kProductGeometry,         // w_i and w_s in the surface frame (float64, 6 bands)
   kProductCount,
 };

@@ -41,7 +41,8 @@ PipelineConfig inline_config() {
 struct Outputs {
   std::map<std::string, std::string> header;
   std::vector<float> temperature;
-  std::vector<std::uint16_t> flags;
+  std::vector<std::uint32_t> flags;
+  std::map<std::string, std::string> flags_header;
   std::vector<std::string> csv;
 };
 
@@ -51,7 +52,8 @@ Outputs read_outputs(const TempDir& dir, int set = 0) {
   Outputs o;
   o.header = read_envi_header(dir.file(std::string(base) + "temperature.hdr"));
   o.temperature = read_raw<float>(dir.file(std::string(base) + "temperature.bil"));
-  o.flags = read_raw<std::uint16_t>(dir.file(std::string(base) + "flags.bil"));
+  o.flags = read_raw<std::uint32_t>(dir.file(std::string(base) + "flags.bil"));
+  o.flags_header = read_envi_header(dir.file(std::string(base) + "flags.hdr"));
   o.csv = read_lines(dir.file(std::string(base) + "lines.csv"));
   // The per-line lists live in the lines CSV only (the header's rewrite stays O(1)); gathered
   // here, from the CSV's line rows, under the names of the header keys they replace.
@@ -119,6 +121,9 @@ TEST(Pipeline, NormalFlightLineRecoversTheSceneAndWritesEveryLine) {
   EXPECT_EQ(o.header.at("bands"), "8");
   EXPECT_EQ(o.header.at("interleave"), "bil");
   EXPECT_EQ(o.header.at("data type"), "4");
+  // The flags product is uint32 (ENVI 13): the flag word has bits above 15.
+  EXPECT_EQ(o.flags_header.at("data type"), "13");
+  EXPECT_EQ(o.flags.size(), std::size_t{60} * kPixels);
   EXPECT_EQ(o.header.at("gaps"), "");
   EXPECT_EQ(o.header.at("gap lines"), "0");
   const std::vector<double> wl = header_numbers(o.header.at("wavelength"));
@@ -492,7 +497,7 @@ TEST(Pipeline, SaturatedCountsAreMaskedNotCorrected) {
   for (std::uint64_t k = 9; k <= 12; ++k) {
     for (std::uint32_t x = 49; x <= 53; ++x) {
       const bool saturated = (k == 10 || k == 11) && x >= 50 && x <= 52;
-      const std::uint16_t f = o.flags[k * kPixels + x];
+      const std::uint32_t f = o.flags[k * kPixels + x];
       EXPECT_EQ((f & kFwSaturatedCounts) != 0, saturated) << k << " " << x;
       EXPECT_EQ((f & rt::kFlagSaturated) != 0, saturated) << k << " " << x;
       for (std::uint32_t b = 0; b < kBands; ++b)

@@ -104,7 +104,7 @@ TEST(Replay, ProductsAreTheKernelsOutputsBitForBit) {
   const rt::testing::Fixture fx;
   const rt::Corrector k(fx.table);
   std::vector<float> t_bil(kL * kB * kS), e_bil(t_bil.size());
-  std::vector<std::uint16_t> flags(kL * kS);
+  std::vector<std::uint32_t> flags(kL * kS);
   for (std::size_t l = 0; l < kL; ++l)
     for (std::size_t x = 0; x < kS; ++x) {
       const std::size_t p = l * kS + x;
@@ -117,7 +117,7 @@ TEST(Replay, ProductsAreTheKernelsOutputsBitForBit) {
         e_bil[(l * kB + b) * kS + x] = e[b];
         if (std::isnan(f.rad[p * kB + b])) fl |= fw::kFwBadPixel;
       }
-      flags[p] = static_cast<std::uint16_t>(fl);
+      flags[p] = fl;
     }
   const auto tp = bytes(o.out_dir + "/replay_temperature.bil");
   const auto ep = bytes(o.out_dir + "/replay_emission.bil");
@@ -125,8 +125,9 @@ TEST(Replay, ProductsAreTheKernelsOutputsBitForBit) {
   ASSERT_EQ(tp.size(), t_bil.size() * 4);
   EXPECT_EQ(std::memcmp(tp.data(), t_bil.data(), tp.size()), 0);
   EXPECT_EQ(std::memcmp(ep.data(), e_bil.data(), ep.size()), 0);
-  ASSERT_EQ(fp.size(), flags.size() * 2);
+  ASSERT_EQ(fp.size(), flags.size() * 4);  // uint32 (ENVI data type 13)
   EXPECT_EQ(std::memcmp(fp.data(), flags.data(), fp.size()), 0);
+  EXPECT_EQ(read_flags_product(o.out_dir + "/replay_flags.hdr"), flags);
 
   // Bad pixels: masked, counted, located.
   EXPECT_EQ(st.invalid_input_pixels, 2u);

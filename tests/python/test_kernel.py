@@ -45,7 +45,7 @@ def same_bits(a, b):
 def test_block_kernel_is_bit_identical_to_replay(line, table, lut_path):
     # Reference: `brdf replay` of the same cube, navigation and table, and host::replay run
     # through the module; products read back from their ENVI files. Tolerance: 0 (identical
-    # float32 bits; flags: the kernel's bits 0-8 of the uint16 flags product).
+    # float32 bits; flags: the kernel's bits 0-8 of the uint32 flags product).
     d, cube, nav, radiance = line
     stats = brdf.replay(cube, lut_path, nav=nav, fov_deg=FOV_DEG, out_dir=str(d / "replay"),
                         prefix="r", pictures=False)
@@ -68,7 +68,7 @@ def test_block_kernel_is_bit_identical_to_replay(line, table, lut_path):
         for product, key in SPECTRAL.items():
             expected = read_envi(stem + product, ".bil", "<f4")
             assert same_bits(out[key], expected), (stem, product)
-        flags = read_envi(stem + "flags", ".bil", "<u2")[..., 0]
+        flags = read_envi(stem + "flags", ".bil", "<u4")[..., 0]
         np.testing.assert_array_equal(out["flags"] & 0x1FF, flags & 0x1FF)
     # Physics sanity: grey bodies at 285-315 K (emissivity 0.95 against the paint's ~0.92):
     # every temperature is defined and within a few kelvin of the synthetic range.
