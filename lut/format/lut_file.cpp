@@ -186,9 +186,10 @@ LutFile LutFile::parse(std::vector<std::uint8_t> bytes, std::string source) {
   if (crc32(b.first(60)) != header_crc)
     throw fail("header checksum mismatch (stored " + hex32(header_crc) + ", computed " +
                hex32(crc32(b.first(60))) + ")");
-  if (major != kFormatVersionMajor)
+  if (major < kFormatVersionMajorOldest || major > kFormatVersionMajor)
     throw fail("unsupported format version " + std::to_string(major) + "." + std::to_string(minor) +
-               " (this reader reads version " + std::to_string(kFormatVersionMajor) + ".x)");
+               " (this reader reads versions " + std::to_string(kFormatVersionMajorOldest) +
+               ".x to " + std::to_string(kFormatVersionMajor) + ".x)");
   if (load_le<std::uint32_t>(b.data() + 12) != kHeaderBytes) throw fail("unexpected header size");
   if (load_le<std::uint32_t>(b.data() + 32) != kByteOrderMark)
     throw fail("byte-order mark is not little-endian 0x04030201");

@@ -23,7 +23,9 @@
 //
 // Every byte of a valid file is covered by a checksum or checked to be zero. Versioning: a
 // reader accepts its own major version and any minor version (minor versions only add
-// sections; unknown sections are ignored), and refuses any other major version.
+// sections; unknown sections are ignored), the older majors from kFormatVersionMajorOldest on
+// (their meaning is the reader's to map: a 1.x correction table is "one path, no coherent
+// part", lut/runtime/correction_table.h), and refuses any newer major version.
 //
 // The layout is mmap-friendly (aligned sections of fixed-width little-endian values); this
 // reader copies the file into memory once and validates it completely before anything uses it.
@@ -38,9 +40,13 @@
 
 namespace brdf::lut {
 
-inline constexpr std::uint16_t kFormatVersionMajor = 1;
+inline constexpr std::uint16_t kFormatVersionMajor = 2;
 // 1.1 adds the optional, last SIGN section (lut/format/signature.h); 1.0 readers ignore it.
-inline constexpr std::uint16_t kFormatVersionMinor = 1;
+inline constexpr std::uint16_t kFormatVersionMinor = 0;  // 2.0 (see below)
+// 2.0 adds sections whose absence changes the meaning of the others (docs/per-pixel-inputs.md),
+// which a 1.x reader must not read while ignoring them; the SIGN section of 1.1 is part of it.
+// The oldest major version this reader reads:
+inline constexpr std::uint16_t kFormatVersionMajorOldest = 1;
 inline constexpr std::size_t kHeaderBytes = 64;
 inline constexpr std::size_t kDirectoryEntryBytes = 48;
 inline constexpr std::size_t kSectionAlignment = 64;

@@ -134,7 +134,8 @@ TEST(Cli, LutInfoRefusesBrokenFilesWithOneClearLine) {
   lut::store_le<std::uint16_t>(b.data() + 8, 9);
   lut::store_le(b.data() + 60, lut::crc32(std::span(b).first(60)));
   refused(b, "unsupported format version 9." + std::to_string(lut::kFormatVersionMinor) +
-                 " (this reader reads version " + std::to_string(lut::kFormatVersionMajor) + ".x)");
+                 " (this reader reads versions 1.x to " + std::to_string(lut::kFormatVersionMajor) +
+                 ".x)");
   // Not a table at all.
   std::vector<std::uint8_t> text(200, 'x');
   refused(text, "not a table file (bad magic number)");

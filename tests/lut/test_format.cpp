@@ -134,12 +134,24 @@ TEST(LutFile, RefusesBadMagicAndWrongVersion) {
   b[1] = 'X';
   EXPECT_EQ(parse_error(b), "t.lut: not a table file (bad magic number)");
 
-  b = sample_file();
-  store_le<std::uint16_t>(b.data() + 8, 2);
-  store_le<std::uint16_t>(b.data() + 10, 0);
-  fix_header_crc(b);
-  EXPECT_EQ(parse_error(b),
-            "t.lut: unsupported format version 2.0 (this reader reads version 1.x)");
+  // Format 2.0 reads 1.x and 2.x; a newer major (3.0) and major 0 are refused.
+  EXPECT_EQ(kFormatVersionMajor, 2);
+  for (const int major : {0, 3, 9}) {
+    b = sample_file();
+    store_le(b.data() + 8, static_cast<std::uint16_t>(major));
+    store_le<std::uint16_t>(b.data() + 10, 0);
+    fix_header_crc(b);
+    EXPECT_EQ(parse_error(b), "t.lut: unsupported format version " + std::to_string(major) +
+                                  ".0 (this reader reads versions 1.x to 2.x)");
+  }
+  for (const int major : {1, 2}) {
+    b = sample_file();
+    store_le(b.data() + 8, static_cast<std::uint16_t>(major));
+    store_le<std::uint16_t>(b.data() + 10, 1);
+    fix_header_crc(b);
+    EXPECT_EQ(parse_error(b), "accepted") << major;
+    EXPECT_EQ(LutFile::parse(b, "t.lut").version_major(), major);
+  }
 
   // A newer minor version of the same major is read (minor versions only add sections).
   b = sample_file();

@@ -116,7 +116,9 @@ TEST(Signature, AGoodSignatureIsAcceptedAndNamesItsKey) {
   EXPECT_NO_THROW(verify_signature(f, key.public_key()));
   ASSERT_EQ(f.sections().back().tag, "SIGN");
   EXPECT_EQ(f.sections().back().size, kSignSectionBytes);
-  EXPECT_EQ(f.version_minor(), 1u);
+  // The SIGN section came with 1.1 and is part of 2.0: a signed file is written at 2.0.
+  EXPECT_EQ(f.version_major(), 2u);
+  EXPECT_EQ(f.version_minor(), 0u);
   const SignatureInfo info = signature_info(f);
   EXPECT_TRUE(info.present);
   EXPECT_EQ(info.key_id_hex, key.public_key().id_hex());
@@ -433,7 +435,7 @@ TEST(SignatureCli, KeygenThenLutInfoTrustKey) {
 
   CliRun r = run(dir, "lut-info --trust-key " + dir.file("ground.pub") + " " + good);
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_THAT(r.out, HasSubstr("correction table format 1.1"));
+  EXPECT_THAT(r.out, HasSubstr("correction table format 2.0"));
   EXPECT_THAT(r.out, HasSubstr("signature: Ed25519ph by key " + pk.id_hex() +
                                ", verified against " + dir.file("ground.pub") + "\n"));
   r = run(dir, "lut-info " + good);
