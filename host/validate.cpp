@@ -103,6 +103,15 @@ class Validator final : public LineObserver {
           ++t.not_compared;
           continue;
         }
+        // The sun's mirror image (coherent part, lut/runtime/coherent_glint.h): where the
+        // reference predicts it saturates the band, the kernel must not give a number either.
+        if (cos_i > 0 && ref_.coherent_saturates(m, b, g)) {
+          if (std::isfinite(static_cast<double>(v.temperature[o])))
+            ++t.spurious;
+          else
+            ++t.not_compared;
+          continue;
+        }
         const double ls = cos_i > 0 ? ref_.solar(m, b, g) : 0.0;
         const double rho = rho_(m, b, theta_s);
         const bake::Reference::Inverse r = ref_.invert(b, lp, ls, rho, cos_i);

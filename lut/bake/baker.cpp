@@ -492,6 +492,27 @@ SolarResult build_solar(const Reference& ref, std::size_t m, const rt::Correctio
   return r;
 }
 
+// The coherent part of material m (issue 22 decision 4, lut/runtime/coherent_glint.h): C_b at
+// kCoherentNodes nodes over the table's theta_i range, 4-point Lagrange between them in the
+// kernel. Not a table lobe: the kernel's cone test and this coefficient are the whole of it.
+// Nodes every ~1 deg of a typical range: C = exp(-g_0 cos^2 theta_i) F varies on the scale of
+// 1 / sqrt(g_0) rad, and a mask needs the prediction to a few percent where it is near
+// saturation (measured on the nickel example: docs/physics.md).
+constexpr std::uint32_t kCoherentNodes = 33;
+
+void build_coherent(const Reference& ref, std::size_t m, const rt::CorrectionTable& t,
+                    rt::MaterialTable* mt) {
+  if (!ref.has_coherent(m)) return;
+  const std::size_t nb = ref.bands();
+  // A single sun angle still needs an axis of two distinct ends.
+  mt->axis_coherent = {t.theta_i_lo, std::max(t.theta_i_hi, t.theta_i_lo + 1e-3), kCoherentNodes};
+  std::vector<double> c;
+  for (std::uint32_t j = 0; j < kCoherentNodes; ++j)
+    for (std::size_t b = 0; b < nb; ++b)
+      c.push_back(std::clamp(ref.coherent(m, b, mt->axis_coherent.node(j)), 0.0, 1.0));
+  mt->coherent = ScaledColumns::encode(kCoherentNodes, static_cast<std::uint32_t>(nb), c);
+}
+
 std::uint64_t scaled_bytes(const ScaledColumns& s) {
   return 4ull * (s.raw.size() + s.frac_bits.size());
 }
@@ -533,6 +554,19 @@ BakeResult bake(const Scene& sc, const BakeOptions& o, const Reference& ref) {
     atm.insert(atm.end(), {c.tau, c.path, c.down, c.sun, c.sat});
   }
   t.atmosphere = ScaledColumns::encode(static_cast<std::uint32_t>(nb), rt::kAtmosphereColumns, atm);
+  // The coherent glint's sensor and sun (written only when a material has a coherent part).
+  for (std::size_t m = 0; m < sc.materials.size(); ++m)
+    if (ref.has_coherent(m) && !(sc.ifov_rad() > 0))
+      throw InputError(sc.source + ": material '" + sc.materials[m].name +
+                       "' has a coherent part (it mirrors the sun's disc): the test needs the "
+                       "pixel's IFOV, give [sensor] ifov_mrad or [view] fov_deg");
+  t.coherent.ifov_rad = sc.ifov_rad();
+  t.coherent.sun_radius_rad = ref.sun_radius_rad();
+  t.coherent.normal_margin_rad = sc.normal_margin_deg * kDegToRad;
+  std::vector<double> sun_at_sensor;
+  for (std::size_t b = 0; b < nb; ++b) sun_at_sensor.push_back(ref.sun_at_sensor(b));
+  t.coherent.sun_at_sensor =
+      ScaledColumns::encode(1, static_cast<std::uint32_t>(nb), sun_at_sensor);
   logline(o, "bake: " + std::to_string(nb) + " bands, " + std::to_string(sc.materials.size()) +
                  " materials, theta_i " + num(t.theta_i_lo * kRadToDeg) + ".." +
                  num(t.theta_i_hi * kRadToDeg) + " deg, theta_s " + num(t.theta_s_lo * kRadToDeg) +
@@ -554,6 +588,7 @@ BakeResult bake(const Scene& sc, const BakeOptions& o, const Reference& ref) {
       mt.emissivity = er.kind;
       mt.axis_theta_s = er.kind == rt::EmissivityKind::kTable ? er.axis : Axis{};
       mt.eps = er.eps;
+      build_coherent(ref, m, t, &mt);
       if (t.materials.size() > m)
         t.materials[m] = mt;
       else
@@ -576,7 +611,7 @@ BakeResult bake(const Scene& sc, const BakeOptions& o, const Reference& ref) {
       dec.rank = mt.solar == rt::SolarKind::kTable ? mt.basis.cols : 0;
       dec.n_theta_s = er.kind == rt::EmissivityKind::kTable ? er.axis.n : 1;
       dec.bytes = scaled_bytes(mt.lambertian) + scaled_bytes(mt.basis) + scaled_bytes(mt.weights) +
-                  scaled_bytes(mt.offset) + scaled_bytes(mt.eps);
+                  scaled_bytes(mt.offset) + scaled_bytes(mt.eps) + scaled_bytes(mt.coherent);
       dec.max_solar_effect_K = sr.max_effect_K;
       dec.error = es;
       dec.rounds = round;
@@ -621,11 +656,17 @@ BakeResult bake(const Scene& sc, const BakeOptions& o, const Reference& ref) {
       << sc.object_T_lo_K << ".." << sc.object_T_hi_K << " K\n";
   rep << "brightness tables (UQ16.16 K, " << sc.table_T_lo_K << ".." << sc.table_T_hi_K
       << " K): " << res.bt_why << "\n";
-  for (const auto& d : res.materials) {
+  for (std::size_t m = 0; m < res.materials.size(); ++m) {
+    const MaterialDecision& d = res.materials[m];
     rep << "material '" << d.name << "' (" << static_cast<double>(d.bytes) / 1024.0 << " KiB";
     if (d.rounds > 1) rep << ", " << d.rounds << " rounds";
     rep << ")\n  solar term: " << d.solar_why << "\n  emissivity: " << d.emissivity_why
         << "\n  error: " << describe(d.error) << "\n";
+    if (t.materials[m].has_coherent())
+      rep << "  coherent part: C_b(theta_i) = exp(-g_s) F at " << kCoherentNodes
+          << " nodes; the kernel masks the sun's mirror image (radius "
+          << num(t.coherent.image_radius_rad() * kRadToDeg, 4) << " deg, IFOV "
+          << num(t.coherent.ifov_rad * 1e3, 4) << " mrad)\n";
   }
   rep << "total table size " << static_cast<double>(table_bytes(t)) / 1024.0 << " KiB; bake "
       << num(res.seconds) << " s\n";

@@ -133,7 +133,9 @@ ErrorStats measure_material(const Reference& ref, const rt::CorrectionTable& tab
             corrector.correct_pixel(lp, pg, static_cast<std::uint32_t>(m), {e, t, gl, d});
         if (flags & rt::kFlagOutsideDomain) ++st.n_outside_flags;
         for (std::size_t b = 0; b < nb; ++b) {
-          if (lp[b] >= static_cast<float>(ref.band(b).sat)) {
+          // Saturated, recorded or predicted: the sun's mirror image (coherent part) saturates
+          // the band in the reference as in the kernel (lut/runtime/coherent_glint.h).
+          if (lp[b] >= static_cast<float>(ref.band(b).sat) || ref.coherent_saturates(m, b, sg)) {
             ++st.n_saturated;
             continue;
           }

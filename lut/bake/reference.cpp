@@ -1,11 +1,13 @@
 #include "lut/bake/reference.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "lut/physics/constants.h"
 #include "lut/physics/errors.h"
 #include "lut/physics/reflectance.h"
+#include "lut/runtime/coherent_glint.h"
 
 namespace brdf::bake {
 
@@ -57,6 +59,13 @@ Reference::Reference(const Scene& s) : scene_(s) {
                              ": saturation radiance is not above the path radiance");
     bands_.push_back(c);
   }
+  for (const SceneMaterial& sm : s.materials) {
+    bool any = false;
+    for (std::size_t b = 0; b < bands_.size() && !any; ++b)
+      for (const double ti : {0.0, 60.0 * phys::kDegToRad})
+        any = any || sm.model->coherent_reflectance(ti, bands_[b].band.center_um) > 0;
+    has_coherent_.push_back(any);
+  }
 }
 
 double Reference::band_radiance(std::size_t b, double T) const {
@@ -73,6 +82,68 @@ double Reference::solar(std::size_t m, std::size_t b, const phys::ScatterGeometr
   if (!(g.cos_theta_i > 0)) return 0.0;
   const double f = scene_.materials[m].model->eval(g, bands_[b].band.center_um);
   return bands_[b].sun * g.cos_theta_i * f;
+}
+
+double Reference::coherent(std::size_t m, std::size_t b, double theta_i) const {
+  const phys::BrdfModel& model = *scene_.materials[m].model;
+  const phys::SpectralBand& band = bands_[b].band;
+  if (!(band.fwhm_um > 0)) return model.coherent_reflectance(theta_i, band.center_um);
+  // 16-point Gauss-Legendre on [centre - 3 fwhm, centre + 3 fwhm] with the response as weight
+  // (C is smooth in lambda: g_s ~ 1 / lambda^2 and F vary by a fraction across a band).
+  static constexpr double x[8] = {0.0950125098376374, 0.2816035507792589, 0.4580167776572274,
+                                  0.6178762444026438, 0.7554044083550030, 0.8656312023878318,
+                                  0.9445750230732326, 0.9894009349916499};
+  static constexpr double w[8] = {0.1894506104550685, 0.1826034150449236, 0.1691565193950025,
+                                  0.1495959888165767, 0.1246289712555339, 0.0951585116824928,
+                                  0.0622535239386479, 0.0271524594117541};
+  const double half = 3.0 * band.fwhm_um;
+  double num = 0, den = 0;
+  for (int k = 0; k < 8; ++k)
+    for (const double sign : {-1.0, 1.0}) {
+      const double l = band.center_um + sign * half * x[k];
+      const double r = w[k] * phys::band_response(band, l);
+      num += r * model.coherent_reflectance(theta_i, l);
+      den += r;
+    }
+  return num / den;
+}
+
+bool Reference::has_coherent(std::size_t m) const {
+  return m < has_coherent_.size() && has_coherent_[m];
+}
+
+double Reference::sun_at_sensor(std::size_t b) const {
+  return bands_[b].tau * bands_[b].sun / phys::sun_solid_angle_sr();
+}
+
+double Reference::sun_radius_rad() const {
+  // Omega = 2 pi (1 - cos r) = 4 pi sin^2(r / 2).
+  return 2.0 * std::asin(std::sqrt(phys::sun_solid_angle_sr() / (4.0 * phys::kPi)));
+}
+
+double Reference::image_radius_rad() const {
+  return sun_radius_rad() + 2.0 * scene_.normal_margin_deg * phys::kDegToRad;
+}
+
+double Reference::coherent_fraction(const phys::ScatterGeometry& g) const {
+  if (!(g.cos_theta_i > 0)) return 0.0;
+  // The view direction in the frame where the sun's azimuth is 0.
+  const double vx = g.sin_theta_s * g.cos_dphi, vy = std::abs(g.sin_theta_s * g.sin_dphi);
+  const double angle = rt::mirror_angle_rad(g.cos_theta_i, g.sin_theta_i, g.cos_theta_s, vx, vy);
+  return rt::coherent_glint_fraction(angle, pixel_radius_rad(), image_radius_rad());
+}
+
+double Reference::coherent_signal(std::size_t m, std::size_t b,
+                                  const phys::ScatterGeometry& g) const {
+  const double f = coherent_fraction(g);
+  if (!(f > 0)) return 0.0;
+  return sun_at_sensor(b) * coherent(m, b, std::atan2(g.sin_theta_i, g.cos_theta_i)) * f;
+}
+
+bool Reference::coherent_saturates(std::size_t m, std::size_t b,
+                                   const phys::ScatterGeometry& g) const {
+  if (!has_coherent(m)) return false;
+  return coherent_signal(m, b, g) + bands_[b].path >= bands_[b].sat;
 }
 
 double Reference::rho_h(std::size_t m, std::size_t b, double theta_s) const {

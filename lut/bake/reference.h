@@ -58,6 +58,27 @@ class Reference {
   // whose cone holds the sun's mirror image is not corrected for it (known limitation,
   // docs/lut-format.md section 8).
   double solar(std::size_t m, std::size_t b, const phys::ScatterGeometry& g) const;
+  // The coherent glint (lut/runtime/coherent_glint.h), in double from the model and the scene.
+  // C_b(theta_i) = exp(-g_s) F(theta_i) (the model's coherent_reflectance) averaged over the
+  // band's response R: int R C / int R (Gauss-Legendre on the truncated Gaussian; the centre for
+  // a monochromatic band). 0 for models without a coherent part.
+  double coherent(std::size_t m, std::size_t b, double theta_i_rad) const;
+  // Whether material m has a coherent part at all (its C is positive somewhere in the scene's
+  // bands at normal incidence or at 60 deg): materials without one never flag.
+  bool has_coherent(std::size_t m) const;
+  // tau_b L_sun,b: the sun's radiance at the sensor (L_sun,b = E_sun,b / Omega_sun, the sun as
+  // the scene models it), and the sun's angular radius (from Omega_sun = 2 pi (1 - cos r)).
+  double sun_at_sensor(std::size_t b) const;
+  double sun_radius_rad() const;
+  // The IFOV and the normal margin of the scene (rad); coherent_fraction: the share of the
+  // pixel's cone covered by the sun's mirror image (radius sun + 2 x margin) at g.
+  double pixel_radius_rad() const { return 0.5 * scene_.ifov_rad(); }
+  double image_radius_rad() const;
+  double coherent_fraction(const phys::ScatterGeometry& g) const;
+  // The predicted at-sensor coherent signal tau_b L_sun,b C_b x fraction, and whether it
+  // saturates band b (signal + L_path,b >= L_sat,b): such a band is not corrected.
+  double coherent_signal(std::size_t m, std::size_t b, const phys::ScatterGeometry& g) const;
+  bool coherent_saturates(std::size_t m, std::size_t b, const phys::ScatterGeometry& g) const;
   // rho_H,b(theta_s) by the HDR integral (cached per material, band and theta_s).
   double rho_h(std::size_t m, std::size_t b, double theta_s_rad) const;
 
@@ -74,6 +95,7 @@ class Reference {
  private:
   const Scene& scene_;
   std::vector<BandConstants> bands_;
+  std::vector<bool> has_coherent_;  // per material
   mutable std::mutex mutex_;
   mutable std::map<std::tuple<std::size_t, std::size_t, double>, double> rho_cache_;
 };

@@ -303,6 +303,11 @@ std::vector<phys::SpectralBand> read_envi_bands(const std::string& path) {
   return parse_envi_bands(read_text(path, "ENVI header"), path);
 }
 
+double Scene::ifov_rad() const {
+  if (ifov_mrad > 0) return ifov_mrad * 1e-3;
+  return fov_deg * (3.14159265358979323846 / 180.0) / static_cast<double>(pixels);
+}
+
 Scene read_scene(const std::string& path) {
   const std::string text = read_text(path, "scene file");
   std::string dir = std::filesystem::path(path).parent_path().string();
@@ -385,6 +390,8 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     if (s.saturation_K && s.saturation_radiance)
       throw InputError(r.at(nullptr) + "give saturation_K or saturation_radiance, not both");
     if (!s.saturation_K && !s.saturation_radiance) s.saturation_K = 400.0;
+    s.ifov_mrad = r.number_or("ifov_mrad", 0, 0, 100, true);
+    s.pixels = static_cast<std::uint32_t>(r.number_or("pixels", 384, 1, 1e6));
     r.finish();
   }
   const std::size_t nb = s.bands.size();
@@ -433,6 +440,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   if (const toml::table* terrain = subtable(root, "terrain", source)) {
     Reader r(*terrain, source, "terrain");
     s.tilt_max_deg = r.number_or("tilt_max_deg", 0, 0, 80);
+    s.normal_margin_deg = r.number_or("normal_margin_deg", 0.25, 0, 5);
     r.finish();
   }
 

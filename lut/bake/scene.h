@@ -11,6 +11,8 @@
 //   # envi_header = "sensor.hdr"   #   or `wavelength` and `fwhm` of an ENVI header (um or nm)
 //   saturation_K = 400            # a sample at or above L_band(saturation_K) is saturated
 //   # saturation_radiance = 60    #   or the same as a radiance (W m^-2 sr^-1 um^-1)
+//   # ifov_mrad = 1.8             # a pixel's full IFOV (mrad); default fov_deg / pixels
+//   # pixels = 384                #   cross-track pixels (default 384, the board's frames)
 //   [sun]                          # zenith range, or a UTC time window and a place (NREL SPA)
 //   zenith_deg = [30, 40]          #   a number or [min, max]
 //   # time_start = "2024-06-21T09:00:00Z"
@@ -25,6 +27,8 @@
 //   pitch_max_deg = 3
 //   [terrain]
 //   tilt_max_deg = 10              # facet tilts up to this, any azimuth (0 = flat)
+//   # normal_margin_deg = 0.25     # the facet normal's uncertainty for the coherent glint
+//                                  #   test (default 0.25 deg: see docs/physics.md)
 //   [atmosphere]                   # default: the seed's blackbody shell, tau = 1, L_path = 0
 //   T_atm_K = 250                  #   downwelling shell temperature
 //   transmission = 1.0             #   a number or one value per band
@@ -47,6 +51,7 @@
 //   model = "../materials/polished_aluminium.toml"   # model file, relative to this file
 //
 // Unknown keys are errors; every value is range-checked; messages are "FILE:LINE: what".
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -90,6 +95,13 @@ struct Scene {
   SunSpec sun;
   double fov_deg = 0, roll_max_deg = 0, pitch_max_deg = 0;
   double tilt_max_deg = 0;
+  // The coherent glint test (lut/runtime/coherent_glint.h): the pixel's full IFOV (0: from
+  // fov_deg / pixels), the cross-track pixel count, the facet normal's uncertainty.
+  double ifov_mrad = 0;
+  std::uint32_t pixels = 384;
+  double normal_margin_deg = 0.25;
+  // The IFOV the tables use (rad): ifov_mrad, else fov_deg / pixels; 0 when neither is known.
+  double ifov_rad() const;
   double T_atm_K = 250;
   std::vector<double> transmission, path_radiance;    // per band (filled in)
   std::vector<double> downwelling, solar_irradiance;  // per band, empty = derived

@@ -61,6 +61,11 @@ void check_scaled(const ScaledColumns& s, std::uint32_t rows, std::uint32_t cols
                      ", expected " + std::to_string(rows) + " x " + std::to_string(cols));
 }
 
+bool any_coherent(const CorrectionTable& t) {
+  return std::any_of(t.materials.begin(), t.materials.end(),
+                     [](const MaterialTable& m) { return m.has_coherent(); });
+}
+
 }  // namespace
 
 float bt_node_radiance(const BrightnessTable& bt, std::uint32_t band, std::uint32_t j) {
@@ -131,6 +136,20 @@ lut::FileWriter table_writer(const CorrectionTable& t) {
       add_scaled(w, mat_tag(m, ".OFFSET"), mt.offset);
     }
     add_scaled(w, mat_tag(m, ".EPS"), mt.eps);
+    if (mt.has_coherent()) {
+      ByteWriter c;
+      put_axis(c, mt.axis_coherent);
+      w.add(mat_tag(m, ".COH"), ElementType::kBytes, c.take());
+      add_scaled(w, mat_tag(m, ".COH.C"), mt.coherent);
+    }
+  }
+  if (any_coherent(t)) {
+    ByteWriter c;
+    c.put(t.coherent.ifov_rad);
+    c.put(t.coherent.sun_radius_rad);
+    c.put(t.coherent.normal_margin_rad);
+    w.add("COHERENT", ElementType::kBytes, c.take());
+    add_scaled(w, "COHERENT.SUN", t.coherent.sun_at_sensor);
   }
   return w;
 }
@@ -199,7 +218,22 @@ CorrectionTable load_table(const lut::LutFile& f) {
       mt.offset = get_scaled(f, mat_tag(m, ".OFFSET"));
     }
     mt.eps = get_scaled(f, mat_tag(m, ".EPS"));
+    // 2.0's coherent part; a 1.x table has none (whatever its sections).
+    if (f.version_major() >= 2 && f.has(mat_tag(m, ".COH"))) {
+      ByteReader c = f.reader(mat_tag(m, ".COH"));
+      mt.axis_coherent = get_axis(c);
+      c.expect_end();
+      mt.coherent = get_scaled(f, mat_tag(m, ".COH.C"));
+    }
     t.materials.push_back(std::move(mt));
+  }
+  if (any_coherent(t)) {
+    ByteReader c = f.reader("COHERENT");
+    t.coherent.ifov_rad = c.get<double>("ifov");
+    t.coherent.sun_radius_rad = c.get<double>("sun radius");
+    t.coherent.normal_margin_rad = c.get<double>("normal margin");
+    c.expect_end();
+    t.coherent.sun_at_sensor = get_scaled(f, "COHERENT.SUN");
   }
   validate_table(t, f.source());
   return t;
@@ -311,6 +345,30 @@ void validate_table(const CorrectionTable& t, const std::string& src) {
           fail(src, who + ": emissivity " + std::to_string(e) + " outside (0, 1] (band " +
                         std::to_string(b) + ")");
       }
+    if (mt.has_coherent()) {
+      if (!mt.axis_coherent.valid()) fail(src, who + ": invalid coherent-part axis");
+      check_scaled(mt.coherent, mt.axis_coherent.n, nb, src, who + " coherent coefficients");
+      for (std::uint32_t r = 0; r < mt.axis_coherent.n; ++r)
+        for (std::uint32_t b = 0; b < nb; ++b) {
+          const double c = mt.coherent.value(r, b);
+          if (!(c >= 0 && c <= 1))
+            fail(src, who + ": coherent coefficient " + std::to_string(c) +
+                          " outside [0, 1] (band " + std::to_string(b) + ")");
+        }
+    }
+  }
+  if (any_coherent(t)) {
+    const CoherentGlint& c = t.coherent;
+    if (!(c.ifov_rad > 0 && c.ifov_rad < 0.1) ||
+        !(c.sun_radius_rad > 0 && c.sun_radius_rad < 0.1) ||
+        !(c.normal_margin_rad >= 0 && c.normal_margin_rad < 0.1))
+      fail(src,
+           "coherent glint: IFOV, sun radius or normal margin out of range (need 0 < IFOV, "
+           "sun radius < 0.1 rad, 0 <= margin < 0.1 rad)");
+    check_scaled(c.sun_at_sensor, 1, nb, src, "coherent glint sun radiances");
+    for (std::uint32_t b = 0; b < nb; ++b)
+      if (!(c.sun_at_sensor.value(0, b) >= 0))
+        fail(src, "coherent glint: negative sun radiance (band " + std::to_string(b) + ")");
   }
 }
 

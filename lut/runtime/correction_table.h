@@ -79,6 +79,24 @@ struct MaterialTable {
   EmissivityKind emissivity = EmissivityKind::kConstant;
   Axis axis_theta_s;  // kTable only
   ScaledColumns eps;  // (1 or n_theta_s) x bands, values in (0, 1]
+  // The coherent part (format 2.0; MBK family, coherent_glint.h), absent (coherent.rows == 0)
+  // for every other material and in every 1.x table: per band the coefficient
+  // C_b(theta_i) = exp(-g_s(theta_i)) F_b(theta_i), band-averaged over the band's response, at
+  // the nodes of axis_coherent (theta_i, rad), 4-point Lagrange between them.
+  Axis axis_coherent;
+  ScaledColumns coherent;  // n_coherent x bands, values in [0, 1]
+  bool has_coherent() const { return coherent.rows > 0; }
+};
+
+// What the coherent-glint test needs besides the materials' coefficients (format 2.0; present
+// when some material has a coherent part): the scene's sensor and sun.
+struct CoherentGlint {
+  double ifov_rad = 0;           // a pixel's full IFOV; its cone's half-angle is ifov / 2
+  double sun_radius_rad = 0;     // the sun's apparent radius (kSunAngularRadiusRad)
+  double normal_margin_rad = 0;  // the facet normal's uncertainty: the image's radius grows
+                                 // by twice it (a tilt delta turns the mirror by 2 delta)
+  ScaledColumns sun_at_sensor;   // 1 x bands: tau_b L_sun,b (W m^-2 sr^-1 um^-1)
+  double image_radius_rad() const { return sun_radius_rad + 2.0 * normal_margin_rad; }
 };
 
 // Per-band radiance -> brightness temperature: band b has count_b nodes at the float32 radiances
@@ -103,6 +121,7 @@ struct CorrectionTable {
   ScaledColumns atmosphere;  // bands x kAtmosphereColumns
   BrightnessTable bt;
   std::vector<MaterialTable> materials;
+  CoherentGlint coherent;  // used only when some material has_coherent()
 
   std::uint32_t bands() const { return static_cast<std::uint32_t>(center_um.size()); }
 };
@@ -114,6 +133,7 @@ lut::FileWriter table_writer(const CorrectionTable& t);
 // Loads and validates a correction table: every structural invariant (sizes, axes, ranges,
 // monotone brightness tables, 0 < eps <= 1, finite values) is checked; any failure is a
 // lut::FormatError naming the file and the section. Nothing is used before all checks pass.
+// A 1.x file is read as "one path, no coherent part" (sections of 2.0 in it are not read).
 CorrectionTable load_table(const lut::LutFile& file);
 CorrectionTable load_table_file(const std::string& path);
 

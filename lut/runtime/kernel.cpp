@@ -8,6 +8,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "lut/runtime/coherent_glint.h"
 #include "lut/runtime/fast_math.h"
 #include "lut/runtime/kernel_paths.h"
 #define BRDF_LANE_TARGET  // the portable path: the baseline of the target
@@ -357,7 +358,27 @@ Corrector::Corrector(const CorrectionTable& table, KernelPath path)
       for (std::uint32_t b = 0; b < nb; ++b)
         x.eps_constant[b] = static_cast<float>(mt.eps.value(0, b));
     }
+    if (mt.has_coherent()) {
+      x.coherent.assign(std::size_t{mt.axis_coherent.n} * np, 0.0f);
+      for (std::uint32_t r = 0; r < mt.axis_coherent.n; ++r)
+        for (std::uint32_t b = 0; b < nb; ++b)
+          x.coherent[std::size_t{r} * np + b] = static_cast<float>(mt.coherent.value(r, b));
+      x.coherent_theta_i = AxisFrame(mt.axis_coherent);
+    }
     mat_.push_back(std::move(x));
+  }
+  // Coherent glint (padding lanes: no sun, never saturated).
+  sun_at_sensor_.assign(np, 0.0f);
+  coherent_saturation_.assign(np, std::numeric_limits<float>::infinity());
+  const bool any_coherent = std::any_of(table.materials.begin(), table.materials.end(),
+                                        [](const MaterialTable& m) { return m.has_coherent(); });
+  if (any_coherent) {
+    for (std::uint32_t b = 0; b < nb; ++b) {
+      sun_at_sensor_[b] = static_cast<float>(table.coherent.sun_at_sensor.value(0, b));
+      coherent_saturation_[b] = sat_[b] - path_[b];
+    }
+    pixel_radius_rad_ = 0.5 * table.coherent.ifov_rad;
+    image_radius_rad_ = table.coherent.image_radius_rad();
   }
   const BrightnessTable& bt = table.bt;
   bt_shift_ = bt.segment_shift;
@@ -656,6 +677,28 @@ std::uint32_t invert_bands_portable(const InversionArgs& a, const float* rad, st
 
 }  // namespace detail
 
+// The predicted at-sensor coherent signal tau_b L_sun,b C_b(theta_i) x overlap / pixel solid
+// angle (coherent_glint.h) against the band's saturation less its path radiance: a band where
+// it is reached is saturated, whatever was recorded.
+std::uint32_t Corrector::coherent_glint(const PixelGeometry& g, const Expanded& x,
+                                        const float* radiance, float* radiance_out) const {
+  const double angle = mirror_angle_rad(g.cos_theta_i, g.sin_theta_i, g.cos_theta_s, g.vx, g.vy);
+  const double fraction = coherent_glint_fraction(angle, pixel_radius_rad_, image_radius_rad_);
+  if (!(fraction > 0)) return 0;
+  const std::uint32_t np = padded_, nb = bands_;
+  alignas(64) std::array<float, kMaxBands> c;
+  const detail::Lagrange4Rows s = detail::lagrange4_rows(
+      x.coherent.data(), np, axis_stencil(x.coherent_theta_i, g.theta_i_rad));
+  detail::emissivity_table_portable(s, np, c.data());  // the same 4-point Lagrange sum
+  const float f = static_cast<float>(fraction);
+  for (std::uint32_t b = 0; b < nb; ++b) {
+    const float predicted = sun_at_sensor_[b] * c[b] * f;
+    radiance_out[b] =
+        predicted >= coherent_saturation_[b] ? std::numeric_limits<float>::max() : radiance[b];
+  }
+  return kFlagCoherentGlint;
+}
+
 std::uint32_t Corrector::correct_pixel(std::span<const float> rad, const PixelInputs& in,
                                        const PixelOutputs& out) const {
   const std::uint32_t nb = bands_;
@@ -722,13 +765,24 @@ std::uint32_t Corrector::correct_pixel(std::span<const float> rad, const PixelIn
                                    static_cast<float>(table_.glint_threshold)};
   const detail::InversionOutputs outs{out.emission.data(), out.temperature_K.data(),
                                       out.glint.data(), out.lambertian_delta_K.data()};
+  // The sun's mirror image (materials with a coherent part only; none when the sun is hidden).
+  const float* radiance = rad.data();
+  alignas(64) std::array<float, kMaxBands> glint_radiance;
+  const Expanded& xm = mat_[material];
+  if (!xm.coherent.empty() && !in.sun_blocked && !g.sun_below_horizon) {
+    const std::uint32_t cf = coherent_glint(g, xm, radiance, glint_radiance.data());
+    if (cf != 0) {
+      flags |= cf;
+      radiance = glint_radiance.data();
+    }
+  }
 #if defined(BRDF_KERNEL_HAS_X86_V3)
   if (path_kind_ == KernelPath::kX86V4)
-    return flags | detail::invert_bands_x86_v4(args, rad.data(), nb, outs);
+    return flags | detail::invert_bands_x86_v4(args, radiance, nb, outs);
   if (path_kind_ == KernelPath::kX86V3)
-    return flags | detail::invert_bands_x86_v3(args, rad.data(), nb, outs);
+    return flags | detail::invert_bands_x86_v3(args, radiance, nb, outs);
 #endif
-  flags |= detail::invert_bands_portable(args, rad.data(), nb, outs);
+  flags |= detail::invert_bands_portable(args, radiance, nb, outs);
   return flags;
 }
 

@@ -164,7 +164,17 @@ class Corrector {
     // never passes).
     std::vector<double> floor_c, weight_max;
     double floor_slack = HUGE_VAL;
+    // The coherent part (coherent_glint.h), empty for a material without one: C_b at the
+    // nodes of `coherent_theta_i` (n x padded bands).
+    std::vector<float> coherent;
+    AxisFrame coherent_theta_i;
   };
+  // The coherent-glint test of one pixel of a material with a coherent part: 0 when its cone
+  // misses the sun's mirror image, else kFlagCoherentGlint, and the radiances copied to
+  // `radiance_out` with every band whose predicted at-sensor signal reaches saturation set to
+  // +FLT_MAX (so that each kernel path treats it as saturated).
+  std::uint32_t coherent_glint(const PixelGeometry& g, const Expanded& x, const float* radiance,
+                               float* radiance_out) const;
   static void set_floor_pattern(double floor_radiance, std::uint32_t bands, std::uint32_t padded,
                                 Expanded* x);
   void solar_block(const PixelGeometry& g, std::uint32_t material, float* ls) const;
@@ -174,6 +184,10 @@ class Corrector {
   std::uint32_t bands_, padded_;
   // Per-band constants expanded once from the fixed-point table (padded).
   std::vector<float> inv_tau_, tau_, path_, down_, sun_, sat_;
+  // Coherent glint: per padded band tau_b L_sun,b and the signal at which it saturates the band
+  // (L_sat,b - L_path,b); the pixel cone's and the sun image's radii (rad).
+  std::vector<float> sun_at_sensor_, coherent_saturation_;
+  double pixel_radius_rad_ = 0, image_radius_rad_ = 0;
   std::vector<Expanded> mat_;
   // Brightness tables per padded band: segment of the first node, index of the last node
   // (count - 1), offset of the band's nodes in table_.bt.values. Padding lanes repeat band 0.

@@ -130,6 +130,16 @@ int run_lut_info(int argc, char** argv) {
         hi = std::max(hi, mt.eps.value(r, b));
       }
     std::printf(", eps %.4g..%.4g\n", lo, hi);
+    if (mt.has_coherent()) {
+      double cmax = 0;
+      for (std::uint32_t r = 0; r < mt.coherent.rows; ++r)
+        for (std::uint32_t b = 0; b < nb; ++b) cmax = std::max(cmax, mt.coherent.value(r, b));
+      std::printf(
+          "  coherent part: exp(-g_s) F over theta_i %s deg, up to %.4g; the sun's mirror image "
+          "(radius %.4g deg) against the pixel's cone (IFOV %.4g mrad)\n",
+          axis_text(mt.axis_coherent, kDeg).c_str(), cmax, t.coherent.image_radius_rad() * kDeg,
+          t.coherent.ifov_rad * 1e3);
+    }
   }
   if (args.has("report") && file.has("REPORT"))
     std::printf("bake report:\n%s", file.text("REPORT").c_str());
