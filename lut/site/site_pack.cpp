@@ -254,7 +254,7 @@ std::vector<lut::SectionInfo> read_directory(int fd, std::uint64_t file_size,
     throw fail("header checksum mismatch");
   const auto major = lut::load_le<std::uint16_t>(h.data() + 8);
   minor = lut::load_le<std::uint16_t>(h.data() + 10);
-  if (major != lut::kFormatVersionMajor)
+  if (major < lut::kFormatVersionMajorOldest || major > lut::kFormatVersionMajor)
     throw fail("unsupported container version " + std::to_string(major) + "." +
                std::to_string(minor));
   if (lut::load_le<std::uint32_t>(h.data() + 12) != lut::kHeaderBytes ||

@@ -309,7 +309,7 @@ TEST(Durability, SigkillMidFlightLeavesConsistentHeadersAndARestartRepairsThem) 
   int status = 0;
   ::waitpid(child, &status, 0);
   ASSERT_TRUE(WIFSIGNALED(status));
-  const std::size_t line_bytes[2] = {8 * 4 * 2, 8 * 2};
+  const std::size_t line_bytes[2] = {8 * 4 * 2, 8 * 4};  // raw uint16 x 4 bands, flags uint32
   const char* names[2] = {"raw", "flags"};
   const std::uint64_t csv_rows = [&] {
     std::uint64_t n = 0;
