@@ -110,7 +110,7 @@ struct ThreadState {
   line::SiteCounts site_counts;
   std::vector<double> ws_enu;
   std::uint64_t masked = 0, invalid = 0, saturated = 0, outside = 0, nonphysical = 0, glint = 0;
-  std::array<std::uint64_t, 16> flag_counts{};
+  std::array<std::uint64_t, 32> flag_counts{};
   std::vector<std::pair<std::pair<std::size_t, std::size_t>, std::string>> invalid_where;
   double kernel_s = 0;
   Candidate max_glint, max_delta;
@@ -403,8 +403,8 @@ const ProductDef kProductDefs[kReplayProductCount] = {
      EnviDataType::kF32, true},
     {"glint_mask", "glint mask (1 = glint above the table threshold)", "1", EnviDataType::kU8,
      false},
-    {"flags", "pixel flags (lut/runtime/kernel.h bits 0-8, firmware pixel_flags.h bits 9-12)",
-     "bits", EnviDataType::kU16, false},
+    {"flags", "pixel flags (docs/per-pixel-inputs.md: kernel, board and per-line bits)", "bits",
+     EnviDataType::kU32, false},
 };
 
 RasterSpec product_spec(const ProductDef& d, RasterFormat fmt, const ReplayOptions& opt,
@@ -510,7 +510,7 @@ Maps allocate_maps(std::size_t ns, std::size_t nl, bool pictures) {
 struct BlockBuffers {
   std::vector<float> rad, emission, temperature, glint, delta;
   std::vector<std::uint32_t> flags;
-  std::vector<std::uint16_t> flags16, counts;
+  std::vector<std::uint16_t> counts;
   std::vector<std::uint8_t> gmask;
   std::vector<std::uint32_t> mat;
   std::vector<double> geo, nrm, matraw;
@@ -526,7 +526,6 @@ struct BlockBuffers {
         glint(rad.size()),
         delta(rad.size()),
         flags(block * ns),
-        flags16(block * ns),
         gmask(block * ns),
         mat(block * ns, material) {
     if (counts_in) {
@@ -718,7 +717,7 @@ void count_flags(std::uint32_t fl, bool is_masked, ThreadState& t) {
   t.outside += (fl & rt::kFlagOutsideDomain) != 0;
   t.nonphysical += (fl & rt::kFlagNonPhysical) != 0;
   t.glint += (fl & rt::kFlagGlint) != 0;
-  for (int k = 0; k < 16; ++k) t.flag_counts[static_cast<std::size_t>(k)] += (fl >> k) & 1u;
+  for (int k = 0; k < 32; ++k) t.flag_counts[static_cast<std::size_t>(k)] += (fl >> k) & 1u;
 }
 
 // Band summaries of one pixel for the maps and the spectrum choice.
@@ -776,7 +775,7 @@ void capture_spectrum(const ReplayContext& c, const BlockBuffers& buf, std::size
   }
 }
 
-// After the correction: input flags, the products' uint16 flags and glint mask, counts, the
+// After the correction: input flags, the glint mask, counts, the
 // maps and the spectrum candidates of line l of the block.
 void account_line(const ReplayContext& c, BlockBuffers& buf, std::size_t l, std::size_t line,
                   Maps& maps, ThreadState& t) {
@@ -785,7 +784,6 @@ void account_line(const ReplayContext& c, BlockBuffers& buf, std::size_t l, std:
     const std::size_t p = l * ns + x, o = p * nb;
     std::uint32_t& fl = buf.flags[p];
     fl |= radiance_input_flags(&buf.rad[o], nb);
-    buf.flags16[p] = static_cast<std::uint16_t>(fl & 0xFFFFu);
     buf.gmask[p] = (fl & rt::kFlagGlint) ? 1 : 0;
     const bool is_masked =
         (fl & (fw::kMaskingFlags | fw::kFwSaturatedCounts | fw::kFwBadPixel)) != 0;
@@ -870,8 +868,7 @@ void write_block(std::vector<std::unique_ptr<RasterWriter>>& writers, std::size_
         wr.write_lines(first, count, std::span<const std::uint8_t>(buf.gmask.data(), count * ns));
         break;
       case kFlags:
-        wr.write_lines(first, count,
-                       std::span<const std::uint16_t>(buf.flags16.data(), count * ns));
+        wr.write_lines(first, count, std::span<const std::uint32_t>(buf.flags.data(), count * ns));
         break;
       case kReplayProductCount: break;
     }
@@ -921,7 +918,7 @@ Spectra merge_thread_states(const std::vector<ThreadState>& ts, std::size_t n_ch
     st.outside_domain_pixels += t.outside;
     st.nonphysical_pixels += t.nonphysical;
     st.glint_pixels += t.glint;
-    for (std::size_t k = 0; k < 16; ++k) st.flag_counts[k] += t.flag_counts[k];
+    for (std::size_t k = 0; k < 32; ++k) st.flag_counts[k] += t.flag_counts[k];
     st.seconds_kernel += t.kernel_s;
     st.site_hits += t.site_counts.hits;
     st.off_site_pixels += t.site_counts.off_site;

@@ -21,7 +21,7 @@
 //   glint            tau L_S / L_p per band (float32, 1)
 //   lambertian_delta T(Lambertian treatment) - T(BRDF) per band (float32, K)
 //   glint_mask       1 where the glint fraction exceeds the table's threshold (uint8)
-//   flags            pixel flags (uint16): the kernel's bits (lut/runtime/kernel.h) and
+//   flags            pixel flags (uint32, ENVI data type 13): the kernel's bits (lut/runtime/kernel.h) and
 //                    firmware/pipeline/pixel_flags.h's: saturated input (+FLT_MAX or the
 //                    saturation count) -> kFwSaturatedCounts, NaN input (bad element) ->
 //                    kFwBadPixel, the firmware CSV's nav/time quality -> kFwNavStale / kFwTimeNotLocked.
@@ -122,7 +122,7 @@ struct ReplayStats {
   std::uint64_t nonphysical_pixels = 0;
   std::uint64_t glint_pixels = 0;
   std::uint64_t saturated_samples = 0;
-  std::array<std::uint64_t, 16> flag_counts{};  // pixels with flag bit i
+  std::array<std::uint64_t, 32> flag_counts{};  // pixels with flag bit i
   // With a site pack: pixels by the look ray's fate (lut/line/site_line.h).
   std::uint64_t site_hits = 0, off_site_pixels = 0, no_data_pixels = 0, no_material_pixels = 0,
                 shadowed_pixels = 0;

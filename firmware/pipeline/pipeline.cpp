@@ -37,7 +37,7 @@ constexpr ProductInfo kProducts[kProductCount] = {
     {"glint_mask", "glint mask (1 = glint above the table threshold)", "1", EnviType::kU8},
     {"lambertian_delta", "temperature of the Lambertian treatment minus BRDF-corrected", "K",
      EnviType::kF32},
-    {"flags", "pixel flags (see docs/firmware.md)", "bits", EnviType::kU16},
+    {"flags", "pixel flags (see docs/firmware.md)", "bits", EnviType::kU32},
     {"geometry", "sun and view unit vectors in the surface frame", "1", EnviType::kF64},
 };
 
@@ -75,8 +75,7 @@ struct Pipeline::Slot {
   Marker markers[8];
   std::uint32_t marker_count = 0;
   std::vector<std::uint16_t> counts;
-  std::vector<std::uint32_t> flags;
-  std::vector<std::uint16_t> flags16;
+  std::vector<std::uint32_t> flags;  // the flags product as written (uint32)
   std::uint32_t board_flags = 0;  // line flags of the capture and nav join (bits 13, 14)
   // The other products: the slot's own storage when the product is written, else the
   // correction stage's one shared line (only that stage touches them, one line at a time), so
@@ -140,7 +139,6 @@ Pipeline::Pipeline(PipelineConfig config, PipelineDevices devices, const Calibra
     auto s = std::make_unique<Slot>();
     s->counts.resize(n);
     s->flags.resize(width_);
-    s->flags16.resize(width_);
     float* floats[5] = {};
     for (int k = 0; k < 5; ++k) {
       if (written(float_products[k])) s->own_float[k].resize(n);
@@ -297,7 +295,6 @@ void Pipeline::merge_board_flags(Slot& slot) {
   if (slot.board_flags == 0) return;
   for (std::size_t x = 0; x < width_; ++x) {
     slot.flags[x] |= slot.board_flags;
-    slot.flags16[x] = static_cast<std::uint16_t>(slot.flags[x] & 0xFFFFu);
   }
 }
 
@@ -567,7 +564,6 @@ void Pipeline::correct(Slot& slot) {
   std::uint32_t masked = 0, glint = 0;
   for (std::size_t x = 0; x < w; ++x) {
     const std::uint32_t all = slot.flags[x];
-    slot.flags16[x] = static_cast<std::uint16_t>(all & 0xFFFFu);
     slot.glint_mask[x] = (all & rt::kFlagGlint) != 0 ? 1 : 0;
     masked += (all & (kMaskingFlags | kFwSaturatedCounts | kFwBadPixel)) != 0 ? 1 : 0;
     glint += slot.glint_mask[x];
@@ -688,9 +684,9 @@ void Pipeline::output(Slot& slot) {
   }
   if (!slot.has_line) return;
   product_data_.clear();
-  const void* all[kProductCount] = {slot.counts.data(), slot.radiance,       slot.emission,
-                                    slot.temperature,   slot.glint,          slot.glint_mask,
-                                    slot.delta,         slot.flags16.data(), slot.geometry};
+  const void* all[kProductCount] = {slot.counts.data(), slot.radiance,     slot.emission,
+                                    slot.temperature,   slot.glint,        slot.glint_mask,
+                                    slot.delta,         slot.flags.data(), slot.geometry};
   for (std::uint32_t p = 0; p < kProductCount; ++p)
     if (config_.products & (1u << p)) product_data_.push_back(all[p]);
   const Status s = dev_.sink.write_line(slot.record, product_data_);
