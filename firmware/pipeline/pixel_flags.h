@@ -1,5 +1,5 @@
 #pragma once
-// Per-pixel flags written to the `flags` product (uint16): the correction kernel's bits
+// Per-pixel flags written to the `flags` product (uint32): the correction kernel's bits
 // (lut/runtime/kernel.h, bits 0-8) and the firmware's own (bits 9-14; docs/per-pixel-inputs.md).
 #include <cstdint>
 
@@ -14,7 +14,11 @@ enum FirmwareFlag : std::uint32_t {
   kFwTriggerUnmatched = 1u << 14,  // no trigger edge inside the pairing window
 };
 
-// Bits of a pixel that mean "do not trust these numbers" (the glint bit is information).
-inline constexpr std::uint32_t kMaskingFlags = 0x1FFu & ~(1u << 8) & ~(1u << 6);
+// Bits of a pixel that mean "do not trust these numbers" (docs/per-pixel-inputs.md): bits 0-8
+// but glint (8) and sun below the horizon (6), and the pixels with no correction at all:
+// off site (16), no material (17), a DEM hole (20); terrain shadow (18) and coherent glint (19)
+// are information (the bands the coherent glint saturates carry bit 1).
+inline constexpr std::uint32_t kMaskingFlags =
+    (0x1FFu & ~(1u << 8) & ~(1u << 6)) | (1u << 16) | (1u << 17) | (1u << 20);
 
 }  // namespace brdf::fw

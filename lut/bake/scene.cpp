@@ -478,7 +478,8 @@ void read_site_file(const toml::table& root, const std::string& source, const Pa
   const auto file = r.string("file");
   if (!file) throw InputError(r.at(nullptr) + "missing 'file' (a site pack, `brdf site`)");
   r.finish();
-  if (subtable(root, "terrain", source) != nullptr)
+  const toml::table* terrain = subtable(root, "terrain", source);
+  if (terrain != nullptr && terrain->contains("tilt_max_deg"))
     throw InputError(r.at(nullptr) +
                      "give [terrain] tilt_max_deg or [site], not both: the site's normals set "
                      "the facet tilts");

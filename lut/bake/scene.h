@@ -27,13 +27,13 @@
 //   pitch_max_deg = 3
 //   [terrain]
 //   tilt_max_deg = 10              # facet tilts up to this, any azimuth (0 = flat)
+//   # normal_margin_deg = 0.25     # the facet normal's uncertainty for the coherent glint
+//                                  #   test (default 0.25 deg: see docs/physics.md)
 //   # [site]                       # or, instead of [terrain]: a site pack (`brdf site`),
 //   # file = "survey.site"         #   relative to this file; each material's domain then
 //   #                              #   comes from the normals of its cells
 //   #                              #   (lut/bake/site_domain.h), and a material without a
 //   #                              #   cell on the site is not baked
-//   # normal_margin_deg = 0.25     # the facet normal's uncertainty for the coherent glint
-//                                  #   test (default 0.25 deg: see docs/physics.md)
 //   [atmosphere]                   # default: the seed's blackbody shell, tau = 1, L_path = 0
 //   T_atm_K = 250                  #   downwelling shell temperature
 //   transmission = 1.0             #   a number or one value per band
@@ -105,7 +105,6 @@ struct Scene {
   // only the materials that lie on the site, in the scene's order.
   std::string site_file;  // resolved
   std::shared_ptr<const SiteDomain> site;
-  double tilt_max_deg = 0;
   // The coherent glint test (lut/runtime/coherent_glint.h): the pixel's full IFOV (0: from
   // fov_deg / pixels), the cross-track pixel count, the facet normal's uncertainty.
   double ifov_mrad = 0;
