@@ -6,6 +6,9 @@
 #include <sstream>
 
 #include "lut/physics/errors.h"
+#include "lut/physics/geometry.h"
+#include "lut/physics/radiometry.h"
+#include "lut/physics/reflectance.h"
 
 namespace brdf::bake {
 
@@ -115,11 +118,11 @@ std::string describe_atmosphere(const Scene& s) {
   }
   os << "atmosphere: " << s.atmosphere_file << " (" << s.atmosphere->size()
      << " spectral samples): band transmission " << num(tau_lo, 3) << ".." << num(tau_hi, 3)
-     << "; path, downwelling and solar terms integrated exactly over each band; the emission's "
-        "one transmission per band (minimax over "
-     << s.object_T_lo_K << ".." << s.object_T_hi_K << " K) leaves up to " << num(worst, 3)
-     << " K (band " << worst_b << ", " << num(s.bands[worst_b].center_um, 5)
-     << " um), which only an atmosphere-weighted band Planck table removes\n";
+     << "; path, downwelling and solar terms integrated exactly over each band; the emission "
+        "inverted through the atmosphere-weighted band Planck table B~_b(T) / tau_b (exact at "
+        "every temperature; the plain band Planck with the minimax tau_b over "
+     << s.object_T_lo_K << ".." << s.object_T_hi_K << " K would leave up to " << num(worst, 3)
+     << " K, band " << worst_b << ", " << num(s.bands[worst_b].center_um, 5) << " um)\n";
   if (!s.atmosphere_sun.empty())
     os << "  sun: " << s.atmosphere_sun.size() << " solar irradiance files, read at sun zenith "
        << num(s.atmosphere_sun_zenith_deg) << " deg; over the scene's range a band's solar term "
@@ -128,6 +131,59 @@ std::string describe_atmosphere(const Scene& s) {
     os << "  sun: blackbody at " << s.sun.temperature_K
        << " K, unattenuated to the ground (the file has no solar_irradiance)\n";
   return os.str();
+}
+
+namespace {
+
+// The parabola through (-1, y_minus), (0, y_0), (1, y_plus) at x.
+double parabola(double y_minus, double y_0, double y_plus, double x) {
+  return y_0 + 0.5 * (y_plus - y_minus) * x + 0.5 * (y_plus + y_minus - 2.0 * y_0) * x * x;
+}
+
+}  // namespace
+
+InBandVariation in_band_variation(const Reference& ref, std::size_t m, double theta_s) {
+  InBandVariation out;
+  const Scene& s = ref.scene();
+  const phys::BrdfModel& model = *s.materials[m].model;
+  const phys::Vec3 wi{std::sin(theta_s), 0.0, std::cos(theta_s)};
+  const phys::Vec3 ws{-std::sin(theta_s), 0.0, std::cos(theta_s)};
+  const phys::ScatterGeometry g = phys::make_scatter_geometry(wi, ws);
+  const double omega = phys::sun_solid_angle_sr();
+  for (std::size_t b = 0; b < ref.bands(); ++b) {
+    const io::BandQuadrature& q = ref.emission_quadrature(b);
+    const double lc = q.band.center_um, w = q.band.fwhm_um;
+    double eps[3], f[3];
+    for (int k = 0; k < 3; ++k) {
+      const double lambda = lc + (k - 1) * w;
+      eps[k] = 1.0 - phys::hdr(model, theta_s, 0.0, lambda).value;
+      f[k] = model.eval(g, lambda);
+    }
+    for (const double T : {s.object_T_lo_K, s.object_T_hi_K}) {
+      double d_emission = 0.0, d_solar = 0.0, slope = 0.0;
+      for (std::size_t k = 0; k < q.weight.size(); ++k) {
+        const double x = w > 0 ? (q.lambda_um[k] - lc) / w : 0.0;
+        const double wt = q.weight[k] * q.tau[k];
+        const double sun = q.sun.empty()
+                               ? omega * phys::planck_radiance(q.lambda_um[k], s.sun.temperature_K)
+                               : q.sun[k];
+        d_emission += wt * (parabola(eps[0], eps[1], eps[2], x) - eps[1]) *
+                      (phys::planck_radiance(q.lambda_um[k], T) - q.down[k]);
+        d_solar += wt * sun * g.cos_theta_i * (parabola(f[0], f[1], f[2], x) - f[1]);
+        slope += wt * phys::planck_radiance_dT(q.lambda_um[k], T);
+      }
+      const double scale = 1.0 / (eps[1] * slope);
+      if (std::abs(d_emission) * scale > out.emissivity_K) {
+        out.emissivity_K = std::abs(d_emission) * scale;
+        out.emissivity_band = b;
+      }
+      if (std::abs(d_solar) * scale > out.brdf_K) {
+        out.brdf_K = std::abs(d_solar) * scale;
+        out.brdf_band = b;
+      }
+    }
+  }
+  return out;
 }
 
 AtmosphereTruth::AtmosphereTruth(std::shared_ptr<const io::AtmosphereSpectrum> spectrum,

@@ -6,8 +6,9 @@
 // Band constants (DECISION; io::band_atmosphere): L_path,b = int R L_path; tau_b the minimax
 // constant for the emission over the object temperatures; L_down,b = int R tau L_down / tau_b;
 // E_sun,b = int R tau E_sun / tau_b. The path, downwelling and solar terms are then exact for
-// any line structure; the emission keeps a residual (emission_error_K per band) that only an
-// atmosphere-weighted band Planck B~_b(T) = int R tau L_B(T) table removes.
+// any line structure; the emission is inverted through the atmosphere-weighted band Planck
+// B~_b(T) = int R tau L_B(T) (reference.h, correction_table.h: exact at every temperature).
+// emission_error_K per band is what the plain band Planck with the minimax tau_b would leave.
 // Sun: the file's solar_irradiance column; or [[atmosphere.sun]] files (solar_irradiance at
 // several sun zeniths), the band solar integrals interpolated linearly in the sun zenith to the
 // middle of the scene's sun zenith range (the table holds one value per band; the spread over
@@ -19,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "lut/bake/reference.h"
 #include "lut/bake/scene.h"
 #include "lut/io/atmosphere_bands.h"
 
@@ -32,6 +34,23 @@ void apply_atmosphere(Scene& scene, double sun_zenith_min_deg, double sun_zenith
 
 // A few lines for the bake report: what the file gave and what it leaves.
 std::string describe_atmosphere(const Scene& scene);
+
+// What the band model leaves with the atmosphere-weighted emission: the material's eps and f
+// varying inside the band, which the model takes at the band centre (reference.h). Estimated
+// (DECISION) from the model's own spectral variation: eps and f at lambda_c and lambda_c +- FWHM,
+// the parabola through the three evaluated at the band's quadrature nodes over the file, and
+//   emission + reflected sky: dL = int R tau (eps(lambda) - eps_c) (L_B(lambda, T) - L_down),
+//   solar:                    dL = int R tau E_sun cos(theta_i) (f(lambda) - f_c),
+//   dT = |dL| / (eps_c int R tau dL_B/dT),   the worst of T_lo and T_hi of the object range,
+// eps at theta_s (one HDR per wavelength), f at the specular geometry theta_i = theta_s (the
+// largest lobe value; E_sun the file's column, else the blackbody sun's shape). Requires
+// reference.weighted_emission().
+struct InBandVariation {
+  double emissivity_K = 0, brdf_K = 0;  // worst over the bands
+  std::size_t emissivity_band = 0, brdf_band = 0;
+};
+InBandVariation in_band_variation(const Reference& reference, std::size_t material,
+                                  double theta_s_rad);
 
 // The at-sensor band radiance at the file's full resolution:
 //   L_b = int R [tau (E_sun cos(theta_i) f + (1 - rho_H) L_B(T) + rho_H L_down) + L_path],

@@ -13,6 +13,7 @@
 #include <random>
 #include <sstream>
 
+#include "lut/bake/atmosphere.h"
 #include "lut/format/crc32.h"
 #include "lut/physics/constants.h"
 #include "lut/physics/errors.h"
@@ -60,11 +61,13 @@ Sensitivity sensitivities(const Reference& ref) {
   const double lo = ref.scene().object_T_lo_K, hi = ref.scene().object_T_hi_K;
   for (std::size_t b = 0; b < ref.bands(); ++b) {
     const BandConstants& c = ref.band(b);
-    s.dLdT_min.push_back(std::min(ref.band_radiance_dT(b, lo), ref.band_radiance_dT(b, hi)));
-    s.L_min.push_back(ref.band_radiance(b, lo));
+    s.dLdT_min.push_back(
+        std::min(ref.emission_radiance_dT(b, lo), ref.emission_radiance_dT(b, hi)));
+    s.L_min.push_back(ref.emission_radiance(b, lo));
     double S = 0;
     for (const double T : {lo, hi})
-      S = std::max(S, std::abs(ref.band_radiance(b, T) - c.down) / ref.band_radiance_dT(b, T));
+      S = std::max(S,
+                   std::abs(ref.emission_radiance(b, T) - c.down) / ref.emission_radiance_dT(b, T));
     s.S.push_back(S);
     s.cap.push_back((c.sat - c.path) / c.tau);
   }
@@ -74,45 +77,70 @@ Sensitivity sensitivities(const Reference& ref) {
 // ----------------------------------------------------------------------------------------------
 // Brightness tables
 
+// One brightness table at a segment shift: nodes over [L(T_lo), L(T_hi)] of the table range,
+// each holding the temperature of its radiance (`temperature`, the inverse of `radiance`).
+// *worst: the largest error of linear interpolation (quantized nodes) at a segment midpoint.
+template <class Radiance, class Temperature>
+rt::BrightnessTable brightness_table(const Reference& ref, const Scene& sc, std::uint32_t shift,
+                                     const Radiance& radiance, const Temperature& temperature,
+                                     double* worst) {
+  rt::BrightnessTable bt;
+  bt.segment_shift = shift;
+  bt.t_lo_K = sc.table_T_lo_K;
+  bt.t_hi_K = sc.table_T_hi_K;
+  for (std::size_t b = 0; b < ref.bands(); ++b) {
+    const float lo = static_cast<float>(radiance(b, sc.table_T_lo_K));
+    const float hi = static_cast<float>(radiance(b, sc.table_T_hi_K));
+    std::uint32_t first = 0, count = 0;
+    rt::bt_node_range(lo, hi, shift, &first, &count);
+    bt.first.push_back(first);
+    bt.count.push_back(count);
+    bt.offset.push_back(static_cast<std::uint32_t>(bt.values.size()));
+    for (std::uint32_t j = 0; j < count; ++j) {
+      const double L = std::bit_cast<float>((first + j) << shift);
+      bt.values.push_back(rt::UQ16_16::from_double(temperature(b, L)).raw());
+    }
+    for (std::uint32_t j = 0; j + 1 < count; ++j) {
+      const double L0 = std::bit_cast<float>((first + j) << shift);
+      const double L1 = std::bit_cast<float>((first + j + 1) << shift);
+      const double T0 = bt.values[bt.offset[b] + j] / 65536.0,
+                   T1 = bt.values[bt.offset[b] + j + 1] / 65536.0;
+      const double Lm = 0.5 * (L0 + L1);
+      if (Lm < static_cast<double>(lo) || Lm > static_cast<double>(hi)) continue;
+      *worst = std::max(*worst, std::abs(0.5 * (T0 + T1) - temperature(b, Lm)));
+    }
+  }
+  return bt;
+}
+
+// The plain band Planck table and, with a spectral atmosphere file, the emission's
+// atmosphere-weighted one (reference.h: E_b = B~_b / tau_b), at one segment shift: the
+// coarsest whose interpolation error in either stays within the share.
 std::string build_bt(const Reference& ref, const Scene& sc, const BakeOptions& o,
-                     rt::BrightnessTable* out) {
+                     rt::BrightnessTable* out, rt::BrightnessTable* emission_out) {
   const double target = kShareBt * o.share_scale * sc.budget_bt_K;
   std::uint32_t shift = o.force_bt_shift ? o.force_bt_shift : 17;
   for (;;) {
-    rt::BrightnessTable bt;
-    bt.segment_shift = shift;
-    bt.t_lo_K = sc.table_T_lo_K;
-    bt.t_hi_K = sc.table_T_hi_K;
     double worst = 0;
-    for (std::size_t b = 0; b < ref.bands(); ++b) {
-      const float lo = static_cast<float>(ref.band_radiance(b, sc.table_T_lo_K));
-      const float hi = static_cast<float>(ref.band_radiance(b, sc.table_T_hi_K));
-      std::uint32_t first = 0, count = 0;
-      rt::bt_node_range(lo, hi, shift, &first, &count);
-      bt.first.push_back(first);
-      bt.count.push_back(count);
-      bt.offset.push_back(static_cast<std::uint32_t>(bt.values.size()));
-      for (std::uint32_t j = 0; j < count; ++j) {
-        const double L = std::bit_cast<float>((first + j) << shift);
-        bt.values.push_back(rt::UQ16_16::from_double(ref.band_bt(b, L)).raw());
-      }
-      // Error of linear interpolation (quantized nodes) at every segment midpoint.
-      for (std::uint32_t j = 0; j + 1 < count; ++j) {
-        const double L0 = std::bit_cast<float>((first + j) << shift);
-        const double L1 = std::bit_cast<float>((first + j + 1) << shift);
-        const double T0 = bt.values[bt.offset[b] + j] / 65536.0,
-                     T1 = bt.values[bt.offset[b] + j + 1] / 65536.0;
-        const double Lm = 0.5 * (L0 + L1);
-        if (Lm < static_cast<double>(lo) || Lm > static_cast<double>(hi)) continue;
-        worst = std::max(worst, std::abs(0.5 * (T0 + T1) - ref.band_bt(b, Lm)));
-      }
-    }
+    rt::BrightnessTable bt = brightness_table(
+        ref, sc, shift, [&](std::size_t b, double T) { return ref.band_radiance(b, T); },
+        [&](std::size_t b, double L) { return ref.band_bt(b, L); }, &worst);
+    rt::BrightnessTable ebt;
+    if (ref.weighted_emission())
+      ebt = brightness_table(
+          ref, sc, shift, [&](std::size_t b, double T) { return ref.emission_radiance(b, T); },
+          [&](std::size_t b, double L) { return ref.emission_bt(b, L); }, &worst);
     if (worst <= target || shift <= 12 || o.force_bt_shift) {
-      *out = bt;
+      *out = std::move(bt);
+      *emission_out = std::move(ebt);
       return std::to_string(1u << (23 - shift)) +
              " segments per octave (worst interpolation error " + num(worst) + " K, share " +
-             num(target) + " K), " + std::to_string(bt.values.size()) + " nodes, " +
-             std::to_string(bt.values.size() * 4 / 1024) + " KiB";
+             num(target) + " K), " + std::to_string(out->values.size()) + " nodes, " +
+             std::to_string(out->values.size() * 4 / 1024) + " KiB" +
+             (emission_out->values.empty()
+                  ? std::string()
+                  : "; the emission's atmosphere-weighted table B~_b / tau_b: " +
+                        std::to_string(emission_out->values.size()) + " nodes");
     }
     --shift;
   }
@@ -499,8 +527,9 @@ std::uint64_t scaled_bytes(const ScaledColumns& s) {
 }  // namespace
 
 std::uint64_t table_bytes(const rt::CorrectionTable& t) {
-  std::uint64_t n =
-      scaled_bytes(t.atmosphere) + 4ull * (t.bt.values.size() + 3 * t.bt.first.size());
+  std::uint64_t n = scaled_bytes(t.atmosphere) +
+                    4ull * (t.bt.values.size() + 3 * t.bt.first.size()) +
+                    4ull * (t.emission_bt.values.size() + 3 * t.emission_bt.first.size());
   for (const auto& m : t.materials)
     n += scaled_bytes(m.lambertian) + scaled_bytes(m.basis) + scaled_bytes(m.weights) +
          scaled_bytes(m.offset) + scaled_bytes(m.eps);
@@ -537,7 +566,7 @@ BakeResult bake(const Scene& sc, const BakeOptions& o, const Reference& ref) {
                  " materials, theta_i " + num(t.theta_i_lo * kRadToDeg) + ".." +
                  num(t.theta_i_hi * kRadToDeg) + " deg, theta_s " + num(t.theta_s_lo * kRadToDeg) +
                  ".." + num(t.theta_s_hi * kRadToDeg) + " deg");
-  res.bt_why = build_bt(ref, sc, o, &t.bt);
+  res.bt_why = build_bt(ref, sc, o, &t.bt, &t.emission_bt);
   logline(o, "  brightness tables: " + res.bt_why);
   const Sensitivity sens = sensitivities(ref);
 
@@ -626,6 +655,19 @@ BakeResult bake(const Scene& sc, const BakeOptions& o, const Reference& ref) {
     if (d.rounds > 1) rep << ", " << d.rounds << " rounds";
     rep << ")\n  solar term: " << d.solar_why << "\n  emissivity: " << d.emissivity_why
         << "\n  error: " << describe(d.error) << "\n";
+  }
+  if (ref.weighted_emission()) {
+    // The band model's remaining share with a spectral atmosphere (atmosphere.h).
+    const double ts = 0.5 * (t.theta_s_lo + t.theta_s_hi);
+    rep << "in-band variation of eps and f (the band model takes them at the band centre; "
+           "estimated from each model at centre +- FWHM, theta_s "
+        << num(ts * kRadToDeg) << " deg, glint for f), not corrected:\n";
+    for (std::size_t m = 0; m < sc.materials.size(); ++m) {
+      const InBandVariation v = in_band_variation(ref, m, ts);
+      rep << "  material '" << sc.materials[m].name << "': emissivity " << num(v.emissivity_K)
+          << " K (band " << v.emissivity_band << "), BRDF " << num(v.brdf_K) << " K (band "
+          << v.brdf_band << ")\n";
+    }
   }
   rep << "total table size " << static_cast<double>(table_bytes(t)) / 1024.0 << " KiB; bake "
       << num(res.seconds) << " s\n";

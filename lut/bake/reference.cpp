@@ -56,6 +56,7 @@ Reference::Reference(const Scene& s) : scene_(s) {
       throw phys::InputError(s.source + ": band " + std::to_string(b) +
                              ": saturation radiance is not above the path radiance");
     bands_.push_back(c);
+    if (s.atmosphere) weighted_.push_back(io::band_quadrature(*s.atmosphere, c.band, b));
   }
 }
 
@@ -67,6 +68,19 @@ double Reference::band_radiance_dT(std::size_t b, double T) const {
 }
 double Reference::band_bt(std::size_t b, double L) const {
   return phys::band_brightness_temperature(bands_[b].band, L);
+}
+
+double Reference::emission_radiance(std::size_t b, double T) const {
+  if (weighted_.empty()) return band_radiance(b, T);
+  return weighted_[b].tau_planck(T) / bands_[b].tau;
+}
+double Reference::emission_radiance_dT(std::size_t b, double T) const {
+  if (weighted_.empty()) return band_radiance_dT(b, T);
+  return weighted_[b].tau_planck_dT(T) / bands_[b].tau;
+}
+double Reference::emission_bt(std::size_t b, double L) const {
+  if (weighted_.empty()) return band_bt(b, L);
+  return weighted_[b].tau_planck_temperature(L * bands_[b].tau);
 }
 
 double Reference::solar(std::size_t m, std::size_t b, const phys::ScatterGeometry& g) const {
@@ -98,19 +112,19 @@ Reference::Inverse Reference::invert(std::size_t b, double lp, double ls, double
   out.emission = lq - ls - rho * c.down;
   const double lb = out.emission / eps;
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  out.temperature_K = out.emission > 0 ? band_bt(b, lb) : nan;
+  out.temperature_K = out.emission > 0 ? emission_bt(b, lb) : nan;
   out.glint = lp > 0 ? c.tau * ls / lp : 0.0;
   const double ls_lamb = cos_i > 0 ? c.sun * cos_i * rho / phys::kPi : 0.0;
   const double lb_lamb = lb + (ls - ls_lamb) / eps;
   out.lambertian_delta_K =
-      (lb_lamb > 0 && out.emission > 0) ? band_bt(b, lb_lamb) - out.temperature_K : nan;
+      (lb_lamb > 0 && out.emission > 0) ? emission_bt(b, lb_lamb) - out.temperature_K : nan;
   return out;
 }
 
 double Reference::forward(std::size_t b, double ls, double rho, double T) const {
   const BandConstants& c = bands_[b];
   // eqs 2-3
-  return c.tau * (ls + (1.0 - rho) * band_radiance(b, T) + rho * c.down) + c.path;
+  return c.tau * (ls + (1.0 - rho) * emission_radiance(b, T) + rho * c.down) + c.path;
 }
 
 }  // namespace brdf::bake

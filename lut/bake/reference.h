@@ -16,12 +16,23 @@
 // band (metals, paints), a Planck term by several percent, hence this split. Inversion:
 //   L_band,b(T_o) = ((L_p - L_path)/tau - L_S - rho_H L_down) / (1 - rho_H),  T_o by the
 // band's brightness temperature (safeguarded Newton on L_band, to 1e-10 K).
+//
+// With a spectral atmosphere file (docs/atmosphere.md) the emission is exact inside the band:
+// the at-sensor emission int R tau eps L_B(T) = eps B~_b(T), B~_b(T) = int R tau L_B(T)
+// (the band's own transmission inside the integral), and with the table's one tau_b per band
+//   L_p = tau_b (L_S + eps E_b(T) + rho_H L_down) + L_path,   E_b(T) = B~_b(T) / tau_b,
+// exactly, because tau_b L_S and tau_b L_down are the exact integrals int R tau E_sun cos f and
+// int R tau L_down (atmosphere.h) whatever tau_b is. So the same inversion as above, with E_b in
+// place of L_band, recovers T exactly at every temperature: emission_radiance is E_b and
+// emission_bt its inverse. Without a file tau is constant inside the band and E_b = L_band.
+// band_radiance / band_bt stay the plain band Planck (at-sensor brightness temperatures).
 #include <cstddef>
 #include <map>
 #include <mutex>
 #include <vector>
 
 #include "lut/bake/scene.h"
+#include "lut/io/atmosphere_bands.h"
 #include "lut/physics/geometry.h"
 
 namespace brdf::bake {
@@ -50,6 +61,13 @@ class Reference {
   double band_radiance(std::size_t b, double T_K) const;
   double band_radiance_dT(std::size_t b, double T_K) const;
   double band_bt(std::size_t b, double L) const;
+  // The emission's band radiance E_b(T) (above), its derivative, and its inverse.
+  bool weighted_emission() const { return !weighted_.empty(); }
+  double emission_radiance(std::size_t b, double T_K) const;
+  double emission_radiance_dT(std::size_t b, double T_K) const;
+  double emission_bt(std::size_t b, double L) const;
+  // The band's quadrature over the scene's atmosphere file (weighted_emission() only).
+  const io::BandQuadrature& emission_quadrature(std::size_t b) const { return weighted_[b]; }
 
   // L_S,b = E_sun,b cos(theta_i) f (W m^-2 sr^-1 um^-1); 0 when the sun is below the horizon.
   // f is the model's eval(), i.e. WITHOUT a coherent delta (MBK family): the reflected image of
@@ -74,6 +92,7 @@ class Reference {
  private:
   const Scene& scene_;
   std::vector<BandConstants> bands_;
+  std::vector<io::BandQuadrature> weighted_;  // per band, with a spectral atmosphere file
   mutable std::mutex mutex_;
   mutable std::map<std::tuple<std::size_t, std::size_t, double>, double> rho_cache_;
 };

@@ -38,7 +38,7 @@
 
 namespace brdf::lut {
 
-inline constexpr std::uint16_t kFormatVersionMajor = 1;
+inline constexpr std::uint16_t kFormatVersionMajor = 2;
 // 1.1 adds the optional, last SIGN section (lut/format/signature.h); 1.0 readers ignore it.
 inline constexpr std::uint16_t kFormatVersionMinor = 1;
 inline constexpr std::size_t kHeaderBytes = 64;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 
 #include "lut/physics/errors.h"
@@ -133,6 +134,34 @@ double BandQuadrature::tau_planck(double T_K) const {
   for (std::size_t k = 0; k < weight.size(); ++k)
     sum += weight[k] * tau[k] * phys::planck_radiance(lambda_um[k], T_K);
   return sum;
+}
+double BandQuadrature::tau_planck_dT(double T_K) const {
+  double sum = 0.0;
+  for (std::size_t k = 0; k < weight.size(); ++k)
+    sum += weight[k] * tau[k] * phys::planck_radiance_dT(lambda_um[k], T_K);
+  return sum;
+}
+double BandQuadrature::tau_planck_temperature(double L) const {
+  if (std::isnan(L) || L < 0.0) return std::numeric_limits<double>::quiet_NaN();
+  if (L == 0.0) return 0.0;
+  if (std::isinf(L)) return L;
+  // First guess: the plain band temperature of L over the band-mean transmission (within a
+  // kelvin for any line structure: B~_b / mean_tau is a weighted band Planck curve).
+  double T = phys::band_brightness_temperature(band, L / mean_tau());
+  double lo = 0.0, hi = std::numeric_limits<double>::infinity();
+  for (int iter = 0; iter < 400; ++iter) {
+    const double Lt = tau_planck(T);
+    if (Lt == L) return T;
+    (Lt < L ? lo : hi) = T;
+    // Newton on ln B~_b(T) - ln L (nearly linear in the Wien regime).
+    double next = T - (std::log(Lt) - std::log(L)) * Lt / tau_planck_dT(T);
+    if (!(next > lo && next < hi))
+      next = std::isinf(hi) ? 2.0 * std::fmax(T, 1.0) : 0.5 * (lo + hi);
+    const double tol = std::fmax(1e-10, 8.0 * std::numeric_limits<double>::epsilon() * T);
+    if (std::fabs(next - T) <= tol || (std::isfinite(hi) && hi - lo <= tol)) return next;
+    T = next;
+  }
+  return T;
 }
 double BandQuadrature::mean_tau() const {
   double sum = 0.0;

@@ -40,8 +40,14 @@ struct BandQuadrature {
   // int R_b tau E_sun, E_sun from the file's column, or Omega_sun L_B(lambda, T_sun) when the
   // file has none (the direct beam then unattenuated by the sun's own path: see docs).
   double tau_solar(double T_sun_K) const;
-  // int R_b tau L_B(lambda, T): the atmosphere-weighted band Planck B~_b(T).
+  // int R_b tau L_B(lambda, T): the atmosphere-weighted band Planck B~_b(T), and its
+  // derivative in T.
   double tau_planck(double T_K) const;
+  double tau_planck_dT(double T_K) const;
+  // Its inverse: the T with B~_b(T) = L (W m^-2 sr^-1 um^-1). B~_b is increasing in T when the
+  // band transmits anywhere; NaN for a negative or NaN L, 0 for L = 0, +inf for +inf.
+  // Safeguarded Newton on ln B~_b (as phys::band_brightness_temperature), to 1e-10 K.
+  double tau_planck_temperature(double L) const;
   // int R_b tau (plain band average of the transmission), and the same for the others: what a
   // band-averaged atmosphere (one value per band, no weighting) would give.
   double mean_tau() const;

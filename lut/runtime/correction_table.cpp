@@ -78,6 +78,69 @@ void bt_node_range(float lo, float hi, std::uint32_t shift, std::uint32_t* first
   *count = std::max<std::uint32_t>(last - f + 1, 2);
 }
 
+namespace {
+
+// A brightness table as three sections TAG.META (t_lo, t_hi, segment shift), TAG.INDEX (first,
+// count, offset per band) and TAG.VALUES; the plain table keeps its 1.x layout (META, BT.*).
+void add_brightness(lut::FileWriter& w, const std::string& tag, const BrightnessTable& bt) {
+  ByteWriter meta;
+  meta.put(bt.t_lo_K);
+  meta.put(bt.t_hi_K);
+  meta.put(bt.segment_shift);
+  w.add(tag + ".META", ElementType::kBytes, meta.take());
+  std::vector<std::uint32_t> index = bt.first;
+  index.insert(index.end(), bt.count.begin(), bt.count.end());
+  index.insert(index.end(), bt.offset.begin(), bt.offset.end());
+  w.add_array<std::uint32_t>(tag + ".INDEX", index);
+  w.add_array<std::uint32_t>(tag + ".VALUES", bt.values);
+}
+
+BrightnessTable get_brightness(const lut::LutFile& f, const std::string& tag,
+                               std::uint32_t n_bands) {
+  BrightnessTable bt;
+  ByteReader meta = f.reader(tag + ".META");
+  bt.t_lo_K = meta.get<double>("t_lo");
+  bt.t_hi_K = meta.get<double>("t_hi");
+  bt.segment_shift = meta.get<std::uint32_t>("segment shift");
+  meta.expect_end();
+  const auto index = f.array<std::uint32_t>(tag + ".INDEX");
+  if (index.size() != 3 * std::size_t{n_bands})
+    fail(f.source(), "section '" + tag + ".INDEX' has " + std::to_string(index.size()) +
+                         " values, expected " + std::to_string(3 * n_bands));
+  bt.first.assign(index.begin(), index.begin() + n_bands);
+  bt.count.assign(index.begin() + n_bands, index.begin() + 2 * n_bands);
+  bt.offset.assign(index.begin() + 2 * n_bands, index.end());
+  bt.values = f.array<std::uint32_t>(tag + ".VALUES");
+  if (bt.values.empty()) fail(f.source(), "section '" + tag + ".VALUES' is empty");
+  return bt;
+}
+
+void check_brightness(const BrightnessTable& bt, std::uint32_t nb, const std::string& src,
+                      const std::string& what) {
+  if (bt.segment_shift < 8 || bt.segment_shift > 23)
+    fail(src, what + " segment shift out of range");
+  if (bt.first.size() != nb || bt.count.size() != nb || bt.offset.size() != nb)
+    fail(src, what + " index size mismatch");
+  for (std::uint32_t b = 0; b < nb; ++b) {
+    const std::uint64_t end = std::uint64_t{bt.offset[b]} + bt.count[b];
+    if (bt.count[b] < 2 || end > bt.values.size())
+      fail(src, what + " of band " + std::to_string(b) + " out of bounds");
+    // Nodes must be positive finite float32 radiances: first << shift >= smallest normal,
+    // (first + count - 1) << shift below the infinity bit pattern.
+    const std::uint64_t lo_bits = std::uint64_t{bt.first[b]} << bt.segment_shift;
+    const std::uint64_t hi_bits = (std::uint64_t{bt.first[b]} + bt.count[b] - 1)
+                                  << bt.segment_shift;
+    if (lo_bits < 0x00800000u || hi_bits >= 0x7F800000u)
+      fail(src, what + " of band " + std::to_string(b) + " has non-normal node radiances");
+    for (std::uint32_t j = 1; j < bt.count[b]; ++j)
+      if (!(bt.values[bt.offset[b] + j] > bt.values[bt.offset[b] + j - 1]))
+        fail(src, what + " of band " + std::to_string(b) + " is not increasing at node " +
+                      std::to_string(j));
+  }
+}
+
+}  // namespace
+
 SlopeBox slope_box(double theta_i_lo, double theta_i_hi, double theta_s_hi) {
   // Half-angle forms: in-plane p = tan((theta_i +- theta_s) / 2); q is largest across the
   // plane at the largest angles.
@@ -111,6 +174,7 @@ lut::FileWriter table_writer(const CorrectionTable& t) {
   index.insert(index.end(), t.bt.offset.begin(), t.bt.offset.end());
   w.add_array<std::uint32_t>("BT.INDEX", index);
   w.add_array<std::uint32_t>("BT.VALUES", t.bt.values);
+  if (t.has_emission_bt()) add_brightness(w, "EBT", t.emission_bt);
 
   for (std::size_t m = 0; m < t.materials.size(); ++m) {
     const MaterialTable& mt = t.materials[m];
@@ -172,6 +236,7 @@ CorrectionTable load_table(const lut::LutFile& f) {
   t.bt.count.assign(index.begin() + n_bands, index.begin() + 2 * n_bands);
   t.bt.offset.assign(index.begin() + 2 * n_bands, index.end());
   t.bt.values = f.array<std::uint32_t>("BT.VALUES");
+  if (f.has("EBT.META")) t.emission_bt = get_brightness(f, "EBT", n_bands);
 
   for (std::uint32_t m = 0; m < n_mat; ++m) {
     MaterialTable mt;
@@ -239,27 +304,8 @@ void validate_table(const CorrectionTable& t, const std::string& src) {
                     "L_sat > L_path)");
   }
 
-  const BrightnessTable& bt = t.bt;
-  if (bt.segment_shift < 8 || bt.segment_shift > 23)
-    fail(src, "brightness table segment shift out of range");
-  if (bt.first.size() != nb || bt.count.size() != nb || bt.offset.size() != nb)
-    fail(src, "brightness table index size mismatch");
-  for (std::uint32_t b = 0; b < nb; ++b) {
-    const std::uint64_t end = std::uint64_t{bt.offset[b]} + bt.count[b];
-    if (bt.count[b] < 2 || end > bt.values.size())
-      fail(src, "brightness table of band " + std::to_string(b) + " out of bounds");
-    // Nodes must be positive finite float32 radiances: first << shift >= smallest normal,
-    // (first + count - 1) << shift below the infinity bit pattern.
-    const std::uint64_t lo_bits = std::uint64_t{bt.first[b]} << bt.segment_shift;
-    const std::uint64_t hi_bits = (std::uint64_t{bt.first[b]} + bt.count[b] - 1)
-                                  << bt.segment_shift;
-    if (lo_bits < 0x00800000u || hi_bits >= 0x7F800000u)
-      fail(src, "brightness table of band " + std::to_string(b) + " has non-normal node radiances");
-    for (std::uint32_t j = 1; j < bt.count[b]; ++j)
-      if (!(bt.values[bt.offset[b] + j] > bt.values[bt.offset[b] + j - 1]))
-        fail(src, "brightness table of band " + std::to_string(b) + " is not increasing at node " +
-                      std::to_string(j));
-  }
+  check_brightness(t.bt, nb, src, "brightness table");
+  if (t.has_emission_bt()) check_brightness(t.emission_bt, nb, src, "emission brightness table");
 
   if (t.materials.empty() || t.materials.size() > kMaxMaterials)
     fail(src, "material count out of range");

@@ -102,7 +102,17 @@ struct CorrectionTable {
   double glint_threshold = 0.1;
   ScaledColumns atmosphere;  // bands x kAtmosphereColumns
   BrightnessTable bt;
+  // Optional (format 2.0, section EBT.*; absent: `values` empty): the emission's inverse, T from
+  // E_b = B~_b(T) / tau_b with B~_b(T) = int R_b tau(lambda) L_B(lambda, T) d lambda the
+  // atmosphere-weighted band Planck of a spectral atmosphere file (docs/atmosphere.md), in the
+  // layout of `bt`. Then L_p = tau_b (L_S + eps E_b(T) + rho_H L_down) + L_path holds exactly for
+  // any line structure (tau_b L_S and tau_b L_down are the exact band integrals), and the
+  // kernel's emission inversion and Lambertian delta read this table instead of `bt`; `bt`
+  // (the plain band Planck L_B,b) stays for at-sensor brightness temperatures.
+  BrightnessTable emission_bt;
   std::vector<MaterialTable> materials;
+
+  bool has_emission_bt() const { return !emission_bt.values.empty(); }
 
   std::uint32_t bands() const { return static_cast<std::uint32_t>(center_um.size()); }
 };

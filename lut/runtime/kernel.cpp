@@ -359,7 +359,9 @@ Corrector::Corrector(const CorrectionTable& table, KernelPath path)
     }
     mat_.push_back(std::move(x));
   }
-  const BrightnessTable& bt = table.bt;
+  // The emission inversion and the Lambertian delta invert the emission's band radiance: the
+  // atmosphere-weighted table when the file has one (correction_table.h), else the band Planck.
+  const BrightnessTable& bt = table.has_emission_bt() ? table.emission_bt : table.bt;
   bt_shift_ = bt.segment_shift;
   bt_frac_scale_ = std::ldexp(1.0f, -static_cast<int>(bt.segment_shift));
   // Nodes in kelvin: float(raw) is the UQ16.16 value rounded once to float32, and the scaling
@@ -388,6 +390,18 @@ Corrector::Corrector(const CorrectionTable& table, KernelPath path)
         bt_pairs_K_[2 * i + 1] = bt_nodes_K_[j + 1 < bt.count[b] ? i + 1 : i];
       }
   }
+  // brightness_temperature: the plain band Planck table (at-sensor brightness temperatures).
+  const BrightnessTable& plain = table.bt;
+  plain_.shift = plain.segment_shift;
+  plain_.frac_scale = std::ldexp(1.0f, -static_cast<int>(plain.segment_shift));
+  plain_.nodes_K.resize(plain.values.size() + 1, 0.0f);
+  for (std::size_t i = 0; i < plain.values.size(); ++i)
+    plain_.nodes_K[i] = static_cast<float>(plain.values[i]) * (1.0f / 65536.0f);
+  if (!plain.values.empty()) plain_.nodes_K.back() = plain_.nodes_K[plain.values.size() - 1];
+  plain_.first = plain.first;
+  plain_.offset = plain.offset;
+  plain_.last.resize(nb);
+  for (std::uint32_t b = 0; b < nb; ++b) plain_.last[b] = plain.count[b] - 1;
   if (path_kind_ == KernelPath::kX86V3) {
     // The band constants by block of 8 (padding lanes: the padded arrays' benign values).
     blocks_.resize(np / kBlock);
@@ -469,10 +483,11 @@ float Corrector::brightness_temperature(std::uint32_t band, float radiance, bool
   bool out = true;
   float t = kNaN;
   if (band < bands_) {
-    const detail::PortableLanes::Pixel k{bt_nodes_K_.data(), bt_shift_, (1u << bt_shift_) - 1u,
-                                         bt_frac_scale_,     0.0f,      0.0f};
+    const detail::PortableLanes::Pixel k{
+        plain_.nodes_K.data(), plain_.shift, (1u << plain_.shift) - 1u,
+        plain_.frac_scale,     0.0f,         0.0f};
     const detail::PortableLanes::Bands c = detail::PortableLanes::brightness_band(
-        bt_first_[band], bt_last_[band], bt_offset_[band], bt_shift_);
+        plain_.first[band], plain_.last[band], plain_.offset[band], plain_.shift);
     const detail::BtPosition<detail::PortableLanes> p =
         detail::bt_position<detail::PortableLanes>(c, k, radiance);
     t = detail::bt_interpolate<detail::PortableLanes>(detail::PortableLanes::gather_pairs(k, p), p);

@@ -99,7 +99,8 @@ class Corrector {
   void solar_radiance(const PixelGeometry& g, std::uint32_t material, std::span<float> out) const;
   // eps_b = 1 - rho_H,b at theta_s.
   void emissivity(const PixelGeometry& g, std::uint32_t material, std::span<float> out) const;
-  // Band brightness temperature of L from the table; NaN and `*flag` set when out of range.
+  // Band brightness temperature of L from the plain band Planck table (table.bt, never the
+  // atmosphere-weighted emission table); NaN and `*flag` set when out of range.
   float brightness_temperature(std::uint32_t band, float radiance, bool* outside = nullptr) const;
 
  private:
@@ -150,6 +151,14 @@ class Corrector {
   KernelPath path_kind_;
   std::uint32_t bt_shift_ = 0;
   float bt_frac_scale_ = 0;
+  // The plain band Planck table for brightness_temperature (the bt_* above are the emission's:
+  // the atmosphere-weighted table when the table has one, correction_table.h).
+  struct PlainBrightness {
+    std::vector<std::uint32_t> first, last, offset;  // per band
+    std::vector<float> nodes_K;                      // as bt_nodes_K_
+    std::uint32_t shift = 0;
+    float frac_scale = 0;
+  } plain_;
 };
 
 }  // namespace brdf::rt

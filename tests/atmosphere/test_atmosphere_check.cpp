@@ -3,11 +3,16 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <regex>
 #include <string>
 
+#include "lut/bake/reference.h"
 #include "lut/bake/scene.h"
+#include "lut/runtime/correction_table.h"
+#include "lut/runtime/kernel.h"
 #include "synthetic_atmosphere.h"
 #include "tests/tools/tool_runner.h"
 
@@ -38,7 +43,7 @@ double json_number(const std::string& json, const std::string& key) {
 
 const char* kCheckCounts = " --theta-s 2 --geometries 4 --temperatures 2";
 
-TEST(AtmosphereCheck, PerBandIntegralsLeaveTheEmissionShareAgainstTheTruth) {
+TEST(AtmosphereCheck, WeightedPlanckTableMeetsTheBudgetAgainstTheTruth) {
   const testing::Scratch dir("atmosphere_check");
   dir.write("lbl.csv", testing::SyntheticAtmosphere().csv());
   const std::string scene = dir.write("s.toml", scene_text("[atmosphere]\nfile = \"lbl.csv\"\n"));
@@ -48,7 +53,18 @@ TEST(AtmosphereCheck, PerBandIntegralsLeaveTheEmissionShareAgainstTheTruth) {
   ASSERT_EQ(bake.status, 0) << bake.out << bake.err;
   EXPECT_THAT(bake.out, HasSubstr("same-inputs error: worst"));
   EXPECT_THAT(bake.out, HasSubstr("atmosphere truth: table vs full-resolution truth: worst"));
-  EXPECT_THAT(bake.out, HasSubstr("leaves up to"));
+  EXPECT_THAT(bake.out, HasSubstr("atmosphere-weighted band Planck table"));
+  // The remaining share, eps and f inside a band, reported per material.
+  EXPECT_THAT(bake.out, HasSubstr("in-band variation of eps and f"));
+  EXPECT_THAT(bake.out, HasSubstr("material 'rough-nickel': emissivity "));
+  for (std::size_t at = bake.out.find("in-band variation");
+       at != std::string::npos && at < bake.out.size();) {
+    const std::size_t end = bake.out.find('\n', at);
+    const std::string line = bake.out.substr(at, end - at);
+    if (line.find("in-band") == std::string::npos && line.find("  material '") != 0) break;
+    std::printf("%s\n", line.c_str());
+    at = end + 1;
+  }
   const auto check = dir.run("lut-check s.lut --atmosphere-truth lbl.csv --json c.json" +
                              std::string(kCheckCounts));
   const std::string js = dir.read("c.json");
@@ -60,21 +76,38 @@ TEST(AtmosphereCheck, PerBandIntegralsLeaveTheEmissionShareAgainstTheTruth) {
   for (const auto& a : bake::read_scene(scene).atmosphere_bands)
     share = std::max(share, a.emission_error_K);
   std::printf(
-      "same-inputs %.3g K, truth %.3g K (p95 %.3g K), band model %.3g K, emission share "
-      "%.3g K\n",
+      "same-inputs %.3g K, truth %.3g K (p95 %.3g K), band model %.3g K; the plain band Planck "
+      "would leave %.3g K\n",
       same, truth, p95, model, share);
   ASSERT_GT(same, 0) << js;
-  // Only the emission is inexact: the band model's error is the emission share, up to the
-  // float32 rounding of the sample radiance (6e-8 relative, amplified by 1 / (tau eps): about
-  // 7e-5 K for rough nickel at tau 0.45) and temperatures between the minimax grid's nodes.
-  EXPECT_LE(model, share + 2e-4);
-  EXPECT_GT(model, 0.3 * share);
+  // The band model is exact against the truth up to the float32 rounding of the sample
+  // radiance (6e-8 relative, amplified by 1 / (tau eps): about 7e-5 K for rough nickel at
+  // tau 0.45).
+  EXPECT_LE(model, 2e-4);
+  // The plain band Planck's share is what the weighted table removed (above the budget here).
+  EXPECT_GT(share, 0.01);
   // The table adds at most its own same-inputs error (and float32 rounding) to the band model's.
   EXPECT_LE(truth, model + same + 1e-4);
+  EXPECT_LE(truth, 0.01);
   EXPECT_LE(p95, truth);
-  // The exit status says whether the truth error is within the budget.
-  EXPECT_EQ(check.status, truth <= 0.01 ? 0 : 3) << check.out;
+  EXPECT_EQ(check.status, 0) << check.out;
   EXPECT_THAT(dir.run("lut-info s.lut").out, HasSubstr("atmosphere_crc32 = "));
+  // The file carries the emission's table; brightness_temperature keeps the plain band Planck
+  // (an at-sensor brightness temperature), which the weighted one differs from by up to the
+  // plain table's share.
+  const rt::CorrectionTable table = rt::load_table_file(dir.path("s.lut"));
+  ASSERT_TRUE(table.has_emission_bt());
+  const bake::Scene sc = bake::read_scene(scene);
+  const bake::Reference ref(sc);
+  const rt::Corrector corrector(table);
+  double weighted_differs_K = 0;
+  for (std::uint32_t b = 0; b < table.bands(); ++b)
+    for (const double T : {280.0, 300.0, 320.0}) {
+      const float L = static_cast<float>(ref.band_radiance(b, T));
+      EXPECT_NEAR(corrector.brightness_temperature(b, L), T, 2e-3) << b;
+      weighted_differs_K = std::max(weighted_differs_K, std::abs(ref.emission_bt(b, L) - T));
+    }
+  EXPECT_GT(weighted_differs_K, 5e-3);
   // A changed atmosphere file is reported.
   dir.write("lbl.csv", testing::SyntheticAtmosphere(8).csv());
   const auto changed = dir.run("lut-check s.lut" + std::string(kCheckCounts));

@@ -183,13 +183,9 @@ struct Measured {
   double averaged_K[2] = {0, 0}, per_band_K[2] = {0, 0}, emission_share_K = 0;
 };
 
-// Band-averaged constants (plain averages of each spectrum over R) and the per-band integrals,
-// each against the full-resolution truth, for polished aluminium at glint and the paint.
-Measured measure(const testing::Scratch& dir, const testing::SyntheticAtmosphere& atm,
-                 const std::string& bands) {
-  dir.write("lbl.csv", atm.csv());
-  const bake::Scene exact = bake::read_scene(
-      dir.write("s.toml", scene_text("[atmosphere]\nfile = \"lbl.csv\"\n", "30", bands)));
+// The band-averaged scene: plain averages of each spectrum over R as inline per-band values.
+bake::Scene band_averaged_scene(const testing::Scratch& dir, const bake::Scene& exact,
+                                const std::string& bands) {
   std::string tau, path, down, sun;
   for (std::size_t b = 0; b < exact.bands.size(); ++b) {
     const io::BandQuadrature q = io::band_quadrature(*exact.atmosphere, exact.bands[b], b);
@@ -204,11 +200,22 @@ Measured measure(const testing::Scratch& dir, const testing::SyntheticAtmosphere
     down += sep + std::string(buf[2]);
     sun += sep + std::string(buf[3]);
   }
-  const bake::Scene averaged = bake::read_scene(dir.write(
+  return bake::read_scene(dir.write(
       "avg.toml",
       scene_text("[atmosphere]\ntransmission = [" + tau + "]\npath_radiance = [" + path +
                      "]\ndownwelling = [" + down + "]\nsolar_irradiance = [" + sun + "]\n",
                  "30", bands)));
+}
+
+// Band-averaged constants and the per-band integrals with the atmosphere-weighted emission,
+// each against the full-resolution truth of lut/bake/atmosphere.h, for polished aluminium at
+// glint and the paint.
+Measured measure(const testing::Scratch& dir, const testing::SyntheticAtmosphere& atm,
+                 const std::string& bands) {
+  dir.write("lbl.csv", atm.csv());
+  const bake::Scene exact = bake::read_scene(
+      dir.write("s.toml", scene_text("[atmosphere]\nfile = \"lbl.csv\"\n", "30", bands)));
+  const bake::Scene averaged = band_averaged_scene(dir, exact, bands);
   const bake::AtmosphereTruth truth(exact.atmosphere, exact);
   Measured r;
   for (const auto& a : exact.atmosphere_bands)
@@ -218,23 +225,26 @@ Measured measure(const testing::Scratch& dir, const testing::SyntheticAtmosphere
     r.averaged_K[m] = worst_band_model_error_K(averaged, truth, m);
     r.per_band_K[m] = worst_band_model_error_K(exact, truth, m);
     std::printf(
-        "%zu bands, %s: band-averaged constants %.4g K, per-band integrals %.4g K "
-        "(emission share %.4g K)\n",
+        "%zu bands, %s: band-averaged constants %.4g K, per-band integrals with B~_b %.4g K "
+        "(the plain band Planck would leave %.4g K)\n",
         exact.bands.size(), names[m], r.averaged_K[m], r.per_band_K[m], r.emission_share_K);
   }
   return r;
 }
 
-TEST(AtmosphereScene, BandAveragesMissTheTruthAndPerBandIntegralsLeaveOnlyTheEmission) {
+// Against the truth's own quadrature the band model is exact up to double rounding (and the
+// inverse's 1e-10 K tolerance): every term, the emission included, is the same integral.
+constexpr double kSameQuadratureK = 1e-7;
+
+TEST(AtmosphereScene, BandAveragesMissTheTruthAndPerBandIntegralsAreExact) {
   const testing::Scratch dir("atmosphere_scene_measure");
   const Measured r = measure(dir, testing::SyntheticAtmosphere(), kBands23);
   for (std::size_t m = 0; m < 2; ++m) {
     EXPECT_GE(r.averaged_K[m], 0.1) << m;
-    EXPECT_LT(r.per_band_K[m], r.averaged_K[m]) << m;
-    // What the per-band integrals leave is the emission's alone (the grid of the minimax is
-    // finer than the three temperatures here, so it bounds them).
-    EXPECT_LE(r.per_band_K[m], r.emission_share_K * (1 + 1e-6) + 1e-9) << m;
+    EXPECT_LE(r.per_band_K[m], kSameQuadratureK) << m;
   }
+  // What the weighted table removes: the plain band Planck's share exceeds the budget here.
+  EXPECT_GT(r.emission_share_K, 0.01);
 }
 
 // The same on the band set (103 bands 7.6-12.3 um, FWHM 0.1 um).
@@ -246,7 +256,82 @@ TEST(AtmosphereScene, BandAveragesOn103Bands) {
       measure(dir, atm, "band_first_um = 7.6\nband_last_um = 12.3\nband_count = 103\n");
   for (std::size_t m = 0; m < 2; ++m) {
     EXPECT_GE(r.averaged_K[m], 0.1) << m;
-    EXPECT_LE(r.per_band_K[m], r.emission_share_K * (1 + 1e-6) + 1e-9) << m;
+    EXPECT_LE(r.per_band_K[m], kSameQuadratureK) << m;
+  }
+}
+
+// The at-sensor band radiance computed here, independently of lut/io and lut/bake: composite
+// Simpson at ten points per file interval (testing::simpson_band), in wavenumber, of
+//   R [tau (E_sun cos(theta_i) f + eps L_B(T) + rho_H L_down) + L_path],
+// with f and rho_H at the band centre (the band model's decision) and the file's columns
+// interpolated linearly in wavenumber.
+struct IndependentTruth {
+  const testing::FileSamples& f;
+  phys::SpectralBand band;
+  double path = 0, tau_down = 0, tau_sun = 0;
+  IndependentTruth(const testing::FileSamples& samples, const phys::SpectralBand& b)
+      : f(samples), band(b) {
+    const auto um = [](double nu, double v) { return v * nu * nu / 1e4; };
+    path = testing::simpson_band(
+        f, b, [&](double nu, double, double p, double, double) { return um(nu, p); }, 10);
+    tau_down = testing::simpson_band(
+        f, b, [&](double nu, double t, double, double d, double) { return t * um(nu, d); }, 10);
+    tau_sun = testing::simpson_band(
+        f, b, [&](double nu, double t, double, double, double e) { return t * um(nu, e); }, 10);
+  }
+  double tau_planck(double T) const {
+    return testing::simpson_band(
+        f, band,
+        [&](double nu, double t, double, double, double) {
+          return t * phys::planck_radiance(1e4 / nu, T);
+        },
+        10);
+  }
+};
+
+// The test: a line-by-line atmosphere (900 narrow lines, 16 strong ones on band flanks),
+// its band integrals computed here at ten times the file's resolution; polished aluminium (a
+// low-emissivity glossy metal) at glint and a paint, every band, 260-340 K in 5 K steps.
+// Band-averaged constants miss by >= 0.1 K; the per-band integrals with the atmosphere-weighted
+// emission are within 0.01 K (the budget) at every temperature.
+TEST(AtmosphereScene, WeightedPlanckIsExactAtEveryTemperatureAgainstAnIndependentIntegral) {
+  const testing::Scratch dir("atmosphere_scene_independent");
+  const testing::SyntheticAtmosphere atm;
+  dir.write("lbl.csv", atm.csv());
+  const bake::Scene exact =
+      bake::read_scene(dir.write("s.toml", scene_text("[atmosphere]\nfile = \"lbl.csv\"\n")));
+  const bake::Scene averaged = band_averaged_scene(dir, exact, kBands23);
+  const bake::Reference model(exact), avg(averaged);
+  const testing::FileSamples f = testing::samples_of(atm);
+  const double ts = 20 * phys::kDegToRad;
+  const phys::Vec3 wi{std::sin(ts), 0, std::cos(ts)}, ws{-std::sin(ts), 0, std::cos(ts)};
+  const phys::ScatterGeometry g = phys::make_scatter_geometry(wi, ws);  // glint
+  double worst_model[2] = {0, 0}, worst_avg[2] = {0, 0};
+  for (std::size_t b = 0; b < exact.bands.size(); ++b) {
+    const IndependentTruth truth(f, exact.bands[b]);
+    for (std::size_t m = 0; m < 2; ++m) {
+      const double rho = model.rho_h(m, b, ts);
+      const double cos_f =
+          g.cos_theta_i * exact.materials[m].model->eval(g, exact.bands[b].center_um);
+      for (double T = 260; T <= 340; T += 5) {
+        const double lp = truth.tau_sun * cos_f + (1 - rho) * truth.tau_planck(T) +
+                          rho * truth.tau_down + truth.path;
+        const double t_model =
+            model.invert(b, lp, model.solar(m, b, g), rho, g.cos_theta_i).temperature_K;
+        const double t_avg =
+            avg.invert(b, lp, avg.solar(m, b, g), rho, g.cos_theta_i).temperature_K;
+        worst_model[m] = std::max(worst_model[m], std::abs(t_model - T));
+        worst_avg[m] = std::max(worst_avg[m], std::isfinite(t_avg) ? std::abs(t_avg - T) : 1e9);
+      }
+    }
+  }
+  std::printf(
+      "independent truth (Simpson, 10 points per file interval): aluminium at glint band-averaged "
+      "%.4g K, weighted %.3g K; paint band-averaged %.4g K, weighted %.3g K\n",
+      worst_avg[0], worst_model[0], worst_avg[1], worst_model[1]);
+  for (std::size_t m = 0; m < 2; ++m) {
+    EXPECT_GE(worst_avg[m], 0.1) << m;
+    EXPECT_LE(worst_model[m], 0.01) << m;
   }
 }
 

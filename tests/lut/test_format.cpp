@@ -134,12 +134,16 @@ TEST(LutFile, RefusesBadMagicAndWrongVersion) {
   b[1] = 'X';
   EXPECT_EQ(parse_error(b), "t.lut: not a table file (bad magic number)");
 
-  b = sample_file();
-  store_le<std::uint16_t>(b.data() + 8, 2);
-  store_le<std::uint16_t>(b.data() + 10, 0);
-  fix_header_crc(b);
-  EXPECT_EQ(parse_error(b),
-            "t.lut: unsupported format version 2.0 (this reader reads version 1.x)");
+  // The next major version (and the previous one: a 1.x table has no 2.0 sections).
+  for (const int major : {kFormatVersionMajor + 1, kFormatVersionMajor - 1}) {
+    b = sample_file();
+    store_le<std::uint16_t>(b.data() + 8, static_cast<std::uint16_t>(major));
+    store_le<std::uint16_t>(b.data() + 10, 0);
+    fix_header_crc(b);
+    EXPECT_EQ(parse_error(b), "t.lut: unsupported format version " + std::to_string(major) +
+                                  ".0 (this reader reads version " +
+                                  std::to_string(kFormatVersionMajor) + ".x)");
+  }
 
   // A newer minor version of the same major is read (minor versions only add sections).
   b = sample_file();

@@ -433,7 +433,8 @@ TEST(SignatureCli, KeygenThenLutInfoTrustKey) {
 
   CliRun r = run(dir, "lut-info --trust-key " + dir.file("ground.pub") + " " + good);
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_THAT(r.out, HasSubstr("correction table format 1.1"));
+  EXPECT_THAT(r.out,
+              HasSubstr("correction table format " + std::to_string(kFormatVersionMajor) + ".1"));
   EXPECT_THAT(r.out, HasSubstr("signature: Ed25519ph by key " + pk.id_hex() +
                                ", verified against " + dir.file("ground.pub") + "\n"));
   r = run(dir, "lut-info " + good);
