@@ -15,6 +15,7 @@
 
 #include "lut/bake/atmosphere.h"
 #include "lut/format/crc32.h"
+#include "lut/format/lut_file.h"
 #include "lut/physics/constants.h"
 #include "lut/physics/errors.h"
 #include "lut/runtime/fixed_point.h"
@@ -285,22 +286,27 @@ Point point_of(double ti, double ts, double dphi) {
   return {ti, hx / hz, hy / hz};
 }
 
-SolarResult build_solar(const Reference& ref, std::size_t m, const rt::CorrectionTable& t,
-                        const Sensitivity& sens, const std::vector<double>& eps_min, double scale,
-                        const BakeOptions& o) {
+// Radiance error of L_S worth the budget B in recovered temperature (and within the relative
+// budget), per band: eps_min dL/dT at the cold end, or the relative budget of the emission.
+std::vector<double> solar_tolerance(const Reference& ref, const Sensitivity& sens,
+                                    const std::vector<double>& eps_min) {
   const Scene& sc = ref.scene();
-  const std::size_t nb = ref.bands();
-  const phys::BrdfModel& model = *sc.materials[m].model;
-  SolarEvaluator ev(ref, m);
-  const double B = sc.budget_bt_K;
-  // Radiance error of L_S worth B in recovered temperature (and within the relative budget).
-  std::vector<double> tol_rad(nb);
-  for (std::size_t b = 0; b < nb; ++b)
-    tol_rad[b] =
-        eps_min[b] * std::min(B * sens.dLdT_min[b], sc.budget_relative_radiance * sens.L_min[b]);
-  SolarResult r;
+  std::vector<double> tol_rad(ref.bands());
+  for (std::size_t b = 0; b < tol_rad.size(); ++b)
+    tol_rad[b] = eps_min[b] * std::min(sc.budget_bt_K * sens.dLdT_min[b],
+                                       sc.budget_relative_radiance * sens.L_min[b]);
+  return tol_rad;
+}
 
-  // Survey of the domain: a grid of views and incidences, plus the exact specular direction.
+// The log2 table's floor radiance: 1 % of the smallest band tolerance.
+double solar_floor(const std::vector<double>& tol_rad) {
+  double tol_min = 1e300;
+  for (const double x : tol_rad) tol_min = std::min(tol_min, x);
+  return 0.01 * tol_min;
+}
+
+// Survey of the domain: a grid of views and incidences, plus the exact specular direction.
+std::vector<Point> survey_points(const rt::CorrectionTable& t) {
   std::vector<Point> survey;
   for (int i = 0; i < 5; ++i) {
     const double ti = t.theta_i_lo + (t.theta_i_hi - t.theta_i_lo) * i / 4.0;
@@ -311,19 +317,50 @@ SolarResult build_solar(const Reference& ref, std::size_t m, const rt::Correctio
     if (ti <= t.theta_s_hi && ti >= t.theta_s_lo)
       survey.push_back({ti, 0.0, 0.0});  // exact specular
   }
-  double effect = 0;  // max L_S / tol_rad * B
-  bool constant = model.lobe_width_rad(ref.band(0).band.center_um, 0.5) == 0.0;
+  return survey;
+}
+
+// What the survey says of a material's solar term: its largest temperature effect (max over
+// the survey and bands of L_S / tol_rad * B) and whether it is angle-independent (L_S /
+// cos(theta_i) identical everywhere, 1e-12 relative: then f0 = that ratio per band).
+struct SolarSurvey {
+  double effect_K = 0;
+  bool constant = false;
   std::vector<double> f0;
+};
+
+SolarSurvey survey_solar(SolarEvaluator& ev, const phys::BrdfModel& model, const Reference& ref,
+                         const std::vector<Point>& survey, const std::vector<double>& tol_rad) {
+  const std::size_t nb = ref.bands();
+  const double B = ref.scene().budget_bt_K;
+  SolarSurvey r;
+  r.constant = model.lobe_width_rad(ref.band(0).band.center_um, 0.5) == 0.0;
   for (const Point& p : survey) {
     const auto& ls = ev.at(p);
-    for (std::size_t b = 0; b < nb; ++b) effect = std::max(effect, ls[b] / tol_rad[b] * B);
-    // Lambertian test: L_S / cos(theta_i) identical everywhere (1e-12 relative).
+    for (std::size_t b = 0; b < nb; ++b) r.effect_K = std::max(r.effect_K, ls[b] / tol_rad[b] * B);
     std::vector<double> f(nb);
     for (std::size_t b = 0; b < nb; ++b) f[b] = ls[b] / std::cos(p.ti);
-    if (f0.empty()) f0 = f;
-    for (std::size_t b = 0; b < nb && constant; ++b)
-      if (std::abs(f[b] - f0[b]) > 1e-12 * std::abs(f0[b])) constant = false;
+    if (r.f0.empty()) r.f0 = f;
+    for (std::size_t b = 0; b < nb && r.constant; ++b)
+      if (std::abs(f[b] - r.f0[b]) > 1e-12 * std::abs(r.f0[b])) r.constant = false;
   }
+  return r;
+}
+
+SolarResult build_solar(const Reference& ref, std::size_t m, const rt::CorrectionTable& t,
+                        const Sensitivity& sens, const std::vector<double>& eps_min, double scale,
+                        const BakeOptions& o) {
+  const Scene& sc = ref.scene();
+  const std::size_t nb = ref.bands();
+  const phys::BrdfModel& model = *sc.materials[m].model;
+  SolarEvaluator ev(ref, m);
+  const double B = sc.budget_bt_K;
+  const std::vector<double> tol_rad = solar_tolerance(ref, sens, eps_min);
+  SolarResult r;
+  const SolarSurvey sv = survey_solar(ev, model, ref, survey_points(t), tol_rad);
+  const double effect = sv.effect_K;
+  const bool constant = sv.constant;
+  const std::vector<double>& f0 = sv.f0;
   r.max_effect_K = effect;
   if (!o.force_table && effect <= kShareDrop * scale * B) {
     r.part.solar = rt::SolarKind::kNone;
@@ -342,9 +379,7 @@ SolarResult build_solar(const Reference& ref, std::size_t m, const rt::Correctio
   }
 
   // Log2-domain table.
-  double tol_min = 1e300;
-  for (const double x : tol_rad) tol_min = std::min(tol_min, x);
-  const double floor = 0.01 * tol_min;
+  const double floor = solar_floor(tol_rad);
   const double share_i = kShareInterp * scale, share_r = kShareRank * scale;
   auto tol_y = [&](double ls, std::size_t b, double share, bool capped) {
     // The log2 error that moves L_S by share * tol_rad; where L_S exceeds the saturation cap
@@ -520,6 +555,17 @@ SolarResult build_solar(const Reference& ref, std::size_t m, const rt::Correctio
   return r;
 }
 
+// The per-band atmosphere table (correction_table.h columns) of the reference chain.
+ScaledColumns atmosphere_columns(const Reference& ref) {
+  std::vector<double> atm;
+  for (std::size_t b = 0; b < ref.bands(); ++b) {
+    const BandConstants& c = ref.band(b);
+    atm.insert(atm.end(), {c.tau, c.path, c.down, c.sun, c.sat});
+  }
+  return ScaledColumns::encode(static_cast<std::uint32_t>(ref.bands()), rt::kAtmosphereColumns,
+                               atm);
+}
+
 std::uint64_t scaled_bytes(const ScaledColumns& s) {
   return 4ull * (s.raw.size() + s.frac_bits.size());
 }
@@ -556,12 +602,7 @@ BakeResult bake(const Scene& sc, const BakeOptions& o, const Reference& ref) {
   t.theta_s_lo = res.domain.theta_s_lo_rad;
   t.theta_s_hi = res.domain.theta_s_hi_rad;
   t.glint_threshold = sc.glint_threshold;
-  std::vector<double> atm;
-  for (std::size_t b = 0; b < nb; ++b) {
-    const BandConstants& c = ref.band(b);
-    atm.insert(atm.end(), {c.tau, c.path, c.down, c.sun, c.sat});
-  }
-  t.atmosphere = ScaledColumns::encode(static_cast<std::uint32_t>(nb), rt::kAtmosphereColumns, atm);
+  t.atmosphere = atmosphere_columns(ref);
   logline(o, "bake: " + std::to_string(nb) + " bands, " + std::to_string(sc.materials.size()) +
                  " materials, theta_i " + num(t.theta_i_lo * kRadToDeg) + ".." +
                  num(t.theta_i_hi * kRadToDeg) + " deg, theta_s " + num(t.theta_s_lo * kRadToDeg) +
@@ -678,6 +719,193 @@ BakeResult bake(const Scene& sc, const BakeOptions& o, const Reference& ref) {
   return res;
 }
 
+// ----------------------------------------------------------------------------------------------
+// Atmosphere-only re-bake
+
+namespace {
+
+std::string deg_range(double lo_rad, double hi_rad) {
+  return num(lo_rad * kRadToDeg, 6) + ".." + num(hi_rad * kRadToDeg, 6) + " deg";
+}
+
+// The PROV value of `key` ("" when absent).
+std::string prov_value(const lut::LutFile& f, const std::string& key) {
+  if (!f.has("PROV")) return "";
+  std::istringstream in(f.text("PROV"));
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind(key + " = ", 0) == 0) return line.substr(key.size() + 3);
+  return "";
+}
+
+// One line naming the first difference between the reused table and the scene, or "".
+std::string reuse_mismatch(const Scene& sc, const GeometryDomain& d, const rt::CorrectionTable& old,
+                           const lut::LutFile& f) {
+  const std::size_t nb = sc.bands.size();
+  if (old.bands() != nb)
+    return "has " + std::to_string(old.bands()) + " bands, the scene " + std::to_string(nb);
+  for (std::size_t b = 0; b < nb; ++b)
+    if (old.center_um[b] != sc.bands[b].center_um || old.fwhm_um[b] != sc.bands[b].fwhm_um)
+      return "band " + std::to_string(b) + " is " + num(old.center_um[b], 8) + " um, FWHM " +
+             num(old.fwhm_um[b], 8) + " um; the scene's " + num(sc.bands[b].center_um, 8) +
+             " um, FWHM " + num(sc.bands[b].fwhm_um, 8) + " um";
+  if (old.materials.size() != sc.materials.size())
+    return "has " + std::to_string(old.materials.size()) + " materials, the scene " +
+           std::to_string(sc.materials.size());
+  for (std::size_t m = 0; m < sc.materials.size(); ++m) {
+    if (old.materials[m].name != sc.materials[m].name)
+      return "material " + std::to_string(m) + " is '" + old.materials[m].name +
+             "', the scene's '" + sc.materials[m].name + "'";
+    const std::string tag = "MODEL." + std::to_string(m);
+    if (!f.has(tag) || f.text(tag) != sc.materials[m].model_text)
+      return "material '" + sc.materials[m].name + "': its model file differs from the one baked";
+  }
+  const auto same = [](double a, double b) { return std::abs(a - b) <= 1e-12; };
+  if (!same(old.theta_i_lo, d.theta_i_lo_rad) || !same(old.theta_i_hi, d.theta_i_hi_rad))
+    return "theta_i domain " + deg_range(old.theta_i_lo, old.theta_i_hi) + ", the scene's " +
+           deg_range(d.theta_i_lo_rad, d.theta_i_hi_rad);
+  if (!same(old.theta_s_lo, d.theta_s_lo_rad) || !same(old.theta_s_hi, d.theta_s_hi_rad))
+    return "theta_s domain " + deg_range(old.theta_s_lo, old.theta_s_hi) + ", the scene's " +
+           deg_range(d.theta_s_lo_rad, d.theta_s_hi_rad);
+  if (old.glint_threshold != sc.glint_threshold)
+    return "glint threshold " + num(old.glint_threshold) + ", the scene's " +
+           num(sc.glint_threshold);
+  if (old.bt.t_lo_K != sc.table_T_lo_K || old.bt.t_hi_K != sc.table_T_hi_K)
+    return "table temperatures " + num(old.bt.t_lo_K) + ".." + num(old.bt.t_hi_K) +
+           " K, the scene's " + num(sc.table_T_lo_K) + ".." + num(sc.table_T_hi_K) + " K";
+  std::ostringstream budget;
+  budget << sc.budget_bt_K;
+  if (prov_value(f, "budget_bt_K") != budget.str())
+    return "budget " + prov_value(f, "budget_bt_K") + " K, the scene's " + budget.str() + " K";
+  return "";
+}
+
+}  // namespace
+
+BakeResult rebake_atmosphere(const Scene& sc, const lut::LutFile& old_file, const BakeOptions& o,
+                             bool run_check) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const rt::CorrectionTable old = rt::load_table(old_file);
+  BakeResult res;
+  res.domain = derive_domain(sc);
+  if (const std::string why = reuse_mismatch(sc, res.domain, old, old_file); !why.empty())
+    throw InputError(old_file.source() + ": cannot reuse for " + sc.source + ": " + why);
+  const Reference ref(sc);
+  const std::size_t nb = ref.bands();
+  const auto nb32 = static_cast<std::uint32_t>(nb);
+  rt::CorrectionTable& t = res.table;
+  t = old;
+  t.atmosphere = atmosphere_columns(ref);
+  res.bt_why = build_bt(ref, sc, o, &t.bt, &t.emission_bt);
+  const Sensitivity sens = sensitivities(ref);
+  const double B = sc.budget_bt_K;
+  for (std::size_t m = 0; m < sc.materials.size(); ++m) {
+    rt::MaterialTable& mt = t.materials[m];
+    MaterialDecision dec;
+    dec.name = mt.name;
+    // eps_min over the stored emissivity rows (the full bake also takes its midpoints).
+    std::vector<double> eps_min(nb, 1.0);
+    for (std::uint32_t r = 0; r < mt.eps.rows; ++r)
+      for (std::uint32_t b = 0; b < nb32; ++b)
+        eps_min[b] = std::min(eps_min[b], mt.eps.value(r, b));
+    const std::vector<double> tol_rad = solar_tolerance(ref, sens, eps_min);
+    SolarEvaluator ev(ref, m);
+    const SolarSurvey survey =
+        survey_solar(ev, *sc.materials[m].model, ref, survey_points(t), tol_rad);
+    const bool drop = !o.force_table && survey.effect_K <= kShareDrop * o.share_scale * B;
+    if (drop != (mt.solar == rt::SolarKind::kNone))
+      throw InputError(old_file.source() + ": cannot reuse for " + sc.source + ": material '" +
+                       mt.name + "': its solar term, now worth " + num(survey.effect_K) +
+                       " K, crosses the drop threshold " + num(kShareDrop * o.share_scale * B) +
+                       " K: bake the scene in full");
+    // The per-band irradiance ratio E'_b / E_b: the solar term scales with it.
+    std::vector<double> ratio(nb, 1.0);
+    double r_lo = 1e300, r_hi = 0;
+    for (std::uint32_t b = 0; b < nb32; ++b) {
+      const double e_old = old.atmosphere.value(b, rt::kColSolarIrradiance);
+      const double e_new = t.atmosphere.value(b, rt::kColSolarIrradiance);
+      if (mt.solar != rt::SolarKind::kNone && !(e_old > 0) && e_new > 0)
+        throw InputError(old_file.source() + ": cannot reuse for " + sc.source + ": band " +
+                         std::to_string(b) + " had no solar irradiance: bake the scene in full");
+      ratio[b] = e_old > 0 ? e_new / e_old : 1.0;
+      r_lo = std::min(r_lo, ratio[b]);
+      r_hi = std::max(r_hi, ratio[b]);
+    }
+    dec.max_solar_effect_K = survey.effect_K;
+    if (mt.solar == rt::SolarKind::kNone) {
+      dec.solar = "dropped";
+      dec.solar_why = "dropped: the whole solar term is worth at most " + num(survey.effect_K) +
+                      " K over the domain (re-checked)";
+    } else if (mt.solar == rt::SolarKind::kLambertian) {
+      std::vector<double> c(nb);
+      for (std::uint32_t b = 0; b < nb32; ++b) c[b] = mt.lambertian.value(0, b) * ratio[b];
+      mt.lambertian = ScaledColumns::encode(1, static_cast<std::uint32_t>(nb), c);
+      dec.solar = "lambertian";
+      dec.solar_why = "angle-independent BRDF: c_b scaled by E'_b / E_b (" + num(r_lo, 6) + ".." +
+                      num(r_hi, 6) + ")";
+    } else {
+      // log2(E' cos f + F') = log2(E cos f + F) + log2(E'/E) up to the floor: the offset takes
+      // log2(E'_b / E_b), the floor is re-derived (F' = 0.01 min tol_rad, as a full bake) and
+      // L_S then carries the bias F E'_b / E_b - F' in band b.
+      const double floor_old = mt.floor_radiance;
+      const double floor_new = solar_floor(tol_rad);
+      std::vector<double> offset(nb);
+      double bias_K = 0;
+      for (std::uint32_t b = 0; b < nb32; ++b) {
+        offset[b] = mt.offset.value(0, b) + std::log2(ratio[b]);
+        bias_K = std::max(bias_K, std::abs(floor_old * ratio[b] - floor_new) / tol_rad[b] * B);
+      }
+      mt.offset = ScaledColumns::encode(1, static_cast<std::uint32_t>(nb), offset);
+      mt.floor_radiance = floor_new;
+      dec.solar = "table";
+      dec.solar_why = "log2 table reused (" + std::to_string(mt.axis_theta_i.n) + " x " +
+                      std::to_string(mt.axis_p.n) + " x " + std::to_string(mt.axis_q.n) +
+                      ", rank " + std::to_string(mt.basis.cols) +
+                      "): offsets + log2(E'_b / E_b) (ratio " + num(r_lo, 6) + ".." + num(r_hi, 6) +
+                      "), floor " + num(floor_old) + " -> " + num(floor_new) +
+                      " W m^-2 sr^-1 um^-1 (bias at most " + num(bias_K) + " K)";
+      dec.n_theta_i = mt.axis_theta_i.n;
+      dec.n_p = mt.axis_p.n;
+      dec.n_q = mt.axis_q.n;
+      dec.rank = mt.basis.cols;
+    }
+    dec.emissivity = mt.emissivity == rt::EmissivityKind::kConstant ? "constant" : "table";
+    dec.emissivity_why = "reused (independent of the atmosphere)";
+    dec.n_theta_s = mt.emissivity == rt::EmissivityKind::kTable ? mt.axis_theta_s.n : 1;
+    dec.bytes = scaled_bytes(mt.lambertian) + scaled_bytes(mt.basis) + scaled_bytes(mt.weights) +
+                scaled_bytes(mt.offset) + scaled_bytes(mt.eps);
+    res.materials.push_back(dec);
+  }
+  rt::validate_table(t, "re-bake");
+  std::ostringstream rep;
+  rep << "scene '" << sc.name << "': atmosphere re-baked from " << old_file.source() << " (" << nb
+      << " bands, " << sc.materials.size() << " materials; no BRDF table recomputed)\n";
+  rep << "brightness tables: " << res.bt_why << "\n";
+  for (const auto& d : res.materials)
+    rep << "material '" << d.name << "'\n  solar term: " << d.solar_why
+        << "\n  emissivity: " << d.emissivity_why << "\n";
+  if (run_check) {
+    std::vector<ErrorStats> per;
+    res.error = measure_table(ref, t, o.check, &per);
+    for (std::size_t m = 0; m < per.size(); ++m) {
+      res.materials[m].error = per[m];
+      rep << "material '" << res.materials[m].name << "' error: " << describe(per[m]) << "\n";
+    }
+    res.meets_budget = res.error.worst_bt_K <= sc.budget_bt_K &&
+                       res.error.worst_rel_radiance <= sc.budget_relative_radiance &&
+                       res.error.n_refused == 0 && res.error.n_outside_flags == 0;
+    rep << "achieved: " << describe(res.error) << "\n"
+        << (res.meets_budget ? "budget met" : "BUDGET NOT MET") << "\n";
+  } else {
+    res.measured = false;
+    rep << "end-to-end check not run (--quick): brdf lut-check measures the table\n";
+  }
+  res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  rep << "re-bake " << num(res.seconds) << " s\n";
+  res.report = rep.str();
+  return res;
+}
+
 void write_lut(const BakeResult& r, const Scene& sc, const std::string& path,
                const std::string& tool_version) {
   lut::FileWriter w = rt::table_writer(r.table);
@@ -716,7 +944,11 @@ void write_lut(const BakeResult& r, const Scene& sc, const std::string& path,
   prov << "achieved_worst_rel_radiance = " << r.error.worst_rel_radiance << "\n";
   prov << "achieved_n_samples = " << r.error.n_samples << "\n";
   prov << "achieved_kernel_path = " << rt::kernel_path_name(rt::best_kernel_path()) << "\n";
-  prov << "meets_budget = " << (r.meets_budget ? "true" : "false") << "\n";
+  prov << "meets_budget = "
+       << (!r.measured      ? "not measured"
+           : r.meets_budget ? "true"
+                            : "false")
+       << "\n";
   w.add_text("PROV", prov.str());
   w.add_text("SCENE", sc.text);
   for (std::size_t m = 0; m < sc.materials.size(); ++m)

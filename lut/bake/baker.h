@@ -19,6 +19,7 @@
 #include "lut/bake/domain.h"
 #include "lut/bake/reference.h"
 #include "lut/bake/scene.h"
+#include "lut/format/lut_file.h"
 #include "lut/runtime/correction_table.h"
 
 namespace brdf::bake {
@@ -61,6 +62,7 @@ struct BakeResult {
   std::string bt_why;
   ErrorStats error;
   bool meets_budget = false;
+  bool measured = true;  // false: the end-to-end check was not run (rebake_atmosphere, quick)
   double seconds = 0;
   std::string report;  // what was kept, dropped and why; sizes; achieved errors
 };
@@ -68,6 +70,21 @@ struct BakeResult {
 BakeResult bake(const Scene& scene, const BakeOptions& options);
 // The same with a caller's reference chain (its HDR cache is shared across bakes of one scene).
 BakeResult bake(const Scene& scene, const BakeOptions& options, const Reference& reference);
+
+// Atmosphere-only re-bake (issue 18 item 5): the table of `old_file` (baked from a scene with
+// the same bands, materials and model files, geometry domain, glint threshold, table
+// temperature range and budget as `scene`: otherwise phys::InputError, one line naming the
+// first difference) with the scene's atmosphere, no BRDF table recomputed. Rebuilt: the
+// atmosphere columns and the brightness tables (plain and, with a spectral file, the emission's
+// B~_b / tau_b). Per material: the emissivity table is kept (it does not depend on the
+// atmosphere); a Lambertian c_b = E_sun,b f_b is scaled by r_b = E'_b / E_b; a log2 solar table
+// y = log2(L_S + F) takes r_b as an offset, log2(E' cos f + F r_b) = y + log2 r_b, with the
+// floor re-derived as a full bake would (F' = 0.01 min_b tol_b): L_S then carries the bias
+// F r_b - F' per band, reported in K; a dropped solar term is re-surveyed (BRDF values over the
+// domain, no table) and a material whose drop decision changes is refused (bake in full).
+// `check`: run the end-to-end measurement (else result.measured = false).
+BakeResult rebake_atmosphere(const Scene& scene, const lut::LutFile& old_file,
+                             const BakeOptions& options, bool check);
 
 // The file: the tables plus provenance text sections PROV (key = value lines), SCENE (the
 // scene file), MODEL.<m> (each material's model file) and REPORT (the bake report).

@@ -18,6 +18,7 @@ namespace {
 const char* kHelp =
     "usage: brdf bake --scene S.toml --out S.lut [--sign KEY] [--quiet] [--max-rank N] [--seed N]\n"
     "                 [--check-theta-s N] [--check-geometries N] [--check-temperatures N]\n"
+    "       brdf bake --scene S.toml --reuse OLD.lut --out S.lut [--quick] [--sign KEY] ...\n"
     "\n"
     "Bakes one scene's correction tables: derives the geometry domain from the scene (sun\n"
     "zenith range or time window and place, field of view and attitude limits, facet tilts),\n"
@@ -48,6 +49,18 @@ const char* kHelp =
     "What remains is eps and f varying inside a band (taken at the band centre): the report\n"
     "estimates it per material from the model at centre +- FWHM. The bake also reports the\n"
     "table's error against that file's full-resolution truth.\n"
+    "\n"
+    "Atmosphere-only re-bake (--reuse OLD.lut): a new atmosphere (a second flight, a new\n"
+    "radiosonde) for a table baked from the same bands, materials and model files, geometry\n"
+    "domain, glint threshold, table temperatures and budget (anything else is refused with one\n"
+    "line naming the first difference, exit status 2). No BRDF table is recomputed: the\n"
+    "atmosphere columns and the brightness tables are rebuilt, the emissivity tables kept, a\n"
+    "Lambertian solar term scaled by E'_b / E_b, a log2 solar table shifted by log2(E'_b / E_b)\n"
+    "with its floor re-derived (the bias that leaves is reported in K); a material whose solar\n"
+    "term crosses the drop threshold needs a full bake (refused). The end-to-end check runs\n"
+    "after, unless --quick (then PROV says meets_budget = not measured; brdf lut-check measures).\n"
+    "  --reuse OLD.lut       re-bake the atmosphere of OLD.lut for S.toml (above)\n"
+    "  --quick               with --reuse: skip the end-to-end check\n"
     "  --sign KEY            sign the table with the secret key file KEY (`brdf keygen`;\n"
     "                        mode 0600 required); read before the bake starts\n"
     "  --max-rank N          largest spectral x angular rank tried (default 12, at most 16)\n"
@@ -59,8 +72,8 @@ const char* kHelp =
 int run_bake(int argc, char** argv) {
   Args args(argc, argv,
             {"scene", "out", "sign", "max-rank", "seed", "check-theta-s", "check-geometries",
-             "check-temperatures"},
-            {"quiet"});
+             "check-temperatures", "reuse"},
+            {"quiet", "quick"});
   if (args.help()) {
     std::fputs(kHelp, stdout);
     return 0;
@@ -88,8 +101,19 @@ int run_bake(int argc, char** argv) {
       return 2;
     }
   }
+  if (args.has("quick") && !args.get("reuse")) throw UsageError("--quick needs --reuse");
   const bake::Scene scene = bake::read_scene(scene_path);
-  const bake::BakeResult r = bake::bake(scene, opt);
+  bake::BakeResult r;
+  if (const auto reuse = args.get("reuse")) {
+    try {
+      r = bake::rebake_atmosphere(scene, lut::LutFile::read(*reuse), opt, !args.has("quick"));
+    } catch (const lut::FormatError& e) {  // an unreadable or invalid OLD table
+      std::fprintf(stderr, "brdf bake: %s\n", e.what());
+      return 2;
+    }
+  } else {
+    r = bake::bake(scene, opt);
+  }
   try {
     if (key) {
       // The unsigned table never appears under the output name.
@@ -110,7 +134,7 @@ int run_bake(int argc, char** argv) {
     return 1;
   }
   std::fputs(r.report.c_str(), stdout);
-  if (scene.atmosphere) {
+  if (scene.atmosphere && r.measured) {
     // The scene names a spectral atmosphere: the table also against its full-resolution truth.
     std::fputs(bake::describe_atmosphere(scene).c_str(), stdout);
     const bake::AtmosphereTruth truth(scene.atmosphere, scene);
@@ -124,7 +148,7 @@ int run_bake(int argc, char** argv) {
     std::printf("wrote %s (signed, key id %s)\n", out.c_str(), key->public_key().id_hex().c_str());
   else
     std::printf("wrote %s\n", out.c_str());
-  return r.meets_budget ? 0 : 3;
+  return !r.measured || r.meets_budget ? 0 : 3;
 }
 
 const Registration reg{{"bake", "bake a scene's fixed-point correction tables (.lut)", &run_bake}};
