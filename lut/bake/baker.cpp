@@ -347,64 +347,37 @@ SolarSurvey survey_solar(SolarEvaluator& ev, const phys::BrdfModel& model, const
   return r;
 }
 
-SolarResult build_solar(const Reference& ref, std::size_t m, const rt::CorrectionTable& t,
-                        const Sensitivity& sens, const std::vector<double>& eps_min, double scale,
-                        const BakeOptions& o) {
-  const Scene& sc = ref.scene();
-  const std::size_t nb = ref.bands();
-  const phys::BrdfModel& model = *sc.materials[m].model;
-  SolarEvaluator ev(ref, m);
-  const double B = sc.budget_bt_K;
-  const std::vector<double> tol_rad = solar_tolerance(ref, sens, eps_min);
-  SolarResult r;
-  const SolarSurvey sv = survey_solar(ev, model, ref, survey_points(t), tol_rad);
-  const double effect = sv.effect_K;
-  const bool constant = sv.constant;
-  const std::vector<double>& f0 = sv.f0;
-  r.max_effect_K = effect;
-  if (!o.force_table && effect <= kShareDrop * scale * B) {
-    r.part.solar = rt::SolarKind::kNone;
-    r.why = "dropped: the whole solar term is worth at most " + num(effect) +
-            " K over the domain (<= " + num(kShareDrop * scale * B) + " K)";
-    return r;
+// The log2 error that moves L_S by share * tol_rad in band b; where L_S exceeds the saturation
+// cap every sample is flagged, so the point itself needs no accuracy (interpolation check,
+// capped = false) or the cap's accuracy (nodes, which neighbouring points interpolate from).
+struct Log2Tolerance {
+  const std::vector<double>& tol_rad;
+  const std::vector<double>& cap;
+  double floor;
+  double operator()(double ls, std::size_t b, double share, bool capped) const {
+    if (!capped && ls > cap[b]) return 1e300;
+    return share * tol_rad[b] / (std::min(ls + floor, cap[b]) * std::log(2.0));
   }
-  if (!o.force_table && constant) {
-    r.part.solar = rt::SolarKind::kLambertian;
-    r.part.lambertian = ScaledColumns::encode(1, static_cast<std::uint32_t>(nb), f0);
-    r.why =
-        "angle-independent BRDF: L_S = c_b cos(theta_i), no angular table (solar term worth up "
-        "to " +
-        num(effect) + " K)";
-    return r;
-  }
+};
 
-  // Log2-domain table.
-  const double floor = solar_floor(tol_rad);
-  const double share_i = kShareInterp * scale, share_r = kShareRank * scale;
-  auto tol_y = [&](double ls, std::size_t b, double share, bool capped) {
-    // The log2 error that moves L_S by share * tol_rad; where L_S exceeds the saturation cap
-    // every sample is flagged, so the point itself needs no accuracy (interpolation check) or
-    // the cap's accuracy (nodes, which neighbouring points interpolate from).
-    if (!capped && ls > sens.cap[b]) return 1e300;
-    return share * tol_rad[b] / (std::min(ls + floor, sens.cap[b]) * std::log(2.0));
-  };
-  double w = 0;
-  for (std::size_t b = 0; b < nb; ++b)
-    w = std::max(
-        w, model.lobe_width_rad(ref.band(b).band.center_um, 0.5 * (t.theta_i_lo + t.theta_i_hi)));
-  const rt::SlopeBox box = rt::slope_box(t.theta_i_lo, t.theta_i_hi, t.theta_s_hi);
-  Axis ax0{t.theta_i_lo, t.theta_i_hi, (t.theta_i_hi - t.theta_i_lo) > 1.0 * kDegToRad ? 4u : 2u};
-  Axis ax1{box.p_lo, box.p_hi, 17};
-  Axis ax2{0.0, box.q_hi, 9};
-  const double c = std::max(2.0 * std::sin(w), 1e-4);
-  if (o.asinh_axes && w > 0 && c < (ax1.hi - ax1.lo) / 8) {
-    ax1.mapping = ax2.mapping = AxisMapping::kAsinh;
-    ax1.scale = ax2.scale = c;
-  }
-  std::mt19937_64 rng(12345 + m);
+// The nodes of a log2 table: y = log2(L_S + floor) and L_S, node-major, and how the grid ended.
+struct Log2Grid {
+  std::vector<double> Y, LS;
+  std::string note;
+};
+
+// Grows the (theta_i, p, q) grid from the given axes, doubling the axis whose midpoint error is
+// worst, until the tricubic interpolation error of y at cell midpoints (other axes at random
+// nodes, half of them on the specular lobe) is within share_i, or the node limit is reached.
+Log2Grid grow_log2_grid(SolarEvaluator& ev, const rt::CorrectionTable& t, std::size_t nb,
+                        double floor, const Log2Tolerance& tol_y, double share_i, double B,
+                        double w, const BakeOptions& o, std::mt19937_64& rng, Axis* ax0_,
+                        Axis* ax1_, Axis* ax2_) {
+  Axis &ax0 = *ax0_, &ax1 = *ax1_, &ax2 = *ax2_;
   std::uniform_real_distribution<double> u01(0, 1);
-  std::vector<double> Y;   // node-major y values
-  std::vector<double> LS;  // node-major L_S
+  Log2Grid out;
+  std::vector<double>& Y = out.Y;    // node-major y values
+  std::vector<double>& LS = out.LS;  // node-major L_S
   auto nodes_of = [&](const Axis& a0, const Axis& a1, const Axis& a2) {
     const std::size_t n = std::size_t{a0.n} * a1.n * a2.n;
     Y.assign(n * nb, 0);
@@ -440,7 +413,6 @@ SolarResult build_solar(const Reference& ref, std::size_t m, const rt::Correctio
       if (std::abs(a.node(j) - x) < std::abs(a.node(best) - x)) best = j;
     return best;
   };
-  std::string grid_note;
   for (int iter = 0;; ++iter) {
     nodes_of(ax0, ax1, ax2);
     double e[3] = {0, 0, 0};
@@ -486,25 +458,40 @@ SolarResult build_solar(const Reference& ref, std::size_t m, const rt::Correctio
                    std::to_string(ax2.n) + ": interpolation error / share = " + num(e[0]) + " + " +
                    num(e[1]) + " + " + num(e[2]));
     if (total <= 1.0) {
-      grid_note = "interpolation " + num(total * share_i * B) + " K of its " + num(share_i * B) +
-                  " K share";
+      out.note = "interpolation " + num(total * share_i * B) + " K of its " + num(share_i * B) +
+                 " K share";
       break;
     }
     int worst_axis = static_cast<int>(std::max_element(e, e + 3) - e);
     Axis* target = worst_axis == 0 ? &ax0 : worst_axis == 1 ? &ax1 : &ax2;
     const std::uint64_t grown = nodes / target->n * (2 * target->n - 1);
     if (grown > o.max_table_nodes) {
-      grid_note = "grid growth stopped at the node limit " + std::to_string(o.max_table_nodes) +
-                  " with interpolation at " + num(total) + " x its share";
+      out.note = "grid growth stopped at the node limit " + std::to_string(o.max_table_nodes) +
+                 " with interpolation at " + num(total) + " x its share";
       break;
     }
     target->n = 2 * target->n - 1;
   }
 
-  // Spectral x angular factorization of y (log2 domain): y = offset_b + sum_k U_k(node) V_k(b).
-  const std::size_t N = std::size_t{ax0.n} * ax1.n * ax2.n;
+  return out;
+}
+
+// Spectral x angular factorization of y (log2 domain): y = offset_b + sum_k U_k(node) V_k(b),
+// the offsets the band means over the nodes, the rank the smallest whose truncation error is
+// within share_r at every node (at most max_rank).
+struct LowRank {
+  std::vector<double> basis, weights, offset;  // N x rank, rank x bands, bands
+  std::uint32_t rank = 0;
+  double rank_err = 0;  // truncation error / share
+};
+
+LowRank factorize_log2(const Log2Grid& grid, std::size_t N, std::size_t nb, std::uint32_t max_rank,
+                       const Log2Tolerance& tol_y, double share_r) {
+  const std::vector<double>&Y = grid.Y, &LS = grid.LS;
+  LowRank out;
   Eigen::MatrixXd M(N, nb);
-  std::vector<double> offset(nb, 0.0);
+  std::vector<double>& offset = out.offset;
+  offset.assign(nb, 0.0);
   for (std::size_t b = 0; b < nb; ++b) {
     for (std::size_t n = 0; n < N; ++n) offset[b] += Y[n * nb + b];
     offset[b] /= static_cast<double>(N);
@@ -516,10 +503,8 @@ SolarResult build_solar(const Reference& ref, std::size_t m, const rt::Correctio
   const auto& V = svd.matrixV();
   const auto& S = svd.singularValues();
   Eigen::MatrixXd R = M;
-  std::uint32_t rank = 0;
-  double rank_err = 0;
-  const std::uint32_t max_rank =
-      std::min<std::uint32_t>({o.max_rank, rt::kMaxRank, static_cast<std::uint32_t>(nb)});
+  std::uint32_t& rank = out.rank;
+  double& rank_err = out.rank_err;
   for (std::uint32_t k = 1; k <= max_rank; ++k) {
     R -= S(k - 1) * U.col(k - 1) * V.col(k - 1).transpose();
     rank_err = 0;
@@ -531,12 +516,76 @@ SolarResult build_solar(const Reference& ref, std::size_t m, const rt::Correctio
     rank = k;
     if (rank_err <= 1.0) break;
   }
-  std::vector<double> basis(N * rank), weights(std::size_t{rank} * nb);
+  std::vector<double>&basis = out.basis, &weights = out.weights;
+  basis.assign(N * rank, 0.0);
+  weights.assign(std::size_t{rank} * nb, 0.0);
   for (std::size_t n = 0; n < N; ++n)
     for (std::uint32_t k = 0; k < rank; ++k)
       basis[n * rank + k] = U(static_cast<Eigen::Index>(n), k) * S(k);
   for (std::uint32_t k = 0; k < rank; ++k)
     for (std::size_t b = 0; b < nb; ++b) weights[k * nb + b] = V(static_cast<Eigen::Index>(b), k);
+  return out;
+}
+
+SolarResult build_solar(const Reference& ref, std::size_t m, const rt::CorrectionTable& t,
+                        const Sensitivity& sens, const std::vector<double>& eps_min, double scale,
+                        const BakeOptions& o) {
+  const Scene& sc = ref.scene();
+  const std::size_t nb = ref.bands();
+  const phys::BrdfModel& model = *sc.materials[m].model;
+  SolarEvaluator ev(ref, m);
+  const double B = sc.budget_bt_K;
+  const std::vector<double> tol_rad = solar_tolerance(ref, sens, eps_min);
+  SolarResult r;
+  const SolarSurvey sv = survey_solar(ev, model, ref, survey_points(t), tol_rad);
+  const double effect = sv.effect_K;
+  const bool constant = sv.constant;
+  const std::vector<double>& f0 = sv.f0;
+  r.max_effect_K = effect;
+  if (!o.force_table && effect <= kShareDrop * scale * B) {
+    r.part.solar = rt::SolarKind::kNone;
+    r.why = "dropped: the whole solar term is worth at most " + num(effect) +
+            " K over the domain (<= " + num(kShareDrop * scale * B) + " K)";
+    return r;
+  }
+  if (!o.force_table && constant) {
+    r.part.solar = rt::SolarKind::kLambertian;
+    r.part.lambertian = ScaledColumns::encode(1, static_cast<std::uint32_t>(nb), f0);
+    r.why =
+        "angle-independent BRDF: L_S = c_b cos(theta_i), no angular table (solar term worth up "
+        "to " +
+        num(effect) + " K)";
+    return r;
+  }
+
+  // Log2-domain table.
+  const double floor = solar_floor(tol_rad);
+  const double share_i = kShareInterp * scale, share_r = kShareRank * scale;
+  const Log2Tolerance tol_y{tol_rad, sens.cap, floor};
+  double w = 0;
+  for (std::size_t b = 0; b < nb; ++b)
+    w = std::max(
+        w, model.lobe_width_rad(ref.band(b).band.center_um, 0.5 * (t.theta_i_lo + t.theta_i_hi)));
+  const rt::SlopeBox box = rt::slope_box(t.theta_i_lo, t.theta_i_hi, t.theta_s_hi);
+  Axis ax0{t.theta_i_lo, t.theta_i_hi, (t.theta_i_hi - t.theta_i_lo) > 1.0 * kDegToRad ? 4u : 2u};
+  Axis ax1{box.p_lo, box.p_hi, 17};
+  Axis ax2{0.0, box.q_hi, 9};
+  const double c = std::max(2.0 * std::sin(w), 1e-4);
+  if (o.asinh_axes && w > 0 && c < (ax1.hi - ax1.lo) / 8) {
+    ax1.mapping = ax2.mapping = AxisMapping::kAsinh;
+    ax1.scale = ax2.scale = c;
+  }
+  std::mt19937_64 rng(12345 + m);
+  const Log2Grid grid =
+      grow_log2_grid(ev, t, nb, floor, tol_y, share_i, B, w, o, rng, &ax0, &ax1, &ax2);
+  const std::size_t N = std::size_t{ax0.n} * ax1.n * ax2.n;
+  const std::uint32_t max_rank =
+      std::min<std::uint32_t>({o.max_rank, rt::kMaxRank, static_cast<std::uint32_t>(nb)});
+  const LowRank lr = factorize_log2(grid, N, nb, max_rank, tol_y, share_r);
+  const std::uint32_t rank = lr.rank;
+  const double rank_err = lr.rank_err;
+  const std::string& grid_note = grid.note;
+  const std::vector<double>&basis = lr.basis, &weights = lr.weights, &offset = lr.offset;
   r.part.solar = rt::SolarKind::kTable;
   r.part.axis_theta_i = ax0;
   r.part.axis_p = ax1;

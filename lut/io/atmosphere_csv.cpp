@@ -31,13 +31,6 @@ const Unit kIrradianceUnits[] = {
     {"W_m2_um", SpectralDensity::per_um, 1.0},
     {"uW_cm2_cm-1", SpectralDensity::per_cm1, kMicroWattPerCm2ToWattPerM2}};
 
-std::string fmt(double v) {
-  std::ostringstream os;
-  os.precision(10);
-  os << v;
-  return os.str();
-}
-
 // Where a column of a given quantity is, with its unit.
 struct ColumnSpec {
   std::size_t index = 0;
@@ -155,7 +148,7 @@ AtmosphereSpectrum parse_atmosphere_csv(const std::string& text, const std::stri
     if (!spec) return;
     const double v = t.number(row, spec->index);
     if (!(v >= 0.0) || std::isinf(v))
-      throw InputError(t.where(row) + ": column '" + col.name + "' = " + fmt(v) +
+      throw InputError(t.where(row) + ": column '" + col.name + "' = " + message_number(v) +
                        " is negative or infinite (a radiance is finite and >= 0)");
     col.values.push_back(v * spec->unit.scale);
   };
@@ -163,25 +156,26 @@ AtmosphereSpectrum parse_atmosphere_csv(const std::string& text, const std::stri
     const double x = t.number(row, axis_col->index);
     const std::string& axis_name = t.columns[axis_col->index];
     if (!(x > 0.0) || std::isinf(x))
-      throw InputError(t.where(row) + ": column '" + axis_name + "' = " + fmt(x) +
+      throw InputError(t.where(row) + ": column '" + axis_name + "' = " + message_number(x) +
                        " is not a positive finite value");
     if (row >= 2) {
       const double d0 = s.x[row - 1] - s.x[row - 2], d1 = x - s.x[row - 1];
       if ((d0 > 0) != (d1 > 0) || d1 == 0)
-        throw InputError(t.where(row) + ": column '" + axis_name + "' = " + fmt(x) + " after " +
-                         fmt(s.x[row - 1]) + ": the spectral axis is not monotone");
+        throw InputError(t.where(row) + ": column '" + axis_name + "' = " + message_number(x) +
+                         " after " + message_number(s.x[row - 1]) +
+                         ": the spectral axis is not monotone");
     } else if (row == 1 && x == s.x[0]) {
-      throw InputError(t.where(row) + ": column '" + axis_name + "' = " + fmt(x) +
+      throw InputError(t.where(row) + ": column '" + axis_name + "' = " + message_number(x) +
                        " repeats the previous row: the spectral axis is not monotone");
     }
     s.x.push_back(x);
     s.line.push_back(t.line_numbers[row]);
     const double tau = tau_col ? t.number(row, tau_col->index) : 1.0;
     if (tau < 0.0)
-      throw InputError(t.where(row) + ": column 'transmission' = " + fmt(tau) +
+      throw InputError(t.where(row) + ": column 'transmission' = " + message_number(tau) +
                        " is negative (a transmission is in [0, 1])");
     if (!(tau <= 1.0))
-      throw InputError(t.where(row) + ": column 'transmission' = " + fmt(tau) +
+      throw InputError(t.where(row) + ": column 'transmission' = " + message_number(tau) +
                        " exceeds 1 (a transmission is in [0, 1])");
     s.tau.push_back(tau);
     read_nonnegative(s.path, path_col, row);
@@ -226,6 +220,13 @@ std::string format_atmosphere_csv(const AtmosphereSpectrum& s, const std::string
     if (s.sun.present()) os << "," << format_double(unscaled(s.sun, i));
     os << "\n";
   }
+  return os.str();
+}
+
+std::string message_number(double v) {
+  std::ostringstream os;
+  os.precision(10);
+  os << v;
   return os.str();
 }
 

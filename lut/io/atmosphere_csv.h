@@ -84,4 +84,7 @@ std::string format_atmosphere_csv(const AtmosphereSpectrum& s, const std::string
 // The documented column names and units (for --help and error messages).
 std::string atmosphere_csv_columns_help();
 
+// A value as the atmosphere readers' messages print it (10 significant digits).
+std::string message_number(double v);
+
 }  // namespace brdf::io

@@ -36,13 +36,6 @@ bool parse_double(const std::string& t, double* v) {
   return e != b && *e == '\0' && std::isfinite(*v);
 }
 
-std::string fmt(double v) {
-  std::ostringstream os;
-  os.precision(10);
-  os << v;
-  return os.str();
-}
-
 // A whitespace table: named columns, numeric rows with their line numbers.
 struct Table {
   std::string source;
@@ -131,22 +124,22 @@ void same_grid(const Table& a, std::size_t ca, const Table& b, std::size_t cb) {
   for (std::size_t i = 0; i < a.rows.size(); ++i) {
     const double x = a.rows[i][ca], y = b.rows[i][cb];
     if (std::fabs(x - y) > 1e-9 * std::fabs(x))
-      throw InputError(b.source + ":" + std::to_string(b.lines[i]) + ": spectral value " + fmt(y) +
-                       " differs from " + fmt(x) + " in " + a.source +
-                       " (the runs must share one spectral grid)");
+      throw InputError(b.source + ":" + std::to_string(b.lines[i]) + ": spectral value " +
+                       message_number(y) + " differs from " + message_number(x) + " in " +
+                       a.source + " (the runs must share one spectral grid)");
   }
 }
 
 void check_transmission(const Table& t, std::size_t i, double tau) {
   if (tau < 0.0 || tau > 1.0)
-    throw InputError(t.source + ":" + std::to_string(t.lines[i]) + ": transmission " + fmt(tau) +
-                     " is outside [0, 1]");
+    throw InputError(t.source + ":" + std::to_string(t.lines[i]) + ": transmission " +
+                     message_number(tau) + " is outside [0, 1]");
 }
 
 void check_nonnegative(const Table& t, std::size_t i, const std::string& what, double v) {
   if (!(v >= 0.0))
-    throw InputError(t.source + ":" + std::to_string(t.lines[i]) + ": " + what + " = " + fmt(v) +
-                     " is negative");
+    throw InputError(t.source + ":" + std::to_string(t.lines[i]) + ": " + what + " = " +
+                     message_number(v) + " is negative");
 }
 
 // The CSV's per-cm^-1 columns: values held in W m^-2 (sr^-1) / cm^-1, written in uW cm^-2.
@@ -172,7 +165,7 @@ void finish(AtmosphereSpectrum& s) {
   for (std::size_t i = 1; i < s.x.size(); ++i)
     if ((s.x[i] > s.x[i - 1]) == decreasing || s.x[i] == s.x[i - 1])
       throw InputError(s.source + ":" + std::to_string(s.line[i]) + ": spectral value " +
-                       fmt(s.x[i]) + " after " + fmt(s.x[i - 1]) +
+                       message_number(s.x[i]) + " after " + message_number(s.x[i - 1]) +
                        ": the spectral axis is not monotone");
   if (decreasing) {
     const auto flip = [](auto& v) { std::reverse(v.begin(), v.end()); };
@@ -265,8 +258,8 @@ AtmosphereSpectrum import_uvspec(const UvspecRuns& u) {
   else
     throw InputError("uvspec unit '" + u.unit + "' is not one of W_m2_nm, mW_m2_nm");
   if (!(u.hot_K > u.cold_K) || !(u.cold_K >= 0))
-    throw InputError("uvspec: the hot run's surface temperature (" + fmt(u.hot_K) +
-                     " K) must exceed the cold run's (" + fmt(u.cold_K) + " K)");
+    throw InputError("uvspec: the hot run's surface temperature (" + message_number(u.hot_K) +
+                     " K) must exceed the cold run's (" + message_number(u.cold_K) + " K)");
   const Table hot = read_uvspec(u.hot_text, u.hot_source);
   const Table cold = read_uvspec(u.cold_text, u.cold_source);
   const Table ground = read_uvspec(u.ground_text, u.ground_source);
@@ -278,7 +271,7 @@ AtmosphereSpectrum import_uvspec(const UvspecRuns& u) {
     sun = read_uvspec(u.sun_text, u.sun_source);
     same_grid(hot, 0, *sun, 0);
     if (!(u.sza_deg >= 0 && u.sza_deg < 89))
-      throw InputError("uvspec: --sza-deg " + fmt(u.sza_deg) + " must be in [0, 89)");
+      throw InputError("uvspec: --sza-deg " + message_number(u.sza_deg) + " must be in [0, 89)");
     cos_sza = std::cos(u.sza_deg * phys::kDegToRad);
   }
   AtmosphereSpectrum s;
@@ -298,7 +291,7 @@ AtmosphereSpectrum import_uvspec(const UvspecRuns& u) {
     double tau = (uu_hot - uu_cold) / (b_hot - b_cold);
     if (!(tau >= -kTauSlack && tau <= 1 + kTauSlack))
       throw InputError(u.hot_source + ":" + std::to_string(hot.lines[i]) + ": transmission " +
-                       fmt(tau) + " from the hot and cold runs is outside [0, 1]");
+                       message_number(tau) + " from the hot and cold runs is outside [0, 1]");
     tau = std::fmin(std::fmax(tau, 0.0), 1.0);
     const double path = std::fmax(uu_cold - tau * b_cold, 0.0);
     const double down = ground.rows[i][2] * to_W_m2_um / phys::kPi;
