@@ -18,6 +18,7 @@ namespace {
 const char* kHelp =
     "usage: brdf bake --scene S.toml --out S.lut [--sign KEY] [--quiet] [--max-rank N] [--seed N]\n"
     "                 [--check-theta-s N] [--check-geometries N] [--check-temperatures N]\n"
+    "       brdf bake --scene S.toml --reuse OLD.lut --out S.lut [--quick] [--sign KEY] ...\n"
     "\n"
     "Bakes one scene's correction tables: derives the geometry domain from the scene (sun\n"
     "zenith range or time window and place, field of view and attitude limits, facet tilts),\n"
@@ -37,9 +38,17 @@ const char* kHelp =
     "errors). Angles in degrees, wavelengths in um, radiance in W m^-2 sr^-1 um^-1, K.\n"
     "[atmosphere] file = \"atm.csv\" (docs/atmosphere.md; relative to the scene file) takes the\n"
     "atmosphere at full spectral resolution: per band the path term int R L_path, the\n"
-    "downwelling int R tau L_down and the solar term int R tau E_sun exactly, and one emission\n"
-    "transmission per band (minimax over the object temperatures); the bake then also reports\n"
-    "the table's error against that file's full-resolution truth.\n"
+    "downwelling int R tau L_down and the solar term int R tau E_sun exactly, and the emission\n"
+    "through an atmosphere-weighted band Planck table B~_b(T) = int R tau L_B(T) (exact at every\n"
+    "temperature; the plain band Planck table stays for at-sensor brightness temperatures).\n"
+    "The products then mean, per band b with the table's one transmission tau_b (minimax):\n"
+    "  emission  L_e = eps B~_b(T) / tau_b: the surface emission as the sensor sees it through\n"
+    "            the band's own transmission, divided by tau_b (without a file: eps L_B,b(T));\n"
+    "  glint     tau_b L_S / L_p = int R tau E_sun cos(theta_i) f / L_p: the share of the\n"
+    "            at-sensor band radiance that is reflected sunlight (unchanged).\n"
+    "What remains is eps and f varying inside a band (taken at the band centre): the report\n"
+    "estimates it per material from the model at centre +- FWHM. The bake also reports the\n"
+    "table's error against that file's full-resolution truth.\n"
     "[site] file = \"survey.site\" (a site pack from `brdf site`; relative to the scene file;\n"
     "instead of [terrain]) sets each material's domain from the facet normals of the cells where\n"
     "it lies, with the sun's zenith range and (for a time window) azimuth arc and any heading:\n"
@@ -58,6 +67,18 @@ const char* kHelp =
     "that image (kFlagCoherentGlint, bit 19) and treats as saturated every band where the\n"
     "predicted tau L_sun C_b x overlap / pixel solid angle plus L_path reaches saturation (an\n"
     "upper bound: the margin widens the image). The check does the same in double.\n"
+    "\n"
+    "Atmosphere-only re-bake (--reuse OLD.lut): a new atmosphere (a second flight, a new\n"
+    "radiosonde) for a table baked from the same bands, materials and model files, geometry\n"
+    "domain, glint threshold, table temperatures and budget (anything else is refused with one\n"
+    "line naming the first difference, exit status 2). No BRDF table is recomputed: the\n"
+    "atmosphere columns and the brightness tables are rebuilt, the emissivity tables kept, a\n"
+    "Lambertian solar term scaled by E'_b / E_b, a log2 solar table shifted by log2(E'_b / E_b)\n"
+    "with its floor re-derived (the bias that leaves is reported in K); a material whose solar\n"
+    "term crosses the drop threshold needs a full bake (refused). The end-to-end check runs\n"
+    "after, unless --quick (then PROV says meets_budget = not measured; brdf lut-check measures).\n"
+    "  --reuse OLD.lut       re-bake the atmosphere of OLD.lut for S.toml (above)\n"
+    "  --quick               with --reuse: skip the end-to-end check\n"
     "  --sign KEY            sign the table with the secret key file KEY (`brdf keygen`;\n"
     "                        mode 0600 required); read before the bake starts\n"
     "  --max-rank N          largest spectral x angular rank tried (default 12, at most 16)\n"
@@ -69,8 +90,8 @@ const char* kHelp =
 int run_bake(int argc, char** argv) {
   Args args(argc, argv,
             {"scene", "out", "sign", "max-rank", "seed", "check-theta-s", "check-geometries",
-             "check-temperatures"},
-            {"quiet"});
+             "check-temperatures", "reuse"},
+            {"quiet", "quick"});
   if (args.help()) {
     std::fputs(kHelp, stdout);
     return 0;
@@ -98,8 +119,19 @@ int run_bake(int argc, char** argv) {
       return 2;
     }
   }
+  if (args.has("quick") && !args.get("reuse")) throw UsageError("--quick needs --reuse");
   const bake::Scene scene = bake::read_scene(scene_path);
-  const bake::BakeResult r = bake::bake(scene, opt);
+  bake::BakeResult r;
+  if (const auto reuse = args.get("reuse")) {
+    try {
+      r = bake::rebake_atmosphere(scene, lut::LutFile::read(*reuse), opt, !args.has("quick"));
+    } catch (const lut::FormatError& e) {  // an unreadable or invalid OLD table
+      std::fprintf(stderr, "brdf bake: %s\n", e.what());
+      return 2;
+    }
+  } else {
+    r = bake::bake(scene, opt);
+  }
   try {
     if (key) {
       // The unsigned table never appears under the output name.
@@ -120,7 +152,7 @@ int run_bake(int argc, char** argv) {
     return 1;
   }
   std::fputs(r.report.c_str(), stdout);
-  if (scene.atmosphere) {
+  if (scene.atmosphere && r.measured) {
     // The scene names a spectral atmosphere: the table also against its full-resolution truth.
     std::fputs(bake::describe_atmosphere(scene).c_str(), stdout);
     const bake::AtmosphereTruth truth(scene.atmosphere, scene);
@@ -134,7 +166,7 @@ int run_bake(int argc, char** argv) {
     std::printf("wrote %s (signed, key id %s)\n", out.c_str(), key->public_key().id_hex().c_str());
   else
     std::printf("wrote %s\n", out.c_str());
-  return r.meets_budget ? 0 : 3;
+  return !r.measured || r.meets_budget ? 0 : 3;
 }
 
 const Registration reg{{"bake", "bake a scene's fixed-point correction tables (.lut)", &run_bake}};
