@@ -1,18 +1,12 @@
 // `brdf fit`: fit a catalogue model to measured BRDF data, jointly across wavelengths.
-#include <cmath>
+#include <cstdint>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "lut/fit/fit_output.h"
-#include "lut/fit/fit_spec.h"
-#include "lut/fit/fitter.h"
-#include "lut/fit/measurements.h"
-#include "lut/fit/merl.h"
-#include "lut/fit/plot.h"
-#include "lut/physics/errors.h"
+#include "lut/fit/fit_request.h"
 #include "tools/brdf/args.h"
 #include "tools/brdf/command.h"
 
@@ -115,24 +109,34 @@ const char* kFitHelp =
     "  a log axis, data (with 1-sigma bars) and model, one panel per incident angle, with the\n"
     "  relative residual under each panel.\n";
 
-// nk_file as written in the fitted TOML: relative to the output file when both share a
-// directory below the root (a project tree moved as a whole keeps working), else absolute.
-std::string relative_to(const std::string& target, const std::string& out_path) {
-  namespace fs = std::filesystem;
-  const fs::path abs = fs::absolute(target).lexically_normal();
-  if (out_path.empty() || out_path == "-") return abs.string();
-  const fs::path out_dir = fs::absolute(out_path).parent_path().lexically_normal();
-  auto a = abs.begin(), b = out_dir.begin();
-  int common = 0;
-  for (; a != abs.end() && b != out_dir.end() && *a == *b; ++a, ++b) ++common;
-  if (common < 2) return abs.string();  // only "/" in common
-  const fs::path rel = abs.lexically_relative(out_dir);
-  return rel.empty() ? abs.string() : rel.string();
-}
-
-bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() &&
-         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+// The command line's options as a fit request (lut/fit/fit_request.h runs the flow).
+fit::FitRequest fit_request_from(const Args& args) {
+  fit::FitRequest request;
+  request.data_path = args.require("data");
+  request.model = args.require("model");
+  request.merl.channel = args.get("merl-channel").value_or(request.merl.channel);
+  request.merl.wavelength_um = args.number("merl-wavelength-um", request.merl.wavelength_um);
+  if (const std::vector<double> theta_i = args.number_list("merl-theta-i-deg"); !theta_i.empty())
+    request.merl.theta_i_deg = theta_i;
+  request.merl.theta_s_step_deg =
+      args.number("merl-theta-s-step-deg", request.merl.theta_s_step_deg);
+  request.free_list = args.get("free").value_or("");
+  request.fix_list = args.get("fix").value_or("");
+  request.start_list = args.get("start").value_or("");
+  request.bounds_list = args.get("bounds").value_or("");
+  request.law_list = args.get("law").value_or("");
+  request.metric = args.get("metric").value_or(request.metric);
+  request.loss = args.get("loss").value_or(request.loss);
+  request.loss_scale = args.number("loss-scale", request.loss_scale);
+  request.use_sigma = !args.has("no-sigma");
+  request.seed = static_cast<std::uint64_t>(args.integer("seed", 1));
+  request.starts = static_cast<int>(args.integer("starts", request.starts));
+  request.max_iterations = static_cast<int>(args.integer("max-iterations", request.max_iterations));
+  request.drop_bad = args.has("drop-bad");
+  if (args.has("min-brdf-per-sr")) request.min_brdf_per_sr = args.number("min-brdf-per-sr", 0.0);
+  if (args.has("exclude-specular-deg"))
+    request.exclude_specular_deg = args.number("exclude-specular-deg", 0.0);
+  return request;
 }
 
 int run_fit(int argc, char** argv) {
@@ -163,102 +167,21 @@ int run_fit(int argc, char** argv) {
     std::fputs(kFitHelp, stdout);
     return 0;
   }
-  const std::string data_path = args.require("data");
-  const std::string model_arg = args.require("model");
+  const fit::FitRequest request = fit_request_from(args);
   const std::string out_path = args.require("out");
+  const fit::FitRun run = fit::run_fit_request(request, fit::FitRequestNames{}, &std::cerr);
 
-  // Data.
-  fit::MeasurementSet set;
-  if (ends_with(data_path, ".binary")) {
-    const auto merl = fit::read_merl_binary(data_path);
-    std::vector<double> ti = args.number_list("merl-theta-i-deg");
-    if (ti.empty()) ti = {20, 40, 60};
-    set.source = data_path;
-    set.rows = fit::merl_in_plane_samples(
-        merl, fit::merl_channel(args.get("merl-channel").value_or("red")),
-        args.number("merl-wavelength-um", 0.65), ti, args.number("merl-theta-s-step-deg", 1.0));
-    if (set.rows.empty()) throw phys::InputError(data_path + ": no measured in-plane samples");
-  } else {
-    set = fit::read_measurements_csv(data_path);
-  }
-  fit::FitOptions opt;
-  opt.metric = fit::metric_from_name(args.get("metric").value_or("log"));
-  for (const auto& b : fit::rows_unusable_for_metric(set.rows, opt.metric)) set.bad.push_back(b);
-  if (!set.bad.empty()) {
-    std::fputs(fit::describe_bad_rows(set).c_str(), stderr);
-    if (!args.has("drop-bad"))
-      throw phys::InputError(set.source + ": " + std::to_string(set.bad.size()) +
-                             " bad row(s) (listed above); fix them or pass --drop-bad");
-    std::vector<fit::Measurement> keep;
-    for (const auto& m : set.rows)
-      if (opt.metric == fit::Metric::kLinear || m.brdf_per_sr > 0.0) keep.push_back(m);
-    set.rows = keep;
-    std::fprintf(stderr, "brdf fit: dropped %zu bad row(s) (--drop-bad); %zu remain\n",
-                 set.bad.size(), set.rows.size());
-  }
-  if (args.has("min-brdf-per-sr")) {
-    const double floor = args.number("min-brdf-per-sr", 0.0);
-    std::vector<fit::Measurement> keep;
-    for (const auto& m : set.rows)
-      if (m.brdf_per_sr >= floor) keep.push_back(m);
-    std::fprintf(stderr, "brdf fit: dropped %zu row(s) below --min-brdf-per-sr %g; %zu remain\n",
-                 set.rows.size() - keep.size(), floor, keep.size());
-    set.rows = keep;
-  }
-  if (args.has("exclude-specular-deg")) {
-    const double cone = args.number("exclude-specular-deg", 0.0);
-    if (!(cone >= 0.0 && cone < 90.0))
-      throw UsageError("--exclude-specular-deg must be in [0, 90) deg");
-    std::size_t excluded = 0;
-    set.rows = fit::exclude_specular_cone(set.rows, cone, &excluded);
-    std::fprintf(stderr,
-                 "brdf fit: dropped %zu row(s) within %g deg of specular (--exclude-specular-deg, "
-                 "the coherent spike); %zu remain\n",
-                 excluded, cone, set.rows.size());
-  }
-  if (set.rows.empty()) throw phys::InputError(set.source + ": no data rows to fit");
-
-  // Model / spec.
-  fit::FitSpec spec = (ends_with(model_arg, ".toml") || std::filesystem::exists(model_arg))
-                          ? fit::read_fit_spec(model_arg)
-                          : fit::fit_spec_for_model(model_arg);
-  fit::apply_overrides(
-      spec, fit::parse_overrides(args.get("free").value_or(""), args.get("fix").value_or(""),
-                                 args.get("start").value_or(""), args.get("bounds").value_or(""),
-                                 args.get("law").value_or("")));
-  const fit::FitProblem problem = fit::make_fit_problem(spec, set.rows);
-
-  opt.loss = fit::loss_from_name(args.get("loss").value_or("none"));
-  opt.loss_scale = args.number("loss-scale", 1.0);
-  if (!(opt.loss_scale > 0)) throw UsageError("--loss-scale must be positive");
-  opt.use_sigma = !args.has("no-sigma");
-  opt.seed = static_cast<std::uint64_t>(args.integer("seed", 1));
-  opt.starts = static_cast<int>(args.integer("starts", 8));
-  if (opt.starts < 1) throw UsageError("--starts must be >= 1");
-  opt.max_iterations = static_cast<int>(args.integer("max-iterations", 200));
-
-  const fit::FitResult result = fit::fit_model(problem, set.rows, opt);
-
-  const std::string nk = spec.file.nk_file.empty() ? "" : relative_to(spec.file.nk_file, out_path);
-  const std::string toml = fit::format_fit_toml(result, nk, data_path);
-  const std::string report = fit::format_fit_report(result);
+  const std::string report = fit::format_fit_report(run.result);
   if (out_path == "-") {
-    std::fputs(toml.c_str(), stdout);
+    std::fputs(fit::fit_toml_for(run, out_path).c_str(), stdout);
     std::fputs(report.c_str(), stderr);
   } else {
-    std::ofstream f(out_path);
-    if (!f) throw phys::InputError(out_path + ": cannot write");
-    f << toml;
-    if (!f) throw phys::InputError(out_path + ": error writing");
+    fit::write_fit_toml(run, out_path);
     std::fputs(report.c_str(), stdout);
   }
-  if (auto prefix = args.get("plot")) {
-    const auto model = fit::fitted_model(result);
-    for (const auto& p : fit::plot_fit_by_wavelength(
-             set.rows, *model, *prefix,
-             result.spec.model + " fit (" + fit::metric_name(opt.metric) + " metric)"))
-      std::fprintf(stderr, "brdf fit: wrote %s\n", p.c_str());
-  }
+  if (auto prefix = args.get("plot"))
+    for (const auto& path : fit::plot_fit_run(run, *prefix))
+      std::fprintf(stderr, "brdf fit: wrote %s\n", path.c_str());
   return 0;
 }
 

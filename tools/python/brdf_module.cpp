@@ -21,7 +21,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -36,6 +35,7 @@
 #include "lut/bake/baker.h"
 #include "lut/bake/scene.h"
 #include "lut/fit/fit_output.h"
+#include "lut/fit/fit_request.h"
 #include "lut/fit/fit_spec.h"
 #include "lut/fit/fitter.h"
 #include "lut/fit/measurements.h"
@@ -279,23 +279,9 @@ py::object model_reflectance(const Model& m, bool hemispherical_directional,
 }
 
 // ---------------------------------------------------------------------------------------------
-// Fitting (the flow of `brdf fit`, tools/brdf/cmd_fit.cpp)
+// Fitting (the flow of `brdf fit`: lut/fit/fit_request.h)
 
-struct FitOutcome {
-  fit::FitResult result;
-  std::string nk_file;      // the index source of the spec ("" = none)
-  std::string data_source;  // named in [fit]
-};
-
-std::string relative_nk(const std::string& nk_file, const std::string& out_path) {
-  namespace fs = std::filesystem;
-  if (nk_file.empty()) return "";
-  if (out_path.empty()) return fs::absolute(nk_file).lexically_normal().string();
-  const fs::path out_dir = fs::absolute(out_path).parent_path();
-  std::error_code ec;
-  const fs::path rel = fs::relative(fs::absolute(nk_file), out_dir, ec);
-  return ec || rel.empty() ? fs::absolute(nk_file).string() : rel.string();
-}
+using FitOutcome = fit::FitRun;
 
 // Arrays -> the measurement CSV text, 17 significant digits (exact round trip), so that the
 // rows are checked by the same reader as a file's. Line L of the text is row L - 2.
@@ -328,11 +314,7 @@ std::string columns_csv(const py::dict& columns) {
   return text;
 }
 
-bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() &&
-         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
+// brdf_lwir.fit's arguments as a fit request (lut/fit/fit_request.h runs the flow).
 std::shared_ptr<FitOutcome> run_fit(const std::string& data_path, const py::object& columns,
                                     const std::string& model_arg, const std::string& metric,
                                     const std::string& loss, double loss_scale, bool use_sigma,
@@ -342,53 +324,29 @@ std::shared_ptr<FitOutcome> run_fit(const std::string& data_path, const py::obje
                                     const std::string& law, bool drop_bad,
                                     std::optional<double> min_brdf_per_sr,
                                     double exclude_specular_deg) {
-  std::string csv;
-  if (data_path.empty()) csv = columns_csv(columns.cast<py::dict>());
+  fit::FitRequest request;
+  request.data_path = data_path;
+  if (data_path.empty()) request.csv_text = columns_csv(columns.cast<py::dict>());
+  request.model = model_arg;
+  request.free_list = free_list;
+  request.fix_list = fix;
+  request.start_list = start;
+  request.bounds_list = bounds;
+  request.law_list = law;
+  request.metric = metric;
+  request.loss = loss;
+  request.loss_scale = loss_scale;
+  request.use_sigma = use_sigma;
+  request.seed = seed;
+  request.starts = starts;
+  request.max_iterations = max_iterations;
+  request.drop_bad = drop_bad;
+  request.min_brdf_per_sr = min_brdf_per_sr;
+  request.exclude_specular_deg = exclude_specular_deg;
+  const fit::FitRequestNames names{"drop_bad=True", "min_brdf_per_sr", "exclude_specular_deg",
+                                   "loss_scale",    "starts",          ""};
   py::gil_scoped_release release;
-  fit::MeasurementSet set = data_path.empty() ? fit::parse_measurements_csv(csv, "<arrays>")
-                                              : fit::read_measurements_csv(data_path);
-  fit::FitOptions opt;
-  opt.metric = fit::metric_from_name(metric);
-  for (const auto& b : fit::rows_unusable_for_metric(set.rows, opt.metric)) set.bad.push_back(b);
-  if (!set.bad.empty()) {
-    if (!drop_bad)
-      throw InputError(fit::describe_bad_rows(set) + set.source + ": " +
-                       std::to_string(set.bad.size()) +
-                       " bad row(s) (listed above); fix them or pass drop_bad=True");
-    std::vector<fit::Measurement> keep;
-    for (const auto& m : set.rows)
-      if (opt.metric == fit::Metric::kLinear || m.brdf_per_sr > 0.0) keep.push_back(m);
-    set.rows = keep;
-  }
-  if (min_brdf_per_sr) {
-    std::vector<fit::Measurement> keep;
-    for (const auto& m : set.rows)
-      if (m.brdf_per_sr >= *min_brdf_per_sr) keep.push_back(m);
-    set.rows = keep;
-  }
-  if (!(exclude_specular_deg >= 0.0 && exclude_specular_deg < 90.0))
-    throw InputError("exclude_specular_deg must be in [0, 90) deg");
-  set.rows = fit::exclude_specular_cone(set.rows, exclude_specular_deg, nullptr);
-  if (set.rows.empty()) throw InputError(set.source + ": no data rows to fit");
-
-  fit::FitSpec spec = (ends_with(model_arg, ".toml") || std::filesystem::exists(model_arg))
-                          ? fit::read_fit_spec(model_arg)
-                          : fit::fit_spec_for_model(model_arg);
-  fit::apply_overrides(spec, fit::parse_overrides(free_list, fix, start, bounds, law));
-  const fit::FitProblem problem = fit::make_fit_problem(spec, set.rows);
-  opt.loss = fit::loss_from_name(loss);
-  if (!(loss_scale > 0)) throw InputError("loss_scale must be positive");
-  opt.loss_scale = loss_scale;
-  opt.use_sigma = use_sigma;
-  opt.seed = seed;
-  if (starts < 1) throw InputError("starts must be >= 1");
-  opt.starts = starts;
-  opt.max_iterations = max_iterations;
-  auto out = std::make_shared<FitOutcome>();
-  out->result = fit::fit_model(problem, set.rows, opt);
-  out->nk_file = spec.file.nk_file;
-  out->data_source = data_path.empty() ? "<arrays>" : data_path;
-  return out;
+  return std::make_shared<FitOutcome>(fit::run_fit_request(request, names));
 }
 
 py::dict stats_dict(const fit::ResidualStats& s) {
@@ -846,21 +804,11 @@ PYBIND11_MODULE(_brdf, m) {
   py::class_<FitOutcome, std::shared_ptr<FitOutcome>>(m, "FitResult",
                                                       "The result of brdf_lwir.fit.")
       .def_property_readonly(
-          "toml",
-          [](const FitOutcome& f) {
-            return brdf::fit::format_fit_toml(f.result, relative_nk(f.nk_file, ""), f.data_source);
-          },
+          "toml", [](const FitOutcome& f) { return brdf::fit::fit_toml_for(f, ""); },
           "The fitted model file with its [fit] statistics (nk_file as an absolute path).")
       .def(
           "write",
-          [](const FitOutcome& f, const std::string& path) {
-            const std::string text =
-                brdf::fit::format_fit_toml(f.result, relative_nk(f.nk_file, path), f.data_source);
-            std::FILE* out = std::fopen(path.c_str(), "wb");
-            if (!out) throw phys::InputError(path + ": cannot write");
-            const bool ok = std::fwrite(text.data(), 1, text.size(), out) == text.size();
-            if (std::fclose(out) != 0 || !ok) throw phys::InputError(path + ": error writing");
-          },
+          [](const FitOutcome& f, const std::string& path) { brdf::fit::write_fit_toml(f, path); },
           "path"_a, "Writes the fitted TOML (nk_file relative to it), as `brdf fit --out`.")
       .def_property_readonly(
           "report", [](const FitOutcome& f) { return brdf::fit::format_fit_report(f.result); })
