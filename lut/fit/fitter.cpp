@@ -534,10 +534,13 @@ ResidualStats residual_stats(const std::vector<Measurement>& data,
 }
 
 // ---------------------------------------------------------------------------------------------
-// The fit
+// The fit, in steps
 
-FitResult fit_model(const FitProblem& problem_in, const std::vector<Measurement>& data,
-                    const FitOptions& options) {
+namespace {
+
+// The inputs checked, and the free coefficients finished (log space from the lower bound).
+FitProblem checked_problem(const FitProblem& problem_in, const std::vector<Measurement>& data,
+                           const FitOptions& options) {
   if (data.empty()) throw InputError("no data to fit");
   if (options.starts < 1) throw InputError("the number of starts must be >= 1");
   for (const auto& b : rows_unusable_for_metric(data, options.metric))
@@ -551,131 +554,163 @@ FitResult fit_model(const FitProblem& problem_in, const std::vector<Measurement>
       if (c.fixed) continue;
       finish_coefficient(c);
     }
+  return problem;
+}
 
-  // Coefficients the data cannot see (zero Jacobian column at the start) are held.
-  std::vector<std::string> unconstrained;
-  {
-    Evaluator e0(problem, data, options);
-    const size_t n = e0.n_residuals(), p = e0.n_free();
-    std::vector<double> x(p), r(n), col(n);
-    for (size_t j = 0; j < p; ++j) x[j] = e0.to_solver(j, e0.coefficient(j).start);
-    std::string why;
-    if (!e0.residuals(x.data(), r.data(), &why))
-      throw InputError("the model cannot be evaluated at the start values: " + why);
-    std::vector<std::pair<size_t, size_t>> hold;
-    for (size_t j = 0; j < p; ++j) {
-      if (!e0.jacobian_column(x.data(), r.data(), j, col.data())) continue;
-      const bool zero = std::all_of(col.begin(), col.end(), [](double v) { return v == 0.0; });
-      if (zero) hold.push_back(e0.free()[j]);
-    }
-    for (const auto& [pi, ci] : hold) {
-      problem.params[pi].coefficients[ci].fixed = true;
-      unconstrained.push_back(problem.params[pi].name + "/" +
-                              problem.params[pi].coefficients[ci].name);
-    }
+// Coefficients the data cannot see (zero Jacobian column at the start) are held fixed in
+// `problem`; returns their "parameter/coefficient" tags. Throws when the start cannot be
+// evaluated.
+std::vector<std::string> hold_unconstrained(FitProblem& problem,
+                                            const std::vector<Measurement>& data,
+                                            const FitOptions& options) {
+  Evaluator e0(problem, data, options);
+  const size_t n = e0.n_residuals(), p = e0.n_free();
+  std::vector<double> x(p), r(n), col(n);
+  for (size_t j = 0; j < p; ++j) x[j] = e0.to_solver(j, e0.coefficient(j).start);
+  std::string why;
+  if (!e0.residuals(x.data(), r.data(), &why))
+    throw InputError("the model cannot be evaluated at the start values: " + why);
+  std::vector<std::pair<size_t, size_t>> hold;
+  for (size_t j = 0; j < p; ++j) {
+    if (!e0.jacobian_column(x.data(), r.data(), j, col.data())) continue;
+    const bool zero = std::all_of(col.begin(), col.end(), [](double v) { return v == 0.0; });
+    if (zero) hold.push_back(e0.free()[j]);
   }
+  std::vector<std::string> unconstrained;
+  for (const auto& [pi, ci] : hold) {
+    problem.params[pi].coefficients[ci].fixed = true;
+    unconstrained.push_back(problem.params[pi].name + "/" +
+                            problem.params[pi].coefficients[ci].name);
+  }
+  return unconstrained;
+}
 
-  Evaluator e(problem, data, options);
-  const size_t n = e.n_residuals(), p = e.n_free();
-  if (n < p)
-    throw InputError(std::to_string(n) + " data points cannot determine " + std::to_string(p) +
-                     " free coefficients");
-
-  // Starts: the given one, then a Latin hypercube in the solver's variables.
+// Starts: the given one, then options.starts - 1 Latin-hypercube points in the solver's
+// variables (within kLogStartSpan of the start in log space, one unit or |x0| in linear space,
+// clipped to the bounds), from options.seed.
+std::vector<std::vector<double>> multi_starts(const Evaluator& e, const FitOptions& options) {
+  const size_t p = e.n_free();
   std::vector<std::vector<double>> starts;
   std::vector<double> x0(p);
   for (size_t j = 0; j < p; ++j) x0[j] = e.to_solver(j, e.coefficient(j).start);
   starts.push_back(x0);
   const int extra = options.starts - 1;
-  if (extra > 0 && p > 0) {
-    RandomStream rng(options.seed);
-    std::vector<std::vector<double>> lhs(static_cast<size_t>(extra), std::vector<double>(p));
-    for (size_t j = 0; j < p; ++j) {
-      const bool lg = e.coefficient(j).log_space;
-      const double span = lg ? std::log(kLogStartSpan) : std::max(1.0, std::fabs(x0[j]));
-      const double lo = std::max(e.solver_lower(j), x0[j] - span);
-      const double hi = std::min(e.solver_upper(j), x0[j] + span);
-      std::vector<size_t> perm(static_cast<size_t>(extra));
-      std::iota(perm.begin(), perm.end(), size_t{0});
-      for (size_t k = perm.size(); k > 1; --k) {  // Fisher-Yates
-        const size_t m =
-            std::min(k - 1, static_cast<size_t>(rng.uniform() * static_cast<double>(k)));
-        std::swap(perm[k - 1], perm[m]);
-      }
-      for (size_t s = 0; s < static_cast<size_t>(extra); ++s) {
-        const double u = (static_cast<double>(perm[s]) + rng.uniform()) / extra;
-        lhs[s][j] = lo + u * (hi - lo);
-      }
+  if (extra <= 0 || p == 0) return starts;
+  RandomStream rng(options.seed);
+  std::vector<std::vector<double>> lhs(static_cast<size_t>(extra), std::vector<double>(p));
+  for (size_t j = 0; j < p; ++j) {
+    const bool log_space = e.coefficient(j).log_space;
+    const double span = log_space ? std::log(kLogStartSpan) : std::max(1.0, std::fabs(x0[j]));
+    const double lo = std::max(e.solver_lower(j), x0[j] - span);
+    const double hi = std::min(e.solver_upper(j), x0[j] + span);
+    std::vector<size_t> perm(static_cast<size_t>(extra));
+    std::iota(perm.begin(), perm.end(), size_t{0});
+    for (size_t k = perm.size(); k > 1; --k) {  // Fisher-Yates
+      const size_t m = std::min(k - 1, static_cast<size_t>(rng.uniform() * static_cast<double>(k)));
+      std::swap(perm[k - 1], perm[m]);
     }
-    for (auto& s : lhs) starts.push_back(s);
+    for (size_t s = 0; s < static_cast<size_t>(extra); ++s) {
+      const double u = (static_cast<double>(perm[s]) + rng.uniform()) / extra;
+      lhs[s][j] = lo + u * (hi - lo);
+    }
   }
+  for (auto& s : lhs) starts.push_back(s);
+  return starts;
+}
 
-  FitResult result;
+// A problem with no free coefficient: its cost at the (only) point.
+SolveOutcome evaluate_without_free_coefficients(const Evaluator& e) {
+  SolveOutcome outcome;
+  std::vector<double> r(e.n_residuals());
+  outcome.x = {};
+  if (e.residuals(outcome.x.data(), r.data())) {
+    outcome.cost = 0;
+    for (double v : r) outcome.cost += 0.5 * v * v;
+    outcome.converged = true;
+    outcome.message = "no free coefficients";
+  }
+  return outcome;
+}
+
+// Solves from every start (one evaluation when nothing is free) and keeps the lowest cost;
+// every start's cost and the best start's index go into `result`.
+SolveOutcome best_of_starts(const Evaluator& e, const std::vector<std::vector<double>>& starts,
+                            const FitOptions& options, FitResult& result) {
+  const size_t p = e.n_free();
   SolveOutcome best;
   for (size_t s = 0; s < starts.size(); ++s) {
-    SolveOutcome o = p > 0 ? solve_from(e, starts[s], options) : SolveOutcome{};
-    if (p == 0) {
-      std::vector<double> r(n);
-      o.x = {};
-      if (e.residuals(o.x.data(), r.data())) {
-        o.cost = 0;
-        for (double v : r) o.cost += 0.5 * v * v;
-        o.converged = true;
-        o.message = "no free coefficients";
-      }
-    }
-    result.start_costs.push_back(o.cost);
-    if (o.cost < best.cost) {
-      best = o;
+    const SolveOutcome outcome =
+        p > 0 ? solve_from(e, starts[s], options) : evaluate_without_free_coefficients(e);
+    result.start_costs.push_back(outcome.cost);
+    if (outcome.cost < best.cost) {
+      best = outcome;
       result.best_start = static_cast<int>(s);
     }
     if (p == 0) break;
   }
   if (!std::isfinite(best.cost))
     throw InputError("the fit failed from every start (the model could not be evaluated)");
+  return best;
+}
 
-  // Model values, Jacobian and covariance at the optimum.
-  std::vector<double> r(n), f(n);
-  (void)e.residuals(best.x.data(), r.data());
-  (void)e.model_values(best.x.data(), f.data());
+// The residuals' Jacobian (n x p) at x, whose residuals are r; a column neither side of which
+// can be evaluated is 0.
+Eigen::MatrixXd jacobian_at(const Evaluator& e, const std::vector<double>& x,
+                            const std::vector<double>& r) {
+  const size_t n = e.n_residuals(), p = e.n_free();
   Eigen::MatrixXd J(n, p);
-  {
-    std::vector<double> col(n);
-    for (size_t j = 0; j < p; ++j) {
-      if (!e.jacobian_column(best.x.data(), r.data(), j, col.data()))
-        std::fill(col.begin(), col.end(), 0.0);
-      for (size_t k = 0; k < n; ++k)
-        J(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(j)) = col[k];
-    }
+  std::vector<double> col(n);
+  for (size_t j = 0; j < p; ++j) {
+    if (!e.jacobian_column(x.data(), r.data(), j, col.data()))
+      std::fill(col.begin(), col.end(), 0.0);
+    for (size_t k = 0; k < n; ++k)
+      J(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(j)) = col[k];
   }
-  std::vector<double> sigma_x(p, kInf);
-  if (p > 0 && n > p) {
-    double sum_r2 = 0;
-    for (double v : r) sum_r2 += v * v;
-    const double s2 = sum_r2 / static_cast<double>(n - p);
-    const Eigen::MatrixXd JtJ = J.transpose() * J;
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(JtJ);
-    const Eigen::VectorXd ev = es.eigenvalues();
-    const Eigen::MatrixXd V = es.eigenvectors();
-    const double emax = ev.cwiseAbs().maxCoeff();
-    Eigen::MatrixXd inv =
-        Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(p));
-    std::vector<bool> null_space(p, false);
-    for (Eigen::Index i = 0; i < ev.size(); ++i) {
-      if (emax > 0 && ev(i) > 1e-12 * emax) {
-        inv += V.col(i) * V.col(i).transpose() / ev(i);
-      } else {
-        for (size_t j = 0; j < p; ++j)
-          if (std::fabs(V(static_cast<Eigen::Index>(j), i)) > 1e-6) null_space[j] = true;
-      }
-    }
-    for (size_t j = 0; j < p; ++j) {
-      const auto jj = static_cast<Eigen::Index>(j);
-      sigma_x[j] = null_space[j] ? kInf : std::sqrt(s2 * inv(jj, jj));
-    }
-  }
+  return J;
+}
 
-  // Fitted plan and outputs.
+// 1-sigma of each solver variable from cov = s^2 (J^T J)^-1, s^2 = sum r^2 / (N - P), through
+// the eigen-decomposition of J^T J: eigenvalues below 1e-12 of the largest are the null space,
+// and a variable with a component over 1e-6 there has an infinite sigma. Infinite everywhere
+// when N <= P or nothing is free.
+std::vector<double> solver_sigmas(const Eigen::MatrixXd& J, const std::vector<double>& r) {
+  const size_t n = static_cast<size_t>(J.rows()), p = static_cast<size_t>(J.cols());
+  std::vector<double> sigma_x(p, kInf);
+  if (p == 0 || n <= p) return sigma_x;
+  double sum_r2 = 0;
+  for (double v : r) sum_r2 += v * v;
+  const double s2 = sum_r2 / static_cast<double>(n - p);
+  const Eigen::MatrixXd JtJ = J.transpose() * J;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(JtJ);
+  const Eigen::VectorXd eigenvalues = es.eigenvalues();
+  const Eigen::MatrixXd eigenvectors = es.eigenvectors();
+  const double largest = eigenvalues.cwiseAbs().maxCoeff();
+  Eigen::MatrixXd inverse =
+      Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(p));
+  std::vector<bool> null_space(p, false);
+  for (Eigen::Index i = 0; i < eigenvalues.size(); ++i) {
+    if (largest > 0 && eigenvalues(i) > 1e-12 * largest) {
+      inverse += eigenvectors.col(i) * eigenvectors.col(i).transpose() / eigenvalues(i);
+    } else {
+      for (size_t j = 0; j < p; ++j)
+        if (std::fabs(eigenvectors(static_cast<Eigen::Index>(j), i)) > 1e-6) null_space[j] = true;
+    }
+  }
+  for (size_t j = 0; j < p; ++j) {
+    const auto jj = static_cast<Eigen::Index>(j);
+    sigma_x[j] = null_space[j] ? kInf : std::sqrt(s2 * inverse(jj, jj));
+  }
+  return sigma_x;
+}
+
+// The fitted plan (fitted values as starts), one FittedCoefficient per coefficient (value,
+// sigma in value units, fixed / held / at a bound), the laws of the varying parameters and the
+// spec with the shared ones as constants.
+void record_fitted_parameters(const Evaluator& e, const FitProblem& problem_in,
+                              const FitProblem& problem, const SolveOutcome& best,
+                              const std::vector<double>& sigma_x,
+                              const std::vector<std::string>& unconstrained, FitResult& result) {
+  const size_t p = e.n_free();
   result.problem = problem;
   const auto values = e.values(best.x.data());
   for (size_t pi = 0; pi < problem.params.size(); ++pi)
@@ -711,49 +746,79 @@ FitResult fit_model(const FitProblem& problem_in, const std::vector<Measurement>
       result.laws.push_back({plan.name, law_of(plan, v)});
     }
   }
-  {
-    phys::ModelSpec spec = problem.base;
-    for (const auto& [k, v] : result.spec.params) spec.params[k] = v;
-    result.spec = spec;
+  phys::ModelSpec spec = problem.base;
+  for (const auto& [k, v] : result.spec.params) spec.params[k] = v;
+  result.spec = spec;
+}
+
+// Residual statistics of the rows whose `key` (wavelength or incident angle) is each of `keys`.
+template <class Key>
+std::vector<ResidualStats> residual_stats_by(const std::vector<Measurement>& data,
+                                             const std::vector<double>& model_brdf, Metric metric,
+                                             const std::vector<double>& keys, Key key) {
+  std::vector<ResidualStats> groups;
+  for (double value : keys) {
+    std::vector<size_t> rows;
+    for (size_t k = 0; k < data.size(); ++k)
+      if (key(data[k]) == value) rows.push_back(k);
+    ResidualStats stats = residual_stats(data, model_brdf, metric, rows);
+    stats.key = value;
+    groups.push_back(stats);
   }
+  return groups;
+}
+
+std::vector<double> distinct_incident_angles_deg(const std::vector<Measurement>& data) {
+  std::vector<double> theta_i_deg;
+  for (const auto& m : data) theta_i_deg.push_back(m.theta_i_deg);
+  std::sort(theta_i_deg.begin(), theta_i_deg.end());
+  theta_i_deg.erase(std::unique(theta_i_deg.begin(), theta_i_deg.end()), theta_i_deg.end());
+  return theta_i_deg;
+}
+
+// sum ((f_fit - f_meas) / sigma)^2 / (N - P) when every row has a sigma; NaN otherwise.
+double reduced_chi2(const std::vector<Measurement>& data, const std::vector<double>& model_brdf,
+                    size_t n_free) {
+  const size_t n = data.size();
+  double chi2 = 0;
+  for (size_t k = 0; k < n; ++k) {
+    if (!std::isfinite(data[k].sigma_per_sr)) return std::numeric_limits<double>::quiet_NaN();
+    const double z = (model_brdf[k] - data[k].brdf_per_sr) / data[k].sigma_per_sr;
+    chi2 += z * z;
+  }
+  return chi2 / static_cast<double>(n - n_free);
+}
+
+}  // namespace
+
+FitResult fit_model(const FitProblem& problem_in, const std::vector<Measurement>& data,
+                    const FitOptions& options) {
+  FitProblem problem = checked_problem(problem_in, data, options);
+  const std::vector<std::string> unconstrained = hold_unconstrained(problem, data, options);
+
+  Evaluator e(problem, data, options);
+  const size_t n = e.n_residuals(), p = e.n_free();
+  if (n < p)
+    throw InputError(std::to_string(n) + " data points cannot determine " + std::to_string(p) +
+                     " free coefficients");
+
+  FitResult result;
+  const SolveOutcome best = best_of_starts(e, multi_starts(e, options), options, result);
+
+  // Model values, Jacobian and covariance at the optimum.
+  std::vector<double> r(n), f(n);
+  (void)e.residuals(best.x.data(), r.data());
+  (void)e.model_values(best.x.data(), f.data());
+  const std::vector<double> sigma_x = solver_sigmas(jacobian_at(e, best.x, r), r);
+  record_fitted_parameters(e, problem_in, problem, best, sigma_x, unconstrained, result);
 
   result.fitted_brdf = f;
   result.total = residual_stats(data, f, options.metric);
-  for (double w : distinct_wavelengths(data)) {
-    std::vector<size_t> idx;
-    for (size_t k = 0; k < n; ++k)
-      if (data[k].wavelength_um == w) idx.push_back(k);
-    auto st = residual_stats(data, f, options.metric, idx);
-    st.key = w;
-    result.by_wavelength.push_back(st);
-  }
-  {
-    std::vector<double> ti;
-    for (const auto& m : data) ti.push_back(m.theta_i_deg);
-    std::sort(ti.begin(), ti.end());
-    ti.erase(std::unique(ti.begin(), ti.end()), ti.end());
-    for (double t : ti) {
-      std::vector<size_t> idx;
-      for (size_t k = 0; k < n; ++k)
-        if (data[k].theta_i_deg == t) idx.push_back(k);
-      auto st = residual_stats(data, f, options.metric, idx);
-      st.key = t;
-      result.by_theta_i.push_back(st);
-    }
-  }
-  if (e.weighted() && n > p) {
-    double chi2 = 0;
-    bool all = true;
-    for (size_t k = 0; k < n; ++k) {
-      if (!std::isfinite(data[k].sigma_per_sr)) {
-        all = false;
-        break;
-      }
-      const double z = (f[k] - data[k].brdf_per_sr) / data[k].sigma_per_sr;
-      chi2 += z * z;
-    }
-    if (all) result.chi2_reduced = chi2 / static_cast<double>(n - p);
-  }
+  result.by_wavelength = residual_stats_by(data, f, options.metric, distinct_wavelengths(data),
+                                           [](const Measurement& m) { return m.wavelength_um; });
+  result.by_theta_i = residual_stats_by(data, f, options.metric, distinct_incident_angles_deg(data),
+                                        [](const Measurement& m) { return m.theta_i_deg; });
+  if (e.weighted() && n > p) result.chi2_reduced = reduced_chi2(data, f, p);
   result.cost = best.cost;
   result.n_points = n;
   result.n_free = p;
