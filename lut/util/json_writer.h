@@ -5,8 +5,8 @@
 // requires). Header-only, standard library only, so that every layer (the firmware included)
 // writes JSON the same way.
 //
-// Layout: objects on one line ({"a": 1, "b": true}); an array opened with one_per_line = true
-// puts each element on a line of its own, indented by two spaces:
+// Layout: objects on one line ({"a": 1, "b": true}); an array or object opened with
+// one_per_line = true puts each element (or key) on a line of its own, indented by two spaces:
 //   [
 //     {"name": "default", "samples_per_s": 2.1e+08},
 //     {"name": "rank-1", "samples_per_s": 1.9e+08}
@@ -24,7 +24,7 @@ class JsonWriter {
  public:
   JsonWriter() = default;
 
-  JsonWriter& begin_object() { return open('{', false); }
+  JsonWriter& begin_object(bool one_per_line = false) { return open('{', one_per_line); }
   JsonWriter& end_object() { return close('}'); }
   JsonWriter& begin_array(bool one_per_line = false) { return open('[', one_per_line); }
   JsonWriter& end_array() { return close(']'); }

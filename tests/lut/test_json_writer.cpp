@@ -1,5 +1,5 @@
 // lut/util/json_writer.h against RFC 8259: escapes, numbers (significant digits, non-finite as
-// null), the two layouts, and misuse refused rather than written as broken JSON.
+// null), the layouts (one line; one element per line), and misuse refused rather than written as broken JSON.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -51,6 +51,20 @@ TEST(JsonWriter, ArrayOnePerLine) {
   JsonWriter empty;
   empty.begin_array(true).end_array();
   EXPECT_EQ(empty.str(), "[]\n");
+}
+
+// The layout `brdf lut-check --json` has always written (one key per line, two-space indent,
+// final newline), spelled out by hand.
+TEST(JsonWriter, ObjectOnePerLine) {
+  JsonWriter w;
+  w.begin_object(true).field("worst_K", 0.00164, 9).field("n", 3L).field("ok", true);
+  w.field("path", "x86-64-v3").end_object();
+  EXPECT_EQ(w.str(),
+            "{\n  \"worst_K\": 0.00164,\n  \"n\": 3,\n  \"ok\": true,\n"
+            "  \"path\": \"x86-64-v3\"\n}\n");
+  JsonWriter empty;
+  empty.begin_object(true).end_object();
+  EXPECT_EQ(empty.str(), "{}\n");
 }
 
 TEST(JsonWriter, MisuseIsRefused) {

@@ -16,6 +16,7 @@
 #include "lut/format/lut_file.h"
 #include "lut/runtime/correction_table.h"
 #include "lut/runtime/kernel.h"
+#include "lut/util/json_writer.h"
 #include "tools/brdf/args.h"
 #include "tools/brdf/command.h"
 
@@ -83,6 +84,31 @@ std::string crc_hex(const std::string& s) {
   std::snprintf(buf, sizeof buf, "%08x",
                 lut::crc32(std::span(reinterpret_cast<const std::uint8_t*>(s.data()), s.size())));
   return buf;
+}
+
+// The --json object: the errors measured, the budget, and the truth's errors when measured.
+// Nine significant digits; a non-finite error is written as null.
+std::string lut_check_json(const bake::ErrorStats& all, const bake::Scene& scene,
+                           bool within_budget, const char* kernel_path,
+                           const std::optional<bake::TruthStats>& truth) {
+  util::JsonWriter json;
+  json.begin_object(/*one_per_line=*/true)
+      .field("worst_bt_error_K", all.worst_bt_K, 9)
+      .field("rms_bt_error_K", all.rms_bt_K(), 9)
+      .field("worst_rel_radiance_error", all.worst_rel_radiance, 9)
+      .field("n_samples", all.n_samples)
+      .field("n_saturated", all.n_saturated)
+      .field("budget_bt_K", scene.budget_bt_K, 9)
+      .field("budget_relative_radiance", scene.budget_relative_radiance, 9)
+      .field("within_budget", within_budget)
+      .field("kernel_path", kernel_path);
+  if (truth)
+    json.field("truth_worst_bt_error_K", truth->worst_K, 9)
+        .field("truth_rms_bt_error_K", truth->rms_K(), 9)
+        .field("truth_p95_bt_error_K", truth->percentile_K(95), 9)
+        .field("truth_band_model_worst_K", truth->reference_worst_K, 9)
+        .field("truth_n_samples", truth->errors_K.size());
+  return json.end_object().str();
 }
 
 int run_lut_check(int argc, char** argv) {
@@ -178,28 +204,7 @@ int run_lut_check(int argc, char** argv) {
   if (auto j = args.get("json")) {
     std::ofstream out(*j);
     if (!out) throw UsageError("cannot write " + *j);
-    char buf[768];
-    std::snprintf(
-        buf, sizeof buf,
-        "{\n  \"worst_bt_error_K\": %.9g,\n  \"rms_bt_error_K\": %.9g,\n"
-        "  \"worst_rel_radiance_error\": %.9g,\n  \"n_samples\": %ld,\n  \"n_saturated\": %ld,\n"
-        "  \"budget_bt_K\": %.9g,\n  \"budget_relative_radiance\": %.9g,\n  \"within_budget\": "
-        "%s,\n"
-        "  \"kernel_path\": \"%s\"\n}\n",
-        all.worst_bt_K, all.rms_bt_K(), all.worst_rel_radiance, all.n_samples, all.n_saturated,
-        scene.budget_bt_K, scene.budget_relative_radiance, ok ? "true" : "false", kernel_path);
-    std::string js = buf;
-    if (truth) {
-      js.erase(js.size() - 3);  // "\n}\n": the object continues with the truth fields
-      std::snprintf(buf, sizeof buf,
-                    ",\n  \"truth_worst_bt_error_K\": %.9g,\n  \"truth_rms_bt_error_K\": %.9g,\n"
-                    "  \"truth_p95_bt_error_K\": %.9g,\n  \"truth_band_model_worst_K\": %.9g,\n"
-                    "  \"truth_n_samples\": %zu\n}\n",
-                    truth->worst_K, truth->rms_K(), truth->percentile_K(95),
-                    truth->reference_worst_K, truth->errors_K.size());
-      js += buf;
-    }
-    out << js;
+    out << lut_check_json(all, scene, ok, kernel_path, truth);
   }
   const bool truth_ok = !truth || truth->worst_K <= scene.budget_bt_K;
   return ok && truth_ok ? 0 : 3;
