@@ -734,17 +734,11 @@ py::dict run_validate(const py::dict& inputs, const std::string& out_dir, const 
   return py::dict("replay"_a = replay_stats_dict(stats), "validation"_a = validation_dict(result));
 }
 
-}  // namespace
-}  // namespace brdf::python
+// ---------------------------------------------------------------------------------------------
+// Registration, one function per part of the module
 
-PYBIND11_MODULE(_brdf, m) {
-  using namespace brdf::python;
-  namespace phys = brdf::phys;
-  m.doc() = "Spectral BRDF correction for airborne LWIR hyperspectral sensing (native part).";
-
-  py::register_exception<phys::InputError>(m, "InputError", PyExc_ValueError);
-  py::register_exception<brdf::lut::FormatError>(m, "FormatError", PyExc_ValueError);
-
+// catalogue() and model_names().
+void register_catalogue(py::module_& m) {
   m.def(
       "catalogue",
       [] {
@@ -761,7 +755,10 @@ PYBIND11_MODULE(_brdf, m) {
         return out;
       },
       "Names of the catalogue's models, in --help order.");
+}
 
+// The Model class: construction, f_r, DHR/HDR.
+void register_model(py::module_& m) {
   py::class_<Model>(m, "Model", "An immutable BRDF model (f_r in 1/sr).")
       .def(py::init(&model_from_arguments), "name"_a,
            "Model(name, **keys): the keys of a model file (numbers are parameters, strings\n"
@@ -800,7 +797,10 @@ PYBIND11_MODULE(_brdf, m) {
         return "<brdf_lwir.Model " + x.impl->info().name +
                (x.source.empty() ? std::string() : " from " + x.source) + ">";
       });
+}
 
+// FitResult and _fit (brdf_lwir.fit wraps it).
+void register_fit(py::module_& m) {
   py::class_<FitOutcome, std::shared_ptr<FitOutcome>>(m, "FitResult",
                                                       "The result of brdf_lwir.fit.")
       .def_property_readonly(
@@ -862,13 +862,19 @@ PYBIND11_MODULE(_brdf, m) {
         "loss_scale"_a, "use_sigma"_a, "seed"_a, "starts"_a, "max_iterations"_a, "fix"_a, "free"_a,
         "start"_a, "bounds"_a, "law"_a, "drop_bad"_a, "min_brdf_per_sr"_a,
         "exclude_specular_deg"_a = 0.0);
+}
 
+// bake().
+void register_bake(py::module_& m) {
   m.def("bake", &run_bake, "scene"_a, "out"_a, py::kw_only(), "max_rank"_a = 12u, "seed"_a = 1u,
         "check_theta_s"_a = 10, "check_geometries"_a = 24, "check_temperatures"_a = 3,
         "quiet"_a = true,
         "Bakes a scene's correction tables into `out` (.lut), as `brdf bake`; returns the\n"
         "decisions, the achieved errors and the report. Progress on stderr unless quiet.");
+}
 
+// The Table class and its kernel entry.
+void register_table(py::module_& m) {
   py::class_<Table, std::shared_ptr<Table>>(m, "Table", "A loaded, validated correction table.")
       .def_static("load", &load_table, "path"_a)
       .def_property_readonly("path", [](const Table& t) { return t.path; })
@@ -902,7 +908,10 @@ PYBIND11_MODULE(_brdf, m) {
         return "<brdf_lwir.Table " + t.path + ": " + std::to_string(t.table.bands()) + " bands, " +
                std::to_string(t.table.materials.size()) + " materials>";
       });
+}
 
+// Cubes, navigation, replay and validation of flight lines.
+void register_flight_lines(py::module_& m) {
   m.def("read_cube", &read_cube, "path"_a, "first_line"_a = 0, "count"_a = py::none(),
         "Lines of a recorded cube as radiance (lines, pixels, bands) float32, through the\n"
         "replay's reader (GDAL; counts converted with the header's gain/offset).");
@@ -919,4 +928,22 @@ PYBIND11_MODULE(_brdf, m) {
   m.def("_validate", &run_validate, "inputs"_a, "out_dir"_a, "prefix"_a, "interleave"_a,
         "block_lines"_a, "threads"_a, "max_lines"_a, "pictures"_a, "progress"_a, "scene"_a,
         "rho_tolerance"_a, "worst_pixels"_a, "error_map"_a);
+}
+
+}  // namespace
+}  // namespace brdf::python
+
+PYBIND11_MODULE(_brdf, m) {
+  using namespace brdf::python;
+  m.doc() = "Spectral BRDF correction for airborne LWIR hyperspectral sensing (native part).";
+
+  py::register_exception<brdf::phys::InputError>(m, "InputError", PyExc_ValueError);
+  py::register_exception<brdf::lut::FormatError>(m, "FormatError", PyExc_ValueError);
+
+  register_catalogue(m);
+  register_model(m);
+  register_fit(m);
+  register_bake(m);
+  register_table(m);
+  register_flight_lines(m);
 }
