@@ -308,9 +308,8 @@ std::optional<double> temperature_entry(const std::map<std::string, YAML::Node>&
   return kelvin;
 }
 
-}  // namespace
-
-NkFile parse_nk_yaml(const std::string& text, const std::string& source) {
+// The document's root; YAML syntax errors name the line and column.
+YAML::Node load_yaml_root(const std::string& text, const std::string& source) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -325,7 +324,91 @@ NkFile parse_nk_yaml(const std::string& text, const std::string& source) {
                      ": empty file (expected a refractiveindex.info YAML file with a DATA list)");
   if (!root.IsMap())
     throw InputError(source + ": not a refractiveindex.info file (the top level is not a mapping)");
+  return root;
+}
 
+// What the DATA blocks give: n from one block (a table or a formula), k from at most one.
+struct IndexBlocks {
+  Column n_column, k_column;
+  phys::DispersionFormula n_formula;
+  int n_block = 0;  // block giving n (table or formula)
+  std::string n_type;
+};
+
+// One DATA block (1-based `block`) into `blocks`; each of n and k may be given once.
+void read_data_block(const YAML::Node& entry, int block, const std::string& text,
+                     const std::string& source, IndexBlocks& blocks) {
+  BlockContext ctx{source, block, "", entry.Mark()};
+  const std::string block_where =
+      location(source, entry.Mark()) + ": DATA block " + std::to_string(block);
+  if (!entry.IsMap()) throw InputError(block_where + " is not a mapping with a type");
+  const auto entries = mapping_entries(entry, source);
+  const YAML::Node* type_node = find_entry(entries, "type");
+  if (!type_node || !type_node->IsScalar()) throw InputError(block_where + " has no type");
+  ctx.type = type_node->Scalar();
+
+  const bool gives_n =
+      ctx.type == "tabulated nk" || ctx.type == "tabulated n" || formula_number(ctx.type) != 0;
+  const bool gives_k = ctx.type == "tabulated nk" || ctx.type == "tabulated k";
+  if (!gives_n && !gives_k)
+    throw InputError(location(source, type_node->Mark()) + ": DATA block " + std::to_string(block) +
+                     ": unknown type '" + ctx.type +
+                     "' (known: tabulated nk, tabulated n, tabulated k, formula 1 to formula 9)");
+  if (gives_n && blocks.n_block != 0)
+    throw InputError(ctx.prefix() + ": n is already given by DATA block " +
+                     std::to_string(blocks.n_block) + " (" + blocks.n_type + ")");
+  if (gives_k && blocks.k_column.block != 0)
+    throw InputError(ctx.prefix() + ": k is already given by DATA block " +
+                     std::to_string(blocks.k_column.block) + " (" + blocks.k_column.type + ")");
+
+  if (const int formula = formula_number(ctx.type)) {
+    blocks.n_formula = parse_formula(ctx, formula, entries);
+  } else {
+    const YAML::Node* rows = find_entry(entries, "data");
+    if (!rows) throw InputError(ctx.prefix() + " has no data");
+    if (!rows->IsScalar())
+      throw InputError(ctx.prefix(rows->Mark()) + ": data is not a text block of rows");
+    std::vector<std::string> columns;
+    if (gives_n) columns.push_back("n");
+    if (gives_k) columns.push_back("k");
+    auto tables = parse_table(ctx, *rows, text, columns);
+    if (gives_n) blocks.n_column.table = std::move(tables.front());
+    if (gives_k) blocks.k_column.table = std::move(tables.back());
+  }
+  if (gives_n) {
+    blocks.n_block = block;
+    blocks.n_type = ctx.type;
+    blocks.n_column.block = block;
+    blocks.n_column.type = ctx.type;
+  }
+  if (gives_k) {
+    blocks.k_column.block = block;
+    blocks.k_column.type = ctx.type;
+  }
+}
+
+// n and k from different blocks must share some wavelengths.
+void check_n_k_overlap(const IndexBlocks& blocks, const std::string& source) {
+  if (blocks.k_column.block == 0 || blocks.k_column.block == blocks.n_block) return;
+  const bool n_formula = blocks.n_formula.type != 0;
+  const double n_lo =
+      n_formula ? blocks.n_formula.min_wavelength_um : blocks.n_column.table.wavelength_um.front();
+  const double n_hi =
+      n_formula ? blocks.n_formula.max_wavelength_um : blocks.n_column.table.wavelength_um.back();
+  const double k_lo = blocks.k_column.table.wavelength_um.front(),
+               k_hi = blocks.k_column.table.wavelength_um.back();
+  if (std::max(n_lo, k_lo) > std::min(n_hi, k_hi))
+    throw InputError(source + ": n (DATA block " + std::to_string(blocks.n_block) + ", " +
+                     format_number(n_lo) + " to " + format_number(n_hi) +
+                     " um) and k (DATA block " + std::to_string(blocks.k_column.block) + ", " +
+                     format_number(k_lo) + " to " + format_number(k_hi) +
+                     " um) do not overlap in wavelength");
+}
+
+}  // namespace
+
+NkFile parse_nk_yaml(const std::string& text, const std::string& source) {
+  const YAML::Node root = load_yaml_root(text, source);
   NkFile out;
   out.source = source;
   const auto top = mapping_entries(root, source);
@@ -339,84 +422,18 @@ NkFile parse_nk_yaml(const std::string& text, const std::string& source) {
     throw InputError(location(source, data->Mark()) + ": DATA is not a list");
   if (data->size() == 0) throw InputError(location(source, data->Mark()) + ": DATA list is empty");
 
-  Column n_column, k_column;
-  phys::DispersionFormula n_formula;
-  int n_block = 0;  // block giving n (table or formula)
-  std::string n_type;
-
+  IndexBlocks blocks;
   int block = 0;
-  for (const auto& entry : *data) {
-    ++block;
-    BlockContext ctx{source, block, "", entry.Mark()};
-    const std::string block_where =
-        location(source, entry.Mark()) + ": DATA block " + std::to_string(block);
-    if (!entry.IsMap()) throw InputError(block_where + " is not a mapping with a type");
-    const auto entries = mapping_entries(entry, source);
-    const YAML::Node* type_node = find_entry(entries, "type");
-    if (!type_node || !type_node->IsScalar()) throw InputError(block_where + " has no type");
-    ctx.type = type_node->Scalar();
+  for (const auto& entry : *data) read_data_block(entry, ++block, text, source, blocks);
+  if (blocks.n_block == 0)
+    throw InputError(source + ": no n data (DATA has only a " + blocks.k_column.type + " block)");
+  check_n_k_overlap(blocks, source);
 
-    const bool gives_n =
-        ctx.type == "tabulated nk" || ctx.type == "tabulated n" || formula_number(ctx.type) != 0;
-    const bool gives_k = ctx.type == "tabulated nk" || ctx.type == "tabulated k";
-    if (!gives_n && !gives_k)
-      throw InputError(location(source, type_node->Mark()) + ": DATA block " +
-                       std::to_string(block) + ": unknown type '" + ctx.type +
-                       "' (known: tabulated nk, tabulated n, tabulated k, formula 1 to formula 9)");
-    if (gives_n && n_block != 0)
-      throw InputError(ctx.prefix() + ": n is already given by DATA block " +
-                       std::to_string(n_block) + " (" + n_type + ")");
-    if (gives_k && k_column.block != 0)
-      throw InputError(ctx.prefix() + ": k is already given by DATA block " +
-                       std::to_string(k_column.block) + " (" + k_column.type + ")");
-
-    if (const int formula = formula_number(ctx.type)) {
-      n_formula = parse_formula(ctx, formula, entries);
-    } else {
-      const YAML::Node* rows = find_entry(entries, "data");
-      if (!rows) throw InputError(ctx.prefix() + " has no data");
-      if (!rows->IsScalar())
-        throw InputError(ctx.prefix(rows->Mark()) + ": data is not a text block of rows");
-      std::vector<std::string> columns;
-      if (gives_n) columns.push_back("n");
-      if (gives_k) columns.push_back("k");
-      auto tables = parse_table(ctx, *rows, text, columns);
-      if (gives_n) n_column.table = std::move(tables.front());
-      if (gives_k) k_column.table = std::move(tables.back());
-    }
-    if (gives_n) {
-      n_block = block;
-      n_type = ctx.type;
-      n_column.block = block;
-      n_column.type = ctx.type;
-    }
-    if (gives_k) {
-      k_column.block = block;
-      k_column.type = ctx.type;
-    }
-  }
-  if (n_block == 0)
-    throw InputError(source + ": no n data (DATA has only a " + k_column.type + " block)");
-
-  if (k_column.block != 0 && k_column.block != n_block) {
-    const double n_lo =
-        n_formula.type != 0 ? n_formula.min_wavelength_um : n_column.table.wavelength_um.front();
-    const double n_hi =
-        n_formula.type != 0 ? n_formula.max_wavelength_um : n_column.table.wavelength_um.back();
-    const double k_lo = k_column.table.wavelength_um.front(),
-                 k_hi = k_column.table.wavelength_um.back();
-    if (std::max(n_lo, k_lo) > std::min(n_hi, k_hi))
-      throw InputError(source + ": n (DATA block " + std::to_string(n_block) + ", " +
-                       format_number(n_lo) + " to " + format_number(n_hi) +
-                       " um) and k (DATA block " + std::to_string(k_column.block) + ", " +
-                       format_number(k_lo) + " to " + format_number(k_hi) +
-                       " um) do not overlap in wavelength");
-  }
-
-  out.n_type = n_type;
-  out.has_k = k_column.block != 0;
-  out.index = phys::RefractiveIndex::from_data(source, std::move(n_column.table),
-                                               std::move(n_formula), std::move(k_column.table));
+  out.n_type = blocks.n_type;
+  out.has_k = blocks.k_column.block != 0;
+  out.index = phys::RefractiveIndex::from_data(source, std::move(blocks.n_column.table),
+                                               std::move(blocks.n_formula),
+                                               std::move(blocks.k_column.table));
   return out;
 }
 
