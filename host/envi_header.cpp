@@ -149,142 +149,172 @@ std::vector<std::string> parse_string_list(const std::string& value) {
   return out;
 }
 
-EnviHeader parse_envi_header(const std::string& text, const std::string& source) {
-  EnviHeader h;
-  h.path = source;
-  std::vector<std::string> lines;
-  {
-    std::stringstream ss(text);
-    std::string l;
-    while (std::getline(ss, l)) {
-      if (!l.empty() && l.back() == '\r') l.pop_back();
-      lines.push_back(l);
-    }
-  }
-  if (lines.empty() || trim(lines[0]) != "ENVI")
-    throw InputError(where(source, 1) + ": not an ENVI header (the first line must be 'ENVI')");
+namespace {
 
-  // Fields: key -> (value, line).
-  std::vector<std::pair<std::string, std::pair<std::string, int>>> fields;
-  for (std::size_t i = 1; i < lines.size(); ++i) {
-    const std::string line = trim(lines[i]);
-    const int line_no = static_cast<int>(i) + 1;
-    if (line.empty() || line[0] == ';') continue;
-    const auto eq = line.find('=');
-    if (eq == std::string::npos)
-      throw InputError(where(source, line_no) + ": expected 'key = value', got '" + line + "'");
-    const std::string key = lower(trim(line.substr(0, eq)));
-    std::string value = trim(line.substr(eq + 1));
-    const bool braced = !value.empty() && value.front() == '{';
-    if (braced) {
-      std::size_t j = i;
-      while (value.find('}') == std::string::npos) {
-        if (++j >= lines.size())
-          throw InputError(where(source, line_no) + ": the '{' of '" + key + "' is never closed");
-        value += "\n" + trim(lines[j]);
-      }
-      // Nothing may follow the closing brace: text there would be kept inside the value (a
-      // second field run into the line, "{b1, b2}map info = {...}"), which no writer reproduces.
-      const std::size_t close = value.find('}');
-      if (close + 1 != value.size())
-        throw InputError(where(source, static_cast<int>(j) + 1) + ": text after the '}' of '" +
-                         key + "': '" + trim(value.substr(close + 1)) + "'");
-      i = j;
-    }
-    // ENVI values do not nest braces: a '{' or '}' inside one ("{a {b}", "x}y") cannot be
-    // written back (the rewrite's first '}' would end the value early).
-    const std::size_t inner_end = braced ? value.size() - 1 : value.size();
-    const std::size_t stray = value.find_first_of("{}", braced ? 1 : 0);
-    if (stray < inner_end) {
-      const auto before = value.begin() + static_cast<std::ptrdiff_t>(stray);
-      const int at = line_no + static_cast<int>(std::count(value.begin(), before, '\n'));
-      throw InputError(where(source, at) + ": a '" + std::string(1, value[stray]) +
-                       "' inside the value of '" + key + "' (ENVI values do not nest braces)");
-    }
-    fields.push_back({key, {value, line_no}});
-    h.key_lines.push_back({key, line_no});
+// The header's lines, without a trailing '\r' (headers written on Windows).
+std::vector<std::string> header_lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::stringstream ss(text);
+  std::string line;
+  while (std::getline(ss, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    lines.push_back(line);
   }
-  auto find = [&](const std::string& key) -> const std::pair<std::string, int>* {
-    for (const auto& f : fields)
+  return lines;
+}
+
+// A field's value and the line it starts on.
+struct FieldValue {
+  std::string text;
+  int line = 0;
+};
+
+// The fields of a header, in order; a braced value may span lines.
+class HeaderFields {
+ public:
+  HeaderFields(const std::vector<std::string>& lines, const std::string& source,
+               std::vector<std::pair<std::string, int>>& key_lines)
+      : source_(source) {
+    for (std::size_t i = 1; i < lines.size(); ++i) {
+      const std::string line = trim(lines[i]);
+      const int line_no = static_cast<int>(i) + 1;
+      if (line.empty() || line[0] == ';') continue;
+      const auto eq = line.find('=');
+      if (eq == std::string::npos)
+        throw InputError(where(source, line_no) + ": expected 'key = value', got '" + line + "'");
+      const std::string key = lower(trim(line.substr(0, eq)));
+      std::string value = trim(line.substr(eq + 1));
+      const bool braced = !value.empty() && value.front() == '{';
+      if (braced) i = join_braced_value(lines, i, key, line_no, value);
+      check_no_nested_braces(value, braced, key, line_no);
+      fields_.push_back({key, {value, line_no}});
+      key_lines.push_back({key, line_no});
+    }
+  }
+
+  const FieldValue* find(const std::string& key) const {
+    for (const auto& f : fields_)
       if (f.first == key) return &f.second;
     return nullptr;
-  };
-  auto require = [&](const std::string& key) -> const std::pair<std::string, int>& {
+  }
+  const FieldValue& require(const std::string& key) const {
     const auto* f = find(key);
-    if (!f) throw InputError(source + ": missing required field '" + key + "'");
+    if (!f) throw InputError(source_ + ": missing required field '" + key + "'");
     return *f;
-  };
+  }
+  const std::vector<std::pair<std::string, FieldValue>>& all() const { return fields_; }
 
-  const auto& samples = require("samples");
-  h.samples = parse_size(samples.first, "samples", where(source, samples.second));
-  const auto& lines_f = require("lines");
-  h.lines = parse_size(lines_f.first, "lines", where(source, lines_f.second));
-  const auto& bands = require("bands");
-  h.bands = parse_size(bands.first, "bands", where(source, bands.second));
+ private:
+  // Appends the lines after `first` up to the closing '}' to `value`; returns the last line's
+  // index. Nothing may follow the closing brace: text there would be kept inside the value (a
+  // second field run into the line, "{b1, b2}map info = {...}"), which no writer reproduces.
+  std::size_t join_braced_value(const std::vector<std::string>& lines, std::size_t first,
+                                const std::string& key, int line_no, std::string& value) const {
+    std::size_t j = first;
+    while (value.find('}') == std::string::npos) {
+      if (++j >= lines.size())
+        throw InputError(where(source_, line_no) + ": the '{' of '" + key + "' is never closed");
+      value += "\n" + trim(lines[j]);
+    }
+    const std::size_t close = value.find('}');
+    if (close + 1 != value.size())
+      throw InputError(where(source_, static_cast<int>(j) + 1) + ": text after the '}' of '" + key +
+                       "': '" + trim(value.substr(close + 1)) + "'");
+    return j;
+  }
+
+  // ENVI values do not nest braces: a '{' or '}' inside one ("{a {b}", "x}y") cannot be
+  // written back (the rewrite's first '}' would end the value early).
+  void check_no_nested_braces(const std::string& value, bool braced, const std::string& key,
+                              int line_no) const {
+    const std::size_t inner_end = braced ? value.size() - 1 : value.size();
+    const std::size_t stray = value.find_first_of("{}", braced ? 1 : 0);
+    if (stray >= inner_end) return;
+    const auto before = value.begin() + static_cast<std::ptrdiff_t>(stray);
+    const int at = line_no + static_cast<int>(std::count(value.begin(), before, '\n'));
+    throw InputError(where(source_, at) + ": a '" + std::string(1, value[stray]) +
+                     "' inside the value of '" + key + "' (ENVI values do not nest braces)");
+  }
+
+  std::string source_;
+  std::vector<std::pair<std::string, FieldValue>> fields_;
+};
+
+// samples, lines, bands, header offset and data type; the file size they describe must be a
+// 64-bit number: a product that wraps (to zero, say) would pass the data file's size check and
+// leave every size derived from it wrong.
+void read_layout(const HeaderFields& fields, const std::string& source, EnviHeader& h) {
+  const auto& samples = fields.require("samples");
+  h.samples = parse_size(samples.text, "samples", where(source, samples.line));
+  const auto& lines = fields.require("lines");
+  h.lines = parse_size(lines.text, "lines", where(source, lines.line));
+  const auto& bands = fields.require("bands");
+  h.bands = parse_size(bands.text, "bands", where(source, bands.line));
   if (h.samples == 0 || h.bands == 0)
-    throw InputError(where(source, h.samples == 0 ? samples.second : bands.second) +
+    throw InputError(where(source, h.samples == 0 ? samples.line : bands.line) +
                      ": samples and bands must be positive");
-  if (const auto* f = find("header offset"))
-    h.header_offset = parse_size(f->first, "header offset", where(source, f->second));
+  if (const auto* f = fields.find("header offset"))
+    h.header_offset = parse_size(f->text, "header offset", where(source, f->line));
 
-  const auto& dt = require("data type");
-  const std::size_t code = parse_size(dt.first, "data type", where(source, dt.second));
+  const auto& data_type = fields.require("data type");
+  const std::size_t code = parse_size(data_type.text, "data type", where(source, data_type.line));
   if (envi_data_type_size(static_cast<EnviDataType>(code)) == 0)
-    throw InputError(where(source, dt.second) + ": data type " + std::to_string(code) + " (" +
+    throw InputError(where(source, data_type.line) + ": data type " + std::to_string(code) + " (" +
                      envi_data_type_name(static_cast<int>(code)) +
                      ") is not supported (1, 2, 3, 4, 5, 12, 13 are)");
   h.data_type = static_cast<EnviDataType>(code);
-  // The file size the header describes must be a 64-bit number: a product that wraps (to zero,
-  // say) would pass the data file's size check and leave every size derived from it wrong.
-  {
-    std::uint64_t bytes = 0;
-    if (__builtin_mul_overflow(std::uint64_t{h.samples}, std::uint64_t{h.lines}, &bytes) ||
-        __builtin_mul_overflow(bytes, std::uint64_t{h.bands}, &bytes) ||
-        __builtin_mul_overflow(bytes, std::uint64_t{h.sample_bytes()}, &bytes) ||
-        __builtin_add_overflow(bytes, std::uint64_t{h.header_offset}, &bytes))
-      throw InputError(where(source, samples.second) +
-                       ": header offset + samples x lines x bands x " +
-                       std::to_string(h.sample_bytes()) + " bytes does not fit in 64 bits");
-  }
+  std::uint64_t bytes = 0;
+  if (__builtin_mul_overflow(std::uint64_t{h.samples}, std::uint64_t{h.lines}, &bytes) ||
+      __builtin_mul_overflow(bytes, std::uint64_t{h.bands}, &bytes) ||
+      __builtin_mul_overflow(bytes, std::uint64_t{h.sample_bytes()}, &bytes) ||
+      __builtin_add_overflow(bytes, std::uint64_t{h.header_offset}, &bytes))
+    throw InputError(where(source, samples.line) + ": header offset + samples x lines x bands x " +
+                     std::to_string(h.sample_bytes()) + " bytes does not fit in 64 bits");
+}
 
-  const auto& il = require("interleave");
-  const std::string ilv = lower(trim(il.first));
-  if (ilv == "bsq")
+// interleave (required) and byte order (0 or 1).
+void read_storage_order(const HeaderFields& fields, const std::string& source, EnviHeader& h) {
+  const auto& interleave = fields.require("interleave");
+  const std::string name = lower(trim(interleave.text));
+  if (name == "bsq")
     h.interleave = Interleave::kBsq;
-  else if (ilv == "bil")
+  else if (name == "bil")
     h.interleave = Interleave::kBil;
-  else if (ilv == "bip")
+  else if (name == "bip")
     h.interleave = Interleave::kBip;
   else
-    throw InputError(where(source, il.second) + ": interleave '" + trim(il.first) +
+    throw InputError(where(source, interleave.line) + ": interleave '" + trim(interleave.text) +
                      "' is not supported (bsq, bil or bip)");
 
-  if (const auto* f = find("byte order")) {
-    const std::size_t bo = parse_size(f->first, "byte order", where(source, f->second));
-    if (bo > 1)
-      throw InputError(where(source, f->second) + ": byte order " + std::to_string(bo) +
+  if (const auto* f = fields.find("byte order")) {
+    const std::size_t order = parse_size(f->text, "byte order", where(source, f->line));
+    if (order > 1)
+      throw InputError(where(source, f->line) + ": byte order " + std::to_string(order) +
                        " is neither 0 (little-endian) nor 1 (big-endian)");
-    h.byte_order = static_cast<int>(bo);
+    h.byte_order = static_cast<int>(order);
   }
+}
 
-  double to_um = 1.0;
-  if (const auto* f = find("wavelength units")) {
-    const std::string u = lower(trim(f->first));
-    if (u == "micrometers" || u == "um" || u == "micrometer" || u == "microns")
-      to_um = 1.0;
-    else if (u == "nanometers" || u == "nm" || u == "nanometer")
-      to_um = 1e-3;
-    else if (u == "unknown")
-      to_um = 1.0;
-    else
-      throw InputError(where(source, f->second) + ": wavelength units '" + trim(f->first) +
-                       "' are not supported (Micrometers or Nanometers)");
-  }
+// The factor from the header's wavelength units to um (1 when the units are absent).
+double wavelength_unit_in_um(const HeaderFields& fields, const std::string& source) {
+  const auto* f = fields.find("wavelength units");
+  if (!f) return 1.0;
+  const std::string u = lower(trim(f->text));
+  if (u == "micrometers" || u == "um" || u == "micrometer" || u == "microns") return 1.0;
+  if (u == "nanometers" || u == "nm" || u == "nanometer") return 1e-3;
+  if (u == "unknown") return 1.0;
+  throw InputError(where(source, f->line) + ": wavelength units '" + trim(f->text) +
+                   "' are not supported (Micrometers or Nanometers)");
+}
+
+// wavelength and fwhm (in um), gains and offsets: one value per band when present.
+void read_band_lists(const HeaderFields& fields, const std::string& source, EnviHeader& h) {
+  const double to_um = wavelength_unit_in_um(fields, source);
   auto band_list = [&](const std::string& key, std::vector<double>& out) {
-    if (const auto* f = find(key)) {
-      out = parse_number_list(f->first, where(source, f->second));
+    if (const auto* f = fields.find(key)) {
+      out = parse_number_list(f->text, where(source, f->line));
       if (out.size() != h.bands)
-        throw InputError(where(source, f->second) + ": '" + key + "' has " +
+        throw InputError(where(source, f->line) + ": '" + key + "' has " +
                          std::to_string(out.size()) +
                          " values, the header says bands = " + std::to_string(h.bands));
     }
@@ -295,14 +325,18 @@ EnviHeader parse_envi_header(const std::string& text, const std::string& source)
   for (double& w : h.fwhm_um) w *= to_um;
   band_list("data gain values", h.data_gain);
   band_list("data offset values", h.data_offset);
-  if (const auto* f = find("band names")) h.band_names = parse_string_list(f->first);
-  if (const auto* f = find("description")) {
-    std::string d = trim(f->first);
+}
+
+// band names, the description (braces removed) and every field this reader does not interpret
+// (kept, in order, for the rewrite).
+void read_texts_and_extras(const HeaderFields& fields, EnviHeader& h) {
+  if (const auto* f = fields.find("band names")) h.band_names = parse_string_list(f->text);
+  if (const auto* f = fields.find("description")) {
+    std::string d = trim(f->text);
     if (!d.empty() && d.front() == '{') d.erase(0, 1);
     if (!d.empty() && d.back() == '}') d.pop_back();
     h.description = trim(d);
   }
-
   static const char* kKnown[] = {"samples",
                                  "lines",
                                  "bands",
@@ -318,10 +352,25 @@ EnviHeader parse_envi_header(const std::string& text, const std::string& source)
                                  "band names",
                                  "description",
                                  "file type"};
-  for (const auto& [key, v] : fields) {
+  for (const auto& [key, v] : fields.all()) {
     if (std::find(std::begin(kKnown), std::end(kKnown), key) != std::end(kKnown)) continue;
-    h.extra.push_back({key, v.first});
+    h.extra.push_back({key, v.text});
   }
+}
+
+}  // namespace
+
+EnviHeader parse_envi_header(const std::string& text, const std::string& source) {
+  EnviHeader h;
+  h.path = source;
+  const std::vector<std::string> lines = header_lines(text);
+  if (lines.empty() || trim(lines[0]) != "ENVI")
+    throw InputError(where(source, 1) + ": not an ENVI header (the first line must be 'ENVI')");
+  const HeaderFields fields(lines, source, h.key_lines);
+  read_layout(fields, source, h);
+  read_storage_order(fields, source, h);
+  read_band_lists(fields, source, h);
+  read_texts_and_extras(fields, h);
   return h;
 }
 
