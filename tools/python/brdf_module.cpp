@@ -209,23 +209,25 @@ py::object model_eval(const Model& m, py::object wavelength_um, py::object theta
   const Columns c =
       broadcast_columns({wavelength_um, theta_i_deg, phi_i_deg, theta_s_deg, phi_s_deg});
   py::array_t<double> out = new_array(c.shape);
-  double* o = out.mutable_data();
-  const double *w = c.data(0), *ti = c.data(1), *pi = c.data(2), *ts = c.data(3), *ps = c.data(4);
+  double* f_r_per_sr = out.mutable_data();
+  const double *wavelength = c.data(0), *theta_i = c.data(1), *phi_i = c.data(2),
+               *theta_s = c.data(3), *phi_s = c.data(4);
   const phys::BrdfModel& model = *m.impl;
   {
     py::gil_scoped_release release;
     for (std::size_t k = 0; k < c.size; ++k) {
-      check_wavelength(w[k], k);
-      bool grazing = check_polar(ti[k], k, "theta_i_deg");
-      check_azimuth(pi[k], k, "phi_i_deg");
-      grazing = check_polar(ts[k], k, "theta_s_deg") || grazing;
-      check_azimuth(ps[k], k, "phi_s_deg");
+      check_wavelength(wavelength[k], k);
+      bool grazing = check_polar(theta_i[k], k, "theta_i_deg");
+      check_azimuth(phi_i[k], k, "phi_i_deg");
+      grazing = check_polar(theta_s[k], k, "theta_s_deg") || grazing;
+      check_azimuth(phi_s[k], k, "phi_s_deg");
       if (grazing) {
-        o[k] = kNaN;
+        f_r_per_sr[k] = kNaN;
         continue;
       }
       try {
-        o[k] = model.eval(phys::scatter_geometry_deg(ti[k], pi[k], ts[k], ps[k]), w[k]);
+        f_r_per_sr[k] = model.eval(
+            phys::scatter_geometry_deg(theta_i[k], phi_i[k], theta_s[k], phi_s[k]), wavelength[k]);
       } catch (const InputError& e) { throw InputError(element(k) + e.what()); }
     }
   }
