@@ -27,7 +27,7 @@ constexpr std::size_t kColTime = 5, kColNavQuality = 10, kColRoll = 14;
 struct Joined {
   std::unique_ptr<SimulatedFlight> flight;
   std::vector<std::vector<std::string>> lines;
-  std::vector<std::uint16_t> flags;  // line-major, kPixels per line
+  std::vector<std::uint32_t> flags;  // line-major, kPixels per line (the uint32 product)
   std::uint64_t written = 0, gaps = 0, extrapolated = 0, degraded = 0, waits = 0, wait_timeouts = 0;
 };
 
@@ -51,7 +51,7 @@ Joined fly(const SimulationConfig& c, const PipelineConfig& pc, const TempDir& o
     for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
     j.lines.push_back(f);
   }
-  j.flags = read_raw<std::uint16_t>(out.file("sim_0000_flags.bil"));
+  j.flags = read_raw<std::uint32_t>(out.file("sim_0000_flags.bil"));
   return j;
 }
 
