@@ -76,7 +76,7 @@ struct Pipeline::Slot {
   std::uint32_t marker_count = 0;
   std::vector<std::uint16_t> counts;
   std::vector<std::uint32_t> flags;  // the flags product as written (uint32)
-  std::uint32_t board_flags = 0;  // line flags of the capture and nav join (bits 13, 14)
+  std::uint32_t board_flags = 0;     // line flags of the capture and nav join (bits 13, 14)
   // The other products: the slot's own storage when the product is written, else the
   // correction stage's one shared line (only that stage touches them, one line at a time), so
   // a slot holds only what waits for the disk.
@@ -293,9 +293,7 @@ void Pipeline::join_nav(Slot& slot) {
 // The line flags only the board knows (nav extrapolated, trigger unmatched), on every pixel.
 void Pipeline::merge_board_flags(Slot& slot) {
   if (slot.board_flags == 0) return;
-  for (std::size_t x = 0; x < width_; ++x) {
-    slot.flags[x] |= slot.board_flags;
-  }
+  for (std::size_t x = 0; x < width_; ++x) { slot.flags[x] |= slot.board_flags; }
 }
 
 // The correction stage of one slot: the nav join, the per-line correction, the board's flags.
