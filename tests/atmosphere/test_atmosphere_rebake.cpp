@@ -204,5 +204,40 @@ TEST(AtmosphereRebake, RefusesATableOfAnotherSceneWithOneLine) {
   EXPECT_THAT(dir.run("lut-info q.lut").out, HasSubstr("meets_budget = not measured"));
 }
 
+// A material with a coherent part (the MBK nickel): the coherent glint's tau_b L_sun,b is the
+// atmosphere's, so the re-bake recomputes it (with the blackbody sun and inline values it scales
+// with the view path's transmission: 0.6 / 0.9 here), while the coefficients C_b(theta_i) =
+// exp(-g_s) F are the surface's and stay the old table's, equal to a full bake's.
+TEST(AtmosphereRebake, TheCoherentGlintsSunFollowsTheNewAtmosphere) {
+  const testing::Scratch dir("atmosphere_rebake_coherent");
+  const bake::BakeOptions o = quick_options();
+  const auto nickel = [&](const std::string& tau) {
+    return "name = \"rebake-mbk\"\n[sensor]\nbands = [[10.0, 0.1]]\nsaturation_K = 400\n"
+           "[sun]\nzenith_deg = [20, 22]\n[view]\nfov_deg = 20\nroll_max_deg = 2\n"
+           "pitch_max_deg = 1\n[terrain]\ntilt_max_deg = 6\n[temperature]\nobject_K = [280, 320]\n"
+           "table_K = [220, 400]\n[atmosphere]\nT_atm_K = 250\ntransmission = " +
+           tau + "\npath_radiance = 0.2\n[[material]]\nname = \"rough-nickel-mbk\"\nmodel = \"" +
+           kMaterials + "rough_nickel_mbk.toml\"\n";
+  };
+  const bake::Scene a = bake::read_scene(dir.write("a.toml", nickel("0.9")));
+  const bake::BakeResult ra = bake::bake(a, o);
+  ASSERT_TRUE(ra.table.materials[0].has_coherent());
+  bake::write_lut(ra, a, dir.path("a.lut"), o.tool_version);
+  const bake::Scene b = bake::read_scene(dir.write("b.toml", nickel("0.6")));
+  const bake::BakeResult full = bake::bake(b, o);
+  const bake::BakeResult re =
+      bake::rebake_atmosphere(b, lut::LutFile::read(dir.path("a.lut")), o, false);
+  const double sun_old = ra.table.coherent.sun_at_sensor.value(0, 0);
+  const double sun_new = re.table.coherent.sun_at_sensor.value(0, 0);
+  EXPECT_NEAR(sun_new / sun_old, 0.6 / 0.9, 1e-6);
+  EXPECT_EQ(sun_new, full.table.coherent.sun_at_sensor.value(0, 0));
+  const rt::MaterialTable& c_re = re.table.materials[0];
+  const rt::MaterialTable& c_full = full.table.materials[0];
+  ASSERT_EQ(c_re.coherent.raw.size(), c_full.coherent.raw.size());
+  EXPECT_EQ(c_re.coherent.raw, c_full.coherent.raw);
+  EXPECT_EQ(re.table.coherent.ifov_rad, full.table.coherent.ifov_rad);
+  EXPECT_EQ(re.table.coherent.normal_margin_rad, full.table.coherent.normal_margin_rad);
+}
+
 }  // namespace
 }  // namespace brdf
