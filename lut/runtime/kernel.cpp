@@ -275,6 +275,30 @@ void Corrector::set_floor_pattern(double floor_radiance, std::uint32_t nb, std::
   x->floor_slack = std::isfinite(slack) ? slack : HUGE_VAL;
 }
 
+// Nodes in kelvin: float(raw) is the UQ16.16 value rounded once to float32, and the scaling by
+// 2^-16 is exact, so every lookup gives the same bits as scaling after interpolating. One node
+// more at the end (the last node again): the portable lookup reads the node after the one it
+// interpolates from, also at the last node of the last band (fraction 0 there).
+Corrector::BrightnessNodes Corrector::expand_brightness(const BrightnessTable& bt, std::uint32_t nb,
+                                                        std::uint32_t np) {
+  BrightnessNodes e;
+  e.shift = bt.segment_shift;
+  e.frac_scale = std::ldexp(1.0f, -static_cast<int>(bt.segment_shift));
+  e.nodes_K.resize(bt.values.size() + 1, 0.0f);
+  for (std::size_t i = 0; i < bt.values.size(); ++i)
+    e.nodes_K[i] = static_cast<float>(bt.values[i]) * (1.0f / 65536.0f);
+  if (!bt.values.empty()) e.nodes_K.back() = e.nodes_K[bt.values.size() - 1];
+  e.first.assign(np, nb > 0 ? bt.first[0] : 0);
+  e.last.assign(np, nb > 0 ? bt.count[0] - 1 : 0);
+  e.offset.assign(np, nb > 0 ? bt.offset[0] : 0);
+  for (std::uint32_t b = 0; b < nb; ++b) {
+    e.first[b] = bt.first[b];
+    e.last[b] = bt.count[b] - 1;
+    e.offset[b] = bt.offset[b];
+  }
+  return e;
+}
+
 Corrector::Corrector(const CorrectionTable& table, KernelPath path)
     : table_(table),
       bands_(table.bands()),
@@ -383,46 +407,18 @@ Corrector::Corrector(const CorrectionTable& table, KernelPath path)
   // The emission inversion and the Lambertian delta invert the emission's band radiance: the
   // atmosphere-weighted table when the file has one (correction_table.h), else the band Planck.
   const BrightnessTable& bt = table.has_emission_bt() ? table.emission_bt : table.bt;
-  bt_shift_ = bt.segment_shift;
-  bt_frac_scale_ = std::ldexp(1.0f, -static_cast<int>(bt.segment_shift));
-  // Nodes in kelvin: float(raw) is the UQ16.16 value rounded once to float32, and the scaling
-  // by 2^-16 is exact, so every lookup gives the same bits as scaling after interpolating.
-  // One node more at the end (the last node again): the portable lookup reads the node after
-  // the one it interpolates from, also at the last node of the last band (fraction 0 there).
-  bt_nodes_K_.resize(bt.values.size() + 1, 0.0f);
-  for (std::size_t i = 0; i < bt.values.size(); ++i)
-    bt_nodes_K_[i] = static_cast<float>(bt.values[i]) * (1.0f / 65536.0f);
-  if (!bt.values.empty()) bt_nodes_K_.back() = bt_nodes_K_[bt.values.size() - 1];
-  bt_first_.assign(np, nb > 0 ? bt.first[0] : 0);
-  bt_last_.assign(np, nb > 0 ? bt.count[0] - 1 : 0);
-  bt_offset_.assign(np, nb > 0 ? bt.offset[0] : 0);
-  for (std::uint32_t b = 0; b < nb; ++b) {
-    bt_first_[b] = bt.first[b];
-    bt_last_[b] = bt.count[b] - 1;
-    bt_offset_[b] = bt.offset[b];
-  }
+  bt_ = expand_brightness(bt, nb, np);
+  if (table.has_emission_bt()) plain_ = expand_brightness(table.bt, nb, np);
   if (path_kind_ != KernelPath::kPortable) {
     // Per band, the pair (T_j, T_j+1) at every node j, (T_last, T_last) at its last node.
     bt_pairs_K_.assign(2 * bt.values.size(), 0.0f);
     for (std::uint32_t b = 0; b < nb; ++b)
       for (std::uint32_t j = 0; j < bt.count[b]; ++j) {
         const std::size_t i = std::size_t{bt.offset[b]} + j;
-        bt_pairs_K_[2 * i] = bt_nodes_K_[i];
-        bt_pairs_K_[2 * i + 1] = bt_nodes_K_[j + 1 < bt.count[b] ? i + 1 : i];
+        bt_pairs_K_[2 * i] = bt_.nodes_K[i];
+        bt_pairs_K_[2 * i + 1] = bt_.nodes_K[j + 1 < bt.count[b] ? i + 1 : i];
       }
   }
-  // brightness_temperature: the plain band Planck table (at-sensor brightness temperatures).
-  const BrightnessTable& plain = table.bt;
-  plain_.shift = plain.segment_shift;
-  plain_.frac_scale = std::ldexp(1.0f, -static_cast<int>(plain.segment_shift));
-  plain_.nodes_K.resize(plain.values.size() + 1, 0.0f);
-  for (std::size_t i = 0; i < plain.values.size(); ++i)
-    plain_.nodes_K[i] = static_cast<float>(plain.values[i]) * (1.0f / 65536.0f);
-  if (!plain.values.empty()) plain_.nodes_K.back() = plain_.nodes_K[plain.values.size() - 1];
-  plain_.first = plain.first;
-  plain_.offset = plain.offset;
-  plain_.last.resize(nb);
-  for (std::uint32_t b = 0; b < nb; ++b) plain_.last[b] = plain.count[b] - 1;
   if (path_kind_ == KernelPath::kX86V3) {
     // The band constants by block of 8 (padding lanes: the padded arrays' benign values).
     blocks_.resize(np / kBlock);
@@ -436,10 +432,10 @@ Corrector::Corrector(const CorrectionTable& table, KernelPath path)
         c.down[j] = down_[b];
         c.sun[j] = sun_[b];
         c.sat[j] = sat_[b];
-        c.first_pos[j] = bt_first_[b] << bt_shift_;
-        c.last_pos[j] = bt_last_[b] << bt_shift_;
-        c.last[j] = bt_last_[b];
-        c.offset[j] = bt_offset_[b];
+        c.first_pos[j] = bt_.first[b] << bt_.shift;
+        c.last_pos[j] = bt_.last[b] << bt_.shift;
+        c.last[j] = bt_.last[b];
+        c.offset[j] = bt_.offset[b];
       }
     }
   }
@@ -504,11 +500,11 @@ float Corrector::brightness_temperature(std::uint32_t band, float radiance, bool
   bool out = true;
   float t = kNaN;
   if (band < bands_) {
+    const BrightnessNodes& plain = plain_bt();
     const detail::PortableLanes::Pixel k{
-        plain_.nodes_K.data(), plain_.shift, (1u << plain_.shift) - 1u,
-        plain_.frac_scale,     0.0f,         0.0f};
+        plain.nodes_K.data(), plain.shift, (1u << plain.shift) - 1u, plain.frac_scale, 0.0f, 0.0f};
     const detail::PortableLanes::Bands c = detail::PortableLanes::brightness_band(
-        plain_.first[band], plain_.last[band], plain_.offset[band], plain_.shift);
+        plain.first[band], plain.last[band], plain.offset[band], plain.shift);
     const detail::BtPosition<detail::PortableLanes> p =
         detail::bt_position<detail::PortableLanes>(c, k, radiance);
     t = detail::bt_interpolate<detail::PortableLanes>(detail::PortableLanes::gather_pairs(k, p), p);
@@ -768,14 +764,14 @@ std::uint32_t Corrector::correct_pixel(std::span<const float> rad, const PixelIn
                                    sat_.data(),
                                    ls.data(),
                                    eps.data(),
-                                   bt_first_.data(),
-                                   bt_last_.data(),
-                                   bt_offset_.data(),
-                                   bt_nodes_K_.data(),
+                                   bt_.first.data(),
+                                   bt_.last.data(),
+                                   bt_.offset.data(),
+                                   bt_.nodes_K.data(),
                                    blocks_.data(),
                                    bt_pairs_K_.data(),
-                                   bt_shift_,
-                                   bt_frac_scale_,
+                                   bt_.shift,
+                                   bt_.frac_scale,
                                    static_cast<float>(kInvPi) * cos_i,
                                    static_cast<float>(table_.glint_threshold)};
   const detail::InversionOutputs outs{out.emission.data(), out.temperature_K.data(),

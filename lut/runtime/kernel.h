@@ -190,25 +190,27 @@ class Corrector {
   std::vector<float> sun_at_sensor_, coherent_saturation_;
   double pixel_radius_rad_ = 0, image_radius_rad_ = 0;
   std::vector<Expanded> mat_;
-  // Brightness tables per padded band: segment of the first node, index of the last node
-  // (count - 1), offset of the band's nodes in table_.bt.values. Padding lanes repeat band 0.
-  std::vector<std::uint32_t> bt_first_, bt_last_, bt_offset_;
-  std::vector<float> bt_nodes_K_;  // the brightness nodes (UQ16.16) as float32 kelvin
+  // A brightness table expanded for lookups, per padded band (padding lanes repeat band 0):
+  // segment of the first node, index of the last node (count - 1), offset of the band's nodes;
+  // the nodes (UQ16.16) as float32 kelvin with the last node repeated once at the end.
+  struct BrightnessNodes {
+    std::vector<std::uint32_t> first, last, offset;
+    std::vector<float> nodes_K;
+    std::uint32_t shift = 0;
+    float frac_scale = 0;
+  };
+  static BrightnessNodes expand_brightness(const BrightnessTable& bt, std::uint32_t bands,
+                                           std::uint32_t padded);
+  // The emission inversion's table (the atmosphere-weighted one when the file has it,
+  // correction_table.h), and the plain band Planck table for brightness_temperature, expanded
+  // only when it differs from bt_ (else empty: plain_bt() is bt_).
+  BrightnessNodes bt_, plain_;
+  const BrightnessNodes& plain_bt() const { return plain_.nodes_K.empty() ? bt_ : plain_; }
   // x86 paths: per band node j the pair (T_j, T_j+1) (at the last node (T_last, T_last));
   // x86-64-v3: the band constants by block (kernel_paths.h).
   std::vector<float> bt_pairs_K_;
   std::vector<detail::BandBlock> blocks_;
   KernelPath path_kind_;
-  std::uint32_t bt_shift_ = 0;
-  float bt_frac_scale_ = 0;
-  // The plain band Planck table for brightness_temperature (the bt_* above are the emission's:
-  // the atmosphere-weighted table when the table has one, correction_table.h).
-  struct PlainBrightness {
-    std::vector<std::uint32_t> first, last, offset;  // per band
-    std::vector<float> nodes_K;                      // as bt_nodes_K_
-    std::uint32_t shift = 0;
-    float frac_scale = 0;
-  } plain_;
 };
 
 }  // namespace brdf::rt
