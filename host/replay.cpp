@@ -671,9 +671,8 @@ std::uint32_t line_quality_flags(const GeometrySource& g, std::size_t line) {
 void correct_line(const ReplayContext& c, BlockBuffers& buf, std::size_t l, std::size_t line,
                   ThreadState& t) {
   const std::size_t ns = c.ns, n = ns * c.nb, p0 = l * ns, o0 = p0 * c.nb;
-  const std::uint32_t line_flags = line_quality_flags(c.geometry, line);
-  for (std::size_t x = 0; x < ns; ++x) buf.flags[p0 + x] |= line_flags;
   line::LineInputs in;
+  in.line_flags = line_quality_flags(c.geometry, line);
   in.radiance_W_m2_sr_um = std::span<const float>(&buf.rad[o0], n);
   in.layout = line::Layout::kPixelInterleaved;
   in.wi = t.wi.data();

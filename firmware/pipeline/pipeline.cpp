@@ -290,18 +290,12 @@ void Pipeline::join_nav(Slot& slot) {
   r.yaw_deg = static_cast<float>(nav.yaw_deg);
 }
 
-// The line flags only the board knows (nav extrapolated, trigger unmatched), on every pixel.
-void Pipeline::merge_board_flags(Slot& slot) {
-  if (slot.board_flags == 0) return;
-  for (std::size_t x = 0; x < width_; ++x) { slot.flags[x] |= slot.board_flags; }
-}
-
-// The correction stage of one slot: the nav join, the per-line correction, the board's flags.
+// The correction stage of one slot: the nav join, then the per-line correction (which carries the
+// join's and the capture's line flags onto every pixel).
 void Pipeline::correct_line(Slot& slot) {
   if (!slot.has_line) return;
   join_nav(slot);
   correct(slot);
-  merge_board_flags(slot);
 }
 
 Pipeline::CaptureOutcome Pipeline::capture_one(Slot& slot) {
@@ -555,6 +549,7 @@ void Pipeline::correct(Slot& slot) {
   in.wi_per_pixel = false;
   in.ws = view_.data();
   in.material = std::span<const std::uint32_t>(&material, 1);
+  in.line_flags = slot.board_flags;  // the nav join's and the capture's (bits 13, 14)
   line_->correct(*lut->corrector, width_, in,
                  {std::span<float>(slot.emission, n), std::span<float>(slot.temperature, n),
                   std::span<float>(slot.glint, n), std::span<float>(slot.delta, n),

@@ -189,7 +189,6 @@ class Pipeline {
   void drain_sync();
   void read_nav_until(double t_utc_s, std::int64_t deadline_ns);
   void join_nav(Slot& slot);
-  void merge_board_flags(Slot& slot);
   void correct_line(Slot& slot);
 
   PipelineConfig config_;

@@ -12,7 +12,7 @@ rt::PixelInputs pixel_inputs(const LineInputs& in, std::uint32_t preset_flags, s
   rt::PixelInputs p;
   p.geometry = rt::prepare_geometry(in.wi_per_pixel ? in.wi + 3 * x : in.wi, in.ws + 3 * x);
   p.material = in.material.size() == 1 ? in.material[0] : in.material[x];
-  p.preset_flags = preset_flags;
+  p.preset_flags = preset_flags | in.line_flags;
   p.sun_blocked = !in.sun_blocked.empty() && in.sun_blocked[x] != 0;
   return p;
 }

@@ -44,6 +44,9 @@ struct LineInputs {
   // Per pixel, nonzero where the terrain hides the sun (L_S = 0, rt::kFlagTerrainShadow); empty:
   // the sun is seen by every pixel.
   std::span<const std::uint8_t> sun_blocked;
+  // Flags every pixel of the line carries (the board's nav and trigger quality, the replay's
+  // nav and time quality), OR-ed into each pixel's presets.
+  std::uint32_t line_flags = 0;
 };
 
 struct LineOutputs {

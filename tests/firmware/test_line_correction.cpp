@@ -139,8 +139,12 @@ TEST(LineCorrection, OneSunAndOneMaterialForTheLine) {
                 t.wi.data(), false,
                 t.ws.data(), std::span<const std::uint32_t>(&metal, 1),
                 {}};
+  // A line flag (the board's nav-extrapolated bit) reaches every pixel as a preset.
+  in.line_flags = 1u << 13;
   line.correct(corrector, 20, in, got.outputs());
-  expect_same(reference(corrector, t), got, t, false);
+  TestLine with_line_flag = t;
+  for (std::uint32_t& f : with_line_flag.preset) f |= 1u << 13;
+  expect_same(reference(corrector, with_line_flag), got, t, false);
 }
 
 TEST(LineCorrection, SitePixelsReachTheKernel) {
